@@ -1,0 +1,384 @@
+//! `check`: every formula output of a spec against the numeric reference, at random states.
+//!
+//! Outputs are matched to the reference by their standard names (docs/spec.md lists them, with
+//! the sign conventions); an output with another name is evaluated but has no reference.
+
+use crate::ir::{Group, InputKey};
+use crate::lower::Params;
+use crate::reference::{self, Chain, State};
+use crate::{Error, Spec};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
+/// A deterministic random number generator (SplitMix64), so every run sees the same states.
+#[derive(Debug, Clone)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from a seed.
+    pub fn new(seed: u64) -> Self {
+        Rng(seed)
+    }
+
+    /// A uniform number in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// A uniform number in [-r, r].
+    pub fn sym(&mut self, r: f64) -> f64 {
+        (2.0 * self.unit() - 1.0) * r
+    }
+
+    /// A vector with entries uniform in [-r, r].
+    pub fn vec3(&mut self, r: f64) -> Vector3<f64> {
+        Vector3::new(self.sym(r), self.sym(r), self.sym(r))
+    }
+}
+
+/// Everything a kernel function can take, for one evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// The mechanical state and inputs.
+    pub state: State,
+    /// Joint torques (for forward dynamics): those of the reference at `state`, so that forward
+    /// dynamics must give back `state.qdd`.
+    pub tau: Vec<f64>,
+    /// The ground force in foot-frame components (the same force as `state.fg`).
+    pub fg_foot: Vector3<f64>,
+    /// Euler-angle rates.
+    pub euler_d: [f64; 3],
+    /// Euler-angle accelerations.
+    pub euler_dd: [f64; 3],
+}
+
+/// The ranges of random states (the kernel issue's): angles over the whole circle, joint rates
+/// up to 20 rad/s, body rates up to 5 rad/s, body accelerations up to 50 m/s² and 100 rad/s²,
+/// ground forces up to 500 N. Pitch stays within ±1.4 rad, away from the Euler singularity.
+pub fn random_sample(chain: &Chain, rng: &mut Rng) -> Sample {
+    let n = chain.dof();
+    let pi = std::f64::consts::PI;
+    let mut s = State::zero(n);
+    s.q = (0..n).map(|_| rng.sym(pi)).collect();
+    s.qd = (0..n).map(|_| rng.sym(20.0)).collect();
+    s.qdd = (0..n).map(|_| rng.sym(100.0)).collect();
+    s.euler = [rng.sym(pi), rng.sym(1.4), rng.sym(pi)];
+    s.omega0 = rng.vec3(5.0);
+    s.alpha0 = rng.vec3(100.0);
+    s.r0dd = rng.vec3(50.0);
+    s.fg = rng.vec3(500.0);
+    let euler_d = [rng.sym(5.0), rng.sym(5.0), rng.sym(5.0)];
+    let euler_dd = [rng.sym(100.0), rng.sym(100.0), rng.sym(100.0)];
+    complete(chain, s, euler_d, euler_dd)
+}
+
+/// A sample from a state: τ from the reference, F_G in foot components.
+pub fn complete(chain: &Chain, state: State, euler_d: [f64; 3], euler_dd: [f64; 3]) -> Sample {
+    let tau = chain.rnea(&state).tau;
+    let foot = chain
+        .kinematics(&state.q)
+        .frames
+        .last()
+        .copied()
+        .unwrap_or_else(Matrix3::identity);
+    let fg_foot = foot.transpose() * state.fg;
+    Sample {
+        state,
+        tau,
+        fg_foot,
+        euler_d,
+        euler_dd,
+    }
+}
+
+impl Sample {
+    /// The value of one kernel input.
+    pub fn input(&self, key: InputKey) -> Option<f64> {
+        let InputKey::State(group, i) = key else {
+            return None;
+        };
+        let i = i as usize;
+        let s = &self.state;
+        Some(match group {
+            Group::Q => s.q[i],
+            Group::Qd => s.qd[i],
+            Group::Qdd => s.qdd[i],
+            Group::Tau => self.tau[i],
+            Group::Euler => s.euler[i],
+            Group::EulerD => self.euler_d[i],
+            Group::EulerDd => self.euler_dd[i],
+            Group::Omega0 => s.omega0[i],
+            Group::Alpha0 => s.alpha0[i],
+            Group::R0dd => s.r0dd[i],
+            Group::Fg => s.fg[i],
+            Group::FgFoot => self.fg_foot[i],
+        })
+    }
+}
+
+/// The ten products of joint rates of B's velocity vector for a 4-joint leg, and in general
+/// all q̇_a q̇_b with a ≤ b in row-major order: (q̇1², q̇1q̇2, …, q̇1q̇n, q̇2², …, q̇n²).
+pub fn velocity_products(qd: &[f64]) -> Vec<f64> {
+    let n = qd.len();
+    (0..n)
+        .flat_map(|a| (a..n).map(move |b| qd[a] * qd[b]))
+        .collect()
+}
+
+/// ω0 from Euler angles and rates, by differentiating A01 numerically: Ȧ01 = −[ω0]× A01.
+fn omega_numeric(euler: [f64; 3], rates: [f64; 3], h: f64) -> Vector3<f64> {
+    let at = |t: f64| reference::body_rotation([0, 1, 2].map(|k| euler[k] + rates[k] * t));
+    let adot = (at(h) - at(-h)) / (2.0 * h);
+    let w = -adot * at(0.0).transpose();
+    Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)])
+}
+
+/// The reference value of a standard output, flattened row-major; `None` if the name is not a
+/// standard one.
+pub fn reference_value(spec: &Spec, chain: &Chain, name: &str, x: &Sample) -> Option<Vec<f64>> {
+    let s = &x.state;
+    let n = chain.dof();
+    let flat = |m: &DMatrix<f64>| -> Vec<f64> {
+        (0..m.nrows())
+            .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
+            .collect()
+    };
+    let neg = |v: Vec<f64>| -> Vec<f64> { v.into_iter().map(|a| -a).collect() };
+    let kin = chain.kinematics(&s.q);
+    let foot = kin.frames.last().copied().unwrap_or_else(Matrix3::identity);
+    Some(match name {
+        "mass_matrix" => flat(&chain.mass_matrix(&s.q)),
+        "velocity_terms" => chain.velocity_terms(&s.q, &s.qd),
+        "velocity_products" => velocity_products(&s.qd),
+        "velocity_matrix" => {
+            // Polarisation: the coefficient of q̇a q̇b in the (quadratic) velocity terms.
+            let unit = |a: usize, b: usize| {
+                let mut v = vec![0.0; n];
+                v[a] += 1.0;
+                v[b] += 1.0;
+                chain.velocity_terms(&s.q, &v)
+            };
+            let mut m = DMatrix::zeros(n, n * (n + 1) / 2);
+            let mut col = 0;
+            for a in 0..n {
+                for b in a..n {
+                    let c: Vec<f64> = if a == b {
+                        chain.velocity_terms(&s.q, &{
+                            let mut v = vec![0.0; n];
+                            v[a] = 1.0;
+                            v
+                        })
+                    } else {
+                        let (ab, aa, bb) = (unit(a, b), unit(a, a), unit(b, b));
+                        // unit(a, a) is 2e_a: its terms are 4× those of e_a.
+                        (0..n).map(|i| ab[i] - aa[i] / 4.0 - bb[i] / 4.0).collect()
+                    };
+                    m.set_column(col, &DVector::from(c));
+                    col += 1;
+                }
+            }
+            flat(&m)
+        }
+        "gravity_terms" => chain.gravity_terms(&s.q, s.euler),
+        "gravity_direction" => {
+            let e = reference::down(s.euler);
+            let f1 = kin.frames[0];
+            vec![
+                e.dot(&f1.column(2)),
+                e.dot(&f1.column(0)),
+                e.dot(&f1.column(1)),
+            ]
+        }
+        "gravity_matrix" => {
+            let f1 = kin.frames[0];
+            let mut m = DMatrix::zeros(n, 3);
+            for (k, col) in [2, 0, 1].into_iter().enumerate() {
+                let tau = chain
+                    .rnea_with_gravity(
+                        &State {
+                            q: s.q.clone(),
+                            ..State::zero(n)
+                        },
+                        f1.column(col).into(),
+                    )
+                    .tau;
+                m.set_column(k, &DVector::from(tau));
+            }
+            flat(&m)
+        }
+        "ground_force_map" => {
+            let mut m = DMatrix::zeros(n, 3);
+            for k in 0..3 {
+                let f = foot * Vector3::ith(k, 1.0);
+                m.set_column(k, &DVector::from(neg(chain.ground_torques(&s.q, f))));
+            }
+            flat(&m)
+        }
+        "ground_torques" => neg(chain.ground_torques(&s.q, foot * x.fg_foot)),
+        "ground_torques_body" => neg(chain.ground_torques(&s.q, s.fg)),
+        "body_motion_terms" => neg(chain.body_motion_torques(s)),
+        "inverse_dynamics" => chain.rnea(s).tau,
+        "forward_dynamics" => s.qdd.clone(),
+        "shoulder_force" => chain.rnea(s).shoulder_force.as_slice().to_vec(),
+        "shoulder_torque" => chain.rnea(s).shoulder_torque.as_slice().to_vec(),
+        "foot_position" => (kin.tip - chain.shoulder).as_slice().to_vec(),
+        "foot_frame" => (0..3)
+            .flat_map(|r| (0..3).map(move |c| foot[(r, c)]))
+            .collect(),
+        "foot_jacobian" => flat(&chain.jacobian(&s.q)),
+        "spring_torque" => spec
+            .links
+            .iter()
+            .enumerate()
+            .map(|(i, l)| match &l.spring {
+                Some(sp) => {
+                    -spec.value(&sp.stiffness) * (s.q[i] - spec.value(&sp.rest_angle))
+                        - spec.value(&sp.damping) * s.qd[i]
+                }
+                None => 0.0,
+            })
+            .collect(),
+        "body_rotation" => {
+            let a = reference::body_rotation(s.euler);
+            (0..3)
+                .flat_map(|r| (0..3).map(move |c| a[(r, c)]))
+                .collect()
+        }
+        "omega0_from_euler_rates" => omega_numeric(s.euler, x.euler_d, 1e-6).as_slice().to_vec(),
+        "euler_rates_from_omega0" => {
+            // The Euler rates whose ω0 is the sample's: ω0 is linear in the rates, so solve
+            // with the numeric map's columns.
+            let cols: Vec<Vector3<f64>> = (0..3)
+                .map(|k| {
+                    omega_numeric(
+                        s.euler,
+                        [0, 1, 2].map(|j| if j == k { 1.0 } else { 0.0 }),
+                        1e-6,
+                    )
+                })
+                .collect();
+            let m = Matrix3::from_columns(&cols);
+            let r = m.lu().solve(&s.omega0)?;
+            r.as_slice().to_vec()
+        }
+        "alpha0_from_euler" => {
+            let h = 1e-4;
+            let at = |t: f64| {
+                let e =
+                    [0, 1, 2].map(|k| s.euler[k] + x.euler_d[k] * t + 0.5 * x.euler_dd[k] * t * t);
+                let r = [0, 1, 2].map(|k| x.euler_d[k] + x.euler_dd[k] * t);
+                omega_numeric(e, r, 1e-6)
+            };
+            ((at(h) - at(-h)) / (2.0 * h)).as_slice().to_vec()
+        }
+        _ => return None,
+    })
+}
+
+/// The tolerance of an output, relative to its scale, with the reason.
+pub fn tolerance(name: &str) -> (f64, &'static str) {
+    match name {
+        "omega0_from_euler_rates" | "euler_rates_from_omega0" => (
+            1e-8,
+            "the reference differentiates A01 by central differences, h = 1e-6: error ~h² + ε/h",
+        ),
+        "alpha0_from_euler" => (
+            1e-5,
+            "the reference differentiates twice by central differences (h = 1e-4, 1e-6)",
+        ),
+        "velocity_matrix" => (
+            1e-10,
+            "polarisation of the reference's quadratic terms loses a few ulps of the scale",
+        ),
+        _ => (
+            1e-10,
+            "both sides are exact to a few hundred ulps of the output's scale (f64)",
+        ),
+    }
+}
+
+/// The result of checking one output.
+#[derive(Debug, Clone)]
+pub struct OutputCheck {
+    /// The output's name.
+    pub name: String,
+    /// Its operation count.
+    pub ops: crate::OpCounts,
+    /// The largest |kernel − reference| over states and entries, divided by the scale; `None`
+    /// when the output has no reference.
+    pub error: Option<f64>,
+    /// The scale: the largest |reference| over states and entries (at least 1e-300).
+    pub scale: f64,
+    /// The entry (row-major index) and the sample index where the largest error occurred.
+    pub worst: (usize, usize),
+    /// The tolerance and its reason.
+    pub tolerance: (f64, &'static str),
+}
+
+impl OutputCheck {
+    /// Whether the output agrees with the reference (or has none).
+    pub fn passed(&self) -> bool {
+        self.error.is_none_or(|e| e <= self.tolerance.0)
+    }
+}
+
+/// Checks every output of `spec` (interpreted, baked parameters) against the reference at
+/// `samples` random states from `seed`.
+pub fn check(spec: &Spec, samples: usize, seed: u64) -> Result<Vec<OutputCheck>, Error> {
+    let model = crate::compile(spec, Params::Baked)?;
+    let chain = Chain::from_spec(spec);
+    let mut rng = Rng::new(seed);
+    let roots: Vec<_> = model
+        .outputs
+        .iter()
+        .flat_map(|o| o.value.nodes.iter().copied())
+        .collect();
+    let mut results: Vec<OutputCheck> = model
+        .outputs
+        .iter()
+        .map(|o| OutputCheck {
+            name: o.name.clone(),
+            ops: model.graph.op_counts(&o.value.nodes),
+            error: None,
+            scale: 1e-300,
+            worst: (0, 0),
+            tolerance: tolerance(&o.name),
+        })
+        .collect();
+    let mut diffs: Vec<Vec<(f64, usize, usize)>> = vec![Vec::new(); model.outputs.len()];
+    for k in 0..samples {
+        let x = random_sample(&chain, &mut rng);
+        let vals = model.graph.eval(&roots, &|key| x.input(key).unwrap_or(0.0));
+        let mut at = 0;
+        for (j, o) in model.outputs.iter().enumerate() {
+            let got = &vals[at..at + o.value.nodes.len()];
+            at += o.value.nodes.len();
+            let Some(want) = reference_value(spec, &chain, &o.name, &x) else {
+                continue;
+            };
+            let r = &mut results[j];
+            for (e, (g, w)) in got.iter().zip(&want).enumerate() {
+                r.scale = r.scale.max(w.abs());
+                diffs[j].push(((g - w).abs(), e, k));
+            }
+            if want.len() != got.len() {
+                diffs[j].push((f64::INFINITY, 0, k));
+            }
+        }
+    }
+    for (r, d) in results.iter_mut().zip(diffs) {
+        if let Some(&(worst, e, k)) = d.iter().max_by(|a, b| a.0.total_cmp(&b.0)) {
+            r.error = Some(if worst.is_nan() {
+                f64::INFINITY
+            } else {
+                worst / r.scale
+            });
+            r.worst = (e, k);
+        }
+    }
+    Ok(results)
+}

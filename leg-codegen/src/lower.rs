@@ -1,0 +1,768 @@
+//! Lowering a spec's formulas into the IR.
+//!
+//! Every formula sees the built-in names of the spec's kinematic section (docs/spec.md lists
+//! them): the inputs, the parameters, the rotation matrices of eqs 11, 13 and 15, the unit
+//! vectors e_ij, the link vectors and the joint angular velocities Ω_i, all in body components.
+
+use crate::error::{Ctxt, Diagnostic, Error};
+use crate::ir::{Graph, Group, InputKey, NodeId};
+use crate::parse::suggestion;
+use crate::spec::{Ast, BinOp, Definition, Formula, FormulaValue, Quantity, Spec};
+use std::collections::HashMap;
+
+/// How link parameters enter a kernel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Params {
+    /// Folded into constants at generation time (the firmware default).
+    #[default]
+    Baked,
+    /// Read from a generated `Params` struct argument at run time.
+    Runtime,
+}
+
+/// The shape of a formula's value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    /// One number.
+    Scalar,
+    /// A vector of n numbers.
+    Vector(usize),
+    /// A matrix, rows × columns.
+    Matrix(usize, usize),
+}
+
+impl std::fmt::Display for Shape {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Shape::Scalar => write!(f, "a scalar"),
+            Shape::Vector(n) => write!(f, "a {n}-vector"),
+            Shape::Matrix(r, c) => write!(f, "a {r}×{c} matrix"),
+        }
+    }
+}
+
+/// A lowered value: a shape and its entries (row-major for matrices).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Value {
+    /// The shape.
+    pub shape: Shape,
+    /// The entries.
+    pub nodes: Vec<NodeId>,
+}
+
+impl Value {
+    fn scalar(n: NodeId) -> Self {
+        Value {
+            shape: Shape::Scalar,
+            nodes: vec![n],
+        }
+    }
+    fn vector(nodes: Vec<NodeId>) -> Self {
+        Value {
+            shape: Shape::Vector(nodes.len()),
+            nodes,
+        }
+    }
+    fn matrix(rows: usize, cols: usize, nodes: Vec<NodeId>) -> Self {
+        Value {
+            shape: Shape::Matrix(rows, cols),
+            nodes,
+        }
+    }
+}
+
+/// One output of a kernel, lowered.
+#[derive(Debug, Clone)]
+pub struct Output {
+    /// The function name.
+    pub name: String,
+    /// The paper's equation, if given.
+    pub eq: Option<String>,
+    /// The spec's description.
+    pub doc: Option<String>,
+    /// The value.
+    pub value: Value,
+}
+
+/// All outputs of a spec in one graph, so that work is shared across them.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// The graph.
+    pub graph: Graph,
+    /// The outputs, in the spec's order.
+    pub outputs: Vec<Output>,
+    /// How parameters enter.
+    pub params: Params,
+}
+
+const FUNCTIONS: &[&str] = &[
+    "sin",
+    "cos",
+    "tan",
+    "asin",
+    "acos",
+    "atan2",
+    "sqrt",
+    "abs",
+    "powi",
+    "cross",
+    "dot",
+    "transpose",
+    "solve",
+];
+
+/// Lowers every definition and output of `spec`; all errors are reported together.
+pub fn lower(spec: &Spec, params: Params) -> Result<Model, Error> {
+    let mut cx = Ctxt::default();
+    let mut l = Lowerer::new(spec, params);
+    l.builtins();
+    let defs: HashMap<&str, &Definition> = spec
+        .definitions
+        .iter()
+        .chain(&spec.outputs)
+        .map(|d| (d.name.as_str(), d))
+        .collect();
+    for d in spec.definitions.iter().chain(&spec.outputs) {
+        if l.env.contains_key(&d.name) {
+            cx.error(
+                d.loc,
+                format!("`{}` is a built-in name and cannot be redefined", d.name),
+            );
+        }
+    }
+    let mut st = State {
+        defs,
+        done: HashMap::new(),
+        stack: Vec::new(),
+    };
+    for d in &spec.definitions {
+        l.definition(&mut cx, &mut st, d);
+    }
+    let mut outputs = Vec::new();
+    for d in &spec.outputs {
+        if let Some(value) = l.definition(&mut cx, &mut st, d) {
+            outputs.push(Output {
+                name: d.name.clone(),
+                eq: d.eq.clone(),
+                doc: d.doc.clone(),
+                value,
+            });
+        }
+    }
+    cx.finish(&spec.path)?;
+    Ok(Model {
+        graph: l.g,
+        outputs,
+        params,
+    })
+}
+
+struct State<'s> {
+    defs: HashMap<&'s str, &'s Definition>,
+    done: HashMap<String, Option<Value>>,
+    stack: Vec<String>,
+}
+
+struct Lowerer<'s> {
+    spec: &'s Spec,
+    params: Params,
+    g: Graph,
+    env: HashMap<String, Value>,
+}
+
+/// A formula error, before the formula's location is attached.
+type Fail = String;
+
+impl<'s> Lowerer<'s> {
+    fn new(spec: &'s Spec, params: Params) -> Self {
+        Lowerer {
+            spec,
+            params,
+            g: Graph::new(),
+            env: HashMap::new(),
+        }
+    }
+
+    fn quantity(&mut self, q: &Quantity) -> NodeId {
+        match (*q, self.params) {
+            (Quantity::Number(v), _) => self.g.constant(v),
+            (Quantity::Param { index, negate }, Params::Baked) => {
+                let v = self.spec.parameters[index].value;
+                self.g.constant(if negate { -v } else { v })
+            }
+            (Quantity::Param { index, negate }, Params::Runtime) => {
+                let p = self.g.input(InputKey::Param(index as u32));
+                if negate { self.g.neg(p) } else { p }
+            }
+        }
+    }
+
+    fn consts(&mut self, m: &[[f64; 3]; 3]) -> Vec<NodeId> {
+        m.iter().flatten().map(|&v| self.g.constant(v)).collect()
+    }
+
+    fn matmul(
+        &mut self,
+        a: &[NodeId],
+        (r, k): (usize, usize),
+        b: &[NodeId],
+        c: usize,
+    ) -> Vec<NodeId> {
+        let mut out = Vec::with_capacity(r * c);
+        for i in 0..r {
+            for j in 0..c {
+                let mut acc = self.g.constant(0.0);
+                for t in 0..k {
+                    let p = self.g.mul(a[i * k + t], b[t * c + j]);
+                    acc = self.g.add(acc, p);
+                }
+                out.push(acc);
+            }
+        }
+        out
+    }
+
+    fn transpose(m: &[NodeId], r: usize, c: usize) -> Vec<NodeId> {
+        (0..c)
+            .flat_map(|j| (0..r).map(move |i| m[i * c + j]))
+            .collect()
+    }
+
+    /// The passive rotation about unit axis u by angle: cos·I − sin·[u]× + (1 − cos)·u uᵀ.
+    fn passive_rotation(&mut self, u: [f64; 3], angle: NodeId) -> Vec<NodeId> {
+        let (s, c) = (self.g.sin(angle), self.g.cos(angle));
+        let one = self.g.constant(1.0);
+        let omc = self.g.sub(one, c);
+        let skew = [[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]];
+        let mut m = Vec::with_capacity(9);
+        for i in 0..3 {
+            for j in 0..3 {
+                let diag = if i == j { c } else { self.g.constant(0.0) };
+                let ks = self.g.constant(skew[i][j]);
+                let sk = self.g.mul(ks, s);
+                let kc = self.g.constant(u[i] * u[j]);
+                let uu = self.g.mul(kc, omc);
+                let t = self.g.sub(diag, sk);
+                m.push(self.g.add(t, uu));
+            }
+        }
+        m
+    }
+
+    fn state(&mut self, group: Group, i: usize) -> NodeId {
+        self.g.input(InputKey::State(group, i as u8))
+    }
+
+    fn bind(&mut self, name: impl Into<String>, v: Value) {
+        self.env.insert(name.into(), v);
+    }
+
+    fn builtins(&mut self) {
+        let spec = self.spec;
+        let n = spec.dof();
+        for (i, p) in spec.parameters.iter().enumerate() {
+            let node = self.quantity(&Quantity::Param {
+                index: i,
+                negate: false,
+            });
+            self.bind(p.name.clone(), Value::scalar(node));
+        }
+        for group in Group::ALL {
+            let len = if group.per_joint() { n } else { 3 };
+            let nodes: Vec<NodeId> = (0..len).map(|i| self.state(group, i)).collect();
+            let scalar_names: Vec<String> = match group {
+                Group::Euler => vec!["phi".into(), "theta".into(), "psi".into()],
+                Group::EulerD => vec!["phi_d".into(), "theta_d".into(), "psi_d".into()],
+                Group::EulerDd => vec!["phi_dd".into(), "theta_dd".into(), "psi_dd".into()],
+                g if g.per_joint() => (1..=n).map(|i| format!("{}{i}", g.name())).collect(),
+                g => (1..=3).map(|i| format!("{}_{i}", g.name())).collect(),
+            };
+            for (name, &node) in scalar_names.into_iter().zip(&nodes) {
+                self.bind(name, Value::scalar(node));
+            }
+            self.bind(group.name(), Value::vector(nodes));
+        }
+        let gravity = self.quantity(&spec.body.gravity);
+        self.bind("gravity", Value::scalar(gravity));
+        let x0: Vec<NodeId> = spec
+            .body
+            .shoulder
+            .iter()
+            .map(|q| self.quantity(q))
+            .collect();
+        self.bind("X0", Value::vector(x0));
+        // Eq 11: A01 = Rx(φ) Ry(θ) Rz(ψ), passive, inertial → body components.
+        let mut a01: Option<Vec<NodeId>> = None;
+        for (k, axis) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+            .into_iter()
+            .enumerate()
+        {
+            let angle = self.state(Group::Euler, k);
+            let r = self.passive_rotation(axis, angle);
+            a01 = Some(match a01 {
+                None => r,
+                Some(acc) => self.matmul(&acc, (3, 3), &r, 3),
+            });
+        }
+        let a01 = a01.unwrap_or_default();
+        let e3: Vec<NodeId> = (0..3).map(|i| a01[i * 3 + 2]).collect();
+        self.bind("A01", Value::matrix(3, 3, a01));
+        self.bind("E3", Value::vector(e3));
+        let (zero, one) = (self.g.constant(0.0), self.g.constant(1.0));
+        for (k, name) in ["e01", "e02", "e03"].into_iter().enumerate() {
+            let v = (0..3).map(|i| if i == k { one } else { zero }).collect();
+            self.bind(name, Value::vector(v));
+        }
+        // Eqs 13 and 15: A_{i,i-1}(q) = R_passive(axis_i, q_i) · A_{i,i-1}(0); A_{i,0} chains them.
+        let mut a_i0: Option<Vec<NodeId>> = None;
+        for (idx, link) in spec.links.iter().enumerate() {
+            let i = idx + 1;
+            let q = self.state(Group::Q, idx);
+            let rot = self.passive_rotation(link.axis, q);
+            let fixed = self.consts(&link.rotation);
+            let a = self.matmul(&rot, (3, 3), &fixed, 3);
+            self.bind(format!("A{i}{}", i - 1), Value::matrix(3, 3, a.clone()));
+            let a0 = match a_i0 {
+                None => a,
+                Some(prev) => self.matmul(&a, (3, 3), &prev, 3),
+            };
+            if i > 1 {
+                self.bind(format!("A{i}0"), Value::matrix(3, 3, a0.clone()));
+            }
+            for r in 0..3 {
+                self.bind(
+                    format!("e{i}{}", r + 1),
+                    Value::vector(a0[r * 3..r * 3 + 3].to_vec()),
+                );
+            }
+            let to_body = Self::transpose(&a0, 3, 3);
+            let tip: Vec<NodeId> = link.tip.iter().map(|q| self.quantity(q)).collect();
+            let com: Vec<NodeId> = link.com.iter().map(|q| self.quantity(q)).collect();
+            let axis: Vec<NodeId> = link.axis.iter().map(|&v| self.g.constant(v)).collect();
+            let x = self.matmul(&to_body, (3, 3), &tip, 1);
+            let xc = self.matmul(&to_body, (3, 3), &com, 1);
+            let z = self.matmul(&to_body, (3, 3), &axis, 1);
+            let qd = self.state(Group::Qd, idx);
+            let omega = z.iter().map(|&c| self.g.mul(c, qd)).collect();
+            self.bind(format!("x{i}"), Value::vector(x));
+            self.bind(format!("xc{i}"), Value::vector(xc));
+            self.bind(format!("z{i}"), Value::vector(z));
+            self.bind(format!("Omega{i}"), Value::vector(omega));
+            let inertia: Vec<NodeId> = link
+                .inertia
+                .iter()
+                .flatten()
+                .map(|q| self.quantity(q))
+                .collect();
+            self.bind(format!("I{i}"), Value::matrix(3, 3, inertia));
+            let mass = self.quantity(&link.mass);
+            self.bind(format!("mass{i}"), Value::scalar(mass));
+            a_i0 = Some(a0);
+        }
+    }
+
+    fn definition(
+        &mut self,
+        cx: &mut Ctxt,
+        st: &mut State<'s>,
+        d: &'s Definition,
+    ) -> Option<Value> {
+        if let Some(v) = st.done.get(&d.name) {
+            return v.clone();
+        }
+        st.stack.push(d.name.clone());
+        let v = self.formula_value(cx, st, &d.value);
+        st.stack.pop();
+        st.done.insert(d.name.clone(), v.clone());
+        v
+    }
+
+    fn formula_value(
+        &mut self,
+        cx: &mut Ctxt,
+        st: &mut State<'s>,
+        fv: &'s FormulaValue,
+    ) -> Option<Value> {
+        match fv {
+            FormulaValue::Expr(f) => match self.expr(cx, st, f, &f.ast) {
+                Ok(v) => v,
+                Err(msg) => {
+                    cx.push(Diagnostic::new(f.loc, msg).in_formula(&f.text));
+                    None
+                }
+            },
+            FormulaValue::List(items, loc) => {
+                let mut vals = Vec::new();
+                let mut ok = true;
+                for item in items {
+                    match self.formula_value(cx, st, item) {
+                        Some(v) => vals.push(v),
+                        None => ok = false,
+                    }
+                }
+                if !ok {
+                    return None;
+                }
+                match stack_values(vals) {
+                    Ok(v) => Some(v),
+                    Err(msg) => {
+                        cx.error(*loc, msg);
+                        None
+                    }
+                }
+            }
+        }
+    }
+
+    /// Lowers one expression. `Ok(None)` means an error was already reported elsewhere (in a
+    /// definition this formula uses), so that one mistake is not reported many times.
+    fn expr(
+        &mut self,
+        cx: &mut Ctxt,
+        st: &mut State<'s>,
+        f: &Formula,
+        ast: &Ast,
+    ) -> Result<Option<Value>, Fail> {
+        macro_rules! sub {
+            ($e:expr) => {
+                match self.expr(cx, st, f, $e)? {
+                    Some(v) => v,
+                    None => return Ok(None),
+                }
+            };
+        }
+        Ok(Some(match ast {
+            Ast::Num(v) => Value::scalar(self.g.constant(*v)),
+            Ast::Var(name) => {
+                if let Some(v) = self.env.get(name) {
+                    return Ok(Some(v.clone()));
+                }
+                let Some(&d) = st.defs.get(name.as_str()) else {
+                    let names = self
+                        .env
+                        .keys()
+                        .map(String::as_str)
+                        .chain(st.defs.keys().copied());
+                    return Err(format!("unknown name `{name}`{}", suggestion(name, names)));
+                };
+                if let Some(pos) = st.stack.iter().position(|n| n == name) {
+                    let mut cycle = st.stack[pos..].to_vec();
+                    cycle.push(name.clone());
+                    return Err(format!("definition cycle: {}", cycle.join(" → ")));
+                }
+                return Ok(self.definition(cx, st, d));
+            }
+            Ast::Neg(a) => {
+                let v = sub!(a);
+                self.map(&v, |g, x| g.neg(x))
+            }
+            Ast::Bin(op, a, b) => {
+                let (x, y) = (sub!(a), sub!(b));
+                self.binary(*op, x, y)?
+            }
+            Ast::List(items) => {
+                let mut vals = Vec::new();
+                for i in items {
+                    vals.push(sub!(i));
+                }
+                stack_values(vals)?
+            }
+            Ast::Call(name, args) => {
+                if !FUNCTIONS.contains(&name.as_str()) {
+                    return Err(format!(
+                        "unknown function `{name}`{}",
+                        suggestion(name, FUNCTIONS.iter().copied())
+                    ));
+                }
+                if name == "powi" {
+                    return self.powi(cx, st, f, args);
+                }
+                let mut vals = Vec::new();
+                for a in args {
+                    vals.push(sub!(a));
+                }
+                self.call(name, vals)?
+            }
+        }))
+    }
+
+    fn powi(
+        &mut self,
+        cx: &mut Ctxt,
+        st: &mut State<'s>,
+        f: &Formula,
+        args: &[Ast],
+    ) -> Result<Option<Value>, Fail> {
+        let [base, exp] = args else {
+            return Err(format!(
+                "`powi` takes 2 arguments (base, integer exponent), found {}",
+                args.len()
+            ));
+        };
+        let n = match exp {
+            Ast::Num(v) if v.fract() == 0.0 && v.abs() <= 64.0 => *v as i32,
+            Ast::Neg(inner) => match **inner {
+                Ast::Num(v) if v.fract() == 0.0 && v.abs() <= 64.0 => -(v as i32),
+                _ => return Err("the exponent of `powi` must be an integer literal".into()),
+            },
+            _ => return Err("the exponent of `powi` must be an integer literal".into()),
+        };
+        let Some(b) = self.expr(cx, st, f, base)? else {
+            return Ok(None);
+        };
+        let x = scalar_of(&b, "powi")?;
+        Ok(Some(Value::scalar(self.g.powi(x, n))))
+    }
+
+    fn map(&mut self, v: &Value, f: impl Fn(&mut Graph, NodeId) -> NodeId) -> Value {
+        Value {
+            shape: v.shape,
+            nodes: v.nodes.iter().map(|&n| f(&mut self.g, n)).collect(),
+        }
+    }
+
+    fn binary(&mut self, op: BinOp, x: Value, y: Value) -> Result<Value, Fail> {
+        use Shape::*;
+        match op {
+            BinOp::Add | BinOp::Sub => {
+                if x.shape != y.shape {
+                    let sym = if op == BinOp::Add { '+' } else { '-' };
+                    return Err(format!("dimension mismatch: {} {sym} {}", x.shape, y.shape));
+                }
+                let nodes = x
+                    .nodes
+                    .iter()
+                    .zip(&y.nodes)
+                    .map(|(&a, &b)| {
+                        if op == BinOp::Add {
+                            self.g.add(a, b)
+                        } else {
+                            self.g.sub(a, b)
+                        }
+                    })
+                    .collect();
+                Ok(Value {
+                    shape: x.shape,
+                    nodes,
+                })
+            }
+            BinOp::Div => {
+                let d = match y.shape {
+                    Scalar => y.nodes[0],
+                    s => {
+                        return Err(format!(
+                            "dimension mismatch: division by {s} (divide by scalars only)"
+                        ));
+                    }
+                };
+                Ok(self.map(&x, |g, a| g.div(a, d)))
+            }
+            BinOp::Mul => match (x.shape, y.shape) {
+                (Scalar, _) => {
+                    let k = x.nodes[0];
+                    Ok(self.map(&y, |g, a| g.mul(k, a)))
+                }
+                (_, Scalar) => {
+                    let k = y.nodes[0];
+                    Ok(self.map(&x, |g, a| g.mul(a, k)))
+                }
+                (Matrix(r, k), Vector(n)) if k == n => {
+                    Ok(Value::vector(self.matmul(&x.nodes, (r, k), &y.nodes, 1)))
+                }
+                (Matrix(r, k), Matrix(n, c)) if k == n => Ok(Value::matrix(
+                    r,
+                    c,
+                    self.matmul(&x.nodes, (r, k), &y.nodes, c),
+                )),
+                (Vector(_), Vector(_)) => Err(format!(
+                    "dimension mismatch: {} * {} (use dot(a, b) or cross(a, b))",
+                    x.shape, y.shape
+                )),
+                (a, b) => Err(format!("dimension mismatch: {a} * {b}")),
+            },
+        }
+    }
+
+    fn call(&mut self, name: &str, args: Vec<Value>) -> Result<Value, Fail> {
+        let arity = match name {
+            "atan2" | "cross" | "dot" | "solve" => 2,
+            _ => 1,
+        };
+        if args.len() != arity {
+            let s = if arity == 1 { "" } else { "s" };
+            return Err(format!(
+                "`{name}` takes {arity} argument{s}, found {}",
+                args.len()
+            ));
+        }
+        let g = &mut self.g;
+        Ok(match name {
+            "sin" | "cos" | "tan" | "asin" | "acos" | "sqrt" | "abs" => {
+                let a = scalar_of(&args[0], name)?;
+                Value::scalar(match name {
+                    "sin" => g.sin(a),
+                    "cos" => g.cos(a),
+                    "tan" => g.tan(a),
+                    "asin" => g.asin(a),
+                    "acos" => g.acos(a),
+                    "sqrt" => g.sqrt(a),
+                    _ => g.abs(a),
+                })
+            }
+            "atan2" => {
+                let (y, x) = (scalar_of(&args[0], name)?, scalar_of(&args[1], name)?);
+                Value::scalar(g.atan2(y, x))
+            }
+            "cross" => {
+                let (a, b) = (vec3_of(&args[0])?, vec3_of(&args[1])?);
+                let mut c = Vec::with_capacity(3);
+                for i in 0..3 {
+                    let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                    let (p, q) = (g.mul(a[j], b[k]), g.mul(a[k], b[j]));
+                    c.push(g.sub(p, q));
+                }
+                Value::vector(c)
+            }
+            "dot" => {
+                let (Shape::Vector(n), Shape::Vector(m)) = (args[0].shape, args[1].shape) else {
+                    return Err(format!(
+                        "`dot` takes two vectors, found {} and {}",
+                        args[0].shape, args[1].shape
+                    ));
+                };
+                if n != m {
+                    return Err(format!(
+                        "dimension mismatch: dot of a {n}-vector and a {m}-vector"
+                    ));
+                }
+                let mut acc = g.constant(0.0);
+                for (&a, &b) in args[0].nodes.iter().zip(&args[1].nodes) {
+                    let p = g.mul(a, b);
+                    acc = g.add(acc, p);
+                }
+                Value::scalar(acc)
+            }
+            "transpose" => match args[0].shape {
+                Shape::Matrix(r, c) => Value::matrix(c, r, Self::transpose(&args[0].nodes, r, c)),
+                s => return Err(format!("`transpose` takes a matrix, found {s}")),
+            },
+            "solve" => {
+                let (Shape::Matrix(r, c), Shape::Vector(n)) = (args[0].shape, args[1].shape) else {
+                    return Err(format!(
+                        "`solve(M, b)` takes a square matrix and a vector, found {} and {}",
+                        args[0].shape, args[1].shape
+                    ));
+                };
+                if r != c || c != n {
+                    return Err(format!(
+                        "dimension mismatch: solve with {} and {}",
+                        args[0].shape, args[1].shape
+                    ));
+                }
+                Value::vector(solve_symmetric(g, &args[0].nodes, &args[1].nodes, n))
+            }
+            _ => unreachable!("every name in FUNCTIONS is handled"),
+        })
+    }
+}
+
+/// Solves M x = b for symmetric positive definite M by an unrolled LDLᵀ factorisation, reading
+/// M's lower triangle. Entries that are constant zero fold away, so block structure in M gives a
+/// block solve without being special-cased.
+fn solve_symmetric(g: &mut Graph, m: &[NodeId], b: &[NodeId], n: usize) -> Vec<NodeId> {
+    let mut l = vec![g.constant(0.0); n * n];
+    let mut dinv = Vec::with_capacity(n);
+    let mut d = Vec::with_capacity(n);
+    let one = g.constant(1.0);
+    for j in 0..n {
+        let mut djj = m[j * n + j];
+        for k in 0..j {
+            let t = g.mul(l[j * n + k], l[j * n + k]);
+            let t = g.mul(t, d[k]);
+            djj = g.sub(djj, t);
+        }
+        d.push(djj);
+        dinv.push(g.div(one, djj));
+        for i in j + 1..n {
+            let mut s = m[i * n + j];
+            for k in 0..j {
+                let t = g.mul(l[i * n + k], l[j * n + k]);
+                let t = g.mul(t, d[k]);
+                s = g.sub(s, t);
+            }
+            l[i * n + j] = g.mul(s, dinv[j]);
+        }
+    }
+    let mut y = b.to_vec();
+    for i in 0..n {
+        for k in 0..i {
+            let t = g.mul(l[i * n + k], y[k]);
+            y[i] = g.sub(y[i], t);
+        }
+    }
+    let mut x: Vec<NodeId> = (0..n).map(|i| g.mul(y[i], dinv[i])).collect();
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            let t = g.mul(l[k * n + i], x[k]);
+            x[i] = g.sub(x[i], t);
+        }
+    }
+    x
+}
+
+fn scalar_of(v: &Value, f: &str) -> Result<NodeId, Fail> {
+    match v.shape {
+        Shape::Scalar => Ok(v.nodes[0]),
+        s => Err(format!("`{f}` takes a scalar, found {s}")),
+    }
+}
+
+fn vec3_of(v: &Value) -> Result<&[NodeId], Fail> {
+    match v.shape {
+        Shape::Vector(3) => Ok(&v.nodes),
+        s => Err(format!("`cross` takes 3-vectors, found {s}")),
+    }
+}
+
+/// `[a, b, c]` of scalars is a vector; a list of equal-length vectors is a matrix (its rows).
+fn stack_values(vals: Vec<Value>) -> Result<Value, Fail> {
+    let Some(first) = vals.first() else {
+        return Err("an empty list is not a value".into());
+    };
+    match first.shape {
+        Shape::Scalar => {
+            if let Some(bad) = vals.iter().find(|v| v.shape != Shape::Scalar) {
+                return Err(format!(
+                    "matrix of the wrong shape: a vector's entries must be scalars, found {}",
+                    bad.shape
+                ));
+            }
+            Ok(Value::vector(
+                vals.into_iter().map(|v| v.nodes[0]).collect(),
+            ))
+        }
+        Shape::Vector(n) => {
+            if let Some((i, bad)) = vals
+                .iter()
+                .enumerate()
+                .find(|(_, v)| v.shape != Shape::Vector(n))
+            {
+                return Err(format!(
+                    "matrix of the wrong shape: row 1 is {}, row {} is {}",
+                    Shape::Vector(n),
+                    i + 1,
+                    bad.shape
+                ));
+            }
+            let rows = vals.len();
+            Ok(Value::matrix(
+                rows,
+                n,
+                vals.into_iter().flat_map(|v| v.nodes).collect(),
+            ))
+        }
+        Shape::Matrix(..) => {
+            Err("matrix of the wrong shape: a list of matrices is not a value".into())
+        }
+    }
+}

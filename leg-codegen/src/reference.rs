@@ -1,0 +1,308 @@
+//! The numeric reference: recursive Newton–Euler for a serial chain of revolute joints on a
+//! moving body, with nalgebra.
+//!
+//! It is built from the numbers of a spec's kinematic section and nothing else: no formula of
+//! the paper and no symbolic code of this crate, so that it can judge both.
+//!
+//! Conventions (docs/spec.md): all vectors are in body components; the body frame rotates with
+//! ω0 and its centre of mass accelerates at R̈0 (inertial). Gravity is g·E3 (E3 down). The torque
+//! τ_i is what joint i must apply to satisfy the motion: τ = H q̈ + (velocity terms) + (gravity
+//! terms) + (ground-force torques) + (body-motion torques), each part being the recursion with
+//! only its input switched on; in the paper's notation the last two are −A F_G and −d.
+
+use crate::spec::Spec;
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Unit, Vector3};
+
+/// One link of a chain, with the joint at its proximal end.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainLink {
+    /// A_{i,i-1} at q_i = 0: maps the previous frame's components to this frame's.
+    pub rotation: Matrix3<f64>,
+    /// The joint axis, this link's frame (unit).
+    pub axis: Vector3<f64>,
+    /// The next joint or the foot tip, this link's frame.
+    pub tip: Vector3<f64>,
+    /// The centre of mass from this link's joint, this link's frame.
+    pub com: Vector3<f64>,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Inertia about the centre of mass, this link's frame, kg·m².
+    pub inertia: Matrix3<f64>,
+}
+
+/// A serial chain on a moving body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chain {
+    /// The links from the shoulder outwards.
+    pub links: Vec<ChainLink>,
+    /// X0: the shoulder from the body's centre of mass, body components.
+    pub shoulder: Vector3<f64>,
+    /// Gravitational acceleration along E3.
+    pub gravity: f64,
+}
+
+/// The state and inputs of one evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Joint angles.
+    pub q: Vec<f64>,
+    /// Joint rates.
+    pub qd: Vec<f64>,
+    /// Joint accelerations.
+    pub qdd: Vec<f64>,
+    /// Body Euler angles (φ, θ, ψ) of eq 11.
+    pub euler: [f64; 3],
+    /// Body angular velocity, body components.
+    pub omega0: Vector3<f64>,
+    /// Body angular acceleration, body components.
+    pub alpha0: Vector3<f64>,
+    /// Inertial acceleration of the body's centre of mass, body components.
+    pub r0dd: Vector3<f64>,
+    /// Ground force on the foot tip, body components.
+    pub fg: Vector3<f64>,
+}
+
+impl State {
+    /// All zero: the joints at q = 0, at rest, the body level and unaccelerated.
+    pub fn zero(n: usize) -> Self {
+        State {
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+            euler: [0.0; 3],
+            omega0: Vector3::zeros(),
+            alpha0: Vector3::zeros(),
+            r0dd: Vector3::zeros(),
+            fg: Vector3::zeros(),
+        }
+    }
+}
+
+/// Positions and frames of a chain at some q.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Kinematics {
+    /// Each joint's position from the body's centre of mass, body components.
+    pub joints: Vec<Vector3<f64>>,
+    /// Each link's frame: columns are its unit vectors e_i1, e_i2, e_i3 in body components.
+    pub frames: Vec<Matrix3<f64>>,
+    /// Each joint's axis, body components.
+    pub axes: Vec<Vector3<f64>>,
+    /// Each link's centre of mass from the body's centre of mass, body components.
+    pub coms: Vec<Vector3<f64>>,
+    /// The foot tip from the body's centre of mass, body components.
+    pub tip: Vector3<f64>,
+}
+
+/// The result of one Newton–Euler pass.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rnea {
+    /// Joint torques about the joint axes.
+    pub tau: Vec<f64>,
+    /// The force the leg applies to the body at the shoulder, body components.
+    pub shoulder_force: Vector3<f64>,
+    /// The torque the leg applies to the body, about the shoulder point, body components
+    /// (the reaction of joint 1's motor torque included).
+    pub shoulder_torque: Vector3<f64>,
+}
+
+/// The passive rotation about unit axis `u`: maps components in the old frame to the new one.
+fn passive(u: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    Rotation3::from_axis_angle(&Unit::new_normalize(*u), angle)
+        .matrix()
+        .transpose()
+}
+
+/// A01 of eq 11: maps inertial components to body components.
+pub fn body_rotation(euler: [f64; 3]) -> Matrix3<f64> {
+    passive(&Vector3::x(), euler[0])
+        * passive(&Vector3::y(), euler[1])
+        * passive(&Vector3::z(), euler[2])
+}
+
+/// The gravity direction E3 in body components.
+pub fn down(euler: [f64; 3]) -> Vector3<f64> {
+    body_rotation(euler) * Vector3::z()
+}
+
+impl Chain {
+    /// The chain a spec's kinematic section describes.
+    pub fn from_spec(spec: &Spec) -> Chain {
+        let v = |q: &[crate::spec::Quantity; 3]| Vector3::from(spec.vector(q));
+        let links = spec
+            .links
+            .iter()
+            .map(|l| ChainLink {
+                rotation: Matrix3::from_fn(|r, c| l.rotation[r][c]),
+                axis: Vector3::from(l.axis),
+                tip: v(&l.tip),
+                com: v(&l.com),
+                mass: spec.value(&l.mass),
+                inertia: Matrix3::from_fn(|r, c| spec.value(&l.inertia[r][c])),
+            })
+            .collect();
+        Chain {
+            links,
+            shoulder: v(&spec.body.shoulder),
+            gravity: spec.value(&spec.body.gravity),
+        }
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.links.len()
+    }
+
+    /// Positions, frames and axes at `q`.
+    pub fn kinematics(&self, q: &[f64]) -> Kinematics {
+        let mut frame = Matrix3::identity();
+        let mut p = self.shoulder;
+        let mut k = Kinematics {
+            joints: vec![],
+            frames: vec![],
+            axes: vec![],
+            coms: vec![],
+            tip: p,
+        };
+        for (link, &qi) in self.links.iter().zip(q) {
+            let a = passive(&link.axis, qi) * link.rotation;
+            frame *= a.transpose();
+            k.joints.push(p);
+            k.frames.push(frame);
+            k.axes.push(frame * link.axis);
+            k.coms.push(p + frame * link.com);
+            p += frame * link.tip;
+        }
+        k.tip = p;
+        k
+    }
+
+    /// The foot tip relative to the shoulder, body components.
+    pub fn foot(&self, q: &[f64]) -> Vector3<f64> {
+        self.kinematics(q).tip - self.shoulder
+    }
+
+    /// The foot Jacobian ∂(foot tip)/∂q, body components (3 × dof).
+    pub fn jacobian(&self, q: &[f64]) -> DMatrix<f64> {
+        let k = self.kinematics(q);
+        let mut j = DMatrix::zeros(3, self.dof());
+        for i in 0..self.dof() {
+            j.set_column(i, &k.axes[i].cross(&(k.tip - k.joints[i])));
+        }
+        j
+    }
+
+    /// The recursion with gravity g·E3 from the state's Euler angles.
+    pub fn rnea(&self, s: &State) -> Rnea {
+        self.rnea_with_gravity(s, self.gravity * down(s.euler))
+    }
+
+    /// The recursion with an explicit gravity vector (body components).
+    pub fn rnea_with_gravity(&self, s: &State, gravity: Vector3<f64>) -> Rnea {
+        let k = self.kinematics(&s.q);
+        let n = self.dof();
+        let (mut w, mut wd) = (s.omega0, s.alpha0);
+        let mut a = s.r0dd
+            + s.alpha0.cross(&self.shoulder)
+            + s.omega0.cross(&s.omega0.cross(&self.shoulder));
+        let mut fwd = Vec::with_capacity(n);
+        for i in 0..n {
+            let z = k.axes[i];
+            let w_prev = w;
+            w = w_prev + z * s.qd[i];
+            wd += z * s.qdd[i] + w_prev.cross(&(z * s.qd[i]));
+            let cc = k.coms[i] - k.joints[i];
+            let ac = a + wd.cross(&cc) + w.cross(&w.cross(&cc));
+            fwd.push((w, wd, ac));
+            let d = if i + 1 < n { k.joints[i + 1] } else { k.tip } - k.joints[i];
+            a += wd.cross(&d) + w.cross(&w.cross(&d));
+        }
+        // Backward: f, m are the force and moment (about joint i) that link i-1 applies to link
+        // i; the ground force acts at the tip like a child link applying fg.
+        let mut f_next = -s.fg;
+        let mut m_next = Vector3::zeros();
+        let mut tau = vec![0.0; n];
+        for i in (0..n).rev() {
+            let link = &self.links[i];
+            let (w, wd, ac) = fwd[i];
+            let inertia = k.frames[i] * link.inertia * k.frames[i].transpose();
+            let cc = k.coms[i] - k.joints[i];
+            let d = if i + 1 < n { k.joints[i + 1] } else { k.tip } - k.joints[i];
+            let inertial = link.mass * (ac - gravity);
+            let f = inertial + f_next;
+            let m = inertia * wd
+                + w.cross(&(inertia * w))
+                + cc.cross(&inertial)
+                + m_next
+                + d.cross(&f_next);
+            tau[i] = m.dot(&k.axes[i]);
+            f_next = f;
+            m_next = m;
+        }
+        Rnea {
+            tau,
+            shoulder_force: -f_next,
+            shoulder_torque: -m_next,
+        }
+    }
+
+    /// H: column j is the torque of a unit q̈_j alone.
+    pub fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
+        let n = self.dof();
+        let mut h = DMatrix::zeros(n, n);
+        for j in 0..n {
+            let mut s = State::zero(n);
+            s.q = q.to_vec();
+            s.qdd[j] = 1.0;
+            h.set_column(
+                j,
+                &DVector::from(self.rnea_with_gravity(&s, Vector3::zeros()).tau),
+            );
+        }
+        h
+    }
+
+    /// The velocity terms B v: the torques of q̇ alone (fixed body, no gravity, no force).
+    pub fn velocity_terms(&self, q: &[f64], qd: &[f64]) -> Vec<f64> {
+        let mut s = State::zero(self.dof());
+        s.q = q.to_vec();
+        s.qd = qd.to_vec();
+        self.rnea_with_gravity(&s, Vector3::zeros()).tau
+    }
+
+    /// The gravity terms g G n: the torques of gravity alone.
+    pub fn gravity_terms(&self, q: &[f64], euler: [f64; 3]) -> Vec<f64> {
+        let mut s = State::zero(self.dof());
+        s.q = q.to_vec();
+        s.euler = euler;
+        self.rnea(&s).tau
+    }
+
+    /// The ground-force torques −A F_G = −Jᵀ F: the torques of the ground force alone.
+    pub fn ground_torques(&self, q: &[f64], fg: Vector3<f64>) -> Vec<f64> {
+        let mut s = State::zero(self.dof());
+        s.q = q.to_vec();
+        s.fg = fg;
+        self.rnea_with_gravity(&s, Vector3::zeros()).tau
+    }
+
+    /// The body-motion torques −d: the torques the body's motion adds to those of q̇ alone.
+    pub fn body_motion_torques(&self, s: &State) -> Vec<f64> {
+        let mut with = State::zero(self.dof());
+        with.q = s.q.clone();
+        with.qd = s.qd.clone();
+        let without = self.rnea_with_gravity(&with, Vector3::zeros()).tau;
+        with.omega0 = s.omega0;
+        with.alpha0 = s.alpha0;
+        with.r0dd = s.r0dd;
+        let full = self.rnea_with_gravity(&with, Vector3::zeros()).tau;
+        full.iter().zip(&without).map(|(a, b)| a - b).collect()
+    }
+
+    /// The ground force in body components, from foot-frame components (the paper's F_G).
+    pub fn force_from_foot_frame(&self, q: &[f64], f_foot: Vector3<f64>) -> Vector3<f64> {
+        self.kinematics(q)
+            .frames
+            .last()
+            .map_or(f_foot, |r| r * f_foot)
+    }
+}

@@ -1,0 +1,43 @@
+//! Dynamics kernels of the Wright (1999) four-link leg, generated at compile time from
+//! `specs/wright1999.yaml` by `leg-derive`. Nothing of the mathematics here is written by hand:
+//! change the spec and the kernel changes.
+//!
+//! Two kernels share one spec:
+//! - [`wright1999`]: link parameters baked into constants (the firmware build);
+//! - [`wright1999_runtime`]: link parameters read from a [`wright1999_runtime::Params`] argument
+//!   (design studies, identification).
+//!
+//! Every function is straight-line code, generic over [`Scalar`] (f32 and f64 here), with
+//! plain arrays in and out: no allocation, no loop, no panic, no `unsafe`.
+//!
+//! ```
+//! use leg_kernel::wright1999 as leg;
+//! let q = [0.1, 0.4, -0.8, 0.3];
+//! let qd = [0.5, -1.0, 2.0, 0.0];
+//! let qdd = [0.0; 4];
+//! let euler = [0.0, 0.0, 0.0];
+//! let zero = [0.0; 3];
+//! // The motor torques holding the leg in this motion on a body at rest (R̈0 = 0), no contact.
+//! let tau = leg::inverse_dynamics(&q, &qd, &qdd, &euler, &zero, &zero, &zero, &zero);
+//! // Forward dynamics takes them back to the accelerations.
+//! let back = leg::forward_dynamics(&q, &qd, &tau, &euler, &zero, &zero, &zero, &zero);
+//! assert!(back.iter().zip(&qdd).all(|(a, b)| (a - b).abs() < 1e-9));
+//! let h: [[f32; 4]; 4] = leg::mass_matrix(&[0.1f32, 0.4, -0.8, 0.3]);
+//! assert_eq!(h[0][1], 0.0); // the paper's block structure
+//! ```
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+// The generated code names the scalar trait `::leg_kernel::Scalar`, as it does in other crates.
+extern crate self as leg_kernel;
+
+mod scalar;
+pub use scalar::Scalar;
+
+leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml");
+leg_derive::leg_kernel!(
+    spec = "../specs/wright1999.yaml",
+    params = runtime,
+    module = wright1999_runtime
+);
