@@ -222,7 +222,22 @@ pub fn reference_value(spec: &Spec, chain: &Chain, name: &str, x: &Sample) -> Op
         "ground_torques_body" => neg(chain.ground_torques(&s.q, s.fg)),
         "body_motion_terms" => neg(chain.body_motion_torques(s)),
         "inverse_dynamics" => chain.rnea(s).tau,
-        "forward_dynamics" => s.qdd.clone(),
+        "forward_dynamics" => {
+            // Solve H q̈ = τ − (the torques at q̈ = 0) with the sample's τ, whatever its rounding.
+            let bias = chain
+                .rnea(&State {
+                    qdd: vec![0.0; n],
+                    ..s.clone()
+                })
+                .tau;
+            let rhs = DVector::from_iterator(n, x.tau.iter().zip(&bias).map(|(t, b)| t - b));
+            chain
+                .mass_matrix(&s.q)
+                .cholesky()?
+                .solve(&rhs)
+                .as_slice()
+                .to_vec()
+        }
         "shoulder_force" => chain.rnea(s).shoulder_force.as_slice().to_vec(),
         "shoulder_torque" => chain.rnea(s).shoulder_torque.as_slice().to_vec(),
         "foot_position" => (kin.tip - chain.shoulder).as_slice().to_vec(),

@@ -31,7 +31,7 @@ pub fn samples(chain: &Chain, n: usize, seed: u64) -> Vec<Sample> {
 /// Records the largest residual of a test and where it occurred.
 #[derive(Debug)]
 pub struct Worst {
-    name: &'static str,
+    name: String,
     tol: f64,
     max: f64,
     at: usize,
@@ -40,9 +40,9 @@ pub struct Worst {
 
 impl Worst {
     /// A recorder for a check with tolerance `tol`.
-    pub fn new(name: &'static str, tol: f64) -> Self {
+    pub fn new(name: impl Into<String>, tol: f64) -> Self {
         Worst {
-            name,
+            name: name.into(),
             tol,
             max: 0.0,
             at: 0,
@@ -72,20 +72,22 @@ impl Worst {
         }
     }
 
-    /// Prints the result and fails if the largest residual exceeds the tolerance.
-    pub fn assert(&self) {
+    /// Prints the result; returns whether the largest residual is within the tolerance.
+    pub fn report(&self) -> bool {
         eprintln!(
-            "{:<44} max residual {:.3e} (tol {:.0e}) over {} values, worst at state {}",
+            "{:<52} max residual {:.3e} (tol {:.0e}) over {} values, worst at state {}",
             self.name, self.max, self.tol, self.count, self.at
         );
-        assert!(self.count > 0, "{}: nothing was checked", self.name);
+        self.count > 0 && self.max <= self.tol
+    }
+
+    /// Prints the result and fails if the largest residual exceeds the tolerance.
+    pub fn assert(&self) {
+        let ok = self.report();
         assert!(
-            self.max <= self.tol,
+            ok,
             "{}: residual {:.3e} exceeds {:.0e} at state {}",
-            self.name,
-            self.max,
-            self.tol,
-            self.at
+            self.name, self.max, self.tol, self.at
         );
     }
 }
@@ -124,4 +126,64 @@ pub fn kinetic_energy(chain: &Chain, q: &[f64], qd: &[f64]) -> f64 {
             0.5 * link.mass * v.norm_squared() + 0.5 * w.dot(&(inertia * w))
         })
         .sum()
+}
+
+/// The sample with every input rounded to f32 (and τ, F_G recomputed from the rounded state),
+/// so that an f32 kernel is compared with the reference at the inputs it actually saw.
+pub fn rounded_to_f32(chain: &Chain, x: &Sample) -> Sample {
+    let r = |v: f64| f64::from(v as f32);
+    let rv = |v: &[f64]| v.iter().map(|&a| r(a)).collect::<Vec<f64>>();
+    let r3 = |v: Vector3<f64>| v.map(r);
+    let mut s = x.state.clone();
+    s.q = rv(&s.q);
+    s.qd = rv(&s.qd);
+    s.qdd = rv(&s.qdd);
+    s.euler = s.euler.map(r);
+    s.omega0 = r3(s.omega0);
+    s.alpha0 = r3(s.alpha0);
+    s.r0dd = r3(s.r0dd);
+    s.fg = r3(s.fg);
+    let mut y = check::complete(chain, s, x.euler_d.map(r), x.euler_dd.map(r));
+    y.tau = rv(&y.tau);
+    y.fg_foot = r3(y.fg_foot);
+    y
+}
+
+/// Edge states: straight leg, folded leg (q3 = ±π), q2 = 0, all rates zero, everything zero,
+/// each with the other inputs of a random sample.
+pub fn edge_samples(chain: &Chain) -> Vec<Sample> {
+    let pi = std::f64::consts::PI;
+    let base = samples(chain, 1, 77).remove(0);
+    let qs: [[f64; 4]; 7] = [
+        [0.0, 0.0, 0.0, 0.0],
+        [0.3, 0.0, 0.0, 0.0],
+        [0.3, 0.5, pi, 0.0],
+        [0.3, 0.5, -pi, 0.2],
+        [-1.0, 0.0, 1.2, -0.4],
+        [pi, pi, pi, pi],
+        [0.0, pi / 2.0, -pi / 2.0, 0.0],
+    ];
+    let mut out = Vec::new();
+    for q in qs {
+        for rates in [true, false] {
+            let mut s = base.state.clone();
+            s.q = q.to_vec();
+            if !rates {
+                s.qd = vec![0.0; 4];
+                s.qdd = vec![0.0; 4];
+                s.omega0 = Vector3::zeros();
+                s.alpha0 = Vector3::zeros();
+            }
+            let (ed, edd) = if rates {
+                (base.euler_d, base.euler_dd)
+            } else {
+                ([0.0; 3], [0.0; 3])
+            };
+            out.push(check::complete(chain, s, ed, edd));
+        }
+    }
+    let mut zero = leg_codegen::reference::State::zero(4);
+    zero.euler = [0.0; 3];
+    out.push(check::complete(chain, zero, [0.0; 3], [0.0; 3]));
+    out
 }
