@@ -79,20 +79,9 @@ pub fn random_sample(chain: &Chain, rng: &mut Rng) -> Sample {
 /// A sample from a state: τ from the reference, F_G in foot components.
 pub fn complete(chain: &Chain, state: State, euler_d: [f64; 3], euler_dd: [f64; 3]) -> Sample {
     let tau = chain.rnea(&state).tau;
-    let foot = chain
-        .kinematics(&state.q)
-        .frames
-        .last()
-        .copied()
-        .unwrap_or_else(Matrix3::identity);
+    let foot = chain.kinematics(&state.q).frames.last().copied().unwrap_or_else(Matrix3::identity);
     let fg_foot = foot.transpose() * state.fg;
-    Sample {
-        state,
-        tau,
-        fg_foot,
-        euler_d,
-        euler_dd,
-    }
+    Sample { state, tau, fg_foot, euler_d, euler_dd }
 }
 
 impl Sample {
@@ -124,9 +113,7 @@ impl Sample {
 /// all q̇_a q̇_b with a ≤ b in row-major order: (q̇1², q̇1q̇2, …, q̇1q̇n, q̇2², …, q̇n²).
 pub fn velocity_products(qd: &[f64]) -> Vec<f64> {
     let n = qd.len();
-    (0..n)
-        .flat_map(|a| (a..n).map(move |b| qd[a] * qd[b]))
-        .collect()
+    (0..n).flat_map(|a| (a..n).map(move |b| qd[a] * qd[b])).collect()
 }
 
 /// ω0 from Euler angles and rates, by differentiating A01 numerically: Ȧ01 = −[ω0]× A01.
@@ -143,9 +130,7 @@ pub fn reference_value(spec: &Spec, chain: &Chain, name: &str, x: &Sample) -> Op
     let s = &x.state;
     let n = chain.dof();
     let flat = |m: &DMatrix<f64>| -> Vec<f64> {
-        (0..m.nrows())
-            .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
-            .collect()
+        (0..m.nrows()).flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)])).collect()
     };
     let neg = |v: Vec<f64>| -> Vec<f64> { v.into_iter().map(|a| -a).collect() };
     let kin = chain.kinematics(&s.q);
@@ -187,24 +172,14 @@ pub fn reference_value(spec: &Spec, chain: &Chain, name: &str, x: &Sample) -> Op
         "gravity_direction" => {
             let e = reference::down(s.euler);
             let f1 = kin.frames[0];
-            vec![
-                e.dot(&f1.column(2)),
-                e.dot(&f1.column(0)),
-                e.dot(&f1.column(1)),
-            ]
+            vec![e.dot(&f1.column(2)), e.dot(&f1.column(0)), e.dot(&f1.column(1))]
         }
         "gravity_matrix" => {
             let f1 = kin.frames[0];
             let mut m = DMatrix::zeros(n, 3);
             for (k, col) in [2, 0, 1].into_iter().enumerate() {
                 let tau = chain
-                    .rnea_with_gravity(
-                        &State {
-                            q: s.q.clone(),
-                            ..State::zero(n)
-                        },
-                        f1.column(col).into(),
-                    )
+                    .rnea_with_gravity(&State { q: s.q.clone(), ..State::zero(n) }, f1.column(col).into())
                     .tau;
                 m.set_column(k, &DVector::from(tau));
             }
@@ -224,26 +199,14 @@ pub fn reference_value(spec: &Spec, chain: &Chain, name: &str, x: &Sample) -> Op
         "inverse_dynamics" => chain.rnea(s).tau,
         "forward_dynamics" => {
             // Solve H q̈ = τ − (the torques at q̈ = 0) with the sample's τ, whatever its rounding.
-            let bias = chain
-                .rnea(&State {
-                    qdd: vec![0.0; n],
-                    ..s.clone()
-                })
-                .tau;
+            let bias = chain.rnea(&State { qdd: vec![0.0; n], ..s.clone() }).tau;
             let rhs = DVector::from_iterator(n, x.tau.iter().zip(&bias).map(|(t, b)| t - b));
-            chain
-                .mass_matrix(&s.q)
-                .cholesky()?
-                .solve(&rhs)
-                .as_slice()
-                .to_vec()
+            chain.mass_matrix(&s.q).cholesky()?.solve(&rhs).as_slice().to_vec()
         }
         "shoulder_force" => chain.rnea(s).shoulder_force.as_slice().to_vec(),
         "shoulder_torque" => chain.rnea(s).shoulder_torque.as_slice().to_vec(),
         "foot_position" => (kin.tip - chain.shoulder).as_slice().to_vec(),
-        "foot_frame" => (0..3)
-            .flat_map(|r| (0..3).map(move |c| foot[(r, c)]))
-            .collect(),
+        "foot_frame" => (0..3).flat_map(|r| (0..3).map(move |c| foot[(r, c)])).collect(),
         "foot_jacobian" => flat(&chain.jacobian(&s.q)),
         "spring_torque" => spec
             .links
@@ -259,22 +222,14 @@ pub fn reference_value(spec: &Spec, chain: &Chain, name: &str, x: &Sample) -> Op
             .collect(),
         "body_rotation" => {
             let a = reference::body_rotation(s.euler);
-            (0..3)
-                .flat_map(|r| (0..3).map(move |c| a[(r, c)]))
-                .collect()
+            (0..3).flat_map(|r| (0..3).map(move |c| a[(r, c)])).collect()
         }
         "omega0_from_euler_rates" => omega_numeric(s.euler, x.euler_d, 1e-6).as_slice().to_vec(),
         "euler_rates_from_omega0" => {
             // The Euler rates whose ω0 is the sample's: ω0 is linear in the rates, so solve
             // with the numeric map's columns.
             let cols: Vec<Vector3<f64>> = (0..3)
-                .map(|k| {
-                    omega_numeric(
-                        s.euler,
-                        [0, 1, 2].map(|j| if j == k { 1.0 } else { 0.0 }),
-                        1e-6,
-                    )
-                })
+                .map(|k| omega_numeric(s.euler, [0, 1, 2].map(|j| if j == k { 1.0 } else { 0.0 }), 1e-6))
                 .collect();
             let m = Matrix3::from_columns(&cols);
             let r = m.lu().solve(&s.omega0)?;
@@ -283,8 +238,7 @@ pub fn reference_value(spec: &Spec, chain: &Chain, name: &str, x: &Sample) -> Op
         "alpha0_from_euler" => {
             let h = 1e-4;
             let at = |t: f64| {
-                let e =
-                    [0, 1, 2].map(|k| s.euler[k] + x.euler_d[k] * t + 0.5 * x.euler_dd[k] * t * t);
+                let e = [0, 1, 2].map(|k| s.euler[k] + x.euler_d[k] * t + 0.5 * x.euler_dd[k] * t * t);
                 let r = [0, 1, 2].map(|k| x.euler_d[k] + x.euler_dd[k] * t);
                 omega_numeric(e, r, 1e-6)
             };
@@ -297,22 +251,16 @@ pub fn reference_value(spec: &Spec, chain: &Chain, name: &str, x: &Sample) -> Op
 /// The tolerance of an output, relative to its scale, with the reason.
 pub fn tolerance(name: &str) -> (f64, &'static str) {
     match name {
-        "omega0_from_euler_rates" | "euler_rates_from_omega0" => (
-            1e-8,
-            "the reference differentiates A01 by central differences, h = 1e-6: error ~h² + ε/h",
-        ),
-        "alpha0_from_euler" => (
-            1e-5,
-            "the reference differentiates twice by central differences (h = 1e-4, 1e-6)",
-        ),
-        "velocity_matrix" => (
-            1e-10,
-            "polarisation of the reference's quadratic terms loses a few ulps of the scale",
-        ),
-        _ => (
-            1e-10,
-            "both sides are exact to a few hundred ulps of the output's scale (f64)",
-        ),
+        "omega0_from_euler_rates" | "euler_rates_from_omega0" => {
+            (1e-8, "the reference differentiates A01 by central differences, h = 1e-6: error ~h² + ε/h")
+        }
+        "alpha0_from_euler" => {
+            (1e-5, "the reference differentiates twice by central differences (h = 1e-4, 1e-6)")
+        }
+        "velocity_matrix" => {
+            (1e-10, "polarisation of the reference's quadratic terms loses a few ulps of the scale")
+        }
+        _ => (1e-10, "both sides are exact to a few hundred ulps of the output's scale (f64)"),
     }
 }
 
@@ -347,11 +295,7 @@ pub fn check(spec: &Spec, samples: usize, seed: u64) -> Result<Vec<OutputCheck>,
     let model = crate::compile(spec, Params::Baked)?;
     let chain = Chain::from_spec(spec);
     let mut rng = Rng::new(seed);
-    let roots: Vec<_> = model
-        .outputs
-        .iter()
-        .flat_map(|o| o.value.nodes.iter().copied())
-        .collect();
+    let roots: Vec<_> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let mut results: Vec<OutputCheck> = model
         .outputs
         .iter()
@@ -387,11 +331,7 @@ pub fn check(spec: &Spec, samples: usize, seed: u64) -> Result<Vec<OutputCheck>,
     }
     for (r, d) in results.iter_mut().zip(diffs) {
         if let Some(&(worst, e, k)) = d.iter().max_by(|a, b| a.0.total_cmp(&b.0)) {
-            r.error = Some(if worst.is_nan() {
-                f64::INFINITY
-            } else {
-                worst / r.scale
-            });
+            r.error = Some(if worst.is_nan() { f64::INFINITY } else { worst / r.scale });
             r.worst = (e, k);
         }
     }

@@ -21,9 +21,7 @@ pub struct EmitOptions {
 
 impl Default for EmitOptions {
     fn default() -> Self {
-        EmitOptions {
-            scalar_trait: syn::parse_quote!(::leg_kernel::Scalar),
-        }
+        EmitOptions { scalar_trait: syn::parse_quote!(::leg_kernel::Scalar) }
     }
 }
 
@@ -35,11 +33,7 @@ fn lit(v: f64) -> TokenStream {
     // `{:?}` prints the shortest text that reads back as the same f64, so output is exact
     // and deterministic.
     let text = format!("{v:?}");
-    let text = if text.contains(['.', 'e', 'E']) {
-        text
-    } else {
-        format!("{text}.0")
-    };
+    let text = if text.contains(['.', 'e', 'E']) { text } else { format!("{text}.0") };
     text.parse().expect("a float literal")
 }
 
@@ -47,9 +41,7 @@ fn input_name(spec: &Spec, key: InputKey) -> String {
     match key {
         InputKey::State(Group::Euler, i) => ["phi", "theta", "psi"][i as usize].to_string(),
         InputKey::State(Group::EulerD, i) => ["phi_d", "theta_d", "psi_d"][i as usize].to_string(),
-        InputKey::State(Group::EulerDd, i) => {
-            ["phi_dd", "theta_dd", "psi_dd"][i as usize].to_string()
-        }
+        InputKey::State(Group::EulerDd, i) => ["phi_dd", "theta_dd", "psi_dd"][i as usize].to_string(),
         InputKey::State(g, i) if g.per_joint() => format!("{}{}", g.name(), i + 1),
         InputKey::State(g, i) => format!("{}_{}", g.name(), i + 1),
         InputKey::Param(p) => spec.parameters[p as usize].name.clone(),
@@ -60,7 +52,8 @@ fn input_name(spec: &Spec, key: InputKey) -> String {
 pub fn items(spec: &Spec, model: &Model, opts: &EmitOptions) -> TokenStream {
     let dof = spec.dof();
     let mut out = TokenStream::new();
-    let dof_doc = format!("Number of joints of the `{}` leg.", spec.name);
+    let dof_doc = format!(" Number of joints of the `{}` leg.", spec.name);
+    let dof = proc_macro2::Literal::usize_unsuffixed(dof);
     out.extend(quote! {
         #[doc = #dof_doc]
         pub const DOF: usize = #dof;
@@ -79,10 +72,10 @@ fn params_struct(spec: &Spec, opts: &EmitOptions) -> TokenStream {
     let fields = spec.parameters.iter().map(|p| {
         let name = ident(&p.name);
         let doc = match (&p.doc, &p.unit) {
-            (Some(d), Some(u)) => format!("{d} ({u})."),
-            (Some(d), None) => format!("{d}."),
-            (None, Some(u)) => format!("`{}` ({u}).", p.name),
-            (None, None) => format!("`{}`.", p.name),
+            (Some(d), Some(u)) => format!(" {d} ({u})."),
+            (Some(d), None) => format!(" {d}."),
+            (None, Some(u)) => format!(" `{}` ({u}).", p.name),
+            (None, None) => format!(" `{}`.", p.name),
         };
         quote! { #[doc = #doc] pub #name: T, }
     });
@@ -91,10 +84,7 @@ fn params_struct(spec: &Spec, opts: &EmitOptions) -> TokenStream {
         let v = lit(p.value);
         quote! { #name: T::from_f64(#v), }
     });
-    let doc = format!(
-        "The link parameters of the `{}` spec, read at run time.",
-        spec.name
-    );
+    let doc = format!(" The link parameters of the `{}` spec, read at run time.", spec.name);
     quote! {
         #[doc = #doc]
         #[allow(non_snake_case)]
@@ -112,12 +102,7 @@ fn params_struct(spec: &Spec, opts: &EmitOptions) -> TokenStream {
     }
 }
 
-fn function(
-    spec: &Spec,
-    model: &Model,
-    output: &crate::lower::Output,
-    opts: &EmitOptions,
-) -> TokenStream {
+fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &EmitOptions) -> TokenStream {
     let g: &Graph = &model.graph;
     let scalar = &opts.scalar_trait;
     let roots = &output.value.nodes;
@@ -134,10 +119,8 @@ fn function(
     }
     for group in Group::ALL {
         let len = if group.per_joint() { spec.dof() } else { 3 };
-        if !used
-            .iter()
-            .any(|k| matches!(k, InputKey::State(gr, _) if *gr == group))
-        {
+        let n = proc_macro2::Literal::usize_unsuffixed(len);
+        if !used.iter().any(|k| matches!(k, InputKey::State(gr, _) if *gr == group)) {
             continue;
         }
         let pats = (0..len).map(|i| {
@@ -150,7 +133,7 @@ fn function(
             }
         });
         let arg = ident(group.name());
-        args.push(quote! { #arg: &[T; #len] });
+        args.push(quote! { #arg: &[T; #n] });
         binds.push(quote! { let [#(#pats),*] = *#arg; });
         arg_docs.push(format!("- `{}`: {}", group.name(), group.doc()));
     }
@@ -245,36 +228,29 @@ fn function(
     let (ret_ty, ret) = match output.value.shape {
         Shape::Scalar => (quote! { T }, leaf(&roots[0])),
         Shape::Vector(n) => {
+            let n = proc_macro2::Literal::usize_unsuffixed(n);
             let items = roots.iter().map(leaf);
             (quote! { [T; #n] }, quote! { [#(#items),*] })
         }
         Shape::Matrix(r, c) => {
+            let (r, cl) =
+                (proc_macro2::Literal::usize_unsuffixed(r), proc_macro2::Literal::usize_unsuffixed(c));
             let rows = roots.chunks(c).map(|row| {
                 let items = row.iter().map(leaf);
                 quote! { [#(#items),*] }
             });
-            (quote! { [[T; #c]; #r] }, quote! { [#(#rows),*] })
+            (quote! { [[T; #cl]; #r] }, quote! { [#(#rows),*] })
         }
     };
 
     let counts = g.op_counts(roots);
     let mut doc = Vec::new();
-    doc.push(
-        output
-            .doc
-            .clone()
-            .unwrap_or_else(|| format!("The `{}` output of the spec.", output.name)),
-    );
+    doc.push(output.doc.clone().unwrap_or_else(|| format!("The `{}` output of the spec.", output.name)));
     doc.push(String::new());
     if let Some(eq) = &output.eq {
-        doc.push(format!(
-            "From eq {eq} of Wright (1999), as corrected in `docs/errata.md`."
-        ));
+        doc.push(format!("From eq {eq} of Wright (1999), as corrected in `docs/errata.md`."));
     }
-    doc.push(format!(
-        "Generated from `{}` by leg-codegen: {counts}.",
-        spec.name
-    ));
+    doc.push(format!("Generated from `{}` by leg-codegen: {counts}.", spec.name));
     if !arg_docs.is_empty() {
         doc.push(String::new());
         doc.push("# Arguments".into());
@@ -305,14 +281,9 @@ fn call(a: TokenStream, f: &str) -> TokenStream {
 
 /// Formats generated items as a file with the `@generated` header.
 pub fn file(spec: &Spec, tokens: &TokenStream) -> Result<String, crate::Error> {
-    let parsed: syn::File = syn::parse2(tokens.clone()).map_err(|e| crate::Error::Format {
-        message: e.to_string(),
-    })?;
-    let source = spec
-        .path
-        .file_name()
-        .map(|f| f.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let parsed: syn::File =
+        syn::parse2(tokens.clone()).map_err(|e| crate::Error::Format { message: e.to_string() })?;
+    let source = spec.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
     Ok(format!(
         "// @generated by leg-codegen from {source} (spec `{}`). Do not edit: change the spec.\n\n{}",
         spec.name,

@@ -26,11 +26,7 @@ pub struct Diagnostic {
 impl Diagnostic {
     /// A diagnostic without a formula.
     pub fn new(loc: Loc, message: String) -> Self {
-        Diagnostic {
-            loc,
-            message,
-            formula: None,
-        }
+        Diagnostic { loc, message, formula: None }
     }
 
     /// Attaches the formula text the problem was found in.
@@ -85,21 +81,9 @@ impl fmt::Display for Error {
             Error::Io { path, source } => write!(f, "cannot read {}: {source}", path.display()),
             Error::Spec { path, diagnostics } => {
                 let n = diagnostics.len();
-                write!(
-                    f,
-                    "{n} error{} in {}",
-                    if n == 1 { "" } else { "s" },
-                    path.display()
-                )?;
+                write!(f, "{n} error{} in {}", if n == 1 { "" } else { "s" }, path.display())?;
                 for d in diagnostics {
-                    write!(
-                        f,
-                        "\n{}:{}:{}: {}",
-                        path.display(),
-                        d.loc.line,
-                        d.loc.col,
-                        d.message
-                    )?;
+                    write!(f, "\n{}:{}:{}: {}", path.display(), d.loc.line, d.loc.col, d.message)?;
                     if let Some(text) = &d.formula {
                         write!(f, "\n    in formula `{text}`")?;
                     }
@@ -108,11 +92,7 @@ impl fmt::Display for Error {
             }
             Error::Format { message } => write!(f, "generated code does not parse: {message}"),
             Error::Mismatch { outputs } => {
-                write!(
-                    f,
-                    "outputs disagreeing with the reference: {}",
-                    outputs.join(", ")
-                )
+                write!(f, "outputs disagreeing with the reference: {}", outputs.join(", "))
             }
         }
     }
@@ -151,9 +131,6 @@ impl Ctxt {
         }
         self.diagnostics.sort_by_key(|d| d.loc);
         self.diagnostics.dedup();
-        Err(Error::Spec {
-            path: path.to_path_buf(),
-            diagnostics: self.diagnostics,
-        })
+        Err(Error::Spec { path: path.to_path_buf(), diagnostics: self.diagnostics })
     }
 }

@@ -44,27 +44,13 @@ pub struct Request {
     pub fg_foot: Option<[f64; 3]>,
 }
 
-fn numbers(
-    obj: &Map<String, Value>,
-    field: &str,
-    len: usize,
-    required: bool,
-) -> Result<Vec<f64>, String> {
+fn numbers(obj: &Map<String, Value>, field: &str, len: usize, required: bool) -> Result<Vec<f64>, String> {
     let Some(v) = obj.get(field) else {
-        return if required {
-            Err(format!("field `{field}` is missing"))
-        } else {
-            Ok(vec![0.0; len])
-        };
+        return if required { Err(format!("field `{field}` is missing")) } else { Ok(vec![0.0; len]) };
     };
-    let items = v
-        .as_array()
-        .ok_or_else(|| format!("field `{field}` must be an array of {len} numbers"))?;
+    let items = v.as_array().ok_or_else(|| format!("field `{field}` must be an array of {len} numbers"))?;
     if items.len() != len {
-        return Err(format!(
-            "field `{field}` must have {len} numbers, found {}",
-            items.len()
-        ));
+        return Err(format!("field `{field}` must have {len} numbers, found {}", items.len()));
     }
     items
         .iter()
@@ -85,14 +71,10 @@ pub fn parse_request(line: &str, dof: usize) -> Result<Request, String> {
     let v: Value = serde_json::from_str(line).map_err(|e| format!("not JSON: {e}"))?;
     let obj = v.as_object().ok_or("a line must be a JSON object")?;
     const KNOWN: &[&str] = &[
-        "q", "qd", "qdd", "tau", "euler", "euler_d", "euler_dd", "omega0", "alpha0", "r0dd", "fg",
-        "fg_foot",
+        "q", "qd", "qdd", "tau", "euler", "euler_d", "euler_dd", "omega0", "alpha0", "r0dd", "fg", "fg_foot",
     ];
     if let Some(k) = obj.keys().find(|k| !KNOWN.contains(&k.as_str())) {
-        return Err(format!(
-            "unknown field `{k}`{}",
-            crate::parse::suggestion(k, KNOWN.iter().copied())
-        ));
+        return Err(format!("unknown field `{k}`{}", crate::parse::suggestion(k, KNOWN.iter().copied())));
     }
     Ok(Request {
         q: numbers(obj, "q", dof, true)?,
@@ -127,23 +109,9 @@ impl Request {
             r0dd: self.r0dd.into(),
             fg: self.fg.into(),
         };
-        let foot = chain
-            .kinematics(&self.q)
-            .frames
-            .last()
-            .map(|f| f.transpose() * state.fg);
-        let fg_foot = self
-            .fg_foot
-            .map(Vector3::from)
-            .or(foot)
-            .unwrap_or_else(Vector3::zeros);
-        Sample {
-            state,
-            tau: self.tau.clone(),
-            fg_foot,
-            euler_d: self.euler_d,
-            euler_dd: self.euler_dd,
-        }
+        let foot = chain.kinematics(&self.q).frames.last().map(|f| f.transpose() * state.fg);
+        let fg_foot = self.fg_foot.map(Vector3::from).or(foot).unwrap_or_else(Vector3::zeros);
+        Sample { state, tau: self.tau.clone(), fg_foot, euler_d: self.euler_d, euler_dd: self.euler_dd }
     }
 }
 
@@ -158,11 +126,7 @@ pub fn shaped(shape: Shape, vals: &[f64]) -> Value {
 
 /// Adds the short aliases `tau`, `H` and `foot` of the standard outputs.
 pub fn add_aliases(out: &mut Map<String, Value>) {
-    for (alias, name) in [
-        ("tau", "inverse_dynamics"),
-        ("H", "mass_matrix"),
-        ("foot", "foot_position"),
-    ] {
+    for (alias, name) in [("tau", "inverse_dynamics"), ("H", "mass_matrix"), ("foot", "foot_position")] {
         if let Some(v) = out.get(name).cloned() {
             out.insert(alias.into(), v);
         }
@@ -170,22 +134,11 @@ pub fn add_aliases(out: &mut Map<String, Value>) {
 }
 
 /// Evaluates every line of `input` with the interpreter; returns the number of bad lines.
-pub fn eval_stream(
-    spec: &Spec,
-    input: impl BufRead,
-    mut output: impl Write,
-) -> Result<usize, Error> {
+pub fn eval_stream(spec: &Spec, input: impl BufRead, mut output: impl Write) -> Result<usize, Error> {
     let model = crate::compile(spec, Params::Baked)?;
     let chain = Chain::from_spec(spec);
-    let roots: Vec<_> = model
-        .outputs
-        .iter()
-        .flat_map(|o| o.value.nodes.iter().copied())
-        .collect();
-    let io = |e: std::io::Error| Error::Io {
-        path: "<stdin/stdout>".into(),
-        source: e,
-    };
+    let roots: Vec<_> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
+    let io = |e: std::io::Error| Error::Io { path: "<stdin/stdout>".into(), source: e };
     let mut bad = 0;
     for (k, line) in input.lines().enumerate() {
         let line = line.map_err(io)?;

@@ -58,11 +58,9 @@ impl Node {
     pub fn children(&self) -> impl Iterator<Item = NodeId> {
         let (a, b) = match *self {
             Node::Const(_) | Node::Input(_) => (None, None),
-            Node::Add(a, b)
-            | Node::Sub(a, b)
-            | Node::Mul(a, b)
-            | Node::Div(a, b)
-            | Node::Atan2(a, b) => (Some(a), Some(b)),
+            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Atan2(a, b) => {
+                (Some(a), Some(b))
+            }
             Node::Neg(a)
             | Node::Sin(a)
             | Node::Cos(a)
@@ -157,13 +155,9 @@ impl Group {
             Group::EulerDd => "Euler-angle accelerations [φ̈, θ̈, ψ̈], rad/s²",
             Group::Omega0 => "body angular velocity ω0, body components, rad/s",
             Group::Alpha0 => "body angular acceleration α0, body components, rad/s²",
-            Group::R0dd => {
-                "inertial acceleration of the body's centre of mass R̈0, body components, m/s²"
-            }
+            Group::R0dd => "inertial acceleration of the body's centre of mass R̈0, body components, m/s²",
             Group::Fg => "ground force on the foot tip, body components, N",
-            Group::FgFoot => {
-                "ground force on the foot tip F_G, foot-frame components (e41, e42, e43), N"
-            }
+            Group::FgFoot => "ground force on the foot tip F_G, foot-frame components (e41, e42, e43), N",
         }
     }
 }
@@ -348,11 +342,7 @@ impl Graph {
         let mut d = vec![0usize; self.nodes.len()];
         for (i, n) in self.nodes.iter().enumerate() {
             let leaf = matches!(n, Node::Const(_) | Node::Input(_));
-            d[i] = if leaf {
-                0
-            } else {
-                1 + n.children().map(|c| d[c.index()]).max().unwrap_or(0)
-            };
+            d[i] = if leaf { 0 } else { 1 + n.children().map(|c| d[c.index()]).max().unwrap_or(0) };
         }
         roots.iter().map(|r| d[r.index()]).max().unwrap_or(0)
     }

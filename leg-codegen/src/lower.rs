@@ -52,22 +52,13 @@ pub struct Value {
 
 impl Value {
     fn scalar(n: NodeId) -> Self {
-        Value {
-            shape: Shape::Scalar,
-            nodes: vec![n],
-        }
+        Value { shape: Shape::Scalar, nodes: vec![n] }
     }
     fn vector(nodes: Vec<NodeId>) -> Self {
-        Value {
-            shape: Shape::Vector(nodes.len()),
-            nodes,
-        }
+        Value { shape: Shape::Vector(nodes.len()), nodes }
     }
     fn matrix(rows: usize, cols: usize, nodes: Vec<NodeId>) -> Self {
-        Value {
-            shape: Shape::Matrix(rows, cols),
-            nodes,
-        }
+        Value { shape: Shape::Matrix(rows, cols), nodes }
     }
 }
 
@@ -116,45 +107,25 @@ pub fn lower(spec: &Spec, params: Params) -> Result<Model, Error> {
     let mut cx = Ctxt::default();
     let mut l = Lowerer::new(spec, params);
     l.builtins();
-    let defs: HashMap<&str, &Definition> = spec
-        .definitions
-        .iter()
-        .chain(&spec.outputs)
-        .map(|d| (d.name.as_str(), d))
-        .collect();
+    let defs: HashMap<&str, &Definition> =
+        spec.definitions.iter().chain(&spec.outputs).map(|d| (d.name.as_str(), d)).collect();
     for d in spec.definitions.iter().chain(&spec.outputs) {
         if l.env.contains_key(&d.name) {
-            cx.error(
-                d.loc,
-                format!("`{}` is a built-in name and cannot be redefined", d.name),
-            );
+            cx.error(d.loc, format!("`{}` is a built-in name and cannot be redefined", d.name));
         }
     }
-    let mut st = State {
-        defs,
-        done: HashMap::new(),
-        stack: Vec::new(),
-    };
+    let mut st = State { defs, done: HashMap::new(), stack: Vec::new() };
     for d in &spec.definitions {
         l.definition(&mut cx, &mut st, d);
     }
     let mut outputs = Vec::new();
     for d in &spec.outputs {
         if let Some(value) = l.definition(&mut cx, &mut st, d) {
-            outputs.push(Output {
-                name: d.name.clone(),
-                eq: d.eq.clone(),
-                doc: d.doc.clone(),
-                value,
-            });
+            outputs.push(Output { name: d.name.clone(), eq: d.eq.clone(), doc: d.doc.clone(), value });
         }
     }
     cx.finish(&spec.path)?;
-    Ok(Model {
-        graph: l.g,
-        outputs,
-        params,
-    })
+    Ok(Model { graph: l.g, outputs, params })
 }
 
 struct State<'s> {
@@ -175,12 +146,7 @@ type Fail = String;
 
 impl<'s> Lowerer<'s> {
     fn new(spec: &'s Spec, params: Params) -> Self {
-        Lowerer {
-            spec,
-            params,
-            g: Graph::new(),
-            env: HashMap::new(),
-        }
+        Lowerer { spec, params, g: Graph::new(), env: HashMap::new() }
     }
 
     fn quantity(&mut self, q: &Quantity) -> NodeId {
@@ -201,13 +167,7 @@ impl<'s> Lowerer<'s> {
         m.iter().flatten().map(|&v| self.g.constant(v)).collect()
     }
 
-    fn matmul(
-        &mut self,
-        a: &[NodeId],
-        (r, k): (usize, usize),
-        b: &[NodeId],
-        c: usize,
-    ) -> Vec<NodeId> {
+    fn matmul(&mut self, a: &[NodeId], (r, k): (usize, usize), b: &[NodeId], c: usize) -> Vec<NodeId> {
         let mut out = Vec::with_capacity(r * c);
         for i in 0..r {
             for j in 0..c {
@@ -223,9 +183,7 @@ impl<'s> Lowerer<'s> {
     }
 
     fn transpose(m: &[NodeId], r: usize, c: usize) -> Vec<NodeId> {
-        (0..c)
-            .flat_map(|j| (0..r).map(move |i| m[i * c + j]))
-            .collect()
+        (0..c).flat_map(|j| (0..r).map(move |i| m[i * c + j])).collect()
     }
 
     /// The passive rotation about unit axis u by angle: cos·I − sin·[u]× + (1 − cos)·u uᵀ.
@@ -261,10 +219,7 @@ impl<'s> Lowerer<'s> {
         let spec = self.spec;
         let n = spec.dof();
         for (i, p) in spec.parameters.iter().enumerate() {
-            let node = self.quantity(&Quantity::Param {
-                index: i,
-                negate: false,
-            });
+            let node = self.quantity(&Quantity::Param { index: i, negate: false });
             self.bind(p.name.clone(), Value::scalar(node));
         }
         for group in Group::ALL {
@@ -284,19 +239,11 @@ impl<'s> Lowerer<'s> {
         }
         let gravity = self.quantity(&spec.body.gravity);
         self.bind("gravity", Value::scalar(gravity));
-        let x0: Vec<NodeId> = spec
-            .body
-            .shoulder
-            .iter()
-            .map(|q| self.quantity(q))
-            .collect();
+        let x0: Vec<NodeId> = spec.body.shoulder.iter().map(|q| self.quantity(q)).collect();
         self.bind("X0", Value::vector(x0));
         // Eq 11: A01 = Rx(φ) Ry(θ) Rz(ψ), passive, inertial → body components.
         let mut a01: Option<Vec<NodeId>> = None;
-        for (k, axis) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
-            .into_iter()
-            .enumerate()
-        {
+        for (k, axis) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]].into_iter().enumerate() {
             let angle = self.state(Group::Euler, k);
             let r = self.passive_rotation(axis, angle);
             a01 = Some(match a01 {
@@ -330,10 +277,7 @@ impl<'s> Lowerer<'s> {
                 self.bind(format!("A{i}0"), Value::matrix(3, 3, a0.clone()));
             }
             for r in 0..3 {
-                self.bind(
-                    format!("e{i}{}", r + 1),
-                    Value::vector(a0[r * 3..r * 3 + 3].to_vec()),
-                );
+                self.bind(format!("e{i}{}", r + 1), Value::vector(a0[r * 3..r * 3 + 3].to_vec()));
             }
             let to_body = Self::transpose(&a0, 3, 3);
             let tip: Vec<NodeId> = link.tip.iter().map(|q| self.quantity(q)).collect();
@@ -348,12 +292,7 @@ impl<'s> Lowerer<'s> {
             self.bind(format!("xc{i}"), Value::vector(xc));
             self.bind(format!("z{i}"), Value::vector(z));
             self.bind(format!("Omega{i}"), Value::vector(omega));
-            let inertia: Vec<NodeId> = link
-                .inertia
-                .iter()
-                .flatten()
-                .map(|q| self.quantity(q))
-                .collect();
+            let inertia: Vec<NodeId> = link.inertia.iter().flatten().map(|q| self.quantity(q)).collect();
             self.bind(format!("I{i}"), Value::matrix(3, 3, inertia));
             let mass = self.quantity(&link.mass);
             self.bind(format!("mass{i}"), Value::scalar(mass));
@@ -361,12 +300,7 @@ impl<'s> Lowerer<'s> {
         }
     }
 
-    fn definition(
-        &mut self,
-        cx: &mut Ctxt,
-        st: &mut State<'s>,
-        d: &'s Definition,
-    ) -> Option<Value> {
+    fn definition(&mut self, cx: &mut Ctxt, st: &mut State<'s>, d: &'s Definition) -> Option<Value> {
         if let Some(v) = st.done.get(&d.name) {
             return v.clone();
         }
@@ -377,20 +311,9 @@ impl<'s> Lowerer<'s> {
         v
     }
 
-    fn formula_value(
-        &mut self,
-        cx: &mut Ctxt,
-        st: &mut State<'s>,
-        fv: &'s FormulaValue,
-    ) -> Option<Value> {
+    fn formula_value(&mut self, cx: &mut Ctxt, st: &mut State<'s>, fv: &'s FormulaValue) -> Option<Value> {
         match fv {
-            FormulaValue::Expr(f) => match self.expr(cx, st, f, &f.ast) {
-                Ok(v) => v,
-                Err(msg) => {
-                    cx.push(Diagnostic::new(f.loc, msg).in_formula(&f.text));
-                    None
-                }
-            },
+            FormulaValue::Expr(f) => self.expr(cx, st, f, &f.ast),
             FormulaValue::List(items, loc) => {
                 let mut vals = Vec::new();
                 let mut ok = true;
@@ -414,111 +337,92 @@ impl<'s> Lowerer<'s> {
         }
     }
 
-    /// Lowers one expression. `Ok(None)` means an error was already reported elsewhere (in a
-    /// definition this formula uses), so that one mistake is not reported many times.
-    fn expr(
-        &mut self,
-        cx: &mut Ctxt,
-        st: &mut State<'s>,
-        f: &Formula,
-        ast: &Ast,
-    ) -> Result<Option<Value>, Fail> {
-        macro_rules! sub {
-            ($e:expr) => {
-                match self.expr(cx, st, f, $e)? {
-                    Some(v) => v,
-                    None => return Ok(None),
-                }
-            };
-        }
-        Ok(Some(match ast {
-            Ast::Num(v) => Value::scalar(self.g.constant(*v)),
+    /// Lowers one expression. An error is recorded where it is found and gives `None`, as does
+    /// a sub-expression that failed; every sub-expression is still visited, so one formula
+    /// reports all of its mistakes, and a failed definition is reported once, not at each use.
+    fn expr(&mut self, cx: &mut Ctxt, st: &mut State<'s>, f: &Formula, ast: &Ast) -> Option<Value> {
+        let result = match ast {
+            Ast::Num(v) => Ok(Value::scalar(self.g.constant(*v))),
             Ast::Var(name) => {
                 if let Some(v) = self.env.get(name) {
-                    return Ok(Some(v.clone()));
+                    return Some(v.clone());
                 }
                 let Some(&d) = st.defs.get(name.as_str()) else {
-                    let names = self
-                        .env
-                        .keys()
-                        .map(String::as_str)
-                        .chain(st.defs.keys().copied());
-                    return Err(format!("unknown name `{name}`{}", suggestion(name, names)));
+                    let names = self.env.keys().map(String::as_str).chain(st.defs.keys().copied());
+                    let msg = format!("unknown name `{name}`{}", suggestion(name, names));
+                    return self.fail(cx, f, msg);
                 };
                 if let Some(pos) = st.stack.iter().position(|n| n == name) {
                     let mut cycle = st.stack[pos..].to_vec();
                     cycle.push(name.clone());
-                    return Err(format!("definition cycle: {}", cycle.join(" → ")));
+                    return self.fail(cx, f, format!("definition cycle: {}", cycle.join(" → ")));
                 }
-                return Ok(self.definition(cx, st, d));
+                return self.definition(cx, st, d);
             }
             Ast::Neg(a) => {
-                let v = sub!(a);
-                self.map(&v, |g, x| g.neg(x))
+                let v = self.expr(cx, st, f, a)?;
+                Ok(self.map(&v, |g, x| g.neg(x)))
             }
             Ast::Bin(op, a, b) => {
-                let (x, y) = (sub!(a), sub!(b));
-                self.binary(*op, x, y)?
+                let (x, y) = (self.expr(cx, st, f, a), self.expr(cx, st, f, b));
+                self.binary(*op, x?, y?)
             }
             Ast::List(items) => {
-                let mut vals = Vec::new();
-                for i in items {
-                    vals.push(sub!(i));
-                }
-                stack_values(vals)?
+                let vals: Vec<Option<Value>> = items.iter().map(|i| self.expr(cx, st, f, i)).collect();
+                stack_values(vals.into_iter().collect::<Option<Vec<_>>>()?)
             }
             Ast::Call(name, args) => {
                 if !FUNCTIONS.contains(&name.as_str()) {
-                    return Err(format!(
-                        "unknown function `{name}`{}",
-                        suggestion(name, FUNCTIONS.iter().copied())
-                    ));
+                    for a in args {
+                        self.expr(cx, st, f, a);
+                    }
+                    let msg =
+                        format!("unknown function `{name}`{}", suggestion(name, FUNCTIONS.iter().copied()));
+                    return self.fail(cx, f, msg);
                 }
                 if name == "powi" {
                     return self.powi(cx, st, f, args);
                 }
-                let mut vals = Vec::new();
-                for a in args {
-                    vals.push(sub!(a));
-                }
-                self.call(name, vals)?
+                let vals: Vec<Option<Value>> = args.iter().map(|a| self.expr(cx, st, f, a)).collect();
+                self.call(name, vals.into_iter().collect::<Option<Vec<_>>>()?)
             }
-        }))
+        };
+        match result {
+            Ok(v) => Some(v),
+            Err(msg) => self.fail(cx, f, msg),
+        }
     }
 
-    fn powi(
-        &mut self,
-        cx: &mut Ctxt,
-        st: &mut State<'s>,
-        f: &Formula,
-        args: &[Ast],
-    ) -> Result<Option<Value>, Fail> {
+    fn fail(&self, cx: &mut Ctxt, f: &Formula, msg: Fail) -> Option<Value> {
+        cx.push(Diagnostic::new(f.loc, msg).in_formula(&f.text));
+        None
+    }
+
+    fn powi(&mut self, cx: &mut Ctxt, st: &mut State<'s>, f: &Formula, args: &[Ast]) -> Option<Value> {
         let [base, exp] = args else {
-            return Err(format!(
-                "`powi` takes 2 arguments (base, integer exponent), found {}",
-                args.len()
-            ));
+            let msg = format!("`powi` takes 2 arguments (base, integer exponent), found {}", args.len());
+            return self.fail(cx, f, msg);
         };
         let n = match exp {
-            Ast::Num(v) if v.fract() == 0.0 && v.abs() <= 64.0 => *v as i32,
+            Ast::Num(v) if v.fract() == 0.0 && v.abs() <= 64.0 => Some(*v as i32),
             Ast::Neg(inner) => match **inner {
-                Ast::Num(v) if v.fract() == 0.0 && v.abs() <= 64.0 => -(v as i32),
-                _ => return Err("the exponent of `powi` must be an integer literal".into()),
+                Ast::Num(v) if v.fract() == 0.0 && v.abs() <= 64.0 => Some(-(v as i32)),
+                _ => None,
             },
-            _ => return Err("the exponent of `powi` must be an integer literal".into()),
+            _ => None,
         };
-        let Some(b) = self.expr(cx, st, f, base)? else {
-            return Ok(None);
+        let b = self.expr(cx, st, f, base);
+        let Some(n) = n else {
+            return self.fail(cx, f, "the exponent of `powi` must be an integer literal (|n| ≤ 64)".into());
         };
-        let x = scalar_of(&b, "powi")?;
-        Ok(Some(Value::scalar(self.g.powi(x, n))))
+        match scalar_of(&b?, "powi") {
+            Ok(x) => Some(Value::scalar(self.g.powi(x, n))),
+            Err(msg) => self.fail(cx, f, msg),
+        }
     }
 
     fn map(&mut self, v: &Value, f: impl Fn(&mut Graph, NodeId) -> NodeId) -> Value {
-        Value {
-            shape: v.shape,
-            nodes: v.nodes.iter().map(|&n| f(&mut self.g, n)).collect(),
-        }
+        Value { shape: v.shape, nodes: v.nodes.iter().map(|&n| f(&mut self.g, n)).collect() }
     }
 
     fn binary(&mut self, op: BinOp, x: Value, y: Value) -> Result<Value, Fail> {
@@ -533,26 +437,15 @@ impl<'s> Lowerer<'s> {
                     .nodes
                     .iter()
                     .zip(&y.nodes)
-                    .map(|(&a, &b)| {
-                        if op == BinOp::Add {
-                            self.g.add(a, b)
-                        } else {
-                            self.g.sub(a, b)
-                        }
-                    })
+                    .map(|(&a, &b)| if op == BinOp::Add { self.g.add(a, b) } else { self.g.sub(a, b) })
                     .collect();
-                Ok(Value {
-                    shape: x.shape,
-                    nodes,
-                })
+                Ok(Value { shape: x.shape, nodes })
             }
             BinOp::Div => {
                 let d = match y.shape {
                     Scalar => y.nodes[0],
                     s => {
-                        return Err(format!(
-                            "dimension mismatch: division by {s} (divide by scalars only)"
-                        ));
+                        return Err(format!("dimension mismatch: division by {s} (divide by scalars only)"));
                     }
                 };
                 Ok(self.map(&x, |g, a| g.div(a, d)))
@@ -569,11 +462,9 @@ impl<'s> Lowerer<'s> {
                 (Matrix(r, k), Vector(n)) if k == n => {
                     Ok(Value::vector(self.matmul(&x.nodes, (r, k), &y.nodes, 1)))
                 }
-                (Matrix(r, k), Matrix(n, c)) if k == n => Ok(Value::matrix(
-                    r,
-                    c,
-                    self.matmul(&x.nodes, (r, k), &y.nodes, c),
-                )),
+                (Matrix(r, k), Matrix(n, c)) if k == n => {
+                    Ok(Value::matrix(r, c, self.matmul(&x.nodes, (r, k), &y.nodes, c)))
+                }
                 (Vector(_), Vector(_)) => Err(format!(
                     "dimension mismatch: {} * {} (use dot(a, b) or cross(a, b))",
                     x.shape, y.shape
@@ -590,10 +481,7 @@ impl<'s> Lowerer<'s> {
         };
         if args.len() != arity {
             let s = if arity == 1 { "" } else { "s" };
-            return Err(format!(
-                "`{name}` takes {arity} argument{s}, found {}",
-                args.len()
-            ));
+            return Err(format!("`{name}` takes {arity} argument{s}, found {}", args.len()));
         }
         let g = &mut self.g;
         Ok(match name {
@@ -631,9 +519,7 @@ impl<'s> Lowerer<'s> {
                     ));
                 };
                 if n != m {
-                    return Err(format!(
-                        "dimension mismatch: dot of a {n}-vector and a {m}-vector"
-                    ));
+                    return Err(format!("dimension mismatch: dot of a {n}-vector and a {m}-vector"));
                 }
                 let mut acc = g.constant(0.0);
                 for (&a, &b) in args[0].nodes.iter().zip(&args[1].nodes) {
@@ -737,16 +623,10 @@ fn stack_values(vals: Vec<Value>) -> Result<Value, Fail> {
                     bad.shape
                 ));
             }
-            Ok(Value::vector(
-                vals.into_iter().map(|v| v.nodes[0]).collect(),
-            ))
+            Ok(Value::vector(vals.into_iter().map(|v| v.nodes[0]).collect()))
         }
         Shape::Vector(n) => {
-            if let Some((i, bad)) = vals
-                .iter()
-                .enumerate()
-                .find(|(_, v)| v.shape != Shape::Vector(n))
-            {
+            if let Some((i, bad)) = vals.iter().enumerate().find(|(_, v)| v.shape != Shape::Vector(n)) {
                 return Err(format!(
                     "matrix of the wrong shape: row 1 is {}, row {} is {}",
                     Shape::Vector(n),
@@ -755,14 +635,8 @@ fn stack_values(vals: Vec<Value>) -> Result<Value, Fail> {
                 ));
             }
             let rows = vals.len();
-            Ok(Value::matrix(
-                rows,
-                n,
-                vals.into_iter().flat_map(|v| v.nodes).collect(),
-            ))
+            Ok(Value::matrix(rows, n, vals.into_iter().flat_map(|v| v.nodes).collect()))
         }
-        Shape::Matrix(..) => {
-            Err("matrix of the wrong shape: a list of matrices is not a value".into())
-        }
+        Shape::Matrix(..) => Err("matrix of the wrong shape: a list of matrices is not a value".into()),
     }
 }

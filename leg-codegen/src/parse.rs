@@ -11,39 +11,25 @@ use std::path::Path;
 
 /// Reads and parses a spec file.
 pub fn load_spec(path: &Path) -> Result<Spec, Error> {
-    let source = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let source =
+        std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
     parse_spec(&source, path)
 }
 
 /// Parses spec text; `path` is used in messages only.
 pub fn parse_spec(source: &str, path: &Path) -> Result<Spec, Error> {
-    let root = yaml::parse(source).map_err(|d| Error::Spec {
-        path: path.to_path_buf(),
-        diagnostics: vec![d],
-    })?;
+    let root =
+        yaml::parse(source).map_err(|d| Error::Spec { path: path.to_path_buf(), diagnostics: vec![d] })?;
     let mut cx = Ctxt::default();
     let spec = read_spec(&mut cx, &root, path);
     cx.finish(path)?;
     Ok(spec)
 }
 
-const TOP_KEYS: &[&str] = &[
-    "name",
-    "description",
-    "parameters",
-    "body",
-    "links",
-    "definitions",
-    "outputs",
-];
+const TOP_KEYS: &[&str] = &["name", "description", "parameters", "body", "links", "definitions", "outputs"];
 const PARAM_KEYS: &[&str] = &["value", "unit", "doc"];
 const BODY_KEYS: &[&str] = &["gravity", "shoulder"];
-const LINK_KEYS: &[&str] = &[
-    "name", "rotation", "axis", "tip", "com", "mass", "inertia", "spring",
-];
+const LINK_KEYS: &[&str] = &["name", "rotation", "axis", "tip", "com", "mass", "inertia", "spring"];
 const SPRING_KEYS: &[&str] = &["stiffness", "rest_angle", "damping"];
 const FORMULA_KEYS: &[&str] = &["value", "eq", "doc"];
 
@@ -66,34 +52,19 @@ fn distance(a: &str, b: &str) -> usize {
 /// The nearest candidate to `name`, if it is near enough to be a likely typo.
 pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(2);
-    candidates
-        .into_iter()
-        .map(|c| (distance(name, c), c))
-        .filter(|(d, _)| *d <= limit)
-        .min()
-        .map(|(_, c)| c)
+    candidates.into_iter().map(|c| (distance(name, c), c)).filter(|(d, _)| *d <= limit).min().map(|(_, c)| c)
 }
 
 /// " (did you mean `x`?)" or nothing.
 pub fn suggestion<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
-    nearest(name, candidates)
-        .map(|c| format!(" (did you mean `{c}`?)"))
-        .unwrap_or_default()
+    nearest(name, candidates).map(|c| format!(" (did you mean `{c}`?)")).unwrap_or_default()
 }
 
 /// The entries of a mapping node, checking keys against `known` and for duplicates.
-fn entries<'n>(
-    cx: &mut Ctxt,
-    node: &'n Node,
-    what: &str,
-    known: &[&str],
-) -> HashMap<&'n str, &'n Node> {
+fn entries<'n>(cx: &mut Ctxt, node: &'n Node, what: &str, known: &[&str]) -> HashMap<&'n str, &'n Node> {
     let mut out = HashMap::new();
     let Kind::Map(items) = &node.kind else {
-        cx.error(
-            node.loc,
-            format!("{what} must be a mapping, found a {}", node.shape()),
-        );
+        cx.error(node.loc, format!("{what} must be a mapping, found a {}", node.shape()));
         return out;
     };
     for (k, v) in items {
@@ -104,10 +75,7 @@ fn entries<'n>(
         if !known.contains(&key) {
             cx.error(
                 k.loc,
-                format!(
-                    "unknown key `{key}` in {what}{}",
-                    suggestion(key, known.iter().copied())
-                ),
+                format!("unknown key `{key}` in {what}{}", suggestion(key, known.iter().copied())),
             );
             continue;
         }
@@ -119,19 +87,9 @@ fn entries<'n>(
 }
 
 /// The entries of a mapping whose keys are user-chosen names, with duplicates reported.
-fn named_entries<'n>(
-    cx: &mut Ctxt,
-    node: &'n Node,
-    what: &str,
-) -> Vec<(&'n str, &'n Node, &'n Node)> {
+fn named_entries<'n>(cx: &mut Ctxt, node: &'n Node, what: &str) -> Vec<(&'n str, &'n Node, &'n Node)> {
     let Kind::Map(items) = &node.kind else {
-        cx.error(
-            node.loc,
-            format!(
-                "{what} must be a mapping of names, found a {}",
-                node.shape()
-            ),
-        );
+        cx.error(node.loc, format!("{what} must be a mapping of names, found a {}", node.shape()));
         return Vec::new();
     };
     let mut seen: HashMap<&str, Loc> = HashMap::new();
@@ -142,20 +100,11 @@ fn named_entries<'n>(
             continue;
         };
         if !is_identifier(name) {
-            cx.error(
-                k.loc,
-                format!("`{name}` in {what} is not a valid name (letters, digits, `_`)"),
-            );
+            cx.error(k.loc, format!("`{name}` in {what} is not a valid name (letters, digits, `_`)"));
             continue;
         }
         if let Some(first) = seen.insert(name, k.loc) {
-            cx.error(
-                k.loc,
-                format!(
-                    "duplicate key `{name}` in {what} (first at line {})",
-                    first.line
-                ),
-            );
+            cx.error(k.loc, format!("duplicate key `{name}` in {what} (first at line {})", first.line));
             continue;
         }
         out.push((name, k, v));
@@ -173,10 +122,7 @@ fn scalar_text<'n>(cx: &mut Ctxt, node: &'n Node, what: &str) -> Option<&'n str>
     match node.as_scalar() {
         Some(t) => Some(t),
         None => {
-            cx.error(
-                node.loc,
-                format!("{what} must be a scalar, found a {}", node.shape()),
-            );
+            cx.error(node.loc, format!("{what} must be a scalar, found a {}", node.shape()));
             None
         }
     }
@@ -201,17 +147,11 @@ fn list<'n>(cx: &mut Ctxt, node: &'n Node, what: &str, len: usize) -> Option<&'n
     match &node.kind {
         Kind::Seq(items) if items.len() == len => Some(items),
         Kind::Seq(items) => {
-            cx.error(
-                node.loc,
-                format!("{what} must have {len} entries, found {}", items.len()),
-            );
+            cx.error(node.loc, format!("{what} must have {len} entries, found {}", items.len()));
             None
         }
         _ => {
-            cx.error(
-                node.loc,
-                format!("{what} must be a list of {len}, found a {}", node.shape()),
-            );
+            cx.error(node.loc, format!("{what} must be a list of {len}, found a {}", node.shape()));
             None
         }
     }
@@ -242,10 +182,7 @@ impl Reader<'_> {
             Some(index) => Quantity::Param { index, negate },
             None => {
                 let hint = suggestion(name, self.params.iter().map(|p| p.name.as_str()));
-                cx.error(
-                    node.loc,
-                    format!("{what}: `{t}` is neither a number nor a parameter{hint}"),
-                );
+                cx.error(node.loc, format!("{what}: `{t}` is neither a number nor a parameter{hint}"));
                 Quantity::Number(0.0)
             }
         }
@@ -302,10 +239,7 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path) -> Spec {
         Some(n) => match scalar_text(cx, n, "`name`") {
             Some(t) if is_identifier(t) => t.to_string(),
             Some(t) => {
-                cx.error(
-                    n.loc,
-                    format!("`name` must be a Rust identifier, found `{t}`"),
-                );
+                cx.error(n.loc, format!("`name` must be a Rust identifier, found `{t}`"));
                 String::new()
             }
             None => String::new(),
@@ -315,17 +249,9 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path) -> Spec {
             String::new()
         }
     };
-    let description = top
-        .get("description")
-        .and_then(|n| n.as_scalar())
-        .map(str::to_string);
-    let parameters = top
-        .get("parameters")
-        .map(|n| read_parameters(cx, n))
-        .unwrap_or_default();
-    let reader = Reader {
-        params: &parameters,
-    };
+    let description = top.get("description").and_then(|n| n.as_scalar()).map(str::to_string);
+    let parameters = top.get("parameters").map(|n| read_parameters(cx, n)).unwrap_or_default();
+    let reader = Reader { params: &parameters };
     let body = match top.get("body") {
         Some(n) => {
             let b = entries(cx, n, "`body`", BODY_KEYS);
@@ -340,11 +266,7 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path) -> Spec {
                 Some(s) => reader.vector(cx, s, "`body.shoulder`"),
                 None => {
                     cx.error(n.loc, "`body` has no `shoulder`");
-                    [
-                        Quantity::Number(0.0),
-                        Quantity::Number(0.0),
-                        Quantity::Number(0.0),
-                    ]
+                    [Quantity::Number(0.0), Quantity::Number(0.0), Quantity::Number(0.0)]
                 }
             };
             Body { gravity, shoulder }
@@ -353,11 +275,7 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path) -> Spec {
             cx.error(root.loc, "the spec has no `body`");
             Body {
                 gravity: Quantity::Number(0.0),
-                shoulder: [
-                    Quantity::Number(0.0),
-                    Quantity::Number(0.0),
-                    Quantity::Number(0.0),
-                ],
+                shoulder: [Quantity::Number(0.0), Quantity::Number(0.0), Quantity::Number(0.0)],
             }
         }
     };
@@ -368,40 +286,18 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path) -> Spec {
             Vec::new()
         }
     };
-    let definitions = top
-        .get("definitions")
-        .map(|n| read_formulas(cx, n, "`definitions`"))
-        .unwrap_or_default();
-    let outputs = top
-        .get("outputs")
-        .map(|n| read_formulas(cx, n, "`outputs`"))
-        .unwrap_or_default();
+    let definitions =
+        top.get("definitions").map(|n| read_formulas(cx, n, "`definitions`")).unwrap_or_default();
+    let outputs = top.get("outputs").map(|n| read_formulas(cx, n, "`outputs`")).unwrap_or_default();
     let mut first: HashMap<&str, Loc> = HashMap::new();
     let names = parameters.iter().map(|p| (p.name.as_str(), p.loc));
-    let names = names.chain(
-        definitions
-            .iter()
-            .chain(&outputs)
-            .map(|d| (d.name.as_str(), d.loc)),
-    );
+    let names = names.chain(definitions.iter().chain(&outputs).map(|d| (d.name.as_str(), d.loc)));
     for (n, loc) in names {
         if let Some(at) = first.insert(n, loc) {
-            cx.error(
-                loc,
-                format!("`{n}` is defined twice (first at line {})", at.line),
-            );
+            cx.error(loc, format!("`{n}` is defined twice (first at line {})", at.line));
         }
     }
-    Spec {
-        path: path.to_path_buf(),
-        name,
-        description,
-        parameters,
-        body,
-        links,
-        definitions,
-        outputs,
-    }
+    Spec { path: path.to_path_buf(), name, description, parameters, body, links, definitions, outputs }
 }
 
 fn read_parameters(cx: &mut Ctxt, node: &Node) -> Vec<Parameter> {
@@ -424,13 +320,7 @@ fn read_parameters(cx: &mut Ctxt, node: &Node) -> Vec<Parameter> {
             _ => (number(cx, v, &what), None, None),
         };
         if let Some(value) = value {
-            out.push(Parameter {
-                name: name.to_string(),
-                value,
-                unit,
-                doc,
-                loc: key.loc,
-            });
+            out.push(Parameter { name: name.to_string(), value, unit, doc, loc: key.loc });
         }
     }
     out
@@ -438,10 +328,7 @@ fn read_parameters(cx: &mut Ctxt, node: &Node) -> Vec<Parameter> {
 
 fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
     let Kind::Seq(items) = &node.kind else {
-        cx.error(
-            node.loc,
-            format!("`links` must be a list, found a {}", node.shape()),
-        );
+        cx.error(node.loc, format!("`links` must be a list, found a {}", node.shape()));
         return Vec::new();
     };
     if items.is_empty() {
@@ -458,25 +345,14 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
             }
             n
         };
-        let (axis_n, tip_n, com_n, mass_n, inertia_n) = (
-            need("axis"),
-            need("tip"),
-            need("com"),
-            need("mass"),
-            need("inertia"),
-        );
-        let name = e
-            .get("name")
-            .and_then(|n| n.as_scalar())
-            .unwrap_or("")
-            .to_string();
+        let (axis_n, tip_n, com_n, mass_n, inertia_n) =
+            (need("axis"), need("tip"), need("com"), need("mass"), need("inertia"));
+        let name = e.get("name").and_then(|n| n.as_scalar()).unwrap_or("").to_string();
         let rotation = match e.get("rotation") {
             Some(n) => read_rotation(cx, n, &format!("{what} `rotation`")),
             None => [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
         };
-        let axis = axis_n
-            .map(|n| read_axis(cx, n, &format!("{what} `axis`")))
-            .unwrap_or([1.0, 0.0, 0.0]);
+        let axis = axis_n.map(|n| read_axis(cx, n, &format!("{what} `axis`"))).unwrap_or([1.0, 0.0, 0.0]);
         let z = || Quantity::Number(0.0);
         let v3 = |cx: &mut Ctxt, n: Option<&Node>, key: &str| match n {
             Some(n) => reader.vector(cx, n, &format!("{what} `{key}`")),
@@ -484,9 +360,7 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
         };
         let tip = v3(cx, tip_n, "tip");
         let com = v3(cx, com_n, "com");
-        let mass = mass_n
-            .map(|n| reader.quantity(cx, n, &format!("{what} `mass`")))
-            .unwrap_or(z());
+        let mass = mass_n.map(|n| reader.quantity(cx, n, &format!("{what} `mass`"))).unwrap_or(z());
         let inertia = match inertia_n {
             Some(n) => reader.inertia(cx, n, &format!("{what} `inertia`")),
             None => [[z(), z(), z()], [z(), z(), z()], [z(), z(), z()]],
@@ -501,23 +375,9 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
                     z()
                 }
             };
-            Spring {
-                stiffness: q("stiffness"),
-                rest_angle: q("rest_angle"),
-                damping: q("damping"),
-            }
+            Spring { stiffness: q("stiffness"), rest_angle: q("rest_angle"), damping: q("damping") }
         });
-        out.push(Link {
-            name,
-            rotation,
-            axis,
-            tip,
-            com,
-            mass,
-            inertia,
-            spring,
-            loc: item.loc,
-        });
+        out.push(Link { name, rotation, axis, tip, com, mass, inertia, spring, loc: item.loc });
     }
     out
 }
@@ -553,10 +413,7 @@ fn read_axis(cx: &mut Ctxt, node: &Node, what: &str) -> [f64; 3] {
     let a = numbers3(cx, node, what);
     let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
     if (n - 1.0).abs() > 1e-12 {
-        cx.error(
-            node.loc,
-            format!("{what} must be a unit vector, its length is {n}"),
-        );
+        cx.error(node.loc, format!("{what} must be a unit vector, its length is {n}"));
     }
     a
 }
@@ -579,28 +436,18 @@ fn read_formulas(cx: &mut Ctxt, node: &Node, what: &str) -> Vec<Definition> {
             _ => (v, None, None),
         };
         let value = read_formula_value(cx, value_node);
-        out.push(Definition {
-            name: name.to_string(),
-            eq,
-            doc,
-            value,
-            loc: key.loc,
-        });
+        out.push(Definition { name: name.to_string(), eq, doc, value, loc: key.loc });
     }
     out
 }
 
 fn read_formula_value(cx: &mut Ctxt, node: &Node) -> FormulaValue {
     match &node.kind {
-        Kind::Seq(items) => FormulaValue::List(
-            items.iter().map(|i| read_formula_value(cx, i)).collect(),
-            node.loc,
-        ),
+        Kind::Seq(items) => {
+            FormulaValue::List(items.iter().map(|i| read_formula_value(cx, i)).collect(), node.loc)
+        }
         Kind::Map(_) => {
-            cx.error(
-                node.loc,
-                "a formula must be a string or a list, found a mapping",
-            );
+            cx.error(node.loc, "a formula must be a string or a list, found a mapping");
             FormulaValue::List(Vec::new(), node.loc)
         }
         Kind::Scalar { text, .. } => {
@@ -611,11 +458,7 @@ fn read_formula_value(cx: &mut Ctxt, node: &Node) -> FormulaValue {
                     Ast::Num(0.0)
                 }
             };
-            FormulaValue::Expr(Formula {
-                text: text.clone(),
-                loc: node.loc,
-                ast,
-            })
+            FormulaValue::Expr(Formula { text: text.clone(), loc: node.loc, ast })
         }
     }
 }
@@ -642,12 +485,9 @@ fn to_ast(e: &syn::Expr) -> Result<Ast, String> {
     use syn::Expr as E;
     Ok(match e {
         E::Lit(l) => Ast::Num(literal(&l.lit)?),
-        E::Path(p) if p.qself.is_none() && p.path.get_ident().is_some() => Ast::Var(
-            p.path
-                .get_ident()
-                .map(|i| i.to_string())
-                .unwrap_or_default(),
-        ),
+        E::Path(p) if p.qself.is_none() && p.path.get_ident().is_some() => {
+            Ast::Var(p.path.get_ident().map(|i| i.to_string()).unwrap_or_default())
+        }
         E::Paren(p) => to_ast(&p.expr)?,
         E::Group(g) => to_ast(&g.expr)?,
         E::Unary(u) => match u.op {
@@ -683,24 +523,19 @@ fn to_ast(e: &syn::Expr) -> Result<Ast, String> {
         }
         E::Array(a) => Ast::List(a.elems.iter().map(to_ast).collect::<Result<_, _>>()?),
         _ => {
-            return Err(
-                "unsupported syntax: formulas use numbers, names, + - * /, calls and [lists]"
-                    .into(),
-            );
+            return Err("unsupported syntax: formulas use numbers, names, + - * /, calls and [lists]".into());
         }
     })
 }
 
 fn literal(l: &syn::Lit) -> Result<f64, String> {
     let v = match l {
-        syn::Lit::Int(i) if i.suffix().is_empty() => i
-            .base10_digits()
-            .parse::<f64>()
-            .map_err(|e| e.to_string())?,
-        syn::Lit::Float(f) if f.suffix().is_empty() => f
-            .base10_digits()
-            .parse::<f64>()
-            .map_err(|e| e.to_string())?,
+        syn::Lit::Int(i) if i.suffix().is_empty() => {
+            i.base10_digits().parse::<f64>().map_err(|e| e.to_string())?
+        }
+        syn::Lit::Float(f) if f.suffix().is_empty() => {
+            f.base10_digits().parse::<f64>().map_err(|e| e.to_string())?
+        }
         _ => return Err("only plain number literals are allowed (no suffix, no strings)".into()),
     };
     if !v.is_finite() {
@@ -716,9 +551,7 @@ mod tests {
     #[test]
     fn formulas_parse_as_rust_expressions() {
         let a = parse_formula("-(x_C2 * S2).powi(2) + cross(a, [1, 2.5, 0])").unwrap();
-        let Ast::Bin(BinOp::Add, l, r) = a else {
-            panic!()
-        };
+        let Ast::Bin(BinOp::Add, l, r) = a else { panic!() };
         assert!(matches!(*l, Ast::Neg(_)));
         assert!(matches!(*r, Ast::Call(ref n, ref args) if n == "cross" && args.len() == 2));
     }
@@ -733,10 +566,7 @@ mod tests {
 
     #[test]
     fn suggestions_find_typos() {
-        assert_eq!(
-            nearest("inertai", LINK_KEYS.iter().copied()),
-            Some("inertia")
-        );
+        assert_eq!(nearest("inertai", LINK_KEYS.iter().copied()), Some("inertia"));
         assert_eq!(nearest("zzzzzz", LINK_KEYS.iter().copied()), None);
     }
 }

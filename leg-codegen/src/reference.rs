@@ -107,16 +107,12 @@ pub struct Rnea {
 
 /// The passive rotation about unit axis `u`: maps components in the old frame to the new one.
 fn passive(u: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    Rotation3::from_axis_angle(&Unit::new_normalize(*u), angle)
-        .matrix()
-        .transpose()
+    Rotation3::from_axis_angle(&Unit::new_normalize(*u), angle).matrix().transpose()
 }
 
 /// A01 of eq 11: maps inertial components to body components.
 pub fn body_rotation(euler: [f64; 3]) -> Matrix3<f64> {
-    passive(&Vector3::x(), euler[0])
-        * passive(&Vector3::y(), euler[1])
-        * passive(&Vector3::z(), euler[2])
+    passive(&Vector3::x(), euler[0]) * passive(&Vector3::y(), euler[1]) * passive(&Vector3::z(), euler[2])
 }
 
 /// The gravity direction E3 in body components.
@@ -140,11 +136,7 @@ impl Chain {
                 inertia: Matrix3::from_fn(|r, c| spec.value(&l.inertia[r][c])),
             })
             .collect();
-        Chain {
-            links,
-            shoulder: v(&spec.body.shoulder),
-            gravity: spec.value(&spec.body.gravity),
-        }
+        Chain { links, shoulder: v(&spec.body.shoulder), gravity: spec.value(&spec.body.gravity) }
     }
 
     /// Number of joints.
@@ -156,13 +148,7 @@ impl Chain {
     pub fn kinematics(&self, q: &[f64]) -> Kinematics {
         let mut frame = Matrix3::identity();
         let mut p = self.shoulder;
-        let mut k = Kinematics {
-            joints: vec![],
-            frames: vec![],
-            axes: vec![],
-            coms: vec![],
-            tip: p,
-        };
+        let mut k = Kinematics { joints: vec![], frames: vec![], axes: vec![], coms: vec![], tip: p };
         for (link, &qi) in self.links.iter().zip(q) {
             let a = passive(&link.axis, qi) * link.rotation;
             frame *= a.transpose();
@@ -201,9 +187,7 @@ impl Chain {
         let k = self.kinematics(&s.q);
         let n = self.dof();
         let (mut w, mut wd) = (s.omega0, s.alpha0);
-        let mut a = s.r0dd
-            + s.alpha0.cross(&self.shoulder)
-            + s.omega0.cross(&s.omega0.cross(&self.shoulder));
+        let mut a = s.r0dd + s.alpha0.cross(&self.shoulder) + s.omega0.cross(&s.omega0.cross(&self.shoulder));
         let mut fwd = Vec::with_capacity(n);
         for i in 0..n {
             let z = k.axes[i];
@@ -229,20 +213,12 @@ impl Chain {
             let d = if i + 1 < n { k.joints[i + 1] } else { k.tip } - k.joints[i];
             let inertial = link.mass * (ac - gravity);
             let f = inertial + f_next;
-            let m = inertia * wd
-                + w.cross(&(inertia * w))
-                + cc.cross(&inertial)
-                + m_next
-                + d.cross(&f_next);
+            let m = inertia * wd + w.cross(&(inertia * w)) + cc.cross(&inertial) + m_next + d.cross(&f_next);
             tau[i] = m.dot(&k.axes[i]);
             f_next = f;
             m_next = m;
         }
-        Rnea {
-            tau,
-            shoulder_force: -f_next,
-            shoulder_torque: -m_next,
-        }
+        Rnea { tau, shoulder_force: -f_next, shoulder_torque: -m_next }
     }
 
     /// H: column j is the torque of a unit q̈_j alone.
@@ -253,10 +229,7 @@ impl Chain {
             let mut s = State::zero(n);
             s.q = q.to_vec();
             s.qdd[j] = 1.0;
-            h.set_column(
-                j,
-                &DVector::from(self.rnea_with_gravity(&s, Vector3::zeros()).tau),
-            );
+            h.set_column(j, &DVector::from(self.rnea_with_gravity(&s, Vector3::zeros()).tau));
         }
         h
     }
@@ -300,9 +273,6 @@ impl Chain {
 
     /// The ground force in body components, from foot-frame components (the paper's F_G).
     pub fn force_from_foot_frame(&self, q: &[f64], f_foot: Vector3<f64>) -> Vector3<f64> {
-        self.kinematics(q)
-            .frames
-            .last()
-            .map_or(f_foot, |r| r * f_foot)
+        self.kinematics(q).frames.last().map_or(f_foot, |r| r * f_foot)
     }
 }

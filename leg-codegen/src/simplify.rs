@@ -56,6 +56,16 @@ impl Graph {
         if let Some(k) = self.pythagorean(a, b) {
             return k;
         }
+        // c1 + (c2 + x) = (c1 + c2) + x: baked parameters leave many constant terms.
+        for (c, other) in [(a, b), (b, a)] {
+            if let (Some(c1), Node::Add(p, r)) = (self.as_const(c), self.node(other)) {
+                if let Some(c2) = self.as_const(p).or(self.as_const(r)) {
+                    let x = if self.as_const(p).is_some() { r } else { p };
+                    let k = self.constant(c1 + c2);
+                    return self.add(k, x);
+                }
+            }
+        }
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
         self.intern(Node::Add(a, b))
     }
@@ -337,10 +347,7 @@ pub fn expand_angle_sums(g: &Graph, roots: &[NodeId]) -> (Graph, Vec<NodeId>) {
         };
         map[i] = Some(new);
     }
-    let roots = roots
-        .iter()
-        .map(|r| map[r.index()].expect("roots are live"))
-        .collect();
+    let roots = roots.iter().map(|r| map[r.index()].expect("roots are live")).collect();
     (out, roots)
 }
 

@@ -185,6 +185,21 @@ impl Spec {
         self.links.len()
     }
 
+    /// A copy with the formula of definition or output `name` replaced by `text` (for design
+    /// studies, and to measure a printed formula of the paper against the corrected one).
+    pub fn with_formula(&self, name: &str, text: &str) -> Result<Spec, String> {
+        let mut s = self.clone();
+        let d = s
+            .definitions
+            .iter_mut()
+            .chain(s.outputs.iter_mut())
+            .find(|d| d.name == name)
+            .ok_or_else(|| format!("no definition or output `{name}`"))?;
+        let ast = crate::parse::parse_formula(text)?;
+        d.value = FormulaValue::Expr(Formula { text: text.to_string(), loc: d.loc, ast });
+        Ok(s)
+    }
+
     /// A copy with one parameter changed (for design studies and tests).
     pub fn with_parameter(&self, name: &str, value: f64) -> Option<Spec> {
         let mut s = self.clone();

@@ -54,10 +54,7 @@ fn is_null(text: &str) -> bool {
 
 fn loc(m: Marker) -> Loc {
     // yaml-rust2's lines are 1-based and its columns 0-based.
-    Loc {
-        line: m.line() as u32,
-        col: m.col() as u32 + 1,
-    }
+    Loc { line: m.line() as u32, col: m.col() as u32 + 1 }
 }
 
 enum Frame {
@@ -102,23 +99,18 @@ impl MarkedEventReceiver for Builder {
         match ev {
             Event::Scalar(text, style, _, _) => {
                 let quoted = !matches!(style, TScalarStyle::Plain);
-                self.push_node(Node {
-                    loc: at,
-                    kind: Kind::Scalar { text, quoted },
-                });
+                self.push_node(Node { loc: at, kind: Kind::Scalar { text, quoted } });
             }
             Event::SequenceStart(..) => self.stack.push(Frame::Seq(at, Vec::new())),
             Event::MappingStart(..) => self.stack.push(Frame::Map(at, Vec::new(), None)),
             Event::SequenceEnd | Event::MappingEnd => {
                 let node = match self.stack.pop() {
-                    Some(Frame::Seq(l, items)) => Node {
-                        loc: l,
-                        kind: Kind::Seq(items),
-                    },
-                    Some(Frame::Map(l, entries, _)) => Node {
-                        loc: l,
-                        kind: Kind::Map(entries),
-                    },
+                    Some(Frame::Seq(l, items)) => Node { loc: l, kind: Kind::Seq(items) },
+                    // yaml-rust2 marks a block mapping at its first `:`; it starts at its first key.
+                    Some(Frame::Map(l, entries, _)) => {
+                        let loc = entries.first().map_or(l, |(k, _)| k.loc.min(l));
+                        Node { loc, kind: Kind::Map(entries) }
+                    }
                     None => return,
                 };
                 self.push_node(node);
@@ -127,17 +119,10 @@ impl MarkedEventReceiver for Builder {
                 if self.error.is_none() {
                     self.error = Some(Diagnostic::new(
                         at,
-                        "YAML aliases (*name) are not supported in specs; write the value out"
-                            .into(),
+                        "YAML aliases (*name) are not supported in specs; write the value out".into(),
                     ));
                 }
-                self.push_node(Node {
-                    loc: at,
-                    kind: Kind::Scalar {
-                        text: String::new(),
-                        quoted: false,
-                    },
-                });
+                self.push_node(Node { loc: at, kind: Kind::Scalar { text: String::new(), quoted: false } });
             }
             Event::Nothing
             | Event::StreamStart
@@ -154,17 +139,12 @@ pub fn parse(source: &str) -> Result<Node, Diagnostic> {
     let mut parser = Parser::new_from_str(source);
     if let Err(e) = parser.load(&mut builder, true) {
         let m = e.marker();
-        return Err(Diagnostic::new(
-            loc(*m),
-            format!("malformed YAML: {}", e.info()),
-        ));
+        return Err(Diagnostic::new(loc(*m), format!("malformed YAML: {}", e.info())));
     }
     if let Some(e) = builder.error {
         return Err(e);
     }
-    builder
-        .root
-        .ok_or_else(|| Diagnostic::new(Loc { line: 1, col: 1 }, "the spec file is empty".into()))
+    builder.root.ok_or_else(|| Diagnostic::new(Loc { line: 1, col: 1 }, "the spec file is empty".into()))
 }
 
 #[cfg(test)]
@@ -174,21 +154,11 @@ mod tests {
     #[test]
     fn positions_are_one_based() {
         let root = parse("a: 1\nb:\n  - x\n  - \"y\"\n").unwrap();
-        let Kind::Map(entries) = &root.kind else {
-            panic!("not a map")
-        };
+        let Kind::Map(entries) = &root.kind else { panic!("not a map") };
         assert_eq!(entries[1].0.loc, Loc { line: 2, col: 1 });
-        let Kind::Seq(items) = &entries[1].1.kind else {
-            panic!("not a seq")
-        };
+        let Kind::Seq(items) = &entries[1].1.kind else { panic!("not a seq") };
         assert_eq!(items[1].loc, Loc { line: 4, col: 5 });
-        assert_eq!(
-            items[1].kind,
-            Kind::Scalar {
-                text: "y".into(),
-                quoted: true
-            }
-        );
+        assert_eq!(items[1].kind, Kind::Scalar { text: "y".into(), quoted: true });
     }
 
     #[test]

@@ -42,10 +42,7 @@ impl Parse for Args {
                         "baked" => leg_codegen::Params::Baked,
                         "runtime" => leg_codegen::Params::Runtime,
                         _ => {
-                            return Err(syn::Error::new(
-                                v.span(),
-                                "`params` is `baked` or `runtime`",
-                            ));
+                            return Err(syn::Error::new(v.span(), "`params` is `baked` or `runtime`"));
                         }
                     };
                 }
@@ -64,15 +61,9 @@ impl Parse for Args {
                 input.parse::<Token![,]>()?;
             }
         }
-        let spec = spec.ok_or_else(|| {
-            syn::Error::new(Span::call_site(), "missing `spec = \"path/to/spec.yaml\"`")
-        })?;
-        Ok(Args {
-            spec,
-            params,
-            module,
-            scalar,
-        })
+        let spec =
+            spec.ok_or_else(|| syn::Error::new(Span::call_site(), "missing `spec = \"path/to/spec.yaml\"`"))?;
+        Ok(Args { spec, params, module, scalar })
     }
 }
 
@@ -80,14 +71,11 @@ impl Parse for Args {
 #[proc_macro]
 pub fn leg_kernel(input: TokenStream) -> TokenStream {
     let args = syn::parse_macro_input!(input as Args);
-    let root = std::env::var_os("CARGO_MANIFEST_DIR")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_default();
-    let path = root.join(args.spec.value());
-    let mut opts = leg_codegen::Options {
-        params: args.params,
-        ..Default::default()
-    };
+    let root = std::env::var_os("CARGO_MANIFEST_DIR").map(std::path::PathBuf::from).unwrap_or_default();
+    // Canonical, so that messages and the rebuild tracking name the real file.
+    let joined = root.join(args.spec.value());
+    let path = std::fs::canonicalize(&joined).unwrap_or(joined);
+    let mut opts = leg_codegen::Options { params: args.params, ..Default::default() };
     if let Some(s) = args.scalar {
         opts.emit.scalar_trait = s;
     }
@@ -107,13 +95,7 @@ fn errors(e: &leg_codegen::Error, spec: &LitStr) -> proc_macro2::TokenStream {
     diagnostics
         .iter()
         .map(|d| {
-            let mut msg = format!(
-                "{}:{}:{}: {}",
-                path.display(),
-                d.loc.line,
-                d.loc.col,
-                d.message
-            );
+            let mut msg = format!("{}:{}:{}: {}", path.display(), d.loc.line, d.loc.col, d.message);
             if let Some(f) = &d.formula {
                 msg.push_str(&format!("\n    in formula `{f}`"));
             }

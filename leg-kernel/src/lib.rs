@@ -36,8 +36,4 @@ mod scalar;
 pub use scalar::Scalar;
 
 leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml");
-leg_derive::leg_kernel!(
-    spec = "../specs/wright1999.yaml",
-    params = runtime,
-    module = wright1999_runtime
-);
+leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml", params = runtime, module = wright1999_runtime);

@@ -5,12 +5,7 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 /// The arithmetic a generated kernel body needs. Implemented for `f32` and `f64` with `libm`
 /// (no `std`); a SIMD lane type can implement it to run the same body on several states.
 pub trait Scalar:
-    Copy
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
 {
     /// The scalar nearest to a constant of the generated code.
     fn from_f64(v: f64) -> Self;
@@ -82,6 +77,4 @@ macro_rules! impl_scalar {
 }
 
 impl_scalar!(f64, sin, cos, sincos, tan, asin, acos, atan2, sqrt, fabs);
-impl_scalar!(
-    f32, sinf, cosf, sincosf, tanf, asinf, acosf, atan2f, sqrtf, fabsf
-);
+impl_scalar!(f32, sinf, cosf, sincosf, tanf, asinf, acosf, atan2f, sqrtf, fabsf);

@@ -10,9 +10,7 @@ use std::path::PathBuf;
 
 /// The path of a file under `specs/`.
 pub fn spec_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../specs")
-        .join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../specs").join(name)
 }
 
 /// The project's reference leg, `specs/wright1999.yaml`.
@@ -23,9 +21,7 @@ pub fn wright() -> Spec {
 /// `n` seeded random samples over the kernel issue's ranges.
 pub fn samples(chain: &Chain, n: usize, seed: u64) -> Vec<Sample> {
     let mut rng = Rng::new(seed);
-    (0..n)
-        .map(|_| check::random_sample(chain, &mut rng))
-        .collect()
+    (0..n).map(|_| check::random_sample(chain, &mut rng)).collect()
 }
 
 /// Records the largest residual of a test and where it occurred.
@@ -41,22 +37,12 @@ pub struct Worst {
 impl Worst {
     /// A recorder for a check with tolerance `tol`.
     pub fn new(name: impl Into<String>, tol: f64) -> Self {
-        Worst {
-            name: name.into(),
-            tol,
-            max: 0.0,
-            at: 0,
-            count: 0,
-        }
+        Worst { name: name.into(), tol, max: 0.0, at: 0, count: 0 }
     }
 
     /// Records one residual (NaN counts as infinitely bad).
     pub fn see(&mut self, residual: f64, at: usize) {
-        let r = if residual.is_nan() {
-            f64::INFINITY
-        } else {
-            residual
-        };
+        let r = if residual.is_nan() { f64::INFINITY } else { residual };
         self.count += 1;
         if r > self.max {
             self.max = r;
@@ -84,11 +70,7 @@ impl Worst {
     /// Prints the result and fails if the largest residual exceeds the tolerance.
     pub fn assert(&self) {
         let ok = self.report();
-        assert!(
-            ok,
-            "{}: residual {:.3e} exceeds {:.0e} at state {}",
-            self.name, self.max, self.tol, self.at
-        );
+        assert!(ok, "{}: residual {:.3e} exceeds {:.0e} at state {}", self.name, self.max, self.tol, self.at);
     }
 }
 
@@ -174,11 +156,7 @@ pub fn edge_samples(chain: &Chain) -> Vec<Sample> {
                 s.omega0 = Vector3::zeros();
                 s.alpha0 = Vector3::zeros();
             }
-            let (ed, edd) = if rates {
-                (base.euler_d, base.euler_dd)
-            } else {
-                ([0.0; 3], [0.0; 3])
-            };
+            let (ed, edd) = if rates { (base.euler_d, base.euler_dd) } else { ([0.0; 3], [0.0; 3]) };
             out.push(check::complete(chain, s, ed, edd));
         }
     }

@@ -93,8 +93,8 @@ fn against_reference(
         let got = call(x);
         let mut row = Vec::new();
         for (j, (name, vals)) in got.into_iter().enumerate() {
-            let want = reference_value(spec, chain, name, x)
-                .unwrap_or_else(|| panic!("no reference for {name}"));
+            let want =
+                reference_value(spec, chain, name, x).unwrap_or_else(|| panic!("no reference for {name}"));
             scales[j] = want.iter().fold(scales[j], |m, v| m.max(v.abs()));
             row.push((name, vals, want));
         }
@@ -111,10 +111,7 @@ fn against_reference(
             let mut tau_scale = 1.0f64;
             let mut res = Vec::new();
             for (x, row) in xs.iter().zip(&rows) {
-                let s = leg_codegen::reference::State {
-                    qdd: row[j].1.clone(),
-                    ..x.state.clone()
-                };
+                let s = leg_codegen::reference::State { qdd: row[j].1.clone(), ..x.state.clone() };
                 let need = chain.rnea(&s).tau;
                 tau_scale = x.tau.iter().fold(tau_scale, |m, t| m.max(t.abs()));
                 res.push((need, x.tau.clone()));
@@ -131,10 +128,7 @@ fn against_reference(
             failed.push(name);
         }
     }
-    assert!(
-        failed.is_empty(),
-        "{label}: outputs disagreeing with the reference: {failed:?}"
-    );
+    assert!(failed.is_empty(), "{label}: outputs disagreeing with the reference: {failed:?}");
 }
 
 #[test]
@@ -143,9 +137,7 @@ fn f64_kernels_match_the_reference() {
     let chain = Chain::from_spec(&spec);
     let mut xs = samples(&chain, STATES, 11);
     xs.extend(edge_samples(&chain));
-    against_reference(&spec, &chain, &xs, 1e-10, "f64 baked", |x| {
-        call_all!(wright1999, f64, x)
-    });
+    against_reference(&spec, &chain, &xs, 1e-10, "f64 baked", |x| call_all!(wright1999, f64, x));
     let p = wright1999_runtime::Params::<f64>::nominal();
     against_reference(&spec, &chain, &xs, 1e-10, "f64 runtime", |x| {
         call_all!(wright1999_runtime, f64, x, &p)
@@ -156,22 +148,11 @@ fn f64_kernels_match_the_reference() {
 fn f32_kernels_match_the_reference() {
     let spec = wright();
     let chain = Chain::from_spec(&spec);
-    let mut xs: Vec<Sample> = samples(&chain, STATES, 12)
-        .iter()
-        .map(|x| rounded_to_f32(&chain, x))
-        .collect();
-    xs.extend(
-        edge_samples(&chain)
-            .iter()
-            .map(|x| rounded_to_f32(&chain, x)),
-    );
-    against_reference(&spec, &chain, &xs, 1e-4, "f32 baked", |x| {
-        call_all!(wright1999, f32, x)
-    });
+    let mut xs: Vec<Sample> = samples(&chain, STATES, 12).iter().map(|x| rounded_to_f32(&chain, x)).collect();
+    xs.extend(edge_samples(&chain).iter().map(|x| rounded_to_f32(&chain, x)));
+    against_reference(&spec, &chain, &xs, 1e-4, "f32 baked", |x| call_all!(wright1999, f32, x));
     let p = wright1999_runtime::Params::<f32>::nominal();
-    against_reference(&spec, &chain, &xs, 1e-4, "f32 runtime", |x| {
-        call_all!(wright1999_runtime, f32, x, &p)
-    });
+    against_reference(&spec, &chain, &xs, 1e-4, "f32 runtime", |x| call_all!(wright1999_runtime, f32, x, &p));
 }
 
 #[test]
@@ -179,23 +160,12 @@ fn compiled_code_matches_the_interpreter() {
     let spec = wright();
     let chain = Chain::from_spec(&spec);
     let model = leg_codegen::compile(&spec, Params::Baked).expect("the spec compiles");
-    let roots: Vec<_> = model
-        .outputs
-        .iter()
-        .flat_map(|o| o.value.nodes.iter().copied())
-        .collect();
+    let roots: Vec<_> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let mut w = Worst::new("compiled f64 vs interpreter (relative)", 1e-14);
     for (k, x) in samples(&chain, 1000, 13).iter().enumerate() {
         let interp = model.graph.eval(&roots, &|key| x.input(key).unwrap_or(0.0));
-        let compiled: Vec<f64> = call_all!(wright1999, f64, x)
-            .into_iter()
-            .flat_map(|(_, v)| v)
-            .collect();
-        assert_eq!(
-            interp.len(),
-            compiled.len(),
-            "the kernel exposes every output, in spec order"
-        );
+        let compiled: Vec<f64> = call_all!(wright1999, f64, x).into_iter().flat_map(|(_, v)| v).collect();
+        assert_eq!(interp.len(), compiled.len(), "the kernel exposes every output, in spec order");
         let sc = interp.iter().fold(1.0f64, |m, v| m.max(v.abs()));
         for (a, b) in interp.iter().zip(&compiled) {
             w.see((a - b).abs() / a.abs().max(sc * 1e-3), k);
@@ -228,11 +198,8 @@ fn forward_dynamics_inverts_inverse_dynamics() {
         f64s.see_all(&back, &qdd, 100.0, k);
         let f = |v: &[f64]| v.iter().map(|&a| a as f32).collect::<Vec<f32>>();
         let (q, qd, qdd) = (f(&q), f(&qd), f(&qdd));
-        let (q, qd, qdd4) = (
-            [q[0], q[1], q[2], q[3]],
-            [qd[0], qd[1], qd[2], qd[3]],
-            [qdd[0], qdd[1], qdd[2], qdd[3]],
-        );
+        let (q, qd, qdd4) =
+            ([q[0], q[1], q[2], q[3]], [qd[0], qd[1], qd[2], qd[3]], [qdd[0], qdd[1], qdd[2], qdd[3]]);
         let g3 = |v: [f64; 3]| v.map(|a| a as f32);
         let (eu, w0, al, r0, fg) = (g3(eu), g3(w0), g3(al), g3(r0), g3(fg));
         let tau = wright1999::inverse_dynamics(&q, &qd, &qdd4, &eu, &w0, &al, &r0, &fg);
@@ -259,22 +226,14 @@ fn changing_a_parameter_changes_the_kernel() {
         let q = a4(&s.q);
         let h_long = flat(long_shank::mass_matrix(&q));
         let h = flat(wright1999::mass_matrix(&q));
-        let want_long =
-            reference_value(&long, &long_chain, "mass_matrix", x).expect("standard output");
+        let want_long = reference_value(&long, &long_chain, "mass_matrix", x).expect("standard output");
         let want = reference_value(&spec, &chain, "mass_matrix", x).expect("standard output");
         let sc = leg_tests::scale(&want_long, 1e-3);
         w.see_all(&h_long, &want_long, sc, k);
         w.see_all(&h, &want, sc, k);
-        differs = differs.max(
-            h_long
-                .iter()
-                .zip(&h)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max),
-        );
+        differs = differs.max(h_long.iter().zip(&h).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max));
         let foot = long_shank::foot_position(&q);
-        let want =
-            reference_value(&long, &long_chain, "foot_position", x).expect("standard output");
+        let want = reference_value(&long, &long_chain, "foot_position", x).expect("standard output");
         w.see_all(&vec_of(foot), &want, 1.0, k);
     }
     w.assert();

@@ -56,11 +56,7 @@ fn locked_leg_on_accelerating_body_feels_effective_gravity() {
         s.euler = x.state.euler;
         s.r0dd = x.state.r0dd;
         let got = chain.rnea(&s).tau;
-        let want = static_torques(
-            &chain,
-            &s.q,
-            chain.gravity * reference::down(s.euler) - s.r0dd,
-        );
+        let want = static_torques(&chain, &s.q, chain.gravity * reference::down(s.euler) - s.r0dd);
         w.see_all(&got, &want, scale(&want, 1.0), k);
     }
     w.assert();
@@ -81,11 +77,7 @@ fn pendulum_link(len: f64, com: f64, mass: f64, iyy: f64) -> ChainLink {
 fn single_pendulum_matches_its_closed_form() {
     // A link hanging along E3 about a horizontal axis: τ = (I + m l²) q̈ + m g l sin q.
     let (l, m, i, g) = (0.4, 1.3, 0.02, 9.81);
-    let chain = Chain {
-        links: vec![pendulum_link(0.5, l, m, i)],
-        shoulder: Vector3::zeros(),
-        gravity: g,
-    };
+    let chain = Chain { links: vec![pendulum_link(0.5, l, m, i)], shoulder: Vector3::zeros(), gravity: g };
     let mut rng = leg_codegen::check::Rng::new(3);
     let mut w = Worst::new("pendulum vs (I + m l²) q̈ + m g l sin q", 1e-14);
     for k in 0..STATES {
@@ -107,10 +99,7 @@ fn planar_two_link_arm_matches_its_closed_form() {
     // M22 = I2 + m2 lc2², h = m2 l1 lc2 s2, gravity from the heights of the two centres.
     let (l1, lc1, lc2, m1, m2, i1, i2, g) = (0.5, 0.2, 0.3, 2.0, 1.0, 0.05, 0.03, 9.81);
     let chain = Chain {
-        links: vec![
-            pendulum_link(l1, lc1, m1, i1),
-            pendulum_link(0.6, lc2, m2, i2),
-        ],
+        links: vec![pendulum_link(l1, lc1, m1, i1), pendulum_link(0.6, lc2, m2, i2)],
         shoulder: Vector3::zeros(),
         gravity: g,
     };
@@ -148,27 +137,19 @@ fn power_balance_on_a_fixed_body() {
     for (k, x) in samples(&chain, STATES, 5).iter().enumerate() {
         let s = &x.state;
         let energy = |t: f64| {
-            let q: Vec<f64> = (0..4)
-                .map(|i| s.q[i] + s.qd[i] * t + 0.5 * s.qdd[i] * t * t)
-                .collect();
+            let q: Vec<f64> = (0..4).map(|i| s.q[i] + s.qd[i] * t + 0.5 * s.qdd[i] * t * t).collect();
             let qd: Vec<f64> = (0..4).map(|i| s.qd[i] + s.qdd[i] * t).collect();
             kinetic_energy(&chain, &q, &qd)
         };
         let dt = 1e-4;
-        let dtdt = (8.0 * (energy(dt) - energy(-dt)) - (energy(2.0 * dt) - energy(-2.0 * dt)))
-            / (12.0 * dt);
+        let dtdt = (8.0 * (energy(dt) - energy(-dt)) - (energy(2.0 * dt) - energy(-2.0 * dt))) / (12.0 * dt);
         let mut fixed = State::zero(4);
         fixed.q = s.q.clone();
         fixed.qd = s.qd.clone();
         fixed.qdd = s.qdd.clone();
         let tau = chain.rnea_with_gravity(&fixed, Vector3::zeros()).tau;
         let power: f64 = tau.iter().zip(&s.qd).map(|(t, v)| t * v).sum();
-        let power_scale: f64 = tau
-            .iter()
-            .zip(&s.qd)
-            .map(|(t, v)| (t * v).abs())
-            .sum::<f64>()
-            .max(1.0);
+        let power_scale: f64 = tau.iter().zip(&s.qd).map(|(t, v)| (t * v).abs()).sum::<f64>().max(1.0);
         w.see((power - dtdt).abs() / power_scale, k);
     }
     w.assert();
@@ -196,21 +177,13 @@ fn mass_matrix_is_the_hessian_of_kinetic_energy_and_spd() {
             }
             kinetic_energy(&chain, q, &v)
         };
-        let want = DMatrix::from_fn(4, 4, |a, b| {
-            if a == b {
-                2.0 * t(a, a)
-            } else {
-                t(a, b) - t(a, a) - t(b, b)
-            }
-        });
+        let want =
+            DMatrix::from_fn(4, 4, |a, b| if a == b { 2.0 * t(a, a) } else { t(a, b) - t(a, a) - t(b, b) });
         let sc = h.amax();
         hess.see_all(h.as_slice(), want.as_slice(), sc, k);
         sym.see_all(h.as_slice(), h.transpose().as_slice(), sc, k);
         block.see_all(&[h[(0, 1)], h[(0, 2)], h[(0, 3)]], &[0.0; 3], sc, k);
-        assert!(
-            h.clone().cholesky().is_some(),
-            "H is not positive definite at state {k}"
-        );
+        assert!(h.clone().cholesky().is_some(), "H is not positive definite at state {k}");
         min_eig = min_eig.min(h.symmetric_eigenvalues().min());
     }
     hess.assert();
@@ -231,12 +204,7 @@ fn ground_force_torques_are_minus_jacobian_transpose_and_jacobian_matches_differ
         let s = &x.state;
         let j = chain.jacobian(&s.q);
         let want: Vec<f64> = (-(j.transpose() * s.fg)).iter().copied().collect();
-        jt.see_all(
-            &chain.ground_torques(&s.q, s.fg),
-            &want,
-            scale(&want, 1.0),
-            k,
-        );
+        jt.see_all(&chain.ground_torques(&s.q, s.fg), &want, scale(&want, 1.0), k);
         let h = 1e-6;
         for i in 0..4 {
             let mut a = s.q.clone();
@@ -269,8 +237,7 @@ fn spinning_body_gives_the_centrifugal_torques_of_circular_motion() {
                 let m: Vector3<f64> = (i..4)
                     .map(|j| {
                         let c = kin.coms[j];
-                        let inertia =
-                            kin.frames[j] * chain.links[j].inertia * kin.frames[j].transpose();
+                        let inertia = kin.frames[j] * chain.links[j].inertia * kin.frames[j].transpose();
                         (c - kin.joints[i]).cross(&(chain.links[j].mass * w0.cross(&w0.cross(&c))))
                             + w0.cross(&(inertia * w0))
                     })

@@ -50,44 +50,24 @@ enum Command {
 
 fn run(cli: Cli) -> Result<bool, Error> {
     match cli.command {
-        Command::Generate {
-            spec,
-            output,
-            runtime,
-        } => {
+        Command::Generate { spec, output, runtime } => {
             let spec = leg_codegen::load_spec(&spec)?;
             let opts = Options {
-                params: if runtime {
-                    Params::Runtime
-                } else {
-                    Params::Baked
-                },
+                params: if runtime { Params::Runtime } else { Params::Baked },
                 ..Options::default()
             };
             let text = leg_codegen::generate_file(&spec, &opts)?;
             match output {
-                Some(path) => {
-                    std::fs::write(&path, text).map_err(|source| Error::Io { path, source })?
-                }
+                Some(path) => std::fs::write(&path, text).map_err(|source| Error::Io { path, source })?,
                 None => print!("{text}"),
             }
             Ok(true)
         }
-        Command::Check {
-            spec,
-            samples,
-            seed,
-        } => {
+        Command::Check { spec, samples, seed } => {
             let t0 = Instant::now();
             let spec = leg_codegen::load_spec(&spec)?;
             for params in [Params::Baked, Params::Runtime] {
-                leg_codegen::generate(
-                    &spec,
-                    &Options {
-                        params,
-                        ..Options::default()
-                    },
-                )?;
+                leg_codegen::generate(&spec, &Options { params, ..Options::default() })?;
             }
             let gen_time = t0.elapsed();
             let t1 = Instant::now();
@@ -104,9 +84,7 @@ fn run(cli: Cli) -> Result<bool, Error> {
             );
             let mut failed = Vec::new();
             for r in &results {
-                let err = r
-                    .error
-                    .map_or("no reference".to_string(), |e| format!("{e:.2e}"));
+                let err = r.error.map_or("no reference".to_string(), |e| format!("{e:.2e}"));
                 let status = match (r.error, r.passed()) {
                     (None, _) => "-",
                     (Some(_), true) => "ok",
@@ -131,17 +109,12 @@ fn run(cli: Cli) -> Result<bool, Error> {
                 }
             }
             println!("checked in {:.1} ms", t1.elapsed().as_secs_f64() * 1e3);
-            if failed.is_empty() {
-                Ok(true)
-            } else {
-                Err(Error::Mismatch { outputs: failed })
-            }
+            if failed.is_empty() { Ok(true) } else { Err(Error::Mismatch { outputs: failed }) }
         }
         Command::Eval { spec } => {
             let spec = leg_codegen::load_spec(&spec)?;
             let stdin = std::io::stdin();
-            let bad =
-                leg_codegen::eval::eval_stream(&spec, stdin.lock(), std::io::stdout().lock())?;
+            let bad = leg_codegen::eval::eval_stream(&spec, stdin.lock(), std::io::stdout().lock())?;
             if bad > 0 {
                 eprintln!("{bad} malformed line(s)");
             }
