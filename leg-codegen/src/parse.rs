@@ -52,7 +52,16 @@ fn distance(a: &str, b: &str) -> usize {
 /// The nearest candidate to `name`, if it is near enough to be a likely typo.
 pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(2);
-    candidates.into_iter().map(|c| (distance(name, c), c)).filter(|(d, _)| *d <= limit).min().map(|(_, c)| c)
+    candidates
+        .into_iter()
+        .map(|c| {
+            // Ties go to the longer common prefix: typos rarely hit the first letters.
+            let prefix = name.chars().zip(c.chars()).take_while(|(a, b)| a == b).count();
+            (distance(name, c), std::cmp::Reverse(prefix), c)
+        })
+        .filter(|(d, _, _)| *d <= limit)
+        .min()
+        .map(|(_, _, c)| c)
 }
 
 /// " (did you mean `x`?)" or nothing.

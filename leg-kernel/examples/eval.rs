@@ -1,0 +1,162 @@
+//! JSON-lines evaluation with the compiled kernel (f64, baked parameters).
+//!
+//! `cargo run -p leg-kernel --example eval < states.jsonl`: one state per line in, one object
+//! of outputs per line out, the same fields as `leg-codegen eval SPEC` (README, "JSON-lines
+//! evaluation"). The request parser is the generator's, so both tools read lines alike.
+
+use leg_codegen::eval::{Request, add_aliases, parse_request};
+use leg_codegen::reference::Chain;
+use leg_kernel::wright1999 as k;
+use serde_json::{Map, Value, json};
+use std::io::{BufRead, Write};
+
+fn rows<const R: usize, const C: usize>(m: [[f64; C]; R]) -> Value {
+    json!(m.iter().map(|r| r.to_vec()).collect::<Vec<_>>())
+}
+
+fn evaluate(r: &Request, chain: &Chain) -> Map<String, Value> {
+    let a4 = |v: &[f64]| [v[0], v[1], v[2], v[3]];
+    let (q, qd, qdd, tau) = (a4(&r.q), a4(&r.qd), a4(&r.qdd), a4(&r.tau));
+    let (eu, w0, al, r0, fg) = (&r.euler, &r.omega0, &r.alpha0, &r.r0dd, &r.fg);
+    let fgf: [f64; 3] = r.sample(chain).fg_foot.into();
+    let mut o = Map::new();
+    let mut put = |name: &str, v: Value| {
+        o.insert(name.to_string(), v);
+    };
+    put("mass_matrix", rows(k::mass_matrix(&q)));
+    put("velocity_products", json!(k::velocity_products(&qd)));
+    put("velocity_matrix", rows(k::velocity_matrix(&q)));
+    put("velocity_terms", json!(k::velocity_terms(&q, &qd)));
+    put("gravity_direction", json!(k::gravity_direction(&q, eu)));
+    put("gravity_matrix", rows(k::gravity_matrix(&q)));
+    put("gravity_terms", json!(k::gravity_terms(&q, eu)));
+    put("ground_force_map", rows(k::ground_force_map(&q)));
+    put("ground_torques", json!(k::ground_torques(&q, &fgf)));
+    put("ground_torques_body", json!(k::ground_torques_body(&q, fg)));
+    put("body_motion_terms", json!(k::body_motion_terms(&q, &qd, w0, al, r0)));
+    put("inverse_dynamics", json!(k::inverse_dynamics(&q, &qd, &qdd, eu, w0, al, r0, fg)));
+    put("forward_dynamics", json!(k::forward_dynamics(&q, &qd, &tau, eu, w0, al, r0, fg)));
+    put("shoulder_force", json!(k::shoulder_force(&q, &qd, &qdd, eu, w0, al, r0, fg)));
+    put("shoulder_torque", json!(k::shoulder_torque(&q, &qd, &qdd, eu, w0, al, r0, fg)));
+    put("spring_torque", json!(k::spring_torque(&q, &qd)));
+    put("foot_position", json!(k::foot_position(&q)));
+    put("foot_frame", rows(k::foot_frame(&q)));
+    put("foot_jacobian", rows(k::foot_jacobian(&q)));
+    put("body_rotation", rows(k::body_rotation(eu)));
+    put("omega0_from_euler_rates", json!(k::omega0_from_euler_rates(eu, &r.euler_d)));
+    put("alpha0_from_euler", json!(k::alpha0_from_euler(eu, &r.euler_d, &r.euler_dd)));
+    put("euler_rates_from_omega0", json!(k::euler_rates_from_omega0(eu, w0)));
+    add_aliases(&mut o);
+    o
+}
+
+fn main() -> std::io::Result<()> {
+    let spec_path = concat!(env!("CARGO_MANIFEST_DIR"), "/../specs/wright1999.yaml");
+    // The spec supplies only the foot frame that turns `fg` into F_G when `fg_foot` is absent.
+    let spec = leg_codegen::load_spec(spec_path.as_ref()).map_err(std::io::Error::other)?;
+    let chain = Chain::from_spec(&spec);
+    let (stdin, stdout) = (std::io::stdin(), std::io::stdout());
+    let mut out = stdout.lock();
+    let mut bad = 0;
+    for (n, line) in stdin.lock().lines().enumerate() {
+        let line = line?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let reply = match parse_request(&line, k::DOF) {
+            Ok(r) => Value::Object(evaluate(&r, &chain)),
+            Err(e) => {
+                bad += 1;
+                json!({ "line": n + 1, "error": e })
+            }
+        };
+        writeln!(out, "{reply}")?;
+    }
+    if bad > 0 {
+        eprintln!("{bad} malformed line(s)");
+        std::process::exit(1);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use leg_codegen::check::{Rng, random_sample};
+
+    fn line(x: &leg_codegen::check::Sample) -> String {
+        let s = &x.state;
+        json!({
+            "q": s.q, "qd": s.qd, "qdd": s.qdd, "tau": x.tau, "euler": s.euler,
+            "euler_d": x.euler_d, "euler_dd": x.euler_dd,
+            "omega0": s.omega0.as_slice(), "alpha0": s.alpha0.as_slice(), "r0dd": s.r0dd.as_slice(),
+            "fg": s.fg.as_slice(),
+        })
+        .to_string()
+    }
+
+    fn numbers(v: &Value, out: &mut Vec<f64>) {
+        match v {
+            Value::Array(items) => items.iter().for_each(|i| numbers(i, out)),
+            Value::Number(n) => out.push(n.as_f64().unwrap_or(f64::NAN)),
+            _ => {}
+        }
+    }
+
+    #[test]
+    fn compiled_kernel_and_interpreter_give_the_same_answers() {
+        let spec =
+            leg_codegen::load_spec(concat!(env!("CARGO_MANIFEST_DIR"), "/../specs/wright1999.yaml").as_ref())
+                .expect("spec loads");
+        let chain = Chain::from_spec(&spec);
+        let mut rng = Rng::new(99);
+        let mut input: Vec<String> = (0..200).map(|_| line(&random_sample(&chain, &mut rng))).collect();
+        input.push(r#"{"q": [1, 2, 3]}"#.into());
+        let mut interp = Vec::new();
+        let bad = leg_codegen::eval::eval_stream(&spec, input.join("\n").as_bytes(), &mut interp)
+            .expect("evaluates");
+        assert_eq!(bad, 1);
+        let interp: Vec<Value> = String::from_utf8(interp)
+            .expect("utf-8")
+            .lines()
+            .map(|l| serde_json::from_str(l).expect("json"))
+            .collect();
+        assert_eq!(interp.len(), input.len());
+        let mut worst = 0.0f64;
+        for (l, want) in input.iter().zip(&interp) {
+            let got = match parse_request(l, k::DOF) {
+                Ok(r) => Value::Object(evaluate(&r, &chain)),
+                Err(e) => json!({ "error": e }),
+            };
+            let (Some(g), Some(w)) = (got.as_object(), want.as_object()) else { panic!("objects") };
+            if w.contains_key("error") {
+                assert_eq!(g.get("error"), w.get("error"));
+                continue;
+            }
+            let mut keys: Vec<&String> = w.keys().collect();
+            keys.sort();
+            assert_eq!(
+                keys,
+                {
+                    let mut k: Vec<&String> = g.keys().collect();
+                    k.sort();
+                    k
+                },
+                "same fields"
+            );
+            for key in keys {
+                let (mut a, mut b) = (Vec::new(), Vec::new());
+                numbers(&g[key], &mut a);
+                numbers(&w[key], &mut b);
+                assert_eq!(a.len(), b.len(), "{key}");
+                let scale = b.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                for (x, y) in a.iter().zip(&b) {
+                    worst = worst.max((x - y).abs() / scale);
+                }
+            }
+        }
+        eprintln!("compiled vs interpreter over JSON lines: largest relative difference {worst:.3e}");
+        // The same operations in the same order; sin_cos against sin and cos may differ by an ulp.
+        assert!(worst <= 1e-14);
+    }
+}
