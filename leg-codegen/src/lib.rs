@@ -10,14 +10,12 @@
 //! - the `leg-codegen` binary (`generate`, `check`, `eval`) is a thin layer over this library.
 //!
 //! ```no_run
-//! // build.rs of a firmware crate
-//! fn main() {
-//!     leg_codegen::Builder::new("specs/wright1999.yaml")
-//!         .params(leg_codegen::Params::Baked)
-//!         .generate()
-//!         .expect("leg spec");
-//! }
-//! // and in src/lib.rs:
+//! // In the build.rs of a firmware crate (`examples/build-rs` is a complete one):
+//! leg_codegen::Builder::new("specs/wright1999.yaml")
+//!     .params(leg_codegen::Params::Baked)
+//!     .generate()
+//!     .expect("leg spec");
+//! // and in its src/lib.rs:
 //! // pub mod leg { include!(concat!(env!("OUT_DIR"), "/wright1999.rs")); }
 //! ```
 #![forbid(unsafe_code)]

@@ -30,7 +30,7 @@ pub trait Scalar:
 }
 
 macro_rules! impl_scalar {
-    ($t:ty, $sin:ident, $cos:ident, $sincos:ident, $tan:ident, $asin:ident, $acos:ident, $atan2:ident, $sqrt:ident, $abs:ident) => {
+    ($t:ty, $sin:path, $cos:path, $sincos:path, $tan:path, $asin:path, $acos:path, $atan2:path, $sqrt:path, $abs:path) => {
         impl Scalar for $t {
             #[inline]
             fn from_f64(v: f64) -> Self {
@@ -38,43 +38,127 @@ macro_rules! impl_scalar {
             }
             #[inline]
             fn sin(self) -> Self {
-                libm::$sin(self)
+                $sin(self)
             }
             #[inline]
             fn cos(self) -> Self {
-                libm::$cos(self)
+                $cos(self)
             }
             #[inline]
             fn sin_cos(self) -> (Self, Self) {
-                libm::$sincos(self)
+                $sincos(self)
             }
             #[inline]
             fn tan(self) -> Self {
-                libm::$tan(self)
+                $tan(self)
             }
             #[inline]
             fn asin(self) -> Self {
-                libm::$asin(self)
+                $asin(self)
             }
             #[inline]
             fn acos(self) -> Self {
-                libm::$acos(self)
+                $acos(self)
             }
             #[inline]
             fn atan2(self, x: Self) -> Self {
-                libm::$atan2(self, x)
+                $atan2(self, x)
             }
             #[inline]
             fn sqrt(self) -> Self {
-                libm::$sqrt(self)
+                $sqrt(self)
             }
             #[inline]
             fn abs(self) -> Self {
-                libm::$abs(self)
+                $abs(self)
             }
         }
     };
 }
 
-impl_scalar!(f64, sin, cos, sincos, tan, asin, acos, atan2, sqrt, fabs);
-impl_scalar!(f32, sinf, cosf, sincosf, tanf, asinf, acosf, atan2f, sqrtf, fabsf);
+impl_scalar!(
+    f64,
+    libm::sin,
+    libm::cos,
+    libm::sincos,
+    libm::tan,
+    libm::asin,
+    libm::acos,
+    libm::atan2,
+    libm::sqrt,
+    libm::fabs
+);
+impl_scalar!(
+    f32,
+    sin32,
+    cos32,
+    sincos32,
+    libm::tanf,
+    libm::asinf,
+    libm::acosf,
+    libm::atan2f,
+    libm::sqrtf,
+    libm::fabsf
+);
+
+fn sin32(x: f32) -> f32 {
+    sincos32(x).0
+}
+
+fn cos32(x: f32) -> f32 {
+    sincos32(x).1
+}
+
+/// Sine and cosine in single precision only.
+///
+/// `libm`'s `sinf`/`cosf` evaluate in f64, which a Cortex-M4F (single-precision FPU) runs in
+/// software; this is Cephes' `sinf`/`cosf` algorithm, all in f32: reduction by π/4 with
+/// π/4 split in three parts (Cody–Waite), then minimax polynomials on [−π/4, π/4]. Accurate to
+/// a few ulps for |x| ≤ 8192 rad (tested against f64 in `tests`); beyond, the reduction loses
+/// bits gradually, as the f32 input itself has no more than ~1e-3 rad of resolution there.
+fn sincos32(x: f32) -> (f32, f32) {
+    const FOUR_OVER_PI: f32 = 1.273_239_5;
+    const DP1: f32 = 0.785_156_25;
+    const DP2: f32 = 2.418_756_5e-4;
+    const DP3: f32 = 3.774_895e-8;
+    let ax = libm::fabsf(x);
+    // The octant, made even so that the remainder lies in [−π/4, π/4].
+    let mut j = (ax * FOUR_OVER_PI) as u32;
+    j += j & 1;
+    let y = j as f32;
+    let r = ((ax - y * DP1) - y * DP2) - y * DP3;
+    let z = r * r;
+    let s = ((-1.951_529_6e-4 * z + 8.332_161e-3) * z - 1.666_665_5e-1) * z * r + r;
+    let c = ((2.443_315_7e-5 * z - 1.388_731_6e-3) * z + 4.166_664_6e-2) * z * z - 0.5 * z + 1.0;
+    let (sin, cos) = match (j >> 1) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    };
+    (if x < 0.0 { -sin } else { sin }, cos)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sincos32;
+
+    #[test]
+    fn single_precision_sin_cos_is_accurate() {
+        // Against f64 sin/cos at the f32 input, on a dense grid over |x| ≤ 8192 and near 0.
+        let mut worst = 0.0f64;
+        let mut x = -8192.0f64;
+        while x <= 8192.0 {
+            for v in [x, x * 1e-4] {
+                let xf = v as f32;
+                let (s, c) = sincos32(xf);
+                let xd = f64::from(xf);
+                worst =
+                    worst.max((f64::from(s) - libm::sin(xd)).abs()).max((f64::from(c) - libm::cos(xd)).abs());
+            }
+            x += 0.0137;
+        }
+        // 2.4e-7 is 4 ulps of 1.0 in f32.
+        assert!(worst < 2.4e-7, "largest error {worst:e}");
+    }
+}

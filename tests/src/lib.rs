@@ -86,10 +86,10 @@ pub fn link_velocities(k: &Kinematics, qd: &[f64]) -> Vec<(Vector3<f64>, Vector3
         .map(|j| {
             let mut v = Vector3::zeros();
             let mut w = Vector3::zeros();
-            for i in 0..=j {
-                let axis = k.axes[i] * qd[i];
-                w += axis;
-                v += axis.cross(&(k.coms[j] - k.joints[i]));
+            for ((axis, joint), rate) in k.axes.iter().zip(&k.joints).zip(qd).take(j + 1) {
+                let omega = axis * *rate;
+                w += omega;
+                v += omega.cross(&(k.coms[j] - joint));
             }
             (v, w)
         })

@@ -19,7 +19,9 @@ use leg_tests::{Worst, edge_samples, rounded_to_f32, samples, wright};
 
 const STATES: usize = 10_000;
 
-/// Generated only for this test by `tests/build.rs`: the paper's leg with L3 = 0.42 m.
+/// Generated only for this test by `tests/build.rs`: the paper's leg with L3 = 0.42 m. The
+/// test uses two of its functions.
+#[allow(dead_code)]
 mod long_shank {
     include!(concat!(env!("OUT_DIR"), "/wright1999_long_shank.rs"));
 }

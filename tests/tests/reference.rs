@@ -107,7 +107,7 @@ fn planar_two_link_arm_matches_its_closed_form() {
     let mut w = Worst::new("two-link arm vs textbook closed form", 1e-13);
     for k in 0..STATES {
         let mut s = State::zero(2);
-        s.q = vec![rng.sym(3.14), rng.sym(3.14)];
+        s.q = vec![rng.sym(std::f64::consts::PI), rng.sym(std::f64::consts::PI)];
         s.qd = vec![rng.sym(20.0), rng.sym(20.0)];
         s.qdd = vec![rng.sym(100.0), rng.sym(100.0)];
         let (q, qd, qdd) = (&s.q, &s.qd, &s.qdd);

@@ -1,0 +1,101 @@
+//! A `no_std`, `no_main` image that links every f32 kernel function of `leg-kernel`, as a
+//! Cortex-M4F firmware would. Each function is exported under a C name so that its code size
+//! can be read from the ELF symbol table (`.ci/elf_report.py`); `_start` calls them all.
+//! The panic handler is never reached: the report checks that no panic machinery is linked.
+#![no_std]
+#![no_main]
+
+use core::hint::black_box;
+use leg_kernel::wright1999 as k;
+
+type V3 = [f32; 3];
+type V4 = [f32; 4];
+
+/// The inputs of one control step.
+#[repr(C)]
+pub struct Inputs {
+    /// Joint angles.
+    pub q: V4,
+    /// Joint rates.
+    pub qd: V4,
+    /// Joint accelerations.
+    pub qdd: V4,
+    /// Joint torques.
+    pub tau: V4,
+    /// Euler angles.
+    pub euler: V3,
+    /// Euler-angle rates.
+    pub euler_d: V3,
+    /// Euler-angle accelerations.
+    pub euler_dd: V3,
+    /// Body angular velocity.
+    pub omega0: V3,
+    /// Body angular acceleration.
+    pub alpha0: V3,
+    /// Body centre-of-mass acceleration.
+    pub r0dd: V3,
+    /// Ground force, body components.
+    pub fg: V3,
+    /// Ground force, foot components.
+    pub fg_foot: V3,
+}
+
+macro_rules! export {
+    ($($name:ident($($arg:ident),*) -> $ty:ty;)*) => {
+        $(
+            // Kept out of line so that each function's size shows in the symbol table.
+            #[unsafe(no_mangle)]
+            #[inline(never)]
+            pub extern "C" fn $name(i: &Inputs, out: &mut $ty) {
+                *out = k::$name($(&i.$arg),*);
+            }
+        )*
+
+        #[unsafe(no_mangle)]
+        pub extern "C" fn _start() -> ! {
+            let i: Inputs = black_box(Inputs {
+                q: [0.1, 0.4, -0.8, 0.3], qd: [0.0; 4], qdd: [0.0; 4], tau: [0.0; 4],
+                euler: [0.0; 3], euler_d: [0.0; 3], euler_dd: [0.0; 3], omega0: [0.0; 3],
+                alpha0: [0.0; 3], r0dd: [0.0; 3], fg: [0.0; 3], fg_foot: [0.0; 3],
+            });
+            loop {
+                $(
+                    let mut out = black_box(<$ty>::default());
+                    $name(black_box(&i), &mut out);
+                    black_box(out);
+                )*
+            }
+        }
+    };
+}
+
+export! {
+    mass_matrix(q) -> [V4; 4];
+    velocity_products(qd) -> [f32; 10];
+    velocity_matrix(q) -> [[f32; 10]; 4];
+    velocity_terms(q, qd) -> V4;
+    gravity_direction(q, euler) -> V3;
+    gravity_matrix(q) -> [V3; 4];
+    gravity_terms(q, euler) -> V4;
+    ground_force_map(q) -> [V3; 4];
+    ground_torques(q, fg_foot) -> V4;
+    ground_torques_body(q, fg) -> V4;
+    body_motion_terms(q, qd, omega0, alpha0, r0dd) -> V4;
+    inverse_dynamics(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V4;
+    forward_dynamics(q, qd, tau, euler, omega0, alpha0, r0dd, fg) -> V4;
+    shoulder_force(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V3;
+    shoulder_torque(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V3;
+    spring_torque(q, qd) -> V4;
+    foot_position(q) -> V3;
+    foot_frame(q) -> [V3; 3];
+    foot_jacobian(q) -> [V4; 3];
+    body_rotation(euler) -> [V3; 3];
+    omega0_from_euler_rates(euler, euler_d) -> V3;
+    alpha0_from_euler(euler, euler_d, euler_dd) -> V3;
+    euler_rates_from_omega0(euler, omega0) -> V3;
+}
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    loop {}
+}
