@@ -44,6 +44,8 @@ parameters:
   k_foot: { value: 12.0, unit: N·m/rad, doc: "Foot spring stiffness" }
   q4_rest: { value: 0.3, unit: rad, doc: "Foot spring rest angle" }
   c_foot: { value: 0.02, unit: N·m·s/rad, doc: "Foot damper" }
+  q_min: { value: -3.141592653589793, unit: rad, doc: "Lower joint limit (none given: the whole circle)" }
+  q_max: { value: 3.141592653589793, unit: rad, doc: "Upper joint limit (none given: the whole circle)" }
 
 body:
   gravity: g                       # along the inertial E3 axis (down)
@@ -61,25 +63,38 @@ links:
     com: [x_C1, 0, 0]
     mass: m1
     inertia: [I1_11, I1_22, I1_33]   # diagonal; a full 3×3 list is accepted too
+    limits: [q_min, q_max]           # the paper gives no joint limits: the whole circle
   - name: hip                      # eq 15: turns about e23 = e13
     axis: [0, 0, 1]
     tip: [L2, 0, 0]
     com: [x_C2, 0, 0]
     mass: m2
     inertia: [I2_11, I2_22, I2_33]
+    limits: [q_min, q_max]
   - name: knee
     axis: [0, 0, 1]
     tip: [L3, 0, 0]
     com: [x_C3, 0, 0]
     mass: m3
     inertia: [I3_11, I3_22, I3_33]
+    limits: [q_min, q_max]
   - name: foot                     # the spring foot; its tip touches the ground
     axis: [0, 0, 1]
     tip: [L4, 0, 0]
     com: [x_C4, 0, 0]
     mass: m4
     inertia: [I4_11, I4_22, I4_33]
+    limits: [q_min, q_max]
     spring: { stiffness: k_foot, rest_angle: q4_rest, damping: c_foot }
+
+# Inputs of the inverse kinematics (eq 43), besides the built-in state. Its branch logic (which
+# knee, which azimuth, reach checks) is in leg-kernel's `ik` module; the formulas are here.
+inputs:
+  target: { size: 3, doc: "X_d: the foot-tip target relative to the shoulder, body components, m" }
+  target_foot_angle: { doc: "The foot's global angle q2 + q3 + q4 to reach, rad" }
+  reach: { doc: "The signed horizontal reach r of the target in the leg's plane, m" }
+  wrist: { size: 2, doc: "[ρ1, ρ2]: the ankle (joint 4) in the leg's plane, down and out, m" }
+  knee: { size: 2, doc: "[cos q3, sin q3] of the chosen knee solution" }
 
 # Named intermediate formulas (eqs 19, 20, 22-39). Rust expression syntax; the built-in names
 # (q1, qd2, e11, x2, Omega3, I4, A40, ...) are listed in docs/spec.md.
@@ -253,6 +268,12 @@ definitions:
   ac4: { value: "aj4 + cross(wd4, xc4) + cross(w4, cross(w4, xc4))" }
   gvec: { value: g * E3, doc: "Gravity, body components" }
   foot_tip: { value: x1 + x2 + x3 + x4 }
+  # Eq 43, with atan2 for the bare tan⁻¹ of the paper (errata E18).
+  rho_1: { value: target_3 - L1 - L4 * cos(target_foot_angle), eq: "43" }
+  rho_2: { value: reach - L4 * sin(target_foot_angle), eq: "43" }
+  ankle_d2: { value: rho_1.powi(2) + rho_2.powi(2), doc: "Squared distance of the ankle from the hip" }
+  # sin² q3 in product form, not 1 − cos² q3: near the stretched or folded knee 1 − cos² loses
+  # all its digits and the folded ankle (at the hip when L2 = L3) would be placed ~L²ε/d off.
   psi_rate: { value: (omega0_2 * sin(phi) + omega0_3 * cos(phi)) / cos(theta), eq: "12", doc: "ψ̇ from ω0" }
 
 outputs:
@@ -362,10 +383,7 @@ outputs:
   alpha0_from_euler:
     eq: "12"
     doc: "The body angular acceleration α0 = dω0/dt from the Euler angles, rates and accelerations."
-    value:
-      - phi_dd - psi_dd * sin(theta) - psi_d * theta_d * cos(theta)
-      - theta_dd * cos(phi) - theta_d * phi_d * sin(phi) + psi_dd * sin(phi) * cos(theta) + psi_d * (phi_d * cos(phi) * cos(theta) - theta_d * sin(phi) * sin(theta))
-      - psi_dd * cos(phi) * cos(theta) - psi_d * (phi_d * sin(phi) * cos(theta) + theta_d * cos(phi) * sin(theta)) - theta_dd * sin(phi) - theta_d * phi_d * cos(phi)
+    value: ddt(omega0_from_euler_rates)
   euler_rates_from_omega0:
     eq: "12"
     doc: "Eq 12 inverted: the Euler-angle rates from ω0 (singular at θ = ±π/2)."
@@ -373,3 +391,25 @@ outputs:
       - omega0_1 + psi_rate * sin(theta)
       - omega0_2 * cos(phi) - omega0_3 * sin(phi)
       - psi_rate
+  foot_angle:
+    eq: "43"
+    doc: "The foot's global angle q2 + q3 + q4 (the paper's n_d3 is its cosine)."
+    value: q2 + q3 + q4
+  foot_jacobian_dot_qd:
+    doc: "J̇ q̇: the foot tip's acceleration at q̈ = 0 on a fixed body, body components (operational-space control)."
+    value: ddt(foot_jacobian) * qd
+  ik_azimuth:
+    eq: "43"
+    doc: "[r_xy, q1 (forward reach), q1 (reversed reach)]: the target's horizontal distance from the yaw axis and the two azimuths."
+    value: "[sqrt(target_1.powi(2) + target_2.powi(2)), atan2(-target_1, target_2), atan2(target_1, -target_2)]"
+  ik_wrist:
+    eq: "43"
+    doc: "[ρ1, ρ2, cos q3, sin² q3]: the ankle in the leg's plane and the knee; sin² q3 < 0 when out of reach."
+    value: "[rho_1, rho_2, (ankle_d2 - L2.powi(2) - L3.powi(2)) / (2 * L2 * L3), ((L2 + L3).powi(2) - ankle_d2) * (ankle_d2 - (L2 - L3).powi(2)) / (2 * L2 * L3).powi(2)]"
+  ik_hip:
+    eq: "43"
+    doc: "q2 for the knee solution (cos q3, sin q3), by atan2 of the paper's ratio."
+    value: "atan2((L3 * knee_1 + L2) * wrist_2 - L3 * knee_2 * wrist_1, (L3 * knee_1 + L2) * wrist_1 + L3 * knee_2 * wrist_2)"
+  ik_reach:
+    doc: "[L2 + L3, |L2 − L3|]: the largest and smallest distances of the ankle from the hip."
+    value: "[L2 + L3, abs(L2 - L3)]"

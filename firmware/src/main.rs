@@ -6,6 +6,7 @@
 #![no_main]
 
 use core::hint::black_box;
+use leg_kernel::ik::{self, Baked, Branch, FootOrientation};
 use leg_kernel::wright1999 as k;
 
 type V3 = [f32; 3];
@@ -38,6 +39,25 @@ pub struct Inputs {
     pub fg: V3,
     /// Ground force, foot components.
     pub fg_foot: V3,
+    /// Foot-tip target for the inverse kinematics, from the shoulder.
+    pub target: V3,
+    /// Foot angle q2 + q3 + q4 to reach.
+    pub target_foot_angle: f32,
+}
+
+/// The inverse kinematics of one target (default branch, q1 hint from `q`); `false` when the
+/// target cannot be reached.
+#[unsafe(no_mangle)]
+#[inline(never)]
+pub extern "C" fn inverse_kinematics(i: &Inputs, out: &mut V4) -> bool {
+    let foot = FootOrientation::Angle(i.target_foot_angle);
+    match ik::solve(&Baked, &i.target, foot, Branch::default(), i.q[0]) {
+        Ok(s) => {
+            *out = s.q;
+            true
+        }
+        Err(_) => false,
+    }
 }
 
 macro_rules! export {
@@ -57,8 +77,11 @@ macro_rules! export {
                 q: [0.1, 0.4, -0.8, 0.3], qd: [0.0; 4], qdd: [0.0; 4], tau: [0.0; 4],
                 euler: [0.0; 3], euler_d: [0.0; 3], euler_dd: [0.0; 3], omega0: [0.0; 3],
                 alpha0: [0.0; 3], r0dd: [0.0; 3], fg: [0.0; 3], fg_foot: [0.0; 3],
+                target: [0.05, 0.25, 0.45], target_foot_angle: 1.2,
             });
             loop {
+                let mut q = black_box([0.0f32; 4]);
+                black_box(inverse_kinematics(black_box(&i), &mut q));
                 $(
                     let mut out = black_box(<$ty>::default());
                     $name(black_box(&i), &mut out);
@@ -93,6 +116,8 @@ export! {
     omega0_from_euler_rates(euler, euler_d) -> V3;
     alpha0_from_euler(euler, euler_d, euler_dd) -> V3;
     euler_rates_from_omega0(euler, omega0) -> V3;
+    foot_angle(q) -> f32;
+    foot_jacobian_dot_qd(q, qd) -> V3;
 }
 
 #[panic_handler]

@@ -85,7 +85,7 @@ pub fn complete(chain: &Chain, state: State, euler_d: [f64; 3], euler_dd: [f64; 
 }
 
 impl Sample {
-    /// The value of one kernel input.
+    /// The value of one kernel input; `None` for a spec-declared input.
     pub fn input(&self, key: InputKey) -> Option<f64> {
         let InputKey::State(group, i) = key else {
             return None;
@@ -105,6 +105,8 @@ impl Sample {
             Group::R0dd => s.r0dd[i],
             Group::Fg => s.fg[i],
             Group::FgFoot => self.fg_foot[i],
+            // A sample holds the mechanical state only; declared inputs have no value here.
+            Group::Custom(_) => return None,
         })
     }
 }
@@ -208,6 +210,10 @@ pub fn reference_value(spec: &Spec, chain: &Chain, name: &str, x: &Sample) -> Op
         "foot_position" => (kin.tip - chain.shoulder).as_slice().to_vec(),
         "foot_frame" => (0..3).flat_map(|r| (0..3).map(move |c| foot[(r, c)])).collect(),
         "foot_jacobian" => flat(&chain.jacobian(&s.q)),
+        "foot_jacobian_dot_qd" => {
+            let fixed = State { q: s.q.clone(), qd: s.qd.clone(), ..State::zero(n) };
+            chain.foot_acceleration(&fixed).as_slice().to_vec()
+        }
         "spring_torque" => spec
             .links
             .iter()

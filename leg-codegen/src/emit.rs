@@ -42,6 +42,10 @@ fn input_name(spec: &Spec, key: InputKey) -> String {
         InputKey::State(Group::Euler, i) => ["phi", "theta", "psi"][i as usize].to_string(),
         InputKey::State(Group::EulerD, i) => ["phi_d", "theta_d", "psi_d"][i as usize].to_string(),
         InputKey::State(Group::EulerDd, i) => ["phi_dd", "theta_dd", "psi_dd"][i as usize].to_string(),
+        InputKey::State(g @ Group::Custom(_), i) => {
+            let (name, size, _) = crate::lower::input_group(spec, g);
+            if size == 1 { name } else { format!("{name}_{}", i + 1) }
+        }
         InputKey::State(g, i) if g.per_joint() => format!("{}{}", g.name(), i + 1),
         InputKey::State(g, i) => format!("{}_{}", g.name(), i + 1),
         InputKey::Param(p) => spec.parameters[p as usize].name.clone(),
@@ -57,6 +61,18 @@ pub fn items(spec: &Spec, model: &Model, opts: &EmitOptions) -> TokenStream {
     out.extend(quote! {
         #[doc = #dof_doc]
         pub const DOF: usize = #dof;
+    });
+    let limits = spec.links.iter().map(|l| {
+        let (lo, hi) = match &l.limits {
+            Some([lo, hi]) => (lit(spec.value(lo)), lit(spec.value(hi))),
+            None => (quote! { f64::NEG_INFINITY }, quote! { f64::INFINITY }),
+        };
+        quote! { [#lo, #hi] }
+    });
+    out.extend(quote! {
+        /// The joints' ranges of motion [lower, upper] from the spec, rad (±∞ where none is given).
+        #[allow(clippy::approx_constant)]
+        pub const JOINT_LIMITS: [[f64; 2]; #dof] = [#(#limits),*];
     });
     if model.params == Params::Runtime {
         out.extend(params_struct(spec, opts));
@@ -91,6 +107,7 @@ fn params_struct(spec: &Spec, opts: &EmitOptions) -> TokenStream {
         #[derive(Debug, Clone, Copy, PartialEq)]
         pub struct Params<T> { #(#fields)* }
 
+        #[allow(clippy::approx_constant)]
         impl<T: #scalar> Params<T> {
             /// The values written in the spec.
             pub fn nominal() -> Self { Params { #(#nominal)* } }
@@ -117,10 +134,17 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
         args.push(quote! { p: &Params<T> });
         arg_docs.push("- `p`: the link parameters".to_string());
     }
-    for group in Group::ALL {
-        let len = if group.per_joint() { spec.dof() } else { 3 };
+    for group in crate::lower::input_groups(spec) {
+        let (gname, len, gdoc) = crate::lower::input_group(spec, group);
         let n = proc_macro2::Literal::usize_unsuffixed(len);
         if !used.iter().any(|k| matches!(k, InputKey::State(gr, _) if *gr == group)) {
+            continue;
+        }
+        let arg = ident(&gname);
+        arg_docs.push(format!("- `{gname}`: {gdoc}"));
+        if matches!(group, Group::Custom(_)) && len == 1 {
+            // A declared scalar input is passed by value under its own name.
+            args.push(quote! { #arg: T });
             continue;
         }
         let pats = (0..len).map(|i| {
@@ -132,10 +156,8 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
                 quote! { _ }
             }
         });
-        let arg = ident(group.name());
         args.push(quote! { #arg: &[T; #n] });
         binds.push(quote! { let [#(#pats),*] = *#arg; });
-        arg_docs.push(format!("- `{}`: {}", group.name(), group.doc()));
     }
     for key in &used {
         if let InputKey::Param(_) = key {

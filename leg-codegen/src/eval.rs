@@ -6,8 +6,11 @@
 //! components). Output: every output of the spec by name, plus `tau` (inverse dynamics), `H`
 //! (mass matrix, nested rows) and `foot` (foot position) when the spec has them. A malformed
 //! line is answered with `{"line": N, "error": "..."}` naming the field, and evaluation goes on.
+//! Outputs that need a spec-declared input (such as the inverse-kinematics pieces) are left out:
+//! a state line does not carry them.
 
 use crate::check::Sample;
+use crate::ir::{Group, InputKey};
 use crate::lower::{Params, Shape};
 use crate::reference::{Chain, State};
 use crate::{Error, Spec};
@@ -135,7 +138,14 @@ pub fn add_aliases(out: &mut Map<String, Value>) {
 
 /// Evaluates every line of `input` with the interpreter; returns the number of bad lines.
 pub fn eval_stream(spec: &Spec, input: impl BufRead, mut output: impl Write) -> Result<usize, Error> {
-    let model = crate::compile(spec, Params::Baked)?;
+    let mut model = crate::compile(spec, Params::Baked)?;
+    let graph = &model.graph;
+    let declared = |o: &crate::lower::Output| {
+        graph.used_inputs(&o.value.nodes).iter().any(|k| matches!(k, InputKey::State(Group::Custom(_), _)))
+    };
+    let keep: Vec<bool> = model.outputs.iter().map(|o| !declared(o)).collect();
+    let mut keep = keep.into_iter();
+    model.outputs.retain(|_| keep.next().unwrap_or(false));
     let chain = Chain::from_spec(spec);
     let roots: Vec<_> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let io = |e: std::io::Error| Error::Io { path: "<stdin/stdout>".into(), source: e };

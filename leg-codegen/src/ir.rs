@@ -101,6 +101,8 @@ pub enum Group {
     Fg,
     /// Ground force on the foot tip, foot-frame components (the paper's F_G).
     FgFoot,
+    /// An input the spec declares, by index into `Spec::inputs`.
+    Custom(u16),
 }
 
 impl Group {
@@ -120,7 +122,8 @@ impl Group {
         Group::FgFoot,
     ];
 
-    /// The argument and formula name.
+    /// The argument and formula name of a built-in group (a spec-declared input is named by
+    /// its declaration: [`crate::lower::input_group`]).
     pub fn name(self) -> &'static str {
         match self {
             Group::Q => "q",
@@ -135,6 +138,7 @@ impl Group {
             Group::R0dd => "r0dd",
             Group::Fg => "fg",
             Group::FgFoot => "fg_foot",
+            Group::Custom(_) => "",
         }
     }
 
@@ -158,6 +162,7 @@ impl Group {
             Group::R0dd => "inertial acceleration of the body's centre of mass R̈0, body components, m/s²",
             Group::Fg => "ground force on the foot tip, body components, N",
             Group::FgFoot => "ground force on the foot tip F_G, foot-frame components (e41, e42, e43), N",
+            Group::Custom(_) => "",
         }
     }
 }

@@ -62,6 +62,22 @@ impl Value {
     }
 }
 
+/// The name, length and description of an input group of `spec`.
+pub fn input_group(spec: &Spec, group: Group) -> (String, usize, String) {
+    match group {
+        Group::Custom(i) => {
+            let d = &spec.inputs[i as usize];
+            (d.name.clone(), d.size, d.doc.clone().unwrap_or_default())
+        }
+        g => (g.name().to_string(), if g.per_joint() { spec.dof() } else { 3 }, g.doc().to_string()),
+    }
+}
+
+/// Every input group of `spec`, in argument order: the built-in ones, then the declared ones.
+pub fn input_groups(spec: &Spec) -> Vec<Group> {
+    Group::ALL.into_iter().chain((0..spec.inputs.len()).map(|i| Group::Custom(i as u16))).collect()
+}
+
 /// One output of a kernel, lowered.
 #[derive(Debug, Clone)]
 pub struct Output {
@@ -87,6 +103,7 @@ pub struct Model {
 }
 
 const FUNCTIONS: &[&str] = &[
+    "ddt",
     "sin",
     "cos",
     "tan",
@@ -221,6 +238,18 @@ impl<'s> Lowerer<'s> {
         for (i, p) in spec.parameters.iter().enumerate() {
             let node = self.quantity(&Quantity::Param { index: i, negate: false });
             self.bind(p.name.clone(), Value::scalar(node));
+        }
+        for (i, decl) in spec.inputs.iter().enumerate() {
+            let group = Group::Custom(i as u16);
+            let nodes: Vec<NodeId> = (0..decl.size).map(|k| self.state(group, k)).collect();
+            if decl.size == 1 {
+                self.bind(decl.name.clone(), Value::scalar(nodes[0]));
+            } else {
+                for (k, &node) in nodes.iter().enumerate() {
+                    self.bind(format!("{}_{}", decl.name, k + 1), Value::scalar(node));
+                }
+                self.bind(decl.name.clone(), Value::vector(nodes));
+            }
         }
         for group in Group::ALL {
             let len = if group.per_joint() { n } else { 3 };
@@ -527,6 +556,20 @@ impl<'s> Lowerer<'s> {
                     acc = g.add(acc, p);
                 }
                 Value::scalar(acc)
+            }
+            "ddt" => {
+                let mut nodes = Vec::with_capacity(args[0].nodes.len());
+                for &n in &args[0].nodes {
+                    nodes.push(g.time_derivative(n).map_err(|key| {
+                        let what = match key {
+                            InputKey::State(grp, _) => grp.name(),
+                            InputKey::Param(_) => "a parameter",
+                        };
+                        let what = if what.is_empty() { "a declared input" } else { what };
+                        format!("`ddt`: the expression depends on `{what}`, whose rate is not an input")
+                    })?);
+                }
+                Value { shape: args[0].shape, nodes }
             }
             "transpose" => match args[0].shape {
                 Shape::Matrix(r, c) => Value::matrix(c, r, Self::transpose(&args[0].nodes, r, c)),

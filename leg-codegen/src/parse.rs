@@ -26,10 +26,12 @@ pub fn parse_spec(source: &str, path: &Path) -> Result<Spec, Error> {
     Ok(spec)
 }
 
-const TOP_KEYS: &[&str] = &["name", "description", "parameters", "body", "links", "definitions", "outputs"];
+const TOP_KEYS: &[&str] =
+    &["name", "description", "parameters", "body", "links", "inputs", "definitions", "outputs"];
+const INPUT_KEYS: &[&str] = &["size", "doc"];
 const PARAM_KEYS: &[&str] = &["value", "unit", "doc"];
 const BODY_KEYS: &[&str] = &["gravity", "shoulder"];
-const LINK_KEYS: &[&str] = &["name", "rotation", "axis", "tip", "com", "mass", "inertia", "spring"];
+const LINK_KEYS: &[&str] = &["name", "rotation", "axis", "tip", "com", "mass", "inertia", "spring", "limits"];
 const SPRING_KEYS: &[&str] = &["stiffness", "rest_angle", "damping"];
 const FORMULA_KEYS: &[&str] = &["value", "eq", "doc"];
 
@@ -171,6 +173,16 @@ struct Reader<'a> {
 }
 
 impl Reader<'_> {
+    fn value(&self, q: &Quantity) -> f64 {
+        match *q {
+            Quantity::Number(v) => v,
+            Quantity::Param { index, negate } => {
+                let v = self.params[index].value;
+                if negate { -v } else { v }
+            }
+        }
+    }
+
     fn quantity(&self, cx: &mut Ctxt, node: &Node, what: &str) -> Quantity {
         let Some(text) = scalar_text(cx, node, what) else {
             return Quantity::Number(0.0);
@@ -295,18 +307,30 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path) -> Spec {
             Vec::new()
         }
     };
+    let inputs = top.get("inputs").map(|n| read_inputs(cx, n)).unwrap_or_default();
     let definitions =
         top.get("definitions").map(|n| read_formulas(cx, n, "`definitions`")).unwrap_or_default();
     let outputs = top.get("outputs").map(|n| read_formulas(cx, n, "`outputs`")).unwrap_or_default();
     let mut first: HashMap<&str, Loc> = HashMap::new();
     let names = parameters.iter().map(|p| (p.name.as_str(), p.loc));
+    let names = names.chain(inputs.iter().map(|i| (i.name.as_str(), i.loc)));
     let names = names.chain(definitions.iter().chain(&outputs).map(|d| (d.name.as_str(), d.loc)));
     for (n, loc) in names {
         if let Some(at) = first.insert(n, loc) {
             cx.error(loc, format!("`{n}` is defined twice (first at line {})", at.line));
         }
     }
-    Spec { path: path.to_path_buf(), name, description, parameters, body, links, definitions, outputs }
+    Spec {
+        path: path.to_path_buf(),
+        name,
+        description,
+        parameters,
+        body,
+        links,
+        inputs,
+        definitions,
+        outputs,
+    }
 }
 
 fn read_parameters(cx: &mut Ctxt, node: &Node) -> Vec<Parameter> {
@@ -330,6 +354,31 @@ fn read_parameters(cx: &mut Ctxt, node: &Node) -> Vec<Parameter> {
         };
         if let Some(value) = value {
             out.push(Parameter { name: name.to_string(), value, unit, doc, loc: key.loc });
+        }
+    }
+    out
+}
+
+fn read_inputs(cx: &mut Ctxt, node: &Node) -> Vec<InputDecl> {
+    let mut out = Vec::new();
+    for (name, key, v) in named_entries(cx, node, "`inputs`") {
+        let what = format!("input `{name}`");
+        let (size, doc) = match &v.kind {
+            Kind::Map(_) => {
+                let e = entries(cx, v, &what, INPUT_KEYS);
+                let size = e.get("size").map_or(Some(1.0), |n| number(cx, n, &format!("{what} `size`")));
+                (size, e.get("doc").and_then(|n| n.as_scalar()).map(str::to_string))
+            }
+            _ => (number(cx, v, &format!("{what} size")), None),
+        };
+        match size {
+            Some(s) if (1.0..=64.0).contains(&s) && s.fract() == 0.0 => {
+                out.push(InputDecl { name: name.to_string(), size: s as usize, doc, loc: key.loc });
+            }
+            Some(s) => {
+                cx.error(v.loc, format!("{what}: the size must be a whole number from 1 to 64, found {s}"))
+            }
+            None => {}
         }
     }
     out
@@ -386,7 +435,18 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
             };
             Spring { stiffness: q("stiffness"), rest_angle: q("rest_angle"), damping: q("damping") }
         });
-        out.push(Link { name, rotation, axis, tip, com, mass, inertia, spring, loc: item.loc });
+        let limits = e.get("limits").map(|n| {
+            let what = format!("{what} `limits`");
+            let z = Quantity::Number(0.0);
+            let Some(items) = list(cx, n, &what, 2) else { return [z, z] };
+            let lim = [reader.quantity(cx, &items[0], &what), reader.quantity(cx, &items[1], &what)];
+            let (lo, hi) = (reader.value(&lim[0]), reader.value(&lim[1]));
+            if lo >= hi {
+                cx.error(n.loc, format!("{what}: the lower limit {lo} must be below the upper limit {hi}"));
+            }
+            lim
+        });
+        out.push(Link { name, rotation, axis, tip, com, mass, inertia, spring, limits, loc: item.loc });
     }
     out
 }

@@ -105,6 +105,10 @@ pub struct Rnea {
     pub shoulder_torque: Vector3<f64>,
 }
 
+/// A link's angular velocity, angular acceleration and centre-of-mass acceleration (inertial,
+/// body components).
+type LinkMotion = (Vector3<f64>, Vector3<f64>, Vector3<f64>);
+
 /// The passive rotation about unit axis `u`: maps components in the old frame to the new one.
 fn passive(u: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
     Rotation3::from_axis_angle(&Unit::new_normalize(*u), angle).matrix().transpose()
@@ -182,9 +186,8 @@ impl Chain {
         self.rnea_with_gravity(s, self.gravity * down(s.euler))
     }
 
-    /// The recursion with an explicit gravity vector (body components).
-    pub fn rnea_with_gravity(&self, s: &State, gravity: Vector3<f64>) -> Rnea {
-        let k = self.kinematics(&s.q);
+    /// The forward pass: each link's motion, and the foot tip's acceleration.
+    fn forward(&self, k: &Kinematics, s: &State) -> (Vec<LinkMotion>, Vector3<f64>) {
         let n = self.dof();
         let (mut w, mut wd) = (s.omega0, s.alpha0);
         let mut a = s.r0dd + s.alpha0.cross(&self.shoulder) + s.omega0.cross(&s.omega0.cross(&self.shoulder));
@@ -200,6 +203,20 @@ impl Chain {
             let d = if i + 1 < n { k.joints[i + 1] } else { k.tip } - k.joints[i];
             a += wd.cross(&d) + w.cross(&w.cross(&d));
         }
+        (fwd, a)
+    }
+
+    /// The foot tip's inertial acceleration, body components. With q̈ = 0 and the body at rest
+    /// it is J̇ q̇.
+    pub fn foot_acceleration(&self, s: &State) -> Vector3<f64> {
+        self.forward(&self.kinematics(&s.q), s).1
+    }
+
+    /// The recursion with an explicit gravity vector (body components).
+    pub fn rnea_with_gravity(&self, s: &State, gravity: Vector3<f64>) -> Rnea {
+        let k = self.kinematics(&s.q);
+        let n = self.dof();
+        let (fwd, _) = self.forward(&k, s);
         // Backward: f, m are the force and moment (about joint i) that link i-1 applies to link
         // i; the ground force acts at the tip like a child link applying fg.
         let mut f_next = -s.fg;

@@ -20,6 +20,8 @@ pub struct Spec {
     pub body: Body,
     /// The serial chain, from the shoulder to the foot.
     pub links: Vec<Link>,
+    /// Inputs the spec declares beyond the built-in state (for example an IK target).
+    pub inputs: Vec<InputDecl>,
     /// Named intermediate formulas.
     pub definitions: Vec<Definition>,
     /// Named formula outputs: each becomes a kernel function.
@@ -83,7 +85,22 @@ pub struct Link {
     pub inertia: [[Quantity; 3]; 3],
     /// A torsion spring and damper in this joint, if any.
     pub spring: Option<Spring>,
+    /// The joint's range of motion [lower, upper], rad (unbounded when absent).
+    pub limits: Option<[Quantity; 2]>,
     /// Where the link is defined.
+    pub loc: Loc,
+}
+
+/// A kernel input declared by the spec.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputDecl {
+    /// The argument and formula name.
+    pub name: String,
+    /// 1 for a scalar (passed by value), n for an `&[T; n]` array.
+    pub size: usize,
+    /// What it is, with its unit.
+    pub doc: Option<String>,
+    /// Where it is declared.
     pub loc: Loc,
 }
 

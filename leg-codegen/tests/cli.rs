@@ -40,8 +40,10 @@ fn check_fails_on_a_wrong_formula_and_names_it() {
 fn bad_spec_reports_every_error_with_file_line_column() {
     let dir = std::env::temp_dir().join(format!("leg-codegen-cli-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    let bad = std::fs::read_to_string(spec())
-        .expect("spec")
+    let text = std::fs::read_to_string(spec()).expect("spec");
+    let line_of = |needle: &str| text.lines().position(|l| l.contains(needle)).expect("present") + 1;
+    let (s2, c2) = (line_of("S2: { value: sin(q2)"), line_of("C2: { value: cos(q2)"));
+    let bad = text
         .replace("S2: { value: sin(q2)", "S2: { value: sin(q22)")
         .replace("C2: { value: cos(q2)", "C2: { value: cos(x1)");
     let path = dir.join("bad.yaml");
@@ -50,8 +52,8 @@ fn bad_spec_reports_every_error_with_file_line_column() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
     assert!(err.contains("2 errors in"), "{err}");
-    assert!(err.contains("bad.yaml:88:16: unknown name `q22` (did you mean `q2`?)"), "{err}");
-    assert!(err.contains("bad.yaml:89:16: `cos` takes a scalar, found a 3-vector"), "{err}");
+    assert!(err.contains(&format!("bad.yaml:{s2}:16: unknown name `q22` (did you mean `q2`?)")), "{err}");
+    assert!(err.contains(&format!("bad.yaml:{c2}:16: `cos` takes a scalar, found a 3-vector")), "{err}");
 }
 
 #[test]

@@ -3,9 +3,16 @@
 //! `cargo run -p leg-kernel --example eval < states.jsonl`: one state per line in, one object
 //! of outputs per line out, the same fields as `leg-codegen eval SPEC` (README, "JSON-lines
 //! evaluation"). The request parser is the generator's, so both tools read lines alike.
+//!
+//! A line with `target` is an inverse-kinematics request instead: `target` (the foot tip from
+//! the shoulder, body components, m), `foot_angle` (q2 + q3 + q4, rad), optional `branch`
+//! (`{"knee": "positive" | "negative", "reach": "forward" | "reversed"}`, default positive and
+//! forward) and `q1_hint` (used on the yaw axis, default 0). It is answered with `q` and
+//! `azimuth`, or with an `error` object (`kind` and the amount).
 
 use leg_codegen::eval::{Request, add_aliases, parse_request};
 use leg_codegen::reference::Chain;
+use leg_kernel::ik::{self, Azimuth, Baked, Branch, FootOrientation, IkError, Knee, Reach};
 use leg_kernel::wright1999 as k;
 use serde_json::{Map, Value, json};
 use std::io::{BufRead, Write};
@@ -46,8 +53,69 @@ fn evaluate(r: &Request, chain: &Chain) -> Map<String, Value> {
     put("omega0_from_euler_rates", json!(k::omega0_from_euler_rates(eu, &r.euler_d)));
     put("alpha0_from_euler", json!(k::alpha0_from_euler(eu, &r.euler_d, &r.euler_dd)));
     put("euler_rates_from_omega0", json!(k::euler_rates_from_omega0(eu, w0)));
+    put("foot_angle", json!(k::foot_angle(&q)));
+    put("foot_jacobian_dot_qd", json!(k::foot_jacobian_dot_qd(&q, &qd)));
+    put("ik_reach", json!(k::ik_reach::<f64>()));
     add_aliases(&mut o);
     o
+}
+
+/// Answers an inverse-kinematics line.
+fn inverse_kinematics(line: &str) -> Result<Value, String> {
+    let v: Value = serde_json::from_str(line).map_err(|e| format!("not JSON: {e}"))?;
+    let obj = v.as_object().ok_or("a line must be a JSON object")?;
+    if let Some(key) =
+        obj.keys().find(|k| !["target", "foot_angle", "branch", "q1_hint"].contains(&k.as_str()))
+    {
+        return Err(format!("unknown field `{key}` in an inverse-kinematics request"));
+    }
+    let target: Vec<f64> = obj["target"]
+        .as_array()
+        .filter(|a| a.len() == 3)
+        .and_then(|a| a.iter().map(Value::as_f64).collect())
+        .ok_or("field `target` must have 3 numbers")?;
+    let angle = obj.get("foot_angle").and_then(Value::as_f64).ok_or("field `foot_angle` must be a number")?;
+    let hint = match obj.get("q1_hint") {
+        None => 0.0,
+        Some(h) => h.as_f64().ok_or("field `q1_hint` must be a number")?,
+    };
+    let mut branch = Branch::default();
+    if let Some(b) = obj.get("branch") {
+        let b = b.as_object().ok_or("field `branch` must be an object with `knee` and/or `reach`")?;
+        for (key, val) in b {
+            match (key.as_str(), val.as_str()) {
+                ("knee", Some("positive")) => branch.knee = Knee::Positive,
+                ("knee", Some("negative")) => branch.knee = Knee::Negative,
+                ("reach", Some("forward")) => branch.reach = Reach::Forward,
+                ("reach", Some("reversed")) => branch.reach = Reach::Reversed,
+                _ => {
+                    return Err(format!(
+                        "field `branch`: `{key}: {val}` is not one of knee: positive|negative, reach: forward|reversed"
+                    ));
+                }
+            }
+        }
+    }
+    let target = [target[0], target[1], target[2]];
+    Ok(match ik::solve(&Baked, &target, FootOrientation::Angle(angle), branch, hint) {
+        Ok(s) => {
+            let azimuth = match s.azimuth {
+                Azimuth::FromTarget => "from_target",
+                Azimuth::FromHint => "from_hint",
+            };
+            json!({ "q": s.q, "azimuth": azimuth })
+        }
+        Err(IkError::BeyondReach { excess }) => {
+            json!({ "error": { "kind": "beyond_reach", "excess": excess } })
+        }
+        Err(IkError::InsideMinimumReach { deficit }) => {
+            json!({ "error": { "kind": "inside_minimum_reach", "deficit": deficit } })
+        }
+        Err(IkError::UnreachableOrientation { n_d3 }) => {
+            json!({ "error": { "kind": "unreachable_orientation", "n_d3": n_d3 } })
+        }
+        Err(IkError::NotFinite) => json!({ "error": { "kind": "not_finite" } }),
+    })
 }
 
 fn main() -> std::io::Result<()> {
@@ -63,13 +131,15 @@ fn main() -> std::io::Result<()> {
         if line.trim().is_empty() {
             continue;
         }
-        let reply = match parse_request(&line, k::DOF) {
-            Ok(r) => Value::Object(evaluate(&r, &chain)),
-            Err(e) => {
-                bad += 1;
-                json!({ "line": n + 1, "error": e })
-            }
+        let answer = if line.contains("\"target\"") {
+            inverse_kinematics(&line)
+        } else {
+            parse_request(&line, k::DOF).map(|r| Value::Object(evaluate(&r, &chain)))
         };
+        let reply = answer.unwrap_or_else(|e| {
+            bad += 1;
+            json!({ "line": n + 1, "error": e })
+        });
         writeln!(out, "{reply}")?;
     }
     if bad > 0 {
@@ -101,6 +171,31 @@ mod tests {
             Value::Number(n) => out.push(n.as_f64().unwrap_or(f64::NAN)),
             _ => {}
         }
+    }
+
+    #[test]
+    fn inverse_kinematics_lines_are_answered() {
+        let ok =
+            inverse_kinematics(r#"{"target": [0.05, 0.25, 0.45], "foot_angle": 1.2}"#).expect("answered");
+        let q: Vec<f64> =
+            ok["q"].as_array().expect("q").iter().map(|v| v.as_f64().expect("number")).collect();
+        let x = k::foot_position(&[q[0], q[1], q[2], q[3]]);
+        assert!((x[0] - 0.05).abs() < 1e-12 && (x[1] - 0.25).abs() < 1e-12 && (x[2] - 0.45).abs() < 1e-12);
+        assert_eq!(ok["azimuth"], "from_target");
+        let far = inverse_kinematics(
+            r#"{"target": [0, 0.9, 0.3], "foot_angle": 0, "branch": {"knee": "negative"}}"#,
+        )
+        .expect("answered");
+        assert_eq!(far["error"]["kind"], "beyond_reach");
+        assert!(far["error"]["excess"].as_f64().expect("number") > 0.0);
+        assert!(
+            inverse_kinematics(r#"{"target": [0, 1], "foot_angle": 0}"#).unwrap_err().contains("`target`")
+        );
+        assert!(
+            inverse_kinematics(r#"{"target": [0, 0, 0.5], "foot_angle": 0, "branch": {"knee": "up"}}"#)
+                .unwrap_err()
+                .contains("`branch`")
+        );
     }
 
     #[test]

@@ -7,7 +7,10 @@
 //! - [`wright1999_runtime`]: link parameters read from a [`wright1999_runtime::Params`] argument
 //!   (design studies, identification).
 //!
-//! Every function is straight-line code, generic over [`Scalar`] (f32 and f64 here), with
+//! [`ik`] adds the closed-form inverse kinematics (eq 43): its formulas are generated too, only
+//! the choice of branch and the reach checks are written by hand.
+//!
+//! Every generated function is straight-line code, generic over [`Scalar`] (f32 and f64 here), with
 //! plain arrays in and out: no allocation, no loop, no panic, no `unsafe`.
 //!
 //! ```
@@ -32,6 +35,7 @@
 // The generated code names the scalar trait `::leg_kernel::Scalar`, as it does in other crates.
 extern crate self as leg_kernel;
 
+pub mod ik;
 mod scalar;
 pub use scalar::Scalar;
 

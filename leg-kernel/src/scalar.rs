@@ -7,6 +7,8 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 pub trait Scalar:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
 {
+    /// The machine epsilon of the type (for tolerances of rounding).
+    const EPSILON: f64;
     /// The scalar nearest to a constant of the generated code.
     fn from_f64(v: f64) -> Self;
     /// Sine.
@@ -32,6 +34,7 @@ pub trait Scalar:
 macro_rules! impl_scalar {
     ($t:ty, $sin:path, $cos:path, $sincos:path, $tan:path, $asin:path, $acos:path, $atan2:path, $sqrt:path, $abs:path) => {
         impl Scalar for $t {
+            const EPSILON: f64 = <$t>::EPSILON as f64;
             #[inline]
             fn from_f64(v: f64) -> Self {
                 v as $t

@@ -165,3 +165,17 @@ pub fn edge_samples(chain: &Chain) -> Vec<Sample> {
     out.push(check::complete(chain, zero, [0.0; 3], [0.0; 3]));
     out
 }
+
+/// Values for the spec's declared inputs (the inverse-kinematics pieces), derived from a
+/// sample so that compiled code and interpreter see the same numbers: `target`,
+/// `target_foot_angle`, `reach`, `wrist`, `knee`, in the spec's order.
+pub fn declared_inputs(x: &Sample) -> [Vec<f64>; 5] {
+    let s = &x.state;
+    [
+        s.fg.iter().map(|f| f / 1000.0).collect(),
+        vec![s.q[0]],
+        vec![0.1 * s.q[1]],
+        vec![0.1 * s.q[2], 0.1 * s.q[3]],
+        vec![s.q[2].cos(), s.q[2].sin()],
+    ]
+}

@@ -50,6 +50,9 @@ macro_rules! call_all {
         let (eu, w0, al0, r0) = (a3(&s.euler), a3(s.omega0.as_slice()), a3(s.alpha0.as_slice()), a3(s.r0dd.as_slice()));
         let (fg, fgf) = (a3(s.fg.as_slice()), a3(x.fg_foot.as_slice()));
         let (ed, edd) = (a3(&x.euler_d), a3(&x.euler_dd));
+        let [target, angle, reach, wrist, knee] = leg_tests::declared_inputs(x);
+        let (target, angle, reach) = (a3(&target), c(angle[0]), c(reach[0]));
+        let (wrist, knee) = ([c(wrist[0]), c(wrist[1])], [c(knee[0]), c(knee[1])]);
         let out: Outputs = vec![
             ("mass_matrix", flat(k::mass_matrix($($p,)? &q))),
             ("velocity_products", vec_of(k::velocity_products($($p,)? &qd))),
@@ -74,10 +77,20 @@ macro_rules! call_all {
             ("omega0_from_euler_rates", vec_of(k::omega0_from_euler_rates($($p,)? &eu, &ed))),
             ("alpha0_from_euler", vec_of(k::alpha0_from_euler($($p,)? &eu, &ed, &edd))),
             ("euler_rates_from_omega0", vec_of(k::euler_rates_from_omega0($($p,)? &eu, &w0))),
+            ("foot_angle", vec![k::foot_angle($($p,)? &q).into()]),
+            ("foot_jacobian_dot_qd", vec_of(k::foot_jacobian_dot_qd($($p,)? &q, &qd))),
+            ("ik_azimuth", vec_of(k::ik_azimuth($($p,)? &target))),
+            ("ik_wrist", vec_of(k::ik_wrist($($p,)? &target, angle, reach))),
+            ("ik_hip", vec![k::ik_hip($($p,)? &wrist, &knee).into()]),
+            ("ik_reach", vec_of(k::ik_reach::<$t>($($p)?))),
         ];
         out
     }};
 }
+
+/// Outputs the reference does not know: the foot angle is q2 + q3 + q4 by definition, and the
+/// inverse-kinematics pieces are checked by round trips in `tests/kinematics.rs`.
+const NO_REFERENCE: &[&str] = &["foot_angle", "ik_azimuth", "ik_wrist", "ik_hip", "ik_reach"];
 
 /// Compares `call` with the reference over `xs`, one recorder per output.
 fn against_reference(
@@ -95,8 +108,11 @@ fn against_reference(
         let got = call(x);
         let mut row = Vec::new();
         for (j, (name, vals)) in got.into_iter().enumerate() {
-            let want =
-                reference_value(spec, chain, name, x).unwrap_or_else(|| panic!("no reference for {name}"));
+            let want = match reference_value(spec, chain, name, x) {
+                Some(w) => w,
+                None if NO_REFERENCE.contains(&name) => vals.clone(),
+                None => panic!("no reference for {name}"),
+            };
             scales[j] = want.iter().fold(scales[j], |m, v| m.max(v.abs()));
             row.push((name, vals, want));
         }
@@ -105,6 +121,9 @@ fn against_reference(
     let mut failed = Vec::new();
     for j in 0..first.len() {
         let name = first[j].0;
+        if NO_REFERENCE.contains(&name) {
+            continue;
+        }
         // The reference's finite differences set the floor for the Euler-rate outputs.
         let tol = tol.max(leg_codegen::check::tolerance(name).0);
         let mut w = Worst::new(format!("{label} {name}"), tol);
@@ -165,7 +184,13 @@ fn compiled_code_matches_the_interpreter() {
     let roots: Vec<_> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let mut w = Worst::new("compiled f64 vs interpreter (relative)", 1e-14);
     for (k, x) in samples(&chain, 1000, 13).iter().enumerate() {
-        let interp = model.graph.eval(&roots, &|key| x.input(key).unwrap_or(0.0));
+        let declared = leg_tests::declared_inputs(x);
+        let interp = model.graph.eval(&roots, &|key| match key {
+            leg_codegen::ir::InputKey::State(leg_codegen::ir::Group::Custom(i), k) => {
+                declared[i as usize][k as usize]
+            }
+            _ => x.input(key).expect("a state input"),
+        });
         let compiled: Vec<f64> = call_all!(wright1999, f64, x).into_iter().flat_map(|(_, v)| v).collect();
         assert_eq!(interp.len(), compiled.len(), "the kernel exposes every output, in spec order");
         let sc = interp.iter().fold(1.0f64, |m, v| m.max(v.abs()));

@@ -2,6 +2,12 @@
 
 /// Number of joints of the `arm` leg.
 pub const DOF: usize = 2;
+/// The joints' ranges of motion [lower, upper] from the spec, rad (±∞ where none is given).
+#[allow(clippy::approx_constant)]
+pub const JOINT_LIMITS: [[f64; 2]; 2] = [
+    [f64::NEG_INFINITY, f64::INFINITY],
+    [f64::NEG_INFINITY, f64::INFINITY],
+];
 /// The 2×2 mass matrix.
 ///
 /// Generated from `arm` by leg-codegen: 5 ops (2 add, 2 mul, 0 div, 0 neg, 0 sqrt, 1 trig).

@@ -2,6 +2,12 @@
 
 /// Number of joints of the `arm` leg.
 pub const DOF: usize = 2;
+/// The joints' ranges of motion [lower, upper] from the spec, rad (±∞ where none is given).
+#[allow(clippy::approx_constant)]
+pub const JOINT_LIMITS: [[f64; 2]; 2] = [
+    [f64::NEG_INFINITY, f64::INFINITY],
+    [f64::NEG_INFINITY, f64::INFINITY],
+];
 /// The link parameters of the `arm` spec, read at run time.
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,6 +27,7 @@ pub struct Params<T> {
     /// `g` (m/s²).
     pub g: T,
 }
+#[allow(clippy::approx_constant)]
 impl<T: ::leg_kernel::Scalar> Params<T> {
     /// The values written in the spec.
     pub fn nominal() -> Self {
