@@ -4,7 +4,7 @@
 //! the sign conventions); an output with another name is evaluated but has no reference.
 
 use crate::ir::{Group, InputKey};
-use crate::lower::Params;
+use crate::lower::{Form, Model, Params};
 use crate::reference::{self, Chain, State};
 use crate::{Error, Spec};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
@@ -295,13 +295,28 @@ impl OutputCheck {
     }
 }
 
-/// Checks every output of `spec` (interpreted, baked parameters) against the reference at
-/// `samples` random states from `seed`.
-pub fn check(spec: &Spec, samples: usize, seed: u64) -> Result<Vec<OutputCheck>, Error> {
-    let model = crate::compile(spec, Params::Baked)?;
+/// Evaluates every output of `model` at `x` (declared inputs at zero), entries flattened per
+/// output.
+fn evaluate(model: &Model, x: &Sample) -> Vec<Vec<f64>> {
+    let roots: Vec<_> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
+    let vals = model.graph.eval(&roots, &|key| x.input(key).unwrap_or(0.0));
+    let mut at = 0;
+    model
+        .outputs
+        .iter()
+        .map(|o| {
+            at += o.value.nodes.len();
+            vals[at - o.value.nodes.len()..at].to_vec()
+        })
+        .collect()
+}
+
+/// Checks every output of `spec` in the given form (interpreted, baked parameters) against the
+/// reference at `samples` random states from `seed`.
+pub fn check(spec: &Spec, form: Form, samples: usize, seed: u64) -> Result<Vec<OutputCheck>, Error> {
+    let model = crate::compile(spec, Params::Baked, form)?;
     let chain = Chain::from_spec(spec);
     let mut rng = Rng::new(seed);
-    let roots: Vec<_> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let mut results: Vec<OutputCheck> = model
         .outputs
         .iter()
@@ -317,11 +332,9 @@ pub fn check(spec: &Spec, samples: usize, seed: u64) -> Result<Vec<OutputCheck>,
     let mut diffs: Vec<Vec<(f64, usize, usize)>> = vec![Vec::new(); model.outputs.len()];
     for k in 0..samples {
         let x = random_sample(&chain, &mut rng);
-        let vals = model.graph.eval(&roots, &|key| x.input(key).unwrap_or(0.0));
-        let mut at = 0;
+        let vals = evaluate(&model, &x);
         for (j, o) in model.outputs.iter().enumerate() {
-            let got = &vals[at..at + o.value.nodes.len()];
-            at += o.value.nodes.len();
+            let got = &vals[j];
             let Some(want) = reference_value(spec, &chain, &o.name, &x) else {
                 continue;
             };
@@ -342,4 +355,75 @@ pub fn check(spec: &Spec, samples: usize, seed: u64) -> Result<Vec<OutputCheck>,
         }
     }
     Ok(results)
+}
+
+/// One output that the spec writes by hand and the derivation also provides, compared.
+#[derive(Debug, Clone)]
+pub struct FormDiff {
+    /// The output's name.
+    pub name: String,
+    /// Operation counts of the paper form and of the derived form.
+    pub ops: (crate::OpCounts, crate::OpCounts),
+    /// Per entry (row-major): the largest |paper − derived| divided by the output's scale, and
+    /// the sample where it occurred.
+    pub entries: Vec<(f64, usize)>,
+    /// The output's scale: its largest |derived value|.
+    pub scale: f64,
+}
+
+impl FormDiff {
+    /// The worst entry: (index, relative difference, sample).
+    pub fn worst(&self) -> (usize, f64, usize) {
+        self.entries
+            .iter()
+            .enumerate()
+            .map(|(i, &(d, k))| (i, d, k))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap_or((0, 0.0, 0))
+    }
+}
+
+/// Compares, entry by entry, every output the spec writes by hand with the derived one.
+pub fn compare_forms(spec: &Spec, samples: usize, seed: u64) -> Result<Vec<FormDiff>, Error> {
+    let paper = crate::compile(spec, Params::Baked, Form::Paper)?;
+    let derived = crate::compile(spec, Params::Baked, Form::Derived)?;
+    let chain = Chain::from_spec(spec);
+    let pairs: Vec<(usize, usize)> = paper
+        .outputs
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| crate::lower::DERIVED.contains(&o.name.as_str()))
+        .filter_map(|(i, o)| derived.outputs.iter().position(|d| d.name == o.name).map(|j| (i, j)))
+        .collect();
+    let mut diffs: Vec<FormDiff> = pairs
+        .iter()
+        .map(|&(i, j)| FormDiff {
+            name: paper.outputs[i].name.clone(),
+            ops: (
+                paper.graph.op_counts(&paper.outputs[i].value.nodes),
+                derived.graph.op_counts(&derived.outputs[j].value.nodes),
+            ),
+            entries: vec![(0.0, 0); paper.outputs[i].value.nodes.len()],
+            scale: 1e-300,
+        })
+        .collect();
+    let mut raw: Vec<Vec<(f64, usize)>> = diffs.iter().map(|d| d.entries.clone()).collect();
+    let mut rng = Rng::new(seed);
+    for k in 0..samples {
+        let x = random_sample(&chain, &mut rng);
+        let (p, d) = (evaluate(&paper, &x), evaluate(&derived, &x));
+        for (n, &(i, j)) in pairs.iter().enumerate() {
+            for (e, (a, b)) in p[i].iter().zip(&d[j]).enumerate() {
+                diffs[n].scale = diffs[n].scale.max(b.abs());
+                let diff = if (a - b).is_nan() { f64::INFINITY } else { (a - b).abs() };
+                if diff > raw[n][e].0 {
+                    raw[n][e] = (diff, k);
+                }
+            }
+        }
+    }
+    for (d, r) in diffs.iter_mut().zip(raw) {
+        d.entries = r.into_iter().map(|(v, k)| (v / d.scale, k)).collect();
+    }
+    Ok(diffs)
 }

@@ -138,7 +138,7 @@ pub fn add_aliases(out: &mut Map<String, Value>) {
 
 /// Evaluates every line of `input` with the interpreter; returns the number of bad lines.
 pub fn eval_stream(spec: &Spec, input: impl BufRead, mut output: impl Write) -> Result<usize, Error> {
-    let mut model = crate::compile(spec, Params::Baked)?;
+    let mut model = crate::compile(spec, Params::Baked, crate::Form::Paper)?;
     let graph = &model.graph;
     let declared = |o: &crate::lower::Output| {
         graph.used_inputs(&o.value.nodes).iter().any(|k| matches!(k, InputKey::State(Group::Custom(_), _)))

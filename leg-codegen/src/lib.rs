@@ -21,6 +21,7 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod derive;
 mod diff;
 mod emit;
 mod error;
@@ -41,7 +42,7 @@ pub mod reference;
 pub use emit::EmitOptions;
 pub use error::{Diagnostic, Error, Loc};
 pub use ir::OpCounts;
-pub use lower::{Model, Params, Shape};
+pub use lower::{Form, Model, Params, Shape};
 pub use parse::{load_spec, parse_spec};
 pub use spec::Spec;
 
@@ -53,6 +54,8 @@ use std::path::{Path, PathBuf};
 pub struct Options {
     /// Baked (constants folded; the firmware default) or runtime parameters.
     pub params: Params,
+    /// The spec's formulas (paper form) or the derivation from its kinematics.
+    pub form: Form,
     /// Emission options (the scalar trait's path).
     pub emit: EmitOptions,
 }
@@ -78,8 +81,8 @@ impl Generated {
 }
 
 /// Lowers a spec and simplifies it: the model both the emitter and the interpreter use.
-pub fn compile(spec: &Spec, params: Params) -> Result<Model, Error> {
-    let model = lower::lower(spec, params)?;
+pub fn compile(spec: &Spec, params: Params, form: Form) -> Result<Model, Error> {
+    let model = lower::lower(spec, params, form)?;
     let roots: Vec<ir::NodeId> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let (graph, new_roots) = simplify::expand_angle_sums(&model.graph, &roots);
     let mut it = new_roots.into_iter();
@@ -96,7 +99,7 @@ pub fn compile(spec: &Spec, params: Params) -> Result<Model, Error> {
 
 /// The pure core: a spec in, the kernel's items out.
 pub fn generate(spec: &Spec, opts: &Options) -> Result<Generated, Error> {
-    let model = compile(spec, opts.params)?;
+    let model = compile(spec, opts.params, opts.form)?;
     let tokens = emit::items(spec, &model, &opts.emit);
     Ok(Generated { model, tokens })
 }

@@ -4,6 +4,7 @@
 //! them): the inputs, the parameters, the rotation matrices of eqs 11, 13 and 15, the unit
 //! vectors e_ij, the link vectors and the joint angular velocities Ω_i, all in body components.
 
+use crate::derive::{self, Algebra, M3, Motion, V3};
 use crate::error::{Ctxt, Diagnostic, Error};
 use crate::ir::{Graph, Group, InputKey, NodeId};
 use crate::parse::suggestion;
@@ -19,6 +20,40 @@ pub enum Params {
     /// Read from a generated `Params` struct argument at run time.
     Runtime,
 }
+
+/// Where a kernel's standard outputs come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Form {
+    /// The spec's formulas (for the paper's leg: the paper's equations, corrected).
+    #[default]
+    Paper,
+    /// Derived by symbolic Newton–Euler from the spec's kinematics alone ([`crate::derive`]);
+    /// the spec's other outputs (those with non-standard names) are kept.
+    Derived,
+}
+
+/// The standard outputs the derived form provides, in its order.
+pub const DERIVED: &[&str] = &[
+    "mass_matrix",
+    "velocity_terms",
+    "gravity_terms",
+    "ground_force_map",
+    "ground_torques",
+    "ground_torques_body",
+    "body_motion_terms",
+    "inverse_dynamics",
+    "forward_dynamics",
+    "shoulder_force",
+    "shoulder_torque",
+    "spring_torque",
+    "foot_position",
+    "foot_frame",
+    "foot_jacobian",
+    "foot_jacobian_dot_qd",
+    "body_rotation",
+    "omega0_from_euler_rates",
+    "alpha0_from_euler",
+];
 
 /// The shape of a formula's value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -96,7 +131,8 @@ pub struct Output {
 pub struct Model {
     /// The graph.
     pub graph: Graph,
-    /// The outputs, in the spec's order.
+    /// The outputs: the spec's order for the paper form; for the derived form the derived
+    /// outputs first (in [`DERIVED`]'s order), then the spec's others.
     pub outputs: Vec<Output>,
     /// How parameters enter.
     pub params: Params,
@@ -119,8 +155,9 @@ const FUNCTIONS: &[&str] = &[
     "solve",
 ];
 
-/// Lowers every definition and output of `spec`; all errors are reported together.
-pub fn lower(spec: &Spec, params: Params) -> Result<Model, Error> {
+/// Lowers every definition and output of `spec` (and, for the derived form, derives the
+/// standard outputs); all errors are reported together.
+pub fn lower(spec: &Spec, params: Params, form: Form) -> Result<Model, Error> {
     let mut cx = Ctxt::default();
     let mut l = Lowerer::new(spec, params);
     l.builtins();
@@ -142,6 +179,11 @@ pub fn lower(spec: &Spec, params: Params) -> Result<Model, Error> {
         }
     }
     cx.finish(&spec.path)?;
+    if form == Form::Derived {
+        let mut derived = l.derived();
+        derived.extend(outputs.into_iter().filter(|o| !DERIVED.contains(&o.name.as_str())));
+        outputs = derived;
+    }
     Ok(Model { graph: l.g, outputs, params })
 }
 
@@ -156,6 +198,7 @@ struct Lowerer<'s> {
     params: Params,
     g: Graph,
     env: HashMap<String, Value>,
+    chain: derive::Chain,
 }
 
 /// A formula error, before the formula's location is attached.
@@ -163,7 +206,8 @@ type Fail = String;
 
 impl<'s> Lowerer<'s> {
     fn new(spec: &'s Spec, params: Params) -> Self {
-        Lowerer { spec, params, g: Graph::new(), env: HashMap::new() }
+        let chain = derive::Chain { links: Vec::new(), tip: [NodeId(0); 3] };
+        Lowerer { spec, params, g: Graph::new(), env: HashMap::new(), chain }
     }
 
     fn quantity(&mut self, q: &Quantity) -> NodeId {
@@ -322,11 +366,251 @@ impl<'s> Lowerer<'s> {
             self.bind(format!("z{i}"), Value::vector(z));
             self.bind(format!("Omega{i}"), Value::vector(omega));
             let inertia: Vec<NodeId> = link.inertia.iter().flatten().map(|q| self.quantity(q)).collect();
-            self.bind(format!("I{i}"), Value::matrix(3, 3, inertia));
+            self.bind(format!("I{i}"), Value::matrix(3, 3, inertia.clone()));
             let mass = self.quantity(&link.mass);
             self.bind(format!("mass{i}"), Value::scalar(mass));
+            let v3 = |v: &[NodeId]| [v[0], v[1], v[2]];
+            let origin = match self.chain.links.len() {
+                0 => v3(&self.env["X0"].nodes),
+                _ => self.chain.tip,
+            };
+            let rotation: M3 = self.env[&format!("A{i}{}", i - 1)].nodes.clone().try_into().expect("3×3");
+            self.chain.links.push(derive::Link {
+                rotation,
+                axis: v3(&axis),
+                origin,
+                com: v3(&com),
+                mass,
+                inertia: inertia.clone().try_into().expect("3×3"),
+            });
+            self.chain.tip = v3(&tip);
             a_i0 = Some(a0);
         }
+    }
+
+    fn v3(&self, name: &str) -> V3 {
+        let v = &self.env[name].nodes;
+        [v[0], v[1], v[2]]
+    }
+
+    fn states(&mut self, group: Group, len: usize) -> Vec<NodeId> {
+        (0..len).map(|i| self.state(group, i)).collect()
+    }
+
+    /// The standard outputs, derived from the kinematics by symbolic Newton–Euler.
+    fn derived(&mut self) -> Vec<Output> {
+        let n = self.spec.dof();
+        let zero = self.g.constant(0.0);
+        let one = self.g.constant(1.0);
+        let (zn, z3) = (vec![zero; n], [zero; 3]);
+        let (qd, qdd, tau) =
+            (self.states(Group::Qd, n), self.states(Group::Qdd, n), self.states(Group::Tau, n));
+        let [omega0, alpha0, r0dd, fg, fg_foot] =
+            [Group::Omega0, Group::Alpha0, Group::R0dd, Group::Fg, Group::FgFoot].map(|grp| {
+                let v = self.states(grp, 3);
+                [v[0], v[1], v[2]]
+            });
+        let gravity = self.env["gravity"].nodes[0];
+        let e3 = self.v3("E3");
+        let foot_from_body: M3 = self.env[&if n == 1 { "A10".to_string() } else { format!("A{n}0") }]
+            .nodes
+            .clone()
+            .try_into()
+            .expect("3×3");
+        let chain = self.chain.clone();
+        let mut al = Algebra { g: &mut self.g };
+        let g_e3 = al.scale(gravity, e3);
+        let base = al.sub(r0dd, g_e3);
+        let no_gravity = al.neg(g_e3);
+        let fg_tip = al.mul(&foot_from_body, fg);
+        let push = |al: &mut Algebra, f: V3| al.neg(f);
+        let (fg_tip_push, fg_foot_push) = (push(&mut al, fg_tip), push(&mut al, fg_foot));
+        let motion = |qd: &[NodeId], qdd: &[NodeId], w: V3, wd: V3, base: V3, f: V3| Motion {
+            qd: qd.to_vec(),
+            qdd: qdd.to_vec(),
+            omega0: w,
+            alpha0: wd,
+            base,
+            tip_force: f,
+        };
+        let g = &mut *al.g;
+        let full = chain.rnea(g, &motion(&qd, &qdd, omega0, alpha0, base, fg_tip));
+        let mut h = vec![zero; n * n];
+        for j in 0..n {
+            let mut unit = zn.clone();
+            unit[j] = one;
+            let col = chain.rnea(g, &motion(&zn, &unit, z3, z3, z3, z3)).tau;
+            // The lower triangle, mirrored: H is symmetric to the last bit.
+            for i in j..n {
+                h[i * n + j] = col[i];
+                h[j * n + i] = col[i];
+            }
+        }
+        let velocity = chain.rnea(g, &motion(&qd, &zn, z3, z3, z3, z3)).tau;
+        let gravity_terms = chain.rnea(g, &motion(&zn, &zn, z3, z3, no_gravity, z3)).tau;
+        // A F_G = Jᵀ F: the pass with the tip force reversed gives it with the sign of eq 18.
+        let ground_body = chain.rnea(g, &motion(&zn, &zn, z3, z3, z3, fg_tip_push)).tau;
+        let ground_foot = chain.rnea(g, &motion(&zn, &zn, z3, z3, z3, fg_foot_push)).tau;
+        let mut map = vec![zero; n * 3];
+        for k in 0..3 {
+            let mut e = [zero; 3];
+            e[k] = g.constant(-1.0);
+            let col = chain.rnea(g, &motion(&zn, &zn, z3, z3, z3, e)).tau;
+            for i in 0..n {
+                map[i * 3 + k] = col[i];
+            }
+        }
+        // d: what the body's motion adds to the torques of q̇ alone, with the sign of eq 18.
+        let moving = chain.rnea(g, &motion(&qd, &zn, omega0, alpha0, r0dd, z3)).tau;
+        let body: Vec<NodeId> = (0..n).map(|i| g.sub(velocity[i], moving[i])).collect();
+        let bias = chain.rnea(g, &motion(&qd, &zn, omega0, alpha0, base, fg_tip)).tau;
+        let rhs: Vec<NodeId> = (0..n).map(|i| g.sub(tau[i], bias[i])).collect();
+        let qdd_fd = solve_symmetric(g, &h, &rhs, n);
+        let mut al = Algebra { g };
+        let shoulder_force = al.neg(full.root.0);
+        let shoulder_torque = al.neg(full.root.1);
+
+        let mut out = Vec::new();
+        let mut put = |name: &str, what: &str, value: Value| {
+            let doc = format!("{what} Derived from the spec's kinematics by symbolic Newton–Euler.");
+            out.push(Output { name: name.to_string(), eq: None, doc: Some(doc), value });
+        };
+        put("mass_matrix", "The joint-space mass matrix H (the H of eq 18).", Value::matrix(n, n, h));
+        put("velocity_terms", "The velocity torques B v of eq 18.", Value::vector(velocity));
+        put("gravity_terms", "The gravity torques g G n of eq 18.", Value::vector(gravity_terms));
+        put(
+            "ground_force_map",
+            "A: A F_G = Jᵀ F with F_G in foot-frame components.",
+            Value::matrix(n, 3, map),
+        );
+        put(
+            "ground_torques",
+            "A F_G, the ground force in foot-frame components.",
+            Value::vector(ground_foot),
+        );
+        put("ground_torques_body", "A F_G, the ground force in body components.", Value::vector(ground_body));
+        put("body_motion_terms", "The body-motion torques d of eq 18.", Value::vector(body));
+        put(
+            "inverse_dynamics",
+            "Inverse dynamics: the joint torques τ (ground force in body components).",
+            Value::vector(full.tau),
+        );
+        put(
+            "forward_dynamics",
+            "Forward dynamics: q̈ from τ, by an unrolled LDLᵀ solve of H.",
+            Value::vector(qdd_fd),
+        );
+        put(
+            "shoulder_force",
+            "The force the leg applies to the body at the shoulder, body components.",
+            Value::vector(shoulder_force.to_vec()),
+        );
+        put(
+            "shoulder_torque",
+            "The torque the leg applies to the body about the shoulder point, body components.",
+            Value::vector(shoulder_torque.to_vec()),
+        );
+        for (name, what, value) in self.derived_kinematics() {
+            out.push(Output { name: name.to_string(), eq: None, doc: Some(what.to_string()), value });
+        }
+        out
+    }
+
+    /// The kinematic standard outputs of the derived form.
+    fn derived_kinematics(&mut self) -> Vec<(&'static str, &'static str, Value)> {
+        let n = self.spec.dof();
+        let zero = self.g.constant(0.0);
+        let springs: Vec<NodeId> = (0..n)
+            .map(|i| match self.spec.links[i].spring.clone() {
+                Some(sp) => {
+                    let (k, rest, c) = (
+                        self.quantity(&sp.stiffness),
+                        self.quantity(&sp.rest_angle),
+                        self.quantity(&sp.damping),
+                    );
+                    let (q, qd) = (self.state(Group::Q, i), self.state(Group::Qd, i));
+                    let stretch = self.g.sub(q, rest);
+                    let (ks, cv) = (self.g.mul(k, stretch), self.g.mul(c, qd));
+                    let t = self.g.add(ks, cv);
+                    self.g.neg(t)
+                }
+                None => zero,
+            })
+            .collect();
+        let xs: Vec<V3> = (1..=n).map(|i| self.v3(&format!("x{i}"))).collect();
+        let zs: Vec<V3> = (1..=n).map(|i| self.v3(&format!("z{i}"))).collect();
+        let foot_rot = self.env[&if n == 1 { "A10".to_string() } else { format!("A{n}0") }].nodes.clone();
+        let a01 = self.env["A01"].nodes.clone();
+        let g = &mut self.g;
+        let mut al = Algebra { g };
+        // The tip from each joint, outermost first.
+        let mut from = vec![al.zero(); n];
+        let mut acc = al.zero();
+        for i in (0..n).rev() {
+            acc = al.add(acc, xs[i]);
+            from[i] = acc;
+        }
+        let cols: Vec<V3> = (0..n).map(|i| al.cross(zs[i], from[i])).collect();
+        let jac: Vec<NodeId> = (0..3).flat_map(|r| cols.iter().map(move |c| c[r])).collect();
+        let qd: Vec<NodeId> = (0..n).map(|i| al.g.input(InputKey::State(Group::Qd, i as u8))).collect();
+        let mut jdot_qd = Vec::with_capacity(3);
+        for r in 0..3 {
+            let mut sum = al.g.constant(0.0);
+            for (c, &rate) in qd.iter().enumerate() {
+                let d = al.g.time_derivative(jac[r * n + c]).expect("J depends on q only");
+                let t = al.g.mul(d, rate);
+                sum = al.g.add(sum, t);
+            }
+            jdot_qd.push(sum);
+        }
+        // ω0 from Euler rates: [ω0]× = −Ȧ01 A01ᵀ, differentiated symbolically; α0 = dω0/dt.
+        let a01dot: Vec<NodeId> = a01
+            .iter()
+            .map(|&e| al.g.time_derivative(e).expect("A01 depends on the Euler angles only"))
+            .collect();
+        let entry = |al: &mut Algebra, r: usize, c: usize| {
+            let mut s = al.g.constant(0.0);
+            for k in 0..3 {
+                let p = al.g.mul(a01dot[r * 3 + k], a01[c * 3 + k]);
+                s = al.g.sub(s, p);
+            }
+            s
+        };
+        let omega = [entry(&mut al, 2, 1), entry(&mut al, 0, 2), entry(&mut al, 1, 0)];
+        let alpha: Vec<NodeId> = omega
+            .iter()
+            .map(|&w| al.g.time_derivative(w).expect("ω0 depends on the Euler angles and rates"))
+            .collect();
+        vec![
+            ("spring_torque", "The torque of each joint's spring and damper.", Value::vector(springs)),
+            (
+                "foot_position",
+                "The foot tip relative to the shoulder, body components.",
+                Value::vector(from[0].to_vec()),
+            ),
+            (
+                "foot_frame",
+                "The foot frame: columns are the last link's unit vectors, body components.",
+                Value::matrix(3, 3, Self::transpose(&foot_rot, 3, 3)),
+            ),
+            ("foot_jacobian", "The foot Jacobian ∂(foot tip)/∂q, body components.", Value::matrix(3, n, jac)),
+            (
+                "foot_jacobian_dot_qd",
+                "J̇ q̇: the foot tip's acceleration at q̈ = 0 on a fixed body, body components.",
+                Value::vector(jdot_qd),
+            ),
+            ("body_rotation", "A01 of eq 11: inertial → body components.", Value::matrix(3, 3, a01)),
+            (
+                "omega0_from_euler_rates",
+                "ω0 (body components) from the Euler angles and rates: [ω0]× = −Ȧ01 A01ᵀ.",
+                Value::vector(omega.to_vec()),
+            ),
+            (
+                "alpha0_from_euler",
+                "α0 = dω0/dt from the Euler angles, rates and accelerations.",
+                Value::vector(alpha),
+            ),
+        ]
     }
 
     fn definition(&mut self, cx: &mut Ctxt, st: &mut State<'s>, d: &'s Definition) -> Option<Value> {

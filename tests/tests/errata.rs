@@ -3,6 +3,7 @@
 //! (residual > 1e-3 of the output's scale) and the corrected form pass (≤ 1e-10).
 //! `cargo test -p leg-tests --test errata -- --nocapture` prints the table the errata quote.
 
+use leg_codegen::Form;
 use leg_codegen::check::check;
 use leg_tests::wright;
 
@@ -96,7 +97,7 @@ const STATES: usize = 300;
 #[test]
 fn every_printed_error_fails_and_its_correction_passes() {
     let spec = wright();
-    let corrected = check(&spec, STATES, 42).expect("the spec checks");
+    let corrected = check(&spec, Form::Paper, STATES, 42).expect("the spec checks");
     let error_of = |results: &[leg_codegen::check::OutputCheck], name: &str| {
         results
             .iter()
@@ -108,7 +109,7 @@ fn every_printed_error_fails_and_its_correction_passes() {
     let mut wrong = Vec::new();
     for &(id, def, printed, output) in PRINTED {
         let variant = spec.with_formula(def, printed).unwrap_or_else(|e| panic!("{id} {def}: {e}"));
-        let before = error_of(&check(&variant, STATES, 42).expect("the variant checks"), output);
+        let before = error_of(&check(&variant, Form::Paper, STATES, 42).expect("the variant checks"), output);
         let after = error_of(&corrected, output);
         eprintln!("{id:<5} {def:<18} {output:<20} {before:>12.3e} {after:>12.3e}");
         if before <= 1e-3 || after > 1e-10 {

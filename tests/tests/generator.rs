@@ -88,11 +88,12 @@ impl<'a> syn::visit::Visit<'a> for Hygiene {
 
 /// Parses `yaml` and returns its diagnostics as "line:col: message".
 fn errors(yaml: &str) -> Vec<String> {
-    let err =
-        match parse_spec(yaml, Path::new("bad.yaml")).and_then(|s| leg_codegen::compile(&s, Params::Baked)) {
-            Ok(_) => return Vec::new(),
-            Err(e) => e,
-        };
+    let err = match parse_spec(yaml, Path::new("bad.yaml"))
+        .and_then(|s| leg_codegen::compile(&s, Params::Baked, leg_codegen::Form::Paper))
+    {
+        Ok(_) => return Vec::new(),
+        Err(e) => e,
+    };
     err.diagnostics().iter().map(|d| format!("{}:{}: {}", d.loc.line, d.loc.col, d.message)).collect()
 }
 
@@ -201,15 +202,26 @@ fn errors_of_one_spec_are_all_reported_in_file_order() {
 }
 
 #[test]
-fn check_passes_on_every_spec_in_specs() {
+fn both_forms_of_every_spec_in_specs_match_the_reference_and_each_other() {
     for entry in std::fs::read_dir(spec_path("")).expect("specs/ exists") {
         let path = entry.expect("readable").path();
         if path.extension().is_none_or(|e| e != "yaml") {
             continue;
         }
         let spec = leg_codegen::load_spec(&path).unwrap_or_else(|e| panic!("{e}"));
-        for r in leg_codegen::check::check(&spec, 200, 7).unwrap_or_else(|e| panic!("{e}")) {
-            assert!(r.passed(), "{}: {} error {:?}", path.display(), r.name, r.error);
+        for form in [leg_codegen::Form::Paper, leg_codegen::Form::Derived] {
+            for r in leg_codegen::check::check(&spec, form, 200, 7).unwrap_or_else(|e| panic!("{e}")) {
+                assert!(r.passed(), "{} ({form:?}): {} error {:?}", path.display(), r.name, r.error);
+            }
+        }
+        for d in leg_codegen::check::compare_forms(&spec, 200, 7).unwrap_or_else(|e| panic!("{e}")) {
+            let (entry, diff, state) = d.worst();
+            assert!(
+                diff <= 1e-10,
+                "{}: {} entry {entry} differs by {diff:e} at state {state}",
+                path.display(),
+                d.name
+            );
         }
     }
 }

@@ -1,7 +1,8 @@
 //! The `leg-codegen` command line: a thin layer over the library.
 
 use clap::{Parser, Subcommand};
-use leg_codegen::{Error, Options, Params};
+use leg_codegen::check::OutputCheck;
+use leg_codegen::{Error, Form, Options, Params};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -29,6 +30,9 @@ enum Command {
         /// Read link parameters from a `Params` argument at run time instead of baking them.
         #[arg(long)]
         runtime: bool,
+        /// Derive the dynamics from the kinematics instead of using the spec's formulas.
+        #[arg(long)]
+        derived: bool,
     },
     /// Validate the spec and compare every formula output with the Newton–Euler reference.
     Check {
@@ -50,12 +54,11 @@ enum Command {
 
 fn run(cli: Cli) -> Result<bool, Error> {
     match cli.command {
-        Command::Generate { spec, output, runtime } => {
+        Command::Generate { spec, output, runtime, derived } => {
             let spec = leg_codegen::load_spec(&spec)?;
-            let opts = Options {
-                params: if runtime { Params::Runtime } else { Params::Baked },
-                ..Options::default()
-            };
+            let params = if runtime { Params::Runtime } else { Params::Baked };
+            let form = if derived { Form::Derived } else { Form::Paper };
+            let opts = Options { params, form, ..Options::default() };
             let text = leg_codegen::generate_file(&spec, &opts)?;
             match output {
                 Some(path) => std::fs::write(&path, text).map_err(|source| Error::Io { path, source })?,
@@ -66,49 +69,58 @@ fn run(cli: Cli) -> Result<bool, Error> {
         Command::Check { spec, samples, seed } => {
             let t0 = Instant::now();
             let spec = leg_codegen::load_spec(&spec)?;
-            for params in [Params::Baked, Params::Runtime] {
-                leg_codegen::generate(&spec, &Options { params, ..Options::default() })?;
+            for form in [Form::Paper, Form::Derived] {
+                for params in [Params::Baked, Params::Runtime] {
+                    leg_codegen::generate(&spec, &Options { params, form, ..Options::default() })?;
+                }
             }
             let gen_time = t0.elapsed();
             let t1 = Instant::now();
-            let results = leg_codegen::check::check(&spec, samples, seed)?;
             println!(
-                "spec `{}` ({} joints): parsed and generated (baked and runtime) in {:.1} ms; {samples} random states (seed {seed})",
+                "spec `{}` ({} joints): parsed, derived and generated (paper and derived form, baked and runtime) in {:.1} ms",
                 spec.name,
                 spec.dof(),
                 gen_time.as_secs_f64() * 1e3
             );
-            println!(
-                "{:<26} {:>6} {:>5} {:>5} {:>5} {:>12} {:>8}  status",
-                "output", "ops", "add", "mul", "trig", "max error", "tol"
-            );
+            println!("{samples} random states (seed {seed}); errors relative to each output's scale");
             let mut failed = Vec::new();
-            for r in &results {
-                let err = r.error.map_or("no reference".to_string(), |e| format!("{e:.2e}"));
-                let status = match (r.error, r.passed()) {
-                    (None, _) => "-",
-                    (Some(_), true) => "ok",
-                    (Some(_), false) => "MISMATCH",
-                };
+            for (form, title) in
+                [(Form::Paper, "paper form (the spec's formulas)"), (Form::Derived, "derived form")]
+            {
+                let results = leg_codegen::check::check(&spec, form, samples, seed)?;
+                if results.is_empty() {
+                    println!("\n{title}: the spec writes no formula outputs");
+                    continue;
+                }
+                println!("\n{title} against the Newton–Euler reference");
+                table(&results, &mut failed, if form == Form::Derived { "derived " } else { "" });
+            }
+            let diffs = leg_codegen::check::compare_forms(&spec, samples, seed)?;
+            if !diffs.is_empty() {
+                println!("\npaper form against derived form, entry by entry");
                 println!(
-                    "{:<26} {:>6} {:>5} {:>5} {:>5} {:>12} {:>8.0e}  {status}",
-                    r.name,
-                    r.ops.total(),
-                    r.ops.add,
-                    r.ops.mul,
-                    r.ops.trig,
-                    err,
-                    r.tolerance.0
+                    "{:<24} {:>10} {:>10} {:>12}  worst entry",
+                    "output", "paper ops", "derived", "max diff"
                 );
-                if !r.passed() {
-                    failed.push(r.name.clone());
+                for d in &diffs {
+                    let (entry, diff, state) = d.worst();
+                    let verdict = if diff <= 1e-10 { "ok" } else { "DISAGREE" };
                     println!(
-                        "    worst at entry {} of state {} (scale {:.3e})",
-                        r.worst.0, r.worst.1, r.scale
+                        "{:<24} {:>10} {:>10} {:>12.2e}  [{entry}] at state {state}  {verdict}",
+                        d.name,
+                        d.ops.0.total(),
+                        d.ops.1.total(),
+                        diff
                     );
+                    if diff > 1e-10 {
+                        for (i, &(e, k)) in d.entries.iter().enumerate().filter(|(_, (e, _))| *e > 1e-10) {
+                            println!("    entry {i}: {e:.3e} at state {k}");
+                        }
+                        failed.push(format!("{} (paper vs derived)", d.name));
+                    }
                 }
             }
-            println!("checked in {:.1} ms", t1.elapsed().as_secs_f64() * 1e3);
+            println!("\nchecked in {:.1} ms", t1.elapsed().as_secs_f64() * 1e3);
             if failed.is_empty() { Ok(true) } else { Err(Error::Mismatch { outputs: failed }) }
         }
         Command::Eval { spec } => {
@@ -119,6 +131,36 @@ fn run(cli: Cli) -> Result<bool, Error> {
                 eprintln!("{bad} malformed line(s)");
             }
             Ok(bad == 0)
+        }
+    }
+}
+
+/// Prints one form's results against the reference and records the failures.
+fn table(results: &[OutputCheck], failed: &mut Vec<String>, prefix: &str) {
+    println!(
+        "{:<26} {:>6} {:>5} {:>5} {:>5} {:>12} {:>8}  status",
+        "output", "ops", "add", "mul", "trig", "max error", "tol"
+    );
+    for r in results {
+        let err = r.error.map_or("no reference".to_string(), |e| format!("{e:.2e}"));
+        let status = match (r.error, r.passed()) {
+            (None, _) => "-",
+            (Some(_), true) => "ok",
+            (Some(_), false) => "MISMATCH",
+        };
+        println!(
+            "{:<26} {:>6} {:>5} {:>5} {:>5} {:>12} {:>8.0e}  {status}",
+            r.name,
+            r.ops.total(),
+            r.ops.add,
+            r.ops.mul,
+            r.ops.trig,
+            err,
+            r.tolerance.0
+        );
+        if !r.passed() {
+            failed.push(format!("{prefix}{}", r.name));
+            println!("    worst at entry {} of state {} (scale {:.3e})", r.worst.0, r.worst.1, r.scale);
         }
     }
 }

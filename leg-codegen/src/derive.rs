@@ -1,0 +1,201 @@
+//! Symbolic mechanics: the equations of motion derived from a spec's kinematics alone.
+//!
+//! A recursive Newton–Euler pass over the IR, in link frames (as Featherstone's RNEA: vectors
+//! move between frames through the sparse A_{i,i-1}; inertia tensors never need rotating).
+//! Gravity enters as an acceleration of the base, R̈0 − g E3. Each part of the dynamics is the
+//! same pass with only its inputs switched on; inputs that are off are constant zeros, which
+//! the simplifier folds away, so structure (H's zero block, the sparsity of the rotations)
+//! emerges in the code without being assumed.
+
+use crate::ir::{Graph, NodeId};
+
+/// A 3-vector of nodes.
+pub type V3 = [NodeId; 3];
+/// A 3×3 matrix of nodes, row-major.
+pub type M3 = [NodeId; 9];
+
+/// One link, in IR nodes.
+#[derive(Debug, Clone)]
+pub struct Link {
+    /// A_{i,i-1}(q_i): previous frame's components → this frame's.
+    pub rotation: M3,
+    /// The joint axis, this frame.
+    pub axis: V3,
+    /// Where this joint sits in the previous frame (X0 in body components for link 1).
+    pub origin: V3,
+    /// The centre of mass, this frame.
+    pub com: V3,
+    /// The mass.
+    pub mass: NodeId,
+    /// The inertia about the centre of mass, this frame.
+    pub inertia: M3,
+}
+
+/// The chain, and the tip of the last link in its frame.
+#[derive(Debug, Clone)]
+pub struct Chain {
+    /// The links from the shoulder out.
+    pub links: Vec<Link>,
+    /// The foot tip in the last link's frame.
+    pub tip: V3,
+}
+
+/// What moves: every field is a node, constant zero when that input is off.
+#[derive(Debug, Clone)]
+pub struct Motion {
+    /// Joint rates.
+    pub qd: Vec<NodeId>,
+    /// Joint accelerations.
+    pub qdd: Vec<NodeId>,
+    /// Body angular velocity, body components.
+    pub omega0: V3,
+    /// Body angular acceleration, body components.
+    pub alpha0: V3,
+    /// Acceleration of the body's centre of mass minus gravity, body components.
+    pub base: V3,
+    /// External force on the foot tip, in the last link's frame.
+    pub tip_force: V3,
+}
+
+/// The result of a pass.
+#[derive(Debug, Clone)]
+pub struct Pass {
+    /// Joint torques about the axes.
+    pub tau: Vec<NodeId>,
+    /// The force and moment (about joint 1) that the body applies to link 1, body components.
+    pub root: (V3, V3),
+}
+
+/// Vector algebra on graph nodes.
+pub struct Algebra<'g> {
+    /// The graph the nodes live in.
+    pub g: &'g mut Graph,
+}
+
+impl Algebra<'_> {
+    /// The zero vector.
+    pub fn zero(&mut self) -> V3 {
+        let z = self.g.constant(0.0);
+        [z, z, z]
+    }
+
+    /// a + b
+    pub fn add(&mut self, a: V3, b: V3) -> V3 {
+        [0, 1, 2].map(|i| self.g.add(a[i], b[i]))
+    }
+
+    /// a − b
+    pub fn sub(&mut self, a: V3, b: V3) -> V3 {
+        [0, 1, 2].map(|i| self.g.sub(a[i], b[i]))
+    }
+
+    /// k a
+    pub fn scale(&mut self, k: NodeId, a: V3) -> V3 {
+        [0, 1, 2].map(|i| self.g.mul(k, a[i]))
+    }
+
+    /// −a
+    pub fn neg(&mut self, a: V3) -> V3 {
+        [0, 1, 2].map(|i| self.g.neg(a[i]))
+    }
+
+    /// a × b
+    pub fn cross(&mut self, a: V3, b: V3) -> V3 {
+        [0, 1, 2].map(|i| {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            let p = self.g.mul(a[j], b[k]);
+            let q = self.g.mul(a[k], b[j]);
+            self.g.sub(p, q)
+        })
+    }
+
+    /// a · b
+    pub fn dot(&mut self, a: V3, b: V3) -> NodeId {
+        let mut acc = self.g.constant(0.0);
+        for i in 0..3 {
+            let p = self.g.mul(a[i], b[i]);
+            acc = self.g.add(acc, p);
+        }
+        acc
+    }
+
+    /// M v
+    pub fn mul(&mut self, m: &M3, v: V3) -> V3 {
+        [0, 1, 2].map(|r| self.dot([m[3 * r], m[3 * r + 1], m[3 * r + 2]], v))
+    }
+
+    /// Mᵀ v
+    pub fn mul_t(&mut self, m: &M3, v: V3) -> V3 {
+        [0, 1, 2].map(|c| self.dot([m[c], m[3 + c], m[6 + c]], v))
+    }
+}
+
+impl Chain {
+    /// One Newton–Euler pass.
+    pub fn rnea(&self, g: &mut Graph, m: &Motion) -> Pass {
+        let n = self.links.len();
+        let mut al = Algebra { g };
+        // Frame 0 is the body: its angular velocity and acceleration, and the acceleration
+        // (minus gravity) of the point where the next joint sits, all before rotating.
+        let (mut w, mut wd) = (m.omega0, m.alpha0);
+        let mut acc = m.base;
+        let mut forward = Vec::with_capacity(n);
+        for (i, link) in self.links.iter().enumerate() {
+            // The previous link's motion carried to this joint's origin.
+            let r = link.origin;
+            let wr = al.cross(w, r);
+            let t = al.cross(wd, r);
+            let t2 = al.cross(w, wr);
+            let a_prev = al.add(acc, t);
+            let a_prev = al.add(a_prev, t2);
+            // Rotate into this link's frame.
+            let w_in = al.mul(&link.rotation, w);
+            let wd_in = al.mul(&link.rotation, wd);
+            let a_here = al.mul(&link.rotation, a_prev);
+            let spin = al.scale(m.qd[i], link.axis);
+            let w_i = al.add(w_in, spin);
+            let spin_up = al.scale(m.qdd[i], link.axis);
+            let coriolis = al.cross(w_in, spin);
+            let wd_i = al.add(wd_in, spin_up);
+            let wd_i = al.add(wd_i, coriolis);
+            // The centre of mass.
+            let c = link.com;
+            let wc = al.cross(w_i, c);
+            let t = al.cross(wd_i, c);
+            let t2 = al.cross(w_i, wc);
+            let ac = al.add(a_here, t);
+            let ac = al.add(ac, t2);
+            let force = al.scale(link.mass, ac);
+            let iw = al.mul(&link.inertia, w_i);
+            let iwd = al.mul(&link.inertia, wd_i);
+            let gyro = al.cross(w_i, iw);
+            let moment = al.add(iwd, gyro);
+            forward.push((force, moment));
+            w = w_i;
+            wd = wd_i;
+            acc = a_here;
+        }
+        // Backward: f and n are what link i-1 applies to link i (n about joint i). The ground
+        // pushes on the tip: the "next link" applies −F there.
+        let mut f_next = al.neg(m.tip_force);
+        let mut n_next = al.zero();
+        let mut next_origin = self.tip;
+        let mut tau = vec![al.g.constant(0.0); n];
+        for i in (0..n).rev() {
+            let link = &self.links[i];
+            let (force, moment) = forward[i];
+            let f = al.add(force, f_next);
+            let cf = al.cross(link.com, force);
+            let rf = al.cross(next_origin, f_next);
+            let nn = al.add(moment, n_next);
+            let nn = al.add(nn, cf);
+            let nn = al.add(nn, rf);
+            tau[i] = al.dot(link.axis, nn);
+            // Into the previous frame for the next step.
+            f_next = al.mul_t(&link.rotation, f);
+            n_next = al.mul_t(&link.rotation, nn);
+            next_origin = link.origin;
+        }
+        Pass { tau, root: (f_next, n_next) }
+    }
+}
