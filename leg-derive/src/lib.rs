@@ -9,8 +9,9 @@
 //! leg_derive::leg_kernel!(spec = "specs/wright1999.yaml", params = runtime, module = wright1999_runtime);
 //! ```
 //! Arguments: `spec` (path relative to the calling crate's `CARGO_MANIFEST_DIR`), `params`
-//! (`baked`, the default, or `runtime`), `module` (default: the spec's name) and `scalar` (the
-//! path of the scalar trait, default `::leg_kernel::Scalar`).
+//! (`baked`, the default, or `runtime`), `form` (`paper`, the default: the spec's formulas, or
+//! `derived`: the dynamics derived from the kinematics), `module` (default: the spec's name) and
+//! `scalar` (the path of the scalar trait, default `::leg_kernel::Scalar`).
 
 use proc_macro::TokenStream;
 use proc_macro2::Span;
@@ -21,6 +22,7 @@ use syn::{Ident, LitStr, Path, Token};
 struct Args {
     spec: LitStr,
     params: leg_codegen::Params,
+    form: leg_codegen::Form,
     module: Option<Ident>,
     scalar: Option<Path>,
 }
@@ -29,6 +31,7 @@ impl Parse for Args {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let mut spec = None;
         let mut params = leg_codegen::Params::Baked;
+        let mut form = leg_codegen::Form::Paper;
         let mut module = None;
         let mut scalar = None;
         while !input.is_empty() {
@@ -46,13 +49,21 @@ impl Parse for Args {
                         }
                     };
                 }
+                "form" => {
+                    let v: Ident = input.parse()?;
+                    form = match v.to_string().as_str() {
+                        "paper" => leg_codegen::Form::Paper,
+                        "derived" => leg_codegen::Form::Derived,
+                        _ => return Err(syn::Error::new(v.span(), "`form` is `paper` or `derived`")),
+                    };
+                }
                 "module" => module = Some(input.parse::<Ident>()?),
                 "scalar" => scalar = Some(input.parse::<Path>()?),
                 other => {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown argument `{other}`: expected `spec`, `params`, `module` or `scalar`"
+                            "unknown argument `{other}`: expected `spec`, `params`, `form`, `module` or `scalar`"
                         ),
                     ));
                 }
@@ -63,7 +74,7 @@ impl Parse for Args {
         }
         let spec =
             spec.ok_or_else(|| syn::Error::new(Span::call_site(), "missing `spec = \"path/to/spec.yaml\"`"))?;
-        Ok(Args { spec, params, module, scalar })
+        Ok(Args { spec, params, form, module, scalar })
     }
 }
 
@@ -75,7 +86,7 @@ pub fn leg_kernel(input: TokenStream) -> TokenStream {
     // Canonical, so that messages and the rebuild tracking name the real file.
     let joined = root.join(args.spec.value());
     let path = std::fs::canonicalize(&joined).unwrap_or(joined);
-    let mut opts = leg_codegen::Options { params: args.params, ..Default::default() };
+    let mut opts = leg_codegen::Options { params: args.params, form: args.form, ..Default::default() };
     if let Some(s) = args.scalar {
         opts.emit.scalar_trait = s;
     }

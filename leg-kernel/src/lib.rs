@@ -2,10 +2,18 @@
 //! `specs/wright1999.yaml` by `leg-derive`. Nothing of the mathematics here is written by hand:
 //! change the spec and the kernel changes.
 //!
-//! Two kernels share one spec:
-//! - [`wright1999`]: link parameters baked into constants (the firmware build);
-//! - [`wright1999_runtime`]: link parameters read from a [`wright1999_runtime::Params`] argument
-//!   (design studies, identification).
+//! Kernels of the paper's leg, all from `specs/wright1999.yaml`:
+//! - [`wright1999`]: the paper's formulas (corrected), link parameters baked into constants (the
+//!   firmware build);
+//! - [`wright1999_runtime`]: the same formulas, link parameters read from a
+//!   [`wright1999_runtime::Params`] argument (design studies, identification);
+//! - [`wright1999_derived`]: the dynamics derived by the generator from the spec's kinematics
+//!   (the same functions and signatures, about a third of the operations for inverse dynamics).
+//!
+//! And other legs, derived from their kinematics alone (`specs/`): [`planar3`] (three parallel
+//! joints, no foot), [`quadruped`] (hip abduction, hip and knee flexion, full inertia tensors) and
+//! [`wright1999_offaxis`] (the paper's leg with off-axis centres of mass and full inertias, where
+//! the paper's formulas no longer hold).
 //!
 //! [`ik`] adds the closed-form inverse kinematics (eq 43): its formulas are generated too, only
 //! the choice of branch and the reach checks are written by hand.
@@ -41,3 +49,7 @@ pub use scalar::Scalar;
 
 leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml");
 leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml", params = runtime, module = wright1999_runtime);
+leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml", form = derived, module = wright1999_derived);
+leg_derive::leg_kernel!(spec = "../specs/planar3.yaml", form = derived);
+leg_derive::leg_kernel!(spec = "../specs/quadruped.yaml", form = derived);
+leg_derive::leg_kernel!(spec = "../specs/wright1999_offaxis.yaml", form = derived);

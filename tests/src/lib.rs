@@ -3,7 +3,7 @@
 //! closing note can quote them).
 
 use leg_codegen::Spec;
-use leg_codegen::check::{self, Rng, Sample};
+use leg_codegen::check::{self, Rng, Sample, reference_value};
 use leg_codegen::reference::{Chain, Kinematics};
 use nalgebra::Vector3;
 use std::path::PathBuf;
@@ -178,4 +178,81 @@ pub fn declared_inputs(x: &Sample) -> [Vec<f64>; 5] {
         vec![0.1 * s.q[2], 0.1 * s.q[3]],
         vec![s.q[2].cos(), s.q[2].sin()],
     ]
+}
+
+/// Named outputs of one kernel call, entries flattened row-major.
+pub type Outputs = Vec<(&'static str, Vec<f64>)>;
+
+/// A matrix's entries, row-major, as f64.
+pub fn flat<T: Copy + Into<f64>, const R: usize, const C: usize>(m: [[T; C]; R]) -> Vec<f64> {
+    m.iter().flatten().map(|&v| v.into()).collect()
+}
+
+/// A vector's entries as f64.
+pub fn vec_of<T: Copy + Into<f64>, const N: usize>(v: [T; N]) -> Vec<f64> {
+    v.iter().map(|&a| a.into()).collect()
+}
+
+/// Outputs the reference does not know: the foot angle is q2 + q3 + q4 by definition, and the
+/// inverse-kinematics pieces are checked by round trips in `tests/kinematics.rs`.
+pub const NO_REFERENCE: &[&str] = &["foot_angle", "ik_azimuth", "ik_wrist", "ik_hip", "ik_reach"];
+
+/// Compares `call` with the reference over `xs`, one recorder per output.
+pub fn against_reference(
+    spec: &Spec,
+    chain: &Chain,
+    xs: &[Sample],
+    tol: f64,
+    label: &str,
+    call: impl Fn(&Sample) -> Outputs,
+) {
+    let first = call(&xs[0]);
+    let mut scales = vec![1e-300f64; first.len()];
+    let mut rows = Vec::with_capacity(xs.len());
+    for x in xs {
+        let got = call(x);
+        let mut row = Vec::new();
+        for (j, (name, vals)) in got.into_iter().enumerate() {
+            let want = match reference_value(spec, chain, name, x) {
+                Some(w) => w,
+                None if NO_REFERENCE.contains(&name) => vals.clone(),
+                None => panic!("no reference for {name}"),
+            };
+            scales[j] = want.iter().fold(scales[j], |m, v| m.max(v.abs()));
+            row.push((name, vals, want));
+        }
+        rows.push(row);
+    }
+    let mut failed = Vec::new();
+    for j in 0..first.len() {
+        let name = first[j].0;
+        if NO_REFERENCE.contains(&name) {
+            continue;
+        }
+        // The reference's finite differences set the floor for the Euler-rate outputs.
+        let tol = tol.max(leg_codegen::check::tolerance(name).0);
+        let mut w = Worst::new(format!("{label} {name}"), tol);
+        if name == "forward_dynamics" && tol >= 1e-6 {
+            // Backward error (see the module doc): the torques the kernel's q̈ needs, against τ.
+            let mut tau_scale = 1.0f64;
+            let mut res = Vec::new();
+            for (x, row) in xs.iter().zip(&rows) {
+                let s = leg_codegen::reference::State { qdd: row[j].1.clone(), ..x.state.clone() };
+                let need = chain.rnea(&s).tau;
+                tau_scale = x.tau.iter().fold(tau_scale, |m, t| m.max(t.abs()));
+                res.push((need, x.tau.clone()));
+            }
+            for (k, (need, tau)) in res.iter().enumerate() {
+                w.see_all(need, tau, tau_scale, k);
+            }
+        } else {
+            for (k, row) in rows.iter().enumerate() {
+                w.see_all(&row[j].1, &row[j].2, scales[j], k);
+            }
+        }
+        if !w.report() {
+            failed.push(name);
+        }
+    }
+    assert!(failed.is_empty(), "{label}: outputs disagreeing with the reference: {failed:?}");
 }

@@ -11,11 +11,13 @@
 //! - compiled vs interpreter (f64): 1e-14. The same operations in the same order; only
 //!   `sin_cos` against separate `sin` and `cos` may differ by an ulp.
 
+use leg_codegen::Params;
 use leg_codegen::check::{Sample, reference_value};
 use leg_codegen::reference::Chain;
-use leg_codegen::{Params, Spec};
 use leg_kernel::{Scalar, wright1999, wright1999_runtime};
-use leg_tests::{Worst, edge_samples, rounded_to_f32, samples, wright};
+use leg_tests::{
+    Outputs, Worst, against_reference, edge_samples, flat, rounded_to_f32, samples, vec_of, wright,
+};
 
 const STATES: usize = 10_000;
 
@@ -24,16 +26,6 @@ const STATES: usize = 10_000;
 #[allow(dead_code)]
 mod long_shank {
     include!(concat!(env!("OUT_DIR"), "/wright1999_long_shank.rs"));
-}
-
-type Outputs = Vec<(&'static str, Vec<f64>)>;
-
-fn flat<T: Copy + Into<f64>, const R: usize, const C: usize>(m: [[T; C]; R]) -> Vec<f64> {
-    m.iter().flatten().map(|&v| v.into()).collect()
-}
-
-fn vec_of<T: Copy + Into<f64>, const N: usize>(v: [T; N]) -> Vec<f64> {
-    v.iter().map(|&a| a.into()).collect()
 }
 
 /// Calls every kernel function of a module on one sample, in scalar type `$t`; `$p` is the
@@ -86,70 +78,6 @@ macro_rules! call_all {
         ];
         out
     }};
-}
-
-/// Outputs the reference does not know: the foot angle is q2 + q3 + q4 by definition, and the
-/// inverse-kinematics pieces are checked by round trips in `tests/kinematics.rs`.
-const NO_REFERENCE: &[&str] = &["foot_angle", "ik_azimuth", "ik_wrist", "ik_hip", "ik_reach"];
-
-/// Compares `call` with the reference over `xs`, one recorder per output.
-fn against_reference(
-    spec: &Spec,
-    chain: &Chain,
-    xs: &[Sample],
-    tol: f64,
-    label: &str,
-    call: impl Fn(&Sample) -> Outputs,
-) {
-    let first = call(&xs[0]);
-    let mut scales = vec![1e-300f64; first.len()];
-    let mut rows = Vec::with_capacity(xs.len());
-    for x in xs {
-        let got = call(x);
-        let mut row = Vec::new();
-        for (j, (name, vals)) in got.into_iter().enumerate() {
-            let want = match reference_value(spec, chain, name, x) {
-                Some(w) => w,
-                None if NO_REFERENCE.contains(&name) => vals.clone(),
-                None => panic!("no reference for {name}"),
-            };
-            scales[j] = want.iter().fold(scales[j], |m, v| m.max(v.abs()));
-            row.push((name, vals, want));
-        }
-        rows.push(row);
-    }
-    let mut failed = Vec::new();
-    for j in 0..first.len() {
-        let name = first[j].0;
-        if NO_REFERENCE.contains(&name) {
-            continue;
-        }
-        // The reference's finite differences set the floor for the Euler-rate outputs.
-        let tol = tol.max(leg_codegen::check::tolerance(name).0);
-        let mut w = Worst::new(format!("{label} {name}"), tol);
-        if name == "forward_dynamics" && tol >= 1e-6 {
-            // Backward error (see the module doc): the torques the kernel's q̈ needs, against τ.
-            let mut tau_scale = 1.0f64;
-            let mut res = Vec::new();
-            for (x, row) in xs.iter().zip(&rows) {
-                let s = leg_codegen::reference::State { qdd: row[j].1.clone(), ..x.state.clone() };
-                let need = chain.rnea(&s).tau;
-                tau_scale = x.tau.iter().fold(tau_scale, |m, t| m.max(t.abs()));
-                res.push((need, x.tau.clone()));
-            }
-            for (k, (need, tau)) in res.iter().enumerate() {
-                w.see_all(need, tau, tau_scale, k);
-            }
-        } else {
-            for (k, row) in rows.iter().enumerate() {
-                w.see_all(&row[j].1, &row[j].2, scales[j], k);
-            }
-        }
-        if !w.report() {
-            failed.push(name);
-        }
-    }
-    assert!(failed.is_empty(), "{label}: outputs disagreeing with the reference: {failed:?}");
 }
 
 #[test]

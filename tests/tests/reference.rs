@@ -11,6 +11,23 @@ fn chain() -> Chain {
     Chain::from_spec(&wright())
 }
 
+/// Every leg in `specs/`: the paper's, and legs with full inertia tensors, off-axis centres of
+/// mass and non-parallel axes, which the paper's leg does not exercise.
+fn every_leg() -> Vec<(String, Chain)> {
+    let mut legs: Vec<(String, Chain)> = std::fs::read_dir(leg_tests::spec_path(""))
+        .expect("specs/ exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .map(|p| {
+            let spec = leg_codegen::load_spec(&p).expect("spec loads");
+            (spec.name.clone(), Chain::from_spec(&spec))
+        })
+        .collect();
+    legs.sort_by(|a, b| a.0.cmp(&b.0));
+    assert!(legs.len() >= 4, "the legs of specs/");
+    legs
+}
+
 /// Torque of a static load g_eff on every link, by summing moments directly.
 fn static_torques(chain: &Chain, q: &[f64], g_eff: Vector3<f64>) -> Vec<f64> {
     let k = chain.kinematics(q);
@@ -28,20 +45,21 @@ fn static_torques(chain: &Chain, q: &[f64], g_eff: Vector3<f64>) -> Vec<f64> {
 fn free_fall_gives_zero_torque() {
     // Body, leg and all falling at g: no joint torque, no force on the body. Tolerance: gravity
     // torques are ~20 N·m and cancel to rounding, 1e-12 N·m is ~50 ulps of that scale.
-    let chain = chain();
-    let mut tau = Worst::new("free fall: |τ| (N·m)", 1e-12);
-    let mut force = Worst::new("free fall: |shoulder force| (N)", 1e-12);
-    for (k, x) in samples(&chain, STATES, 1).iter().enumerate() {
-        let mut s = State::zero(4);
-        s.q = x.state.q.clone();
-        s.euler = x.state.euler;
-        s.r0dd = chain.gravity * reference::down(s.euler);
-        let r = chain.rnea(&s);
-        tau.see_all(&r.tau, &[0.0; 4], 1.0, k);
-        force.see(r.shoulder_force.norm(), k);
+    for (name, chain) in every_leg() {
+        let mut tau = Worst::new(format!("{name}: free fall |τ| (N·m)"), 1e-12);
+        let mut force = Worst::new(format!("{name}: free fall |shoulder force| (N)"), 1e-12);
+        for (k, x) in samples(&chain, STATES, 1).iter().enumerate() {
+            let mut s = State::zero(chain.dof());
+            s.q = x.state.q.clone();
+            s.euler = x.state.euler;
+            s.r0dd = chain.gravity * reference::down(s.euler);
+            let r = chain.rnea(&s);
+            tau.see_all(&r.tau, &vec![0.0; chain.dof()], 1.0, k);
+            force.see(r.shoulder_force.norm(), k);
+        }
+        tau.assert();
+        force.assert();
     }
-    tau.assert();
-    force.assert();
 }
 
 #[test]
@@ -132,65 +150,78 @@ fn power_balance_on_a_fixed_body() {
     // q̇ᵀτ = dT/dt (no gravity, fixed body, no force), with T from link velocities computed
     // from geometry and differentiated along q(t) = q + q̇ t + q̈ t²/2 by a fourth-order central
     // difference (dt = 1e-4: truncation ~dt⁴ T⁽⁵⁾, rounding ~ε T / dt, both < 1e-9 of q̇ᵀτ).
-    let chain = chain();
-    let mut w = Worst::new("power balance q̇ᵀτ vs dT/dt", 1e-8);
-    for (k, x) in samples(&chain, STATES, 5).iter().enumerate() {
-        let s = &x.state;
-        let energy = |t: f64| {
-            let q: Vec<f64> = (0..4).map(|i| s.q[i] + s.qd[i] * t + 0.5 * s.qdd[i] * t * t).collect();
-            let qd: Vec<f64> = (0..4).map(|i| s.qd[i] + s.qdd[i] * t).collect();
-            kinetic_energy(&chain, &q, &qd)
-        };
-        let dt = 1e-4;
-        let dtdt = (8.0 * (energy(dt) - energy(-dt)) - (energy(2.0 * dt) - energy(-2.0 * dt))) / (12.0 * dt);
-        let mut fixed = State::zero(4);
-        fixed.q = s.q.clone();
-        fixed.qd = s.qd.clone();
-        fixed.qdd = s.qdd.clone();
-        let tau = chain.rnea_with_gravity(&fixed, Vector3::zeros()).tau;
-        let power: f64 = tau.iter().zip(&s.qd).map(|(t, v)| t * v).sum();
-        let power_scale: f64 = tau.iter().zip(&s.qd).map(|(t, v)| (t * v).abs()).sum::<f64>().max(1.0);
-        w.see((power - dtdt).abs() / power_scale, k);
+    for (name, chain) in every_leg() {
+        let n = chain.dof();
+        let mut w = Worst::new(format!("{name}: power balance q̇ᵀτ vs dT/dt"), 1e-8);
+        for (k, x) in samples(&chain, STATES, 5).iter().enumerate() {
+            let s = &x.state;
+            let energy = |t: f64| {
+                let q: Vec<f64> = (0..n).map(|i| s.q[i] + s.qd[i] * t + 0.5 * s.qdd[i] * t * t).collect();
+                let qd: Vec<f64> = (0..n).map(|i| s.qd[i] + s.qdd[i] * t).collect();
+                kinetic_energy(&chain, &q, &qd)
+            };
+            let dt = 1e-4;
+            let dtdt =
+                (8.0 * (energy(dt) - energy(-dt)) - (energy(2.0 * dt) - energy(-2.0 * dt))) / (12.0 * dt);
+            let mut fixed = State::zero(n);
+            fixed.q = s.q.clone();
+            fixed.qd = s.qd.clone();
+            fixed.qdd = s.qdd.clone();
+            let tau = chain.rnea_with_gravity(&fixed, Vector3::zeros()).tau;
+            let power: f64 = tau.iter().zip(&s.qd).map(|(t, v)| t * v).sum();
+            let power_scale: f64 = tau.iter().zip(&s.qd).map(|(t, v)| (t * v).abs()).sum::<f64>().max(1.0);
+            w.see((power - dtdt).abs() / power_scale, k);
+        }
+        w.assert();
     }
-    w.assert();
 }
 
 #[test]
 fn mass_matrix_is_the_hessian_of_kinetic_energy_and_spd() {
     // T is quadratic in q̇, so polarisation gives its Hessian exactly (to rounding):
     // H_ab = T(e_a + e_b) − T(e_a) − T(e_b), H_aa = 2 T(e_a).
-    let chain = chain();
-    let mut hess = Worst::new("H vs Hessian of T (relative to max |H|)", 1e-13);
-    let mut sym = Worst::new("H symmetry |h_ab − h_ba| / max |H|", 1e-15);
-    // h12, h13, h14 vanish exactly for this leg; the recursion's rounding leaves a few ulps
-    // of |H| (~1e-17 kg·m² with |H| ~ 0.1).
-    let mut block = Worst::new("h12, h13, h14 / max |H|", 1e-15);
-    let mut min_eig = f64::INFINITY;
-    for (k, x) in samples(&chain, STATES, 6).iter().enumerate() {
-        let q = &x.state.q;
-        let h = chain.mass_matrix(q);
-        let t = |a: usize, b: usize| {
-            let mut v = [0.0; 4];
-            v[a] += 1.0;
-            if b != a {
-                v[b] += 1.0;
+    for (name, chain) in every_leg() {
+        let n = chain.dof();
+        let mut hess = Worst::new(format!("{name}: H vs Hessian of T (relative to max |H|)"), 1e-13);
+        let mut sym = Worst::new(format!("{name}: H symmetry |h_ab − h_ba| / max |H|"), 1e-15);
+        // h12, h13, h14 vanish exactly for the paper's leg; the recursion's rounding leaves a
+        // few ulps of |H| (~1e-17 kg·m² with |H| ~ 0.1).
+        let mut block = Worst::new(format!("{name}: h12, h13, h14 / max |H|"), 1e-15);
+        let mut min_eig = f64::INFINITY;
+        for (k, x) in samples(&chain, STATES, 6).iter().enumerate() {
+            let q = &x.state.q;
+            let h = chain.mass_matrix(q);
+            let t = |a: usize, b: usize| {
+                let mut v = vec![0.0; n];
+                v[a] += 1.0;
+                if b != a {
+                    v[b] += 1.0;
+                }
+                kinetic_energy(&chain, q, &v)
+            };
+            let want =
+                DMatrix::from_fn(
+                    n,
+                    n,
+                    |a, b| if a == b { 2.0 * t(a, a) } else { t(a, b) - t(a, a) - t(b, b) },
+                );
+            let sc = h.amax();
+            hess.see_all(h.as_slice(), want.as_slice(), sc, k);
+            sym.see_all(h.as_slice(), h.transpose().as_slice(), sc, k);
+            if name == "wright1999" {
+                block.see_all(&[h[(0, 1)], h[(0, 2)], h[(0, 3)]], &[0.0; 3], sc, k);
             }
-            kinetic_energy(&chain, q, &v)
-        };
-        let want =
-            DMatrix::from_fn(4, 4, |a, b| if a == b { 2.0 * t(a, a) } else { t(a, b) - t(a, a) - t(b, b) });
-        let sc = h.amax();
-        hess.see_all(h.as_slice(), want.as_slice(), sc, k);
-        sym.see_all(h.as_slice(), h.transpose().as_slice(), sc, k);
-        block.see_all(&[h[(0, 1)], h[(0, 2)], h[(0, 3)]], &[0.0; 3], sc, k);
-        assert!(h.clone().cholesky().is_some(), "H is not positive definite at state {k}");
-        min_eig = min_eig.min(h.symmetric_eigenvalues().min());
+            assert!(h.clone().cholesky().is_some(), "{name}: H is not positive definite at state {k}");
+            min_eig = min_eig.min(h.symmetric_eigenvalues().min());
+        }
+        hess.assert();
+        sym.assert();
+        if name == "wright1999" {
+            block.assert();
+        }
+        eprintln!("{name}: smallest eigenvalue of H seen: {min_eig:.3e} kg·m²");
+        assert!(min_eig > 0.0);
     }
-    hess.assert();
-    sym.assert();
-    block.assert();
-    eprintln!("smallest eigenvalue of H seen: {min_eig:.3e} kg·m²");
-    assert!(min_eig > 0.0);
 }
 
 #[test]
