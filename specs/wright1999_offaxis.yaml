@@ -19,8 +19,8 @@ parameters:
   z_C3: { value: 0.02, unit: m, doc: "Centre of mass of link 3 out of the leg's plane, along e33" }
   z_C2: { value: -0.015, unit: m, doc: "Centre of mass of link 2 out of the leg's plane, along e23" }
   I2_12: { value: 0.0003, unit: kg·m² }
-  I3_13: { value: 0.0006, unit: kg·m² }
-  I3_23: { value: -0.0002, unit: kg·m² }
+  I3_13: { value: 0.00004, unit: kg·m² }
+  I3_23: { value: -0.00002, unit: kg·m² }
   I4_12: { value: 0.00001, unit: kg·m² }
   x_C4: { value: 0.05, unit: m, doc: "Centre of mass of link 4 from joint 4, along e41" }
   m1: { value: 0.6, unit: kg, doc: "Mass of link 1" }

@@ -168,11 +168,34 @@ fn list<'n>(cx: &mut Ctxt, node: &'n Node, what: &str, len: usize) -> Option<&'n
     }
 }
 
+/// The stand-in for a quantity that is already reported as wrong: NaN, so that no rule fires on
+/// it a second time (a spec with errors is never lowered).
+const UNRESOLVED: Quantity = Quantity::Number(f64::NAN);
+
 struct Reader<'a> {
     params: &'a [Parameter],
 }
 
 impl Reader<'_> {
+    /// How a quantity reads in a message: `m2 = -1.5` or `-1.5`.
+    fn describe(&self, node: &Node, q: &Quantity) -> String {
+        let text = node.as_scalar().unwrap_or("").trim();
+        let v = self.value(q);
+        if matches!(q, Quantity::Param { .. }) { format!("`{text}` = {v}") } else { format!("{v}") }
+    }
+
+    fn positive(&self, cx: &mut Ctxt, node: &Node, q: &Quantity, what: &str, rule: &str) {
+        if self.value(q) <= 0.0 {
+            cx.error(node.loc, format!("{what}: {} is not positive ({rule})", self.describe(node, q)));
+        }
+    }
+
+    fn non_negative(&self, cx: &mut Ctxt, node: &Node, q: &Quantity, what: &str, rule: &str) {
+        if self.value(q) < 0.0 {
+            cx.error(node.loc, format!("{what}: {} is negative ({rule})", self.describe(node, q)));
+        }
+    }
+
     fn value(&self, q: &Quantity) -> f64 {
         match *q {
             Quantity::Number(v) => v,
@@ -185,7 +208,7 @@ impl Reader<'_> {
 
     fn quantity(&self, cx: &mut Ctxt, node: &Node, what: &str) -> Quantity {
         let Some(text) = scalar_text(cx, node, what) else {
-            return Quantity::Number(0.0);
+            return UNRESOLVED;
         };
         let t = text.trim();
         if let Ok(v) = t.parse::<f64>() {
@@ -193,7 +216,7 @@ impl Reader<'_> {
                 return Quantity::Number(v);
             }
             cx.error(node.loc, format!("{what} is not finite: `{t}`"));
-            return Quantity::Number(0.0);
+            return UNRESOLVED;
         }
         let (negate, name) = match t.strip_prefix('-') {
             Some(rest) => (true, rest.trim()),
@@ -204,7 +227,7 @@ impl Reader<'_> {
             None => {
                 let hint = suggestion(name, self.params.iter().map(|p| p.name.as_str()));
                 cx.error(node.loc, format!("{what}: `{t}` is neither a number nor a parameter{hint}"));
-                Quantity::Number(0.0)
+                UNRESOLVED
             }
         }
     }
@@ -244,6 +267,63 @@ impl Reader<'_> {
     }
 }
 
+/// The eigenvalues of a symmetric 3×3 matrix, ascending (the trigonometric method).
+pub fn symmetric_eigenvalues(a: [[f64; 3]; 3]) -> [f64; 3] {
+    let p1 = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    let mut e = if p1 == 0.0 {
+        [a[0][0], a[1][1], a[2][2]]
+    } else {
+        let q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
+        let p2 = (a[0][0] - q).powi(2) + (a[1][1] - q).powi(2) + (a[2][2] - q).powi(2) + 2.0 * p1;
+        let p = (p2 / 6.0).sqrt();
+        let b = |i: usize, j: usize| (a[i][j] - if i == j { q } else { 0.0 }) / p;
+        let det = b(0, 0) * (b(1, 1) * b(2, 2) - b(1, 2) * b(2, 1))
+            - b(0, 1) * (b(1, 0) * b(2, 2) - b(1, 2) * b(2, 0))
+            + b(0, 2) * (b(1, 0) * b(2, 1) - b(1, 1) * b(2, 0));
+        let phi = (det / 2.0).clamp(-1.0, 1.0).acos() / 3.0;
+        let big = q + 2.0 * p * phi.cos();
+        let small = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
+        [big, 3.0 * q - big - small, small]
+    };
+    e.sort_by(f64::total_cmp);
+    e
+}
+
+/// An inertia tensor must be symmetric, positive semi-definite, and its principal moments must
+/// satisfy the triangle inequality (no moment exceeds the sum of the other two).
+fn check_inertia(cx: &mut Ctxt, node: &Node, reader: &Reader, inertia: &[[Quantity; 3]; 3], what: &str) {
+    let m = inertia.map(|row| row.map(|q| reader.value(&q)));
+    if m.iter().flatten().any(|v| v.is_nan()) {
+        return;
+    }
+    let scale = m.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs())).max(f64::MIN_POSITIVE);
+    let tol = 1e-12 * scale;
+    for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+        if (m[i][j] - m[j][i]).abs() > tol {
+            let (a, b) = (m[i][j], m[j][i]);
+            cx.error(
+                node.loc,
+                format!("{what} is not symmetric: I{}{} = {a} but I{}{} = {b}", i + 1, j + 1, j + 1, i + 1),
+            );
+            return;
+        }
+    }
+    let [l1, l2, l3] = symmetric_eigenvalues(m);
+    if l1 < -tol {
+        cx.error(
+            node.loc,
+            format!(
+                "{what} is not positive semi-definite: its principal moments are {l1:e}, {l2:e}, {l3:e} kg·m²"
+            ),
+        );
+    } else if l3 > l1 + l2 + tol {
+        cx.error(
+            node.loc,
+            format!("{what} violates the triangle inequality: the principal moment {l3:e} exceeds the sum of the others, {l1:e} + {l2:e} (no rigid body has such an inertia)"),
+        );
+    }
+}
+
 fn numbers3(cx: &mut Ctxt, node: &Node, what: &str) -> [f64; 3] {
     let mut v = [0.0; 3];
     if let Some(items) = list(cx, node, what, 3) {
@@ -277,7 +357,12 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path) -> Spec {
         Some(n) => {
             let b = entries(cx, n, "`body`", BODY_KEYS);
             let gravity = match b.get("gravity") {
-                Some(g) => reader.quantity(cx, g, "`body.gravity`"),
+                Some(g) => {
+                    let q = reader.quantity(cx, g, "`body.gravity`");
+                    let rule = "gravity acts along E3, which points down: g is not negative";
+                    reader.non_negative(cx, g, &q, "`body.gravity`", rule);
+                    q
+                }
                 None => {
                     cx.error(n.loc, "`body` has no `gravity`");
                     Quantity::Number(0.0)
@@ -423,6 +508,12 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
             Some(n) => reader.inertia(cx, n, &format!("{what} `inertia`")),
             None => [[z(), z(), z()], [z(), z(), z()], [z(), z(), z()]],
         };
+        if let Some(n) = mass_n {
+            reader.positive(cx, n, &mass, &format!("{what} `mass`"), "a mass must be positive");
+        }
+        if let Some(n) = inertia_n {
+            check_inertia(cx, n, reader, &inertia, &format!("{what} `inertia`"));
+        }
         let spring = e.get("spring").map(|n| {
             let what = format!("{what} `spring`");
             let s = entries(cx, n, &what, SPRING_KEYS);
@@ -433,7 +524,20 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
                     z()
                 }
             };
-            Spring { stiffness: q("stiffness"), rest_angle: q("rest_angle"), damping: q("damping") }
+            let spring =
+                Spring { stiffness: q("stiffness"), rest_angle: q("rest_angle"), damping: q("damping") };
+            for (key, value) in [("stiffness", &spring.stiffness), ("damping", &spring.damping)] {
+                if let Some(node) = s.get(key) {
+                    reader.non_negative(
+                        cx,
+                        node,
+                        value,
+                        &format!("{what} `{key}`"),
+                        "a spring or damper cannot add energy",
+                    );
+                }
+            }
+            spring
         });
         let limits = e.get("limits").map(|n| {
             let what = format!("{what} `limits`");

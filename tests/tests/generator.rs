@@ -225,3 +225,51 @@ fn both_forms_of_every_spec_in_specs_match_the_reference_and_each_other() {
         }
     }
 }
+
+#[test]
+fn physics_rules_name_the_parameter_its_value_the_rule_and_the_location() {
+    let case = |from: &str, to: &str| errors(&BASE.replace(from, to));
+    assert_eq!(
+        case("  m: 1.0\n", "  m: -1.0\n"),
+        ["12:11: link 1 `mass`: `m` = -1 is not positive (a mass must be positive)"]
+    );
+    assert_eq!(
+        case("mass: m", "mass: 0"),
+        ["12:11: link 1 `mass`: 0 is not positive (a mass must be positive)"]
+    );
+    assert_eq!(
+        case("inertia: [0.001, 0.01, 0.01]", "inertia: [[0.01, 0.001, 0], [0, 0.01, 0], [0, 0, 0.01]]"),
+        ["13:14: link 1 `inertia` is not symmetric: I12 = 0.001 but I21 = 0"]
+    );
+    assert_eq!(
+        case("inertia: [0.001, 0.01, 0.01]", "inertia: [0.001, -0.01, 0.01]"),
+        [
+            "13:14: link 1 `inertia` is not positive semi-definite: its principal moments are -1e-2, 1e-3, 1e-2 kg·m²"
+        ]
+    );
+    assert_eq!(
+        case("inertia: [0.001, 0.01, 0.01]", "inertia: [0.001, 0.001, 0.01]"),
+        [
+            "13:14: link 1 `inertia` violates the triangle inequality: the principal moment 1e-2 exceeds the sum of the others, 1e-3 + 1e-3 (no rigid body has such an inertia)"
+        ]
+    );
+    assert_eq!(
+        case("  gravity: 9.81", "  gravity: -9.81"),
+        [
+            "6:12: `body.gravity`: -9.81 is negative (gravity acts along E3, which points down: g is not negative)"
+        ]
+    );
+    assert_eq!(
+        case(
+            "    inertia: [0.001, 0.01, 0.01]\n",
+            "    inertia: [0.001, 0.01, 0.01]\n    spring: { stiffness: -2, rest_angle: 0, damping: 0.1 }\n"
+        ),
+        ["14:26: link 1 `spring` `stiffness`: -2 is negative (a spring or damper cannot add energy)"]
+    );
+    assert_eq!(
+        case("    inertia: [0.001, 0.01, 0.01]\n", "    inertia: [0.001, 0.01, 0.01]\n    limits: [1, -1]\n"),
+        ["14:13: link 1 `limits`: the lower limit 1 must be below the upper limit -1"]
+    );
+    // A thin rod (one principal moment zero) is a rigid body: accepted.
+    assert_eq!(case("inertia: [0.001, 0.01, 0.01]", "inertia: [0, 0.01, 0.01]"), Vec::<String>::new());
+}
