@@ -1,5 +1,6 @@
-//! Regenerates the paper's kernel with other link parameters, as a design study would: the
-//! test `changing_a_parameter_changes_the_kernel` compares it with the reference.
+//! Generates two kernels for the tests: the paper's leg with other link parameters, as a design
+//! study would (`changing_a_parameter_changes_the_kernel`), and a kernel of seeded random
+//! formulas, which `tests/properties.rs` compares with the interpreter.
 
 use std::path::PathBuf;
 
@@ -12,5 +13,20 @@ fn main() {
         leg_codegen::generate_file(&long, &leg_codegen::Options::default()).unwrap_or_else(|e| panic!("{e}"));
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"))
         .join("wright1999_long_shank.rs");
-    std::fs::write(out, text).expect("OUT_DIR is writable");
+    std::fs::write(&out, text).expect("OUT_DIR is writable");
+
+    let dir = out.parent().expect("OUT_DIR").to_path_buf();
+    let yaml = random_spec(RANDOM_SEED, RANDOM_COUNT);
+    let path = dir.join("random_formulas.yaml");
+    std::fs::write(&path, &yaml).expect("OUT_DIR is writable");
+    let spec = leg_codegen::parse_spec(&yaml, &path).unwrap_or_else(|e| panic!("{e}"));
+    let text =
+        leg_codegen::generate_file(&spec, &leg_codegen::Options::default()).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::write(dir.join("random_formulas.rs"), text).expect("OUT_DIR is writable");
+    println!("cargo:rerun-if-changed=src/random_formulas.rs");
 }
+
+const RANDOM_SEED: u64 = 0x1e9_c0de;
+const RANDOM_COUNT: usize = 400;
+
+include!("src/random_formulas.rs");

@@ -181,7 +181,8 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
         }
     }
 
-    let mut lets = Vec::new();
+    // (the temporaries an assignment defines, the assignment)
+    let mut lets: Vec<(Vec<Ident>, TokenStream)> = Vec::new();
     for (i, node) in g.nodes().iter().enumerate() {
         if !live[i] {
             continue;
@@ -223,7 +224,7 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
                 let (s, c) = (sin_of[&a], cos_of[&a]);
                 if i == s.min(c) {
                     let (sn, cn, arg) = (name(s), name(c), r(a));
-                    lets.push(quote! { let (#sn, #cn) = #arg.sin_cos(); });
+                    lets.push((vec![sn.clone(), cn.clone()], quote! { (#sn, #cn) = #arg.sin_cos(); }));
                     names.insert(NodeId(s as u32), quote! { #sn });
                     names.insert(NodeId(c as u32), quote! { #cn });
                 }
@@ -242,7 +243,7 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
             }
         };
         let n = name(i);
-        lets.push(quote! { let #n = #expr; });
+        lets.push((vec![n.clone()], quote! { #n = #expr; }));
         names.insert(id, quote! { #n });
     }
 
@@ -264,6 +265,32 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
             (quote! { [[T; #cl]; #r] }, quote! { [#(#rows),*] })
         }
     };
+
+    // Temporaries are declared 64 at a time and assigned once each. One `let` per temporary
+    // would nest one lexical scope per statement, and LLVM's debug-info emission recurses
+    // through them: a few thousand crash rustc in debug builds (SIGSEGV). Release code is
+    // identical either way.
+    let mut body = Vec::new();
+    let mut chunk: Vec<&(Vec<Ident>, TokenStream)> = Vec::new();
+    let mut width = 0;
+    let flush = |chunk: &mut Vec<&(Vec<Ident>, TokenStream)>, body: &mut Vec<TokenStream>| {
+        let names: Vec<&Ident> = chunk.iter().flat_map(|(n, _)| n).collect();
+        if names.is_empty() {
+            return;
+        }
+        let tys = names.iter().map(|_| quote! { T });
+        body.push(quote! { let (#(#names,)*): (#(#tys,)*); });
+        body.extend(chunk.drain(..).map(|(_, a)| a.clone()));
+    };
+    for entry in &lets {
+        if width + entry.0.len() > 64 {
+            flush(&mut chunk, &mut body);
+            width = 0;
+        }
+        width += entry.0.len();
+        chunk.push(entry);
+    }
+    flush(&mut chunk, &mut body);
 
     let counts = g.op_counts(roots);
     let mut doc = Vec::new();
@@ -290,7 +317,7 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
         #[must_use]
         pub fn #fname<T: #scalar>(#(#args),*) -> #ret_ty {
             #(#binds)*
-            #(#lets)*
+            #(#body)*
             #ret
         }
     }

@@ -180,6 +180,47 @@ pub enum BinOp {
     Div,
 }
 
+/// Fully parenthesised Rust syntax that parses back to the same [`Ast`].
+impl std::fmt::Display for Ast {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let list = |f: &mut std::fmt::Formatter<'_>, items: &[Ast]| {
+            for (i, a) in items.iter().enumerate() {
+                if i > 0 {
+                    write!(f, ", ")?;
+                }
+                write!(f, "{a}")?;
+            }
+            Ok(())
+        };
+        match self {
+            // `{:?}` is the shortest text that reads back as the same f64.
+            Ast::Num(v) if *v < 0.0 => write!(f, "(-{:?})", -v),
+            Ast::Num(v) => write!(f, "{v:?}"),
+            Ast::Var(n) => write!(f, "{n}"),
+            Ast::Neg(a) => write!(f, "(-{a})"),
+            Ast::Bin(op, a, b) => {
+                let sym = match op {
+                    BinOp::Add => "+",
+                    BinOp::Sub => "-",
+                    BinOp::Mul => "*",
+                    BinOp::Div => "/",
+                };
+                write!(f, "({a} {sym} {b})")
+            }
+            Ast::Call(name, args) => {
+                write!(f, "{name}(")?;
+                list(f, args)?;
+                write!(f, ")")
+            }
+            Ast::List(items) => {
+                write!(f, "[")?;
+                list(f, items)?;
+                write!(f, "]")
+            }
+        }
+    }
+}
+
 impl Spec {
     /// The numeric value of a kinematic quantity.
     pub fn value(&self, q: &Quantity) -> f64 {

@@ -256,3 +256,8 @@ pub fn against_reference(
     }
     assert!(failed.is_empty(), "{label}: outputs disagreeing with the reference: {failed:?}");
 }
+
+/// Seeded random formulas (the same code the build script uses for its kernel).
+pub mod random {
+    include!("random_formulas.rs");
+}

@@ -19,15 +19,16 @@ pub const JOINT_LIMITS: [[f64; 2]; 2] = [
 #[must_use]
 pub fn mass_matrix<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [[T; 2]; 2] {
     let [_, q2] = *q;
-    let t0 = T::from_f64(0.5);
-    let t1 = T::from_f64(0.3);
-    let t11 = q2.cos();
-    let t21 = T::from_f64(0.15);
-    let t22 = t11 * t21;
-    let t23 = T::from_f64(0.12);
-    let t24 = t22 + t23;
-    let t25 = t1 * t11;
-    let t26 = t0 + t25;
+    let (t0, t1, t11, t21, t22, t23, t24, t25, t26): (T, T, T, T, T, T, T, T, T);
+    t0 = T::from_f64(0.5);
+    t1 = T::from_f64(0.3);
+    t11 = q2.cos();
+    t21 = T::from_f64(0.15);
+    t22 = t11 * t21;
+    t23 = T::from_f64(0.12);
+    t24 = t22 + t23;
+    t25 = t1 * t11;
+    t26 = t0 + t25;
     [[t26, t24], [t24, t23]]
 }
 /// Gravity torques.
@@ -41,20 +42,38 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [[T; 2]; 2] {
 #[must_use]
 pub fn gravity_terms<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 2] {
     let [q1, q2] = *q;
-    let t1 = T::from_f64(0.3);
-    let t2 = T::from_f64(9.81);
-    let (t6, t7) = q1.sin_cos();
-    let (t10, t11) = q2.sin_cos();
-    let t12 = t6 * t11;
-    let t13 = t7 * t10;
-    let t14 = t12 + t13;
-    let t27 = T::from_f64(0.9);
-    let t28 = t6 * t27;
-    let t30 = t1 * t14;
-    let t31 = t28 + t30;
-    let t32 = t2 * t31;
-    let t33 = T::from_f64(2.943);
-    let t34 = t14 * t33;
+    let (
+        t1,
+        t2,
+        t6,
+        t7,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t27,
+        t28,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+    ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+    t1 = T::from_f64(0.3);
+    t2 = T::from_f64(9.81);
+    (t6, t7) = q1.sin_cos();
+    (t10, t11) = q2.sin_cos();
+    t12 = t6 * t11;
+    t13 = t7 * t10;
+    t14 = t12 + t13;
+    t27 = T::from_f64(0.9);
+    t28 = t6 * t27;
+    t30 = t1 * t14;
+    t31 = t28 + t30;
+    t32 = t2 * t31;
+    t33 = T::from_f64(2.943);
+    t34 = t14 * t33;
     [t32, t34]
 }
 /// The `foot_position` output of the spec.
@@ -68,22 +87,43 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 2] {
 #[must_use]
 pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
     let [q1, q2] = *q;
-    let t0 = T::from_f64(0.5);
-    let t5 = T::from_f64(0.0);
-    let (t6, t7) = q1.sin_cos();
-    let t8 = t0 * t6;
-    let t9 = t0 * t7;
-    let (t10, t11) = q2.sin_cos();
-    let t12 = t6 * t11;
-    let t13 = t7 * t10;
-    let t14 = t12 + t13;
-    let t15 = t7 * t11;
-    let t16 = t6 * t10;
-    let t17 = t15 - t16;
-    let t18 = T::from_f64(0.6);
-    let t19 = t14 * t18;
-    let t20 = t17 * t18;
-    let t35 = t8 + t19;
-    let t36 = t9 + t20;
+    let (
+        t0,
+        t5,
+        t6,
+        t7,
+        t8,
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t15,
+        t16,
+        t17,
+        t18,
+        t19,
+        t20,
+        t35,
+        t36,
+    ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+    t0 = T::from_f64(0.5);
+    t5 = T::from_f64(0.0);
+    (t6, t7) = q1.sin_cos();
+    t8 = t0 * t6;
+    t9 = t0 * t7;
+    (t10, t11) = q2.sin_cos();
+    t12 = t6 * t11;
+    t13 = t7 * t10;
+    t14 = t12 + t13;
+    t15 = t7 * t11;
+    t16 = t6 * t10;
+    t17 = t15 - t16;
+    t18 = T::from_f64(0.6);
+    t19 = t14 * t18;
+    t20 = t17 * t18;
+    t35 = t8 + t19;
+    t36 = t9 + t20;
     [t35, t5, t36]
 }

@@ -65,29 +65,54 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [[T; 2
     let m1 = p.m1;
     let m2 = p.m2;
     let i2 = p.i2;
-    let t14 = T::from_f64(0.05);
-    let t16 = q2.cos();
-    let t26 = lc2 * lc2;
-    let t27 = l1 * lc2;
-    let t28 = t16 * t27;
-    let t29 = t26 + t28;
-    let t30 = m2 * t29;
-    let t31 = i2 + t30;
-    let t32 = i2 + t14;
-    let t33 = lc1 * lc1;
-    let t34 = m1 * t33;
-    let t35 = t32 + t34;
-    let t36 = l1 * l1;
-    let t37 = t26 + t36;
-    let t38 = T::from_f64(2.0);
-    let t39 = l1 * t38;
-    let t40 = lc2 * t39;
-    let t41 = t16 * t40;
-    let t42 = t37 + t41;
-    let t43 = m2 * t42;
-    let t44 = t35 + t43;
-    let t45 = m2 * t26;
-    let t46 = i2 + t45;
+    let (
+        t14,
+        t16,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+        t38,
+        t39,
+        t40,
+        t41,
+        t42,
+        t43,
+        t44,
+        t45,
+        t46,
+    ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+    t14 = T::from_f64(0.05);
+    t16 = q2.cos();
+    t26 = lc2 * lc2;
+    t27 = l1 * lc2;
+    t28 = t16 * t27;
+    t29 = t26 + t28;
+    t30 = m2 * t29;
+    t31 = i2 + t30;
+    t32 = i2 + t14;
+    t33 = lc1 * lc1;
+    t34 = m1 * t33;
+    t35 = t32 + t34;
+    t36 = l1 * l1;
+    t37 = t26 + t36;
+    t38 = T::from_f64(2.0);
+    t39 = l1 * t38;
+    t40 = lc2 * t39;
+    t41 = t16 * t40;
+    t42 = t37 + t41;
+    t43 = m2 * t42;
+    t44 = t35 + t43;
+    t45 = m2 * t26;
+    t46 = i2 + t45;
     [[t44, t31], [t31, t46]]
 }
 /// Gravity torques.
@@ -108,22 +133,42 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 
     let m1 = p.m1;
     let m2 = p.m2;
     let g = p.g;
-    let (t10, t11) = q1.sin_cos();
-    let (t15, t16) = q2.sin_cos();
-    let t17 = t10 * t16;
-    let t18 = t11 * t15;
-    let t19 = t17 + t18;
-    let t47 = lc1 * m1;
-    let t48 = l1 * m2;
-    let t49 = t47 + t48;
-    let t50 = t10 * t49;
-    let t51 = lc2 * m2;
-    let t53 = t19 * t51;
-    let t54 = t50 + t53;
-    let t55 = g * t54;
-    let t56 = m2 * g;
-    let t57 = lc2 * t56;
-    let t58 = t19 * t57;
+    let (
+        t10,
+        t11,
+        t15,
+        t16,
+        t17,
+        t18,
+        t19,
+        t47,
+        t48,
+        t49,
+        t50,
+        t51,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+    ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+    (t10, t11) = q1.sin_cos();
+    (t15, t16) = q2.sin_cos();
+    t17 = t10 * t16;
+    t18 = t11 * t15;
+    t19 = t17 + t18;
+    t47 = lc1 * m1;
+    t48 = l1 * m2;
+    t49 = t47 + t48;
+    t50 = t10 * t49;
+    t51 = lc2 * m2;
+    t53 = t19 * t51;
+    t54 = t50 + t53;
+    t55 = g * t54;
+    t56 = m2 * g;
+    t57 = lc2 * t56;
+    t58 = t19 * t57;
     [t55, t58]
 }
 /// The `foot_position` output of the spec.
@@ -139,21 +184,41 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 
 pub fn foot_position<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 3] {
     let [q1, q2] = *q;
     let l1 = p.l1;
-    let t9 = T::from_f64(0.0);
-    let (t10, t11) = q1.sin_cos();
-    let t12 = l1 * t10;
-    let t13 = l1 * t11;
-    let (t15, t16) = q2.sin_cos();
-    let t17 = t10 * t16;
-    let t18 = t11 * t15;
-    let t19 = t17 + t18;
-    let t20 = t11 * t16;
-    let t21 = t10 * t15;
-    let t22 = t20 - t21;
-    let t23 = T::from_f64(0.6);
-    let t24 = t19 * t23;
-    let t25 = t22 * t23;
-    let t59 = t12 + t24;
-    let t60 = t13 + t25;
+    let (
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t15,
+        t16,
+        t17,
+        t18,
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t59,
+        t60,
+    ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+    t9 = T::from_f64(0.0);
+    (t10, t11) = q1.sin_cos();
+    t12 = l1 * t10;
+    t13 = l1 * t11;
+    (t15, t16) = q2.sin_cos();
+    t17 = t10 * t16;
+    t18 = t11 * t15;
+    t19 = t17 + t18;
+    t20 = t11 * t16;
+    t21 = t10 * t15;
+    t22 = t20 - t21;
+    t23 = T::from_f64(0.6);
+    t24 = t19 * t23;
+    t25 = t22 * t23;
+    t59 = t12 + t24;
+    t60 = t13 + t25;
     [t59, t9, t60]
 }

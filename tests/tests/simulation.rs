@@ -1,0 +1,101 @@
+//! Simulation soundness: the generated forward dynamics integrated by RK4 conserves energy
+//! when it should and never creates it.
+//!
+//! A passive leg: no motor torque but the foot spring's, no gravity (g = 0 through the runtime
+//! kernel's parameters), the body fixed, no ground contact. Energy is T + V with
+//! T = ½ q̇ᵀ H q̇ (the kernel's H) and V = ½ k (q4 − q4_rest)². 10 s at dt = 0.1 ms.
+
+use leg_kernel::wright1999_runtime as leg;
+
+const DT: f64 = 1e-4;
+const STEPS: usize = 100_000;
+
+type State = ([f64; 4], [f64; 4]);
+
+fn accel(p: &leg::Params<f64>, (q, qd): &State) -> [f64; 4] {
+    let tau = leg::spring_torque(p, q, qd);
+    let z = [0.0; 3];
+    leg::forward_dynamics(p, q, qd, &tau, &z, &z, &z, &z, &z)
+}
+
+fn rk4(p: &leg::Params<f64>, s: &State) -> State {
+    rk4_dt(p, s, DT)
+}
+
+fn rk4_dt(p: &leg::Params<f64>, s: &State, dt: f64) -> State {
+    let add = |a: &[f64; 4], b: &[f64; 4], h: f64| [0, 1, 2, 3].map(|i| a[i] + h * b[i]);
+    let (q, qd) = s;
+    let k1 = (*qd, accel(p, s));
+    let s2 = (add(q, &k1.0, dt / 2.0), add(qd, &k1.1, dt / 2.0));
+    let k2 = (s2.1, accel(p, &s2));
+    let s3 = (add(q, &k2.0, dt / 2.0), add(qd, &k2.1, dt / 2.0));
+    let k3 = (s3.1, accel(p, &s3));
+    let s4 = (add(q, &k3.0, dt), add(qd, &k3.1, dt));
+    let k4 = (s4.1, accel(p, &s4));
+    let step = |x: &[f64; 4], a: [f64; 4], b: [f64; 4], c: [f64; 4], d: [f64; 4]| {
+        [0, 1, 2, 3].map(|i| x[i] + dt / 6.0 * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i]))
+    };
+    (step(q, k1.0, k2.0, k3.0, k4.0), step(qd, k1.1, k2.1, k3.1, k4.1))
+}
+
+fn energy(p: &leg::Params<f64>, (q, qd): &State) -> f64 {
+    let h = leg::mass_matrix(p, q);
+    let kinetic: f64 =
+        (0..4).map(|i| (0..4).map(|j| qd[i] * h[i][j] * qd[j]).sum::<f64>()).sum::<f64>() / 2.0;
+    kinetic + 0.5 * p.k_foot * (q[3] - p.q4_rest).powi(2)
+}
+
+fn start() -> State {
+    ([0.3, 0.5, -0.8, 0.9], [1.0, -0.5, 0.8, 2.0])
+}
+
+/// The largest |E(t) − E0| / E0 over 10 s of the undamped passive leg at time step `dt`.
+fn drift(dt: f64) -> f64 {
+    let p = leg::Params { g: 0.0, c_foot: 0.0, ..leg::Params::nominal() };
+    let mut s = start();
+    let e0 = energy(&p, &s);
+    let mut worst = 0.0f64;
+    for _ in 0..(10.0 / dt).round() as usize {
+        s = rk4_dt(&p, &s, dt);
+        worst = worst.max((energy(&p, &s) - e0).abs() / e0);
+    }
+    assert!(s.0.iter().chain(&s.1).all(|v| v.is_finite()));
+    worst
+}
+
+#[test]
+fn passive_undamped_leg_keeps_its_energy() {
+    // The foot spring makes a stiff mode, ω = √(k / J) ≈ √(12 / 0.00068) ≈ 133 rad/s. RK4 damps
+    // a mode by (ω dt)⁶ / 36 per step: 1.5e-13 at dt = 0.1 ms, 1.5e-8 over 10 s. So at 0.1 ms
+    // the drift (3.6e-8) is the integrator's, whatever the kernel; the kernel's part shows as
+    // the drift's convergence to zero with dt at RK4's order. Asserted: order ≥ 4 over two
+    // halvings, and the 1e-8 at the step where RK4's own error allows it.
+    let [d2, d1, d05] = [2e-4, DT, 5e-5].map(drift);
+    eprintln!(
+        "undamped passive leg, 10 s: drift {d2:.3e} (dt 0.2 ms), {d1:.3e} (0.1 ms), {d05:.3e} (0.05 ms)"
+    );
+    assert!(
+        d2 / d1 >= 16.0 && d1 / d05 >= 16.0,
+        "drift does not converge at RK4's order: {d2:e}, {d1:e}, {d05:e}"
+    );
+    assert!(d05 <= 1e-8, "drift {d05:e} at 0.05 ms");
+}
+
+#[test]
+fn passive_damped_leg_never_gains_energy() {
+    // dE/dt = −c q̇4² ≤ 0. Allowed per step: the rounding of E itself (a few ulps of E0).
+    let p = leg::Params { g: 0.0, ..leg::Params::nominal() };
+    let mut s = start();
+    let e0 = energy(&p, &s);
+    let mut e = e0;
+    let mut worst_rise = 0.0f64;
+    for _ in 0..STEPS {
+        s = rk4(&p, &s);
+        let next = energy(&p, &s);
+        worst_rise = worst_rise.max((next - e) / e0);
+        e = next;
+    }
+    eprintln!("damped: E0 = {e0:.6} J, E(10 s) = {e:.6} J, largest rise in one step {worst_rise:.3e} of E0");
+    assert!(worst_rise <= 8.0 * f64::EPSILON, "energy rose by {worst_rise:e} of E0 in one step");
+    assert!(e < e0);
+}
