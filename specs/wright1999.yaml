@@ -345,6 +345,9 @@ outputs:
     eq: "18"
     doc: "Forward dynamics: q̈ = H⁻¹ (τ − B v − g G n + A F_G + d), by an unrolled LDLᵀ solve that H's block structure reduces to one division and a 3×3 solve."
     value: solve(H, tau - B * v - g * (G * n) + A * F_G + d)
+  mass_matrix_pivots:
+    doc: "The pivots D of H = L D Lᵀ (the factorisation forward_dynamics uses): all positive exactly when H is positive definite."
+    value: ldl_pivots(H)
   shoulder_force:
     eq: "3"
     doc: "The force the leg applies to the body at the shoulder, body components."

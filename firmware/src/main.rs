@@ -106,6 +106,7 @@ export! {
     body_motion_terms(q, qd, omega0, alpha0, r0dd) -> V4;
     inverse_dynamics(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V4;
     forward_dynamics(q, qd, tau, euler, omega0, alpha0, r0dd, fg) -> V4;
+    mass_matrix_pivots(q) -> V4;
     shoulder_force(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V3;
     shoulder_torque(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V3;
     spring_torque(q, qd) -> V4;

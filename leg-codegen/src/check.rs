@@ -205,6 +205,20 @@ pub fn reference_value(spec: &Spec, chain: &Chain, name: &str, x: &Sample) -> Op
             let rhs = DVector::from_iterator(n, x.tau.iter().zip(&bias).map(|(t, b)| t - b));
             chain.mass_matrix(&s.q).cholesky()?.solve(&rhs).as_slice().to_vec()
         }
+        "mass_matrix_pivots" => {
+            // D of H = L D Lᵀ, numerically.
+            let h = chain.mass_matrix(&s.q);
+            let mut l = DMatrix::<f64>::identity(n, n);
+            let mut d = vec![0.0; n];
+            for j in 0..n {
+                d[j] = h[(j, j)] - (0..j).map(|k| l[(j, k)] * l[(j, k)] * d[k]).sum::<f64>();
+                for i in j + 1..n {
+                    l[(i, j)] =
+                        (h[(i, j)] - (0..j).map(|k| l[(i, k)] * l[(j, k)] * d[k]).sum::<f64>()) / d[j];
+                }
+            }
+            d
+        }
         "shoulder_force" => chain.rnea(s).shoulder_force.as_slice().to_vec(),
         "shoulder_torque" => chain.rnea(s).shoulder_torque.as_slice().to_vec(),
         "foot_position" => (kin.tip - chain.shoulder).as_slice().to_vec(),

@@ -43,6 +43,7 @@ pub const DERIVED: &[&str] = &[
     "body_motion_terms",
     "inverse_dynamics",
     "forward_dynamics",
+    "mass_matrix_pivots",
     "shoulder_force",
     "shoulder_torque",
     "spring_torque",
@@ -140,6 +141,7 @@ pub struct Model {
 
 const FUNCTIONS: &[&str] = &[
     "ddt",
+    "ldl_pivots",
     "sin",
     "cos",
     "tan",
@@ -466,6 +468,7 @@ impl<'s> Lowerer<'s> {
         let bias = chain.rnea(g, &motion(&qd, &zn, omega0, alpha0, base, fg_tip)).tau;
         let rhs: Vec<NodeId> = (0..n).map(|i| g.sub(tau[i], bias[i])).collect();
         let qdd_fd = solve_symmetric(g, &h, &rhs, n);
+        let pivots = ldl(g, &h, n).2;
         let mut al = Algebra { g };
         let shoulder_force = al.neg(full.root.0);
         let shoulder_torque = al.neg(full.root.1);
@@ -499,6 +502,11 @@ impl<'s> Lowerer<'s> {
             "forward_dynamics",
             "Forward dynamics: q̈ from τ, by an unrolled LDLᵀ solve of H.",
             Value::vector(qdd_fd),
+        );
+        put(
+            "mass_matrix_pivots",
+            "The pivots D of H = L D Lᵀ: all positive exactly when H is positive definite.",
+            Value::vector(pivots),
         );
         put(
             "shoulder_force",
@@ -859,6 +867,10 @@ impl<'s> Lowerer<'s> {
                 Shape::Matrix(r, c) => Value::matrix(c, r, Self::transpose(&args[0].nodes, r, c)),
                 s => return Err(format!("`transpose` takes a matrix, found {s}")),
             },
+            "ldl_pivots" => match args[0].shape {
+                Shape::Matrix(r, c) if r == c => Value::vector(ldl(g, &args[0].nodes, r).2),
+                s => return Err(format!("`ldl_pivots` takes a square matrix, found {s}")),
+            },
             "solve" => {
                 let (Shape::Matrix(r, c), Shape::Vector(n)) = (args[0].shape, args[1].shape) else {
                     return Err(format!(
@@ -879,10 +891,9 @@ impl<'s> Lowerer<'s> {
     }
 }
 
-/// Solves M x = b for symmetric positive definite M by an unrolled LDLᵀ factorisation, reading
-/// M's lower triangle. Entries that are constant zero fold away, so block structure in M gives a
-/// block solve without being special-cased.
-fn solve_symmetric(g: &mut Graph, m: &[NodeId], b: &[NodeId], n: usize) -> Vec<NodeId> {
+/// The unrolled LDLᵀ factorisation of symmetric M (lower triangle read): the unit lower
+/// factor L (row-major), the pivots' reciprocals and the pivots D.
+fn ldl(g: &mut Graph, m: &[NodeId], n: usize) -> (Vec<NodeId>, Vec<NodeId>, Vec<NodeId>) {
     let mut l = vec![g.constant(0.0); n * n];
     let mut dinv = Vec::with_capacity(n);
     let mut d = Vec::with_capacity(n);
@@ -906,6 +917,14 @@ fn solve_symmetric(g: &mut Graph, m: &[NodeId], b: &[NodeId], n: usize) -> Vec<N
             l[i * n + j] = g.mul(s, dinv[j]);
         }
     }
+    (l, dinv, d)
+}
+
+/// Solves M x = b for symmetric positive definite M by an unrolled LDLᵀ factorisation, reading
+/// M's lower triangle. Entries that are constant zero fold away, so block structure in M gives a
+/// block solve without being special-cased.
+fn solve_symmetric(g: &mut Graph, m: &[NodeId], b: &[NodeId], n: usize) -> Vec<NodeId> {
+    let (l, dinv, _) = ldl(g, m, n);
     let mut y = b.to_vec();
     for i in 0..n {
         for k in 0..i {

@@ -43,6 +43,7 @@ fn evaluate(r: &Request, chain: &Chain) -> Map<String, Value> {
     put("body_motion_terms", json!(k::body_motion_terms(&q, &qd, w0, al, r0)));
     put("inverse_dynamics", json!(k::inverse_dynamics(&q, &qd, &qdd, eu, w0, al, r0, fg)));
     put("forward_dynamics", json!(k::forward_dynamics(&q, &qd, &tau, eu, w0, al, r0, fg)));
+    put("mass_matrix_pivots", json!(k::mass_matrix_pivots(&q)));
     put("shoulder_force", json!(k::shoulder_force(&q, &qd, &qdd, eu, w0, al, r0, fg)));
     put("shoulder_torque", json!(k::shoulder_torque(&q, &qd, &qdd, eu, w0, al, r0, fg)));
     put("spring_torque", json!(k::spring_torque(&q, &qd)));

@@ -16,7 +16,12 @@
 //! the paper's formulas no longer hold).
 //!
 //! [`ik`] adds the closed-form inverse kinematics (eq 43): its formulas are generated too, only
-//! the choice of branch and the reach checks are written by hand.
+//! the choice of branch and the reach checks are written by hand. [`checked`] is forward
+//! dynamics that reports a singular mass matrix (degenerate runtime parameters) as an error.
+//!
+//! Contracts: no generated function can panic (straight-line IEEE arithmetic; the firmware build
+//! in CI proves that no panic machinery is linked) or allocate. NaN or infinite inputs give NaN
+//! or infinite outputs; [`ik`] and [`checked`] turn them into errors.
 //!
 //! Every generated function is straight-line code, generic over [`Scalar`] (f32 and f64 here), with
 //! plain arrays in and out: no allocation, no loop, no panic, no `unsafe`.
@@ -43,6 +48,7 @@
 // The generated code names the scalar trait `::leg_kernel::Scalar`, as it does in other crates.
 extern crate self as leg_kernel;
 
+pub mod checked;
 pub mod ik;
 mod scalar;
 pub use scalar::Scalar;

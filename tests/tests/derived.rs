@@ -37,6 +37,7 @@ macro_rules! call_derived {
             ("body_motion_terms", vec_of(k::body_motion_terms(q, qd, &w0, &al0, &r0))),
             ("inverse_dynamics", vec_of(k::inverse_dynamics(q, qd, &qdd, &eu, &w0, &al0, &r0, &fg))),
             ("forward_dynamics", vec_of(k::forward_dynamics(q, qd, &tau, &eu, &w0, &al0, &r0, &fg))),
+            ("mass_matrix_pivots", vec_of(k::mass_matrix_pivots(q))),
             ("shoulder_force", vec_of(k::shoulder_force(q, qd, &qdd, &eu, &w0, &al0, &r0, &fg))),
             ("shoulder_torque", vec_of(k::shoulder_torque(q, qd, &qdd, &eu, &w0, &al0, &r0, &fg))),
             ("spring_torque", vec_of::<$t, $n>($spring)),

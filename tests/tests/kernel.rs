@@ -59,6 +59,7 @@ macro_rules! call_all {
             ("body_motion_terms", vec_of(k::body_motion_terms($($p,)? &q, &qd, &w0, &al0, &r0))),
             ("inverse_dynamics", vec_of(k::inverse_dynamics($($p,)? &q, &qd, &qdd, &eu, &w0, &al0, &r0, &fg))),
             ("forward_dynamics", vec_of(k::forward_dynamics($($p,)? &q, &qd, &tau, &eu, &w0, &al0, &r0, &fg))),
+            ("mass_matrix_pivots", vec_of(k::mass_matrix_pivots($($p,)? &q))),
             ("shoulder_force", vec_of(k::shoulder_force($($p,)? &q, &qd, &qdd, &eu, &w0, &al0, &r0, &fg))),
             ("shoulder_torque", vec_of(k::shoulder_torque($($p,)? &q, &qd, &qdd, &eu, &w0, &al0, &r0, &fg))),
             ("spring_torque", vec_of(k::spring_torque($($p,)? &q, &qd))),
