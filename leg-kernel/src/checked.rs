@@ -52,7 +52,7 @@ pub fn forward_dynamics<T: Scalar + PartialOrd>(
     // A relative threshold: H's pivots span the links' inertias, 1e-4 to 1e-1 kg·m² for the
     // paper's leg; a pivot a billion times below the largest is a missing inertia, not physics.
     let floor = largest * T::from_f64(1e-9);
-    if let Some(index) = pivots.iter().position(|&d| !(d > floor)) {
+    if let Some(index) = pivots.iter().position(|&d| d <= floor) {
         return Err(DynamicsError::SingularMassMatrix { index, pivot: pivots[index] });
     }
     let qdd = leg::forward_dynamics(p, q, qd, tau, euler, omega0, alpha0, r0dd, fg);
