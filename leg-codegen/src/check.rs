@@ -142,27 +142,26 @@ pub fn reference_value(spec: &Spec, chain: &Chain, name: &str, x: &Sample) -> Op
         "velocity_terms" => chain.velocity_terms(&s.q, &s.qd),
         "velocity_products" => velocity_products(&s.qd),
         "velocity_matrix" => {
-            // Polarisation: the coefficient of q̇a q̇b in the (quadratic) velocity terms.
-            let unit = |a: usize, b: usize| {
+            // Polarisation of the quadratic velocity terms V(q̇): the coefficient of q̇a² is
+            // V(e_a), that of q̇a q̇b (a < b) is V(e_a + e_b) − V(e_a) − V(e_b).
+            let terms = |a: usize, b: Option<usize>| {
                 let mut v = vec![0.0; n];
-                v[a] += 1.0;
-                v[b] += 1.0;
+                v[a] = 1.0;
+                if let Some(b) = b {
+                    v[b] = 1.0;
+                }
                 chain.velocity_terms(&s.q, &v)
             };
+            let single: Vec<Vec<f64>> = (0..n).map(|a| terms(a, None)).collect();
             let mut m = DMatrix::zeros(n, n * (n + 1) / 2);
             let mut col = 0;
             for a in 0..n {
                 for b in a..n {
                     let c: Vec<f64> = if a == b {
-                        chain.velocity_terms(&s.q, &{
-                            let mut v = vec![0.0; n];
-                            v[a] = 1.0;
-                            v
-                        })
+                        single[a].clone()
                     } else {
-                        let (ab, aa, bb) = (unit(a, b), unit(a, a), unit(b, b));
-                        // unit(a, a) is 2e_a: its terms are 4× those of e_a.
-                        (0..n).map(|i| ab[i] - aa[i] / 4.0 - bb[i] / 4.0).collect()
+                        let both = terms(a, Some(b));
+                        (0..n).map(|i| both[i] - single[a][i] - single[b][i]).collect()
                     };
                     m.set_column(col, &DVector::from(c));
                     col += 1;
@@ -343,7 +342,8 @@ pub fn check(spec: &Spec, form: Form, samples: usize, seed: u64) -> Result<Vec<O
             tolerance: tolerance(&o.name),
         })
         .collect();
-    let mut diffs: Vec<Vec<(f64, usize, usize)>> = vec![Vec::new(); model.outputs.len()];
+    // The largest |kernel − reference| of each output so far, with its entry and sample.
+    let mut worst: Vec<Option<(f64, usize, usize)>> = vec![None; model.outputs.len()];
     for k in 0..samples {
         let x = random_sample(&chain, &mut rng);
         let vals = evaluate(&model, &x);
@@ -353,18 +353,24 @@ pub fn check(spec: &Spec, form: Form, samples: usize, seed: u64) -> Result<Vec<O
                 continue;
             };
             let r = &mut results[j];
+            let mut see = |d: f64, e: usize| {
+                let d = if d.is_nan() { f64::INFINITY } else { d };
+                if worst[j].is_none_or(|(m, _, _)| d > m) {
+                    worst[j] = Some((d, e, k));
+                }
+            };
             for (e, (g, w)) in got.iter().zip(&want).enumerate() {
                 r.scale = r.scale.max(w.abs());
-                diffs[j].push(((g - w).abs(), e, k));
+                see((g - w).abs(), e);
             }
             if want.len() != got.len() {
-                diffs[j].push((f64::INFINITY, 0, k));
+                see(f64::INFINITY, 0);
             }
         }
     }
-    for (r, d) in results.iter_mut().zip(diffs) {
-        if let Some(&(worst, e, k)) = d.iter().max_by(|a, b| a.0.total_cmp(&b.0)) {
-            r.error = Some(if worst.is_nan() { f64::INFINITY } else { worst / r.scale });
+    for (r, w) in results.iter_mut().zip(worst) {
+        if let Some((d, e, k)) = w {
+            r.error = Some(d / r.scale);
             r.worst = (e, k);
         }
     }

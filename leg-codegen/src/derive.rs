@@ -109,6 +109,16 @@ impl Algebra<'_> {
         })
     }
 
+    /// The acceleration of a point at `r` on a body whose reference point accelerates at `a`,
+    /// turning at `w` with angular acceleration `wd`: a + ẇ × r + w × (w × r).
+    pub fn carried(&mut self, a: V3, w: V3, wd: V3, r: V3) -> V3 {
+        let wr = self.cross(w, r);
+        let t = self.cross(wd, r);
+        let t2 = self.cross(w, wr);
+        let s = self.add(a, t);
+        self.add(s, t2)
+    }
+
     /// a · b
     pub fn dot(&mut self, a: V3, b: V3) -> NodeId {
         let mut acc = self.g.constant(0.0);
@@ -142,12 +152,7 @@ impl Chain {
         let mut forward = Vec::with_capacity(n);
         for (i, link) in self.links.iter().enumerate() {
             // The previous link's motion carried to this joint's origin.
-            let r = link.origin;
-            let wr = al.cross(w, r);
-            let t = al.cross(wd, r);
-            let t2 = al.cross(w, wr);
-            let a_prev = al.add(acc, t);
-            let a_prev = al.add(a_prev, t2);
+            let a_prev = al.carried(acc, w, wd, link.origin);
             // Rotate into this link's frame.
             let w_in = al.mul(&link.rotation, w);
             let wd_in = al.mul(&link.rotation, wd);
@@ -158,13 +163,7 @@ impl Chain {
             let coriolis = al.cross(w_in, spin);
             let wd_i = al.add(wd_in, spin_up);
             let wd_i = al.add(wd_i, coriolis);
-            // The centre of mass.
-            let c = link.com;
-            let wc = al.cross(w_i, c);
-            let t = al.cross(wd_i, c);
-            let t2 = al.cross(w_i, wc);
-            let ac = al.add(a_here, t);
-            let ac = al.add(ac, t2);
+            let ac = al.carried(a_here, w_i, wd_i, link.com);
             let force = al.scale(link.mass, ac);
             let iw = al.mul(&link.inertia, w_i);
             let iwd = al.mul(&link.inertia, wd_i);

@@ -143,9 +143,8 @@ pub fn eval_stream(spec: &Spec, input: impl BufRead, mut output: impl Write) -> 
     let declared = |o: &crate::lower::Output| {
         graph.used_inputs(&o.value.nodes).iter().any(|k| matches!(k, InputKey::State(Group::Custom(_), _)))
     };
-    let keep: Vec<bool> = model.outputs.iter().map(|o| !declared(o)).collect();
-    let mut keep = keep.into_iter();
-    model.outputs.retain(|_| keep.next().unwrap_or(false));
+    let outputs: Vec<_> = model.outputs.iter().filter(|o| !declared(o)).cloned().collect();
+    model.outputs = outputs;
     let chain = Chain::from_spec(spec);
     let roots: Vec<_> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let io = |e: std::io::Error| Error::Io { path: "<stdin/stdout>".into(), source: e };

@@ -824,13 +824,8 @@ impl<'s> Lowerer<'s> {
             }
             "cross" => {
                 let (a, b) = (vec3_of(&args[0])?, vec3_of(&args[1])?);
-                let mut c = Vec::with_capacity(3);
-                for i in 0..3 {
-                    let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-                    let (p, q) = (g.mul(a[j], b[k]), g.mul(a[k], b[j]));
-                    c.push(g.sub(p, q));
-                }
-                Value::vector(c)
+                let c = Algebra { g }.cross([a[0], a[1], a[2]], [b[0], b[1], b[2]]);
+                Value::vector(c.to_vec())
             }
             "dot" => {
                 let (Shape::Vector(n), Shape::Vector(m)) = (args[0].shape, args[1].shape) else {

@@ -197,13 +197,7 @@ impl Reader<'_> {
     }
 
     fn value(&self, q: &Quantity) -> f64 {
-        match *q {
-            Quantity::Number(v) => v,
-            Quantity::Param { index, negate } => {
-                let v = self.params[index].value;
-                if negate { -v } else { v }
-            }
-        }
+        q.value(self.params)
     }
 
     fn quantity(&self, cx: &mut Ctxt, node: &Node, what: &str) -> Quantity {

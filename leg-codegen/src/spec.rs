@@ -221,16 +221,23 @@ impl std::fmt::Display for Ast {
     }
 }
 
-impl Spec {
-    /// The numeric value of a kinematic quantity.
-    pub fn value(&self, q: &Quantity) -> f64 {
-        match *q {
+impl Quantity {
+    /// Its value, given the spec's parameters.
+    pub fn value(&self, parameters: &[Parameter]) -> f64 {
+        match *self {
             Quantity::Number(v) => v,
             Quantity::Param { index, negate } => {
-                let v = self.parameters[index].value;
+                let v = parameters[index].value;
                 if negate { -v } else { v }
             }
         }
+    }
+}
+
+impl Spec {
+    /// The numeric value of a kinematic quantity.
+    pub fn value(&self, q: &Quantity) -> f64 {
+        q.value(&self.parameters)
     }
 
     /// The values of a 3-vector of quantities.
