@@ -1,0 +1,217 @@
+//! `cargo bench -p leg-bench`: the generated kernels of the paper's leg against the numeric
+//! reference and dynibo, per operation, on the same seeded states (cycled through 256).
+//!
+//! Peers: the reference evaluates every term (body motion, gravity, ground force) like the
+//! kernels; dynibo runs its fixed-base algorithms (no body motion, no ground force) on the same
+//! leg, which `tests/urdf.rs` checks against the reference, so its work is a subset of ours.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use leg_bench::{dynibo_robot, fixed_base_states, full_states, reference_chain};
+use leg_codegen::check::Sample;
+use leg_kernel::ik::{self, Baked, Branch, FootOrientation};
+use leg_kernel::{wright1999 as paper, wright1999_derived as derived, wright1999_runtime as runtime};
+use std::hint::black_box;
+
+const STATES: usize = 256;
+
+/// The kernels' arguments of one sample, in f64 and f32.
+struct Args<T> {
+    q: [T; 4],
+    qd: [T; 4],
+    qdd: [T; 4],
+    tau: [T; 4],
+    euler: [T; 3],
+    omega0: [T; 3],
+    alpha0: [T; 3],
+    r0dd: [T; 3],
+    fg: [T; 3],
+}
+
+fn args<T: leg_kernel::Scalar>(x: &Sample) -> Args<T> {
+    let c = |v: f64| T::from_f64(v);
+    let a4 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2]), c(v[3])];
+    let a3 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2])];
+    let s = &x.state;
+    Args {
+        q: a4(&s.q),
+        qd: a4(&s.qd),
+        qdd: a4(&s.qdd),
+        tau: a4(&x.tau),
+        euler: a3(&s.euler),
+        omega0: a3(s.omega0.as_slice()),
+        alpha0: a3(s.alpha0.as_slice()),
+        r0dd: a3(s.r0dd.as_slice()),
+        fg: a3(s.fg.as_slice()),
+    }
+}
+
+/// Runs `f` on the states in turn.
+fn cycle<T>(states: &[T], mut f: impl FnMut(&T)) -> impl FnMut() {
+    let mut i = 0;
+    move || {
+        f(black_box(&states[i]));
+        i = (i + 1) % states.len();
+    }
+}
+
+fn benches(c: &mut Criterion) {
+    let full = full_states(STATES, 1);
+    let fixed = fixed_base_states(STATES, 1);
+    let (a64, a32): (Vec<Args<f64>>, Vec<Args<f32>>) =
+        (full.iter().map(args).collect(), full.iter().map(args).collect());
+    let chain = reference_chain();
+    let p64 = runtime::Params::<f64>::nominal();
+    let mut robot = dynibo_robot();
+    let mut out4 = vec![0.0; 4];
+    let mut out16 = vec![0.0; 16];
+
+    let mut g = c.benchmark_group("inverse_dynamics");
+    g.bench_function("paper f64", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(paper::inverse_dynamics(
+                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }))
+    });
+    g.bench_function("derived f64", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(derived::inverse_dynamics(
+                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }))
+    });
+    g.bench_function("paper runtime f64", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(runtime::inverse_dynamics(
+                &p64, &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }))
+    });
+    g.bench_function("paper f32", |b| {
+        b.iter(cycle(&a32, |a| {
+            black_box(paper::inverse_dynamics(
+                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }))
+    });
+    g.bench_function("derived f32", |b| {
+        b.iter(cycle(&a32, |a| {
+            black_box(derived::inverse_dynamics(
+                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }))
+    });
+    g.bench_function("reference (nalgebra)", |b| {
+        b.iter(cycle(&full, |x| {
+            black_box(chain.rnea(&x.state));
+        }))
+    });
+    g.bench_function("dynibo rnea (fixed base)", |b| {
+        b.iter(cycle(&fixed, |x| {
+            let s = &x.state;
+            robot.inverse_dynamics(&s.q, &s.qd, &s.qdd, &[], &mut out4).expect("rnea");
+            black_box(&out4);
+        }))
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("mass_matrix");
+    g.bench_function("paper f64", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(paper::mass_matrix(&a.q));
+        }))
+    });
+    g.bench_function("derived f64", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(derived::mass_matrix(&a.q));
+        }))
+    });
+    g.bench_function("paper runtime f64", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(runtime::mass_matrix(&p64, &a.q));
+        }))
+    });
+    g.bench_function("paper f32", |b| {
+        b.iter(cycle(&a32, |a| {
+            black_box(paper::mass_matrix(&a.q));
+        }))
+    });
+    g.bench_function("reference (nalgebra)", |b| {
+        b.iter(cycle(&full, |x| {
+            black_box(chain.mass_matrix(&x.state.q));
+        }))
+    });
+    g.bench_function("dynibo crba", |b| {
+        b.iter(cycle(&fixed, |x| {
+            robot.mass_matrix(&x.state.q, &mut out16).expect("crba");
+            black_box(&out16);
+        }))
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("forward_dynamics");
+    g.bench_function("paper f64", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(paper::forward_dynamics(
+                &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }))
+    });
+    g.bench_function("derived f64", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(derived::forward_dynamics(
+                &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }))
+    });
+    g.bench_function("derived f32", |b| {
+        b.iter(cycle(&a32, |a| {
+            black_box(derived::forward_dynamics(
+                &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }))
+    });
+    g.bench_function("reference (nalgebra, H and bias, Cholesky)", |b| {
+        b.iter(cycle(&full, |x| {
+            let s = &x.state;
+            let bias = chain.rnea(&leg_codegen::reference::State { qdd: vec![0.0; 4], ..s.clone() }).tau;
+            let rhs = nalgebra::DVector::from_iterator(4, x.tau.iter().zip(&bias).map(|(t, b)| t - b));
+            black_box(chain.mass_matrix(&s.q).cholesky().map(|c| c.solve(&rhs)));
+        }))
+    });
+    g.bench_function("dynibo aba (fixed base)", |b| {
+        b.iter(cycle(&fixed, |x| {
+            robot.forward_dynamics(&x.state.q, &x.state.qd, &x.tau, &[], &mut out4).expect("aba");
+            black_box(&out4);
+        }))
+    });
+    g.finish();
+
+    let targets: Vec<([f64; 3], f64)> =
+        a64.iter().map(|a| (paper::foot_position(&a.q), paper::foot_angle(&a.q))).collect();
+    let mut g = c.benchmark_group("kinematics");
+    g.bench_function("foot_position paper f64", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(paper::foot_position(&a.q));
+        }))
+    });
+    g.bench_function("foot_jacobian derived f64", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(derived::foot_jacobian(&a.q));
+        }))
+    });
+    g.bench_function("foot_position reference", |b| {
+        b.iter(cycle(&full, |x| {
+            black_box(chain.foot(&x.state.q));
+        }))
+    });
+    g.bench_function("inverse_kinematics f64", |b| {
+        b.iter(cycle(&targets, |(x, phi)| {
+            let _ = black_box(ik::solve(&Baked, x, FootOrientation::Angle(*phi), Branch::default(), 0.0));
+        }))
+    });
+    g.finish();
+}
+
+criterion_group!(kernels, benches);
+criterion_main!(kernels);
