@@ -163,6 +163,7 @@ pub fn lower(spec: &Spec, params: Params, form: Form) -> Result<Model, Error> {
     let mut cx = Ctxt::default();
     let mut l = Lowerer::new(spec, params);
     l.builtins();
+    l.declared(&mut cx);
     let defs: HashMap<&str, &Definition> =
         spec.definitions.iter().chain(&spec.outputs).map(|d| (d.name.as_str(), d)).collect();
     for d in spec.definitions.iter().chain(&spec.outputs) {
@@ -278,25 +279,43 @@ impl<'s> Lowerer<'s> {
         self.env.insert(name.into(), v);
     }
 
-    fn builtins(&mut self) {
+    /// Binds the spec's parameters and declared inputs, after the built-ins: a name taken by a
+    /// built-in is an error, not a silent shadow.
+    fn declared(&mut self, cx: &mut Ctxt) {
         let spec = self.spec;
-        let n = spec.dof();
+        let mut bind = |l: &mut Self, name: String, v: Value, loc, what: &str| {
+            if l.env.contains_key(&name) {
+                cx.error(
+                    loc,
+                    format!(
+                        "{what} `{name}` has the name of a built-in (docs/spec.md lists them): rename it"
+                    ),
+                );
+            } else {
+                l.bind(name, v);
+            }
+        };
         for (i, p) in spec.parameters.iter().enumerate() {
             let node = self.quantity(&Quantity::Param { index: i, negate: false });
-            self.bind(p.name.clone(), Value::scalar(node));
+            bind(self, p.name.clone(), Value::scalar(node), p.loc, "parameter");
         }
         for (i, decl) in spec.inputs.iter().enumerate() {
             let group = Group::Custom(i as u16);
             let nodes: Vec<NodeId> = (0..decl.size).map(|k| self.state(group, k)).collect();
             if decl.size == 1 {
-                self.bind(decl.name.clone(), Value::scalar(nodes[0]));
+                bind(self, decl.name.clone(), Value::scalar(nodes[0]), decl.loc, "input");
             } else {
                 for (k, &node) in nodes.iter().enumerate() {
-                    self.bind(format!("{}_{}", decl.name, k + 1), Value::scalar(node));
+                    bind(self, format!("{}_{}", decl.name, k + 1), Value::scalar(node), decl.loc, "input");
                 }
-                self.bind(decl.name.clone(), Value::vector(nodes));
+                bind(self, decl.name.clone(), Value::vector(nodes), decl.loc, "input");
             }
         }
+    }
+
+    fn builtins(&mut self) {
+        let spec = self.spec;
+        let n = spec.dof();
         for group in Group::ALL {
             let len = if group.per_joint() { n } else { 3 };
             let nodes: Vec<NodeId> = (0..len).map(|i| self.state(group, i)).collect();

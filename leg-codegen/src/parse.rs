@@ -471,6 +471,10 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
     if items.is_empty() {
         cx.error(node.loc, "`links` is empty: a leg needs at least one joint");
     }
+    if items.len() > 64 {
+        cx.error(node.loc, format!("`links` has {} links: at most 64 are supported", items.len()));
+        return Vec::new();
+    }
     let mut out = Vec::new();
     for (i, item) in items.iter().enumerate() {
         let what = format!("link {}", i + 1);

@@ -183,6 +183,19 @@ fn schema_errors_name_the_key_and_suggest() {
         errors(&with("outputs:\n  q1: m\n")),
         ["15:3: `q1` is a built-in name and cannot be redefined"]
     );
+    assert_eq!(
+        errors(&BASE.replace("  m: 1.0\n", "  m: 1.0\n  E3: 2.0\n")),
+        ["5:3: parameter `E3` has the name of a built-in (docs/spec.md lists them): rename it"]
+    );
+    assert_eq!(
+        errors(&with("inputs:\n  omega0: { size: 3 }\n")),
+        [
+            "15:3: input `omega0_1` has the name of a built-in (docs/spec.md lists them): rename it",
+            "15:3: input `omega0_2` has the name of a built-in (docs/spec.md lists them): rename it",
+            "15:3: input `omega0_3` has the name of a built-in (docs/spec.md lists them): rename it",
+            "15:3: input `omega0` has the name of a built-in (docs/spec.md lists them): rename it",
+        ]
+    );
 }
 
 #[test]

@@ -19,16 +19,16 @@ pub const JOINT_LIMITS: [[f64; 2]; 2] = [
 #[must_use]
 pub fn mass_matrix<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [[T; 2]; 2] {
     let [_, q2] = *q;
-    let (t0, t1, t11, t21, t22, t23, t24, t25, t26): (T, T, T, T, T, T, T, T, T);
-    t0 = T::from_f64(0.5);
-    t1 = T::from_f64(0.3);
-    t11 = q2.cos();
+    let (t6, t10, t18, t21, t22, t23, t24, t25, t26): (T, T, T, T, T, T, T, T, T);
+    t6 = T::from_f64(0.5);
+    t10 = q2.cos();
+    t18 = T::from_f64(0.3);
     t21 = T::from_f64(0.15);
-    t22 = t11 * t21;
+    t22 = t10 * t21;
     t23 = T::from_f64(0.12);
     t24 = t22 + t23;
-    t25 = t1 * t11;
-    t26 = t0 + t25;
+    t25 = t10 * t18;
+    t26 = t6 + t25;
     [[t26, t24], [t24, t23]]
 }
 /// Gravity torques.
@@ -43,15 +43,15 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [[T; 2]; 2] {
 pub fn gravity_terms<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 2] {
     let [q1, q2] = *q;
     let (
-        t1,
         t2,
-        t6,
-        t7,
+        t4,
+        t5,
+        t9,
         t10,
         t11,
         t12,
         t13,
-        t14,
+        t18,
         t27,
         t28,
         t30,
@@ -60,20 +60,20 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 2] {
         t33,
         t34,
     ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
-    t1 = T::from_f64(0.3);
     t2 = T::from_f64(9.81);
-    (t6, t7) = q1.sin_cos();
-    (t10, t11) = q2.sin_cos();
-    t12 = t6 * t11;
-    t13 = t7 * t10;
-    t14 = t12 + t13;
+    (t4, t5) = q1.sin_cos();
+    (t9, t10) = q2.sin_cos();
+    t11 = t4 * t10;
+    t12 = t5 * t9;
+    t13 = t11 + t12;
+    t18 = T::from_f64(0.3);
     t27 = T::from_f64(0.9);
-    t28 = t6 * t27;
-    t30 = t1 * t14;
+    t28 = t4 * t27;
+    t30 = t13 * t18;
     t31 = t28 + t30;
     t32 = t2 * t31;
     t33 = T::from_f64(2.943);
-    t34 = t14 * t33;
+    t34 = t13 * t33;
     [t32, t34]
 }
 /// The `foot_position` output of the spec.
@@ -88,7 +88,8 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 2] {
 pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
     let [q1, q2] = *q;
     let (
-        t0,
+        t3,
+        t4,
         t5,
         t6,
         t7,
@@ -102,28 +103,27 @@ pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
         t15,
         t16,
         t17,
-        t18,
         t19,
         t20,
         t35,
         t36,
     ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
-    t0 = T::from_f64(0.5);
-    t5 = T::from_f64(0.0);
-    (t6, t7) = q1.sin_cos();
-    t8 = t0 * t6;
-    t9 = t0 * t7;
-    (t10, t11) = q2.sin_cos();
-    t12 = t6 * t11;
-    t13 = t7 * t10;
-    t14 = t12 + t13;
-    t15 = t7 * t11;
-    t16 = t6 * t10;
-    t17 = t15 - t16;
-    t18 = T::from_f64(0.6);
-    t19 = t14 * t18;
-    t20 = t17 * t18;
-    t35 = t8 + t19;
-    t36 = t9 + t20;
-    [t35, t5, t36]
+    t3 = T::from_f64(0.0);
+    (t4, t5) = q1.sin_cos();
+    t6 = T::from_f64(0.5);
+    t7 = t4 * t6;
+    t8 = t5 * t6;
+    (t9, t10) = q2.sin_cos();
+    t11 = t4 * t10;
+    t12 = t5 * t9;
+    t13 = t11 + t12;
+    t14 = t5 * t10;
+    t15 = t4 * t9;
+    t16 = t14 - t15;
+    t17 = T::from_f64(0.6);
+    t19 = t13 * t17;
+    t20 = t16 * t17;
+    t35 = t7 + t19;
+    t36 = t8 + t20;
+    [t35, t3, t36]
 }

@@ -66,8 +66,8 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [[T; 2
     let m2 = p.m2;
     let i2 = p.i2;
     let (
-        t14,
-        t16,
+        t10,
+        t13,
         t26,
         t27,
         t28,
@@ -90,15 +90,15 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [[T; 2
         t45,
         t46,
     ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
-    t14 = T::from_f64(0.05);
-    t16 = q2.cos();
+    t10 = T::from_f64(0.05);
+    t13 = q2.cos();
     t26 = lc2 * lc2;
     t27 = l1 * lc2;
-    t28 = t16 * t27;
+    t28 = t13 * t27;
     t29 = t26 + t28;
     t30 = m2 * t29;
     t31 = i2 + t30;
-    t32 = i2 + t14;
+    t32 = t10 + i2;
     t33 = lc1 * lc1;
     t34 = m1 * t33;
     t35 = t32 + t34;
@@ -107,7 +107,7 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [[T; 2
     t38 = T::from_f64(2.0);
     t39 = l1 * t38;
     t40 = lc2 * t39;
-    t41 = t16 * t40;
+    t41 = t13 * t40;
     t42 = t37 + t41;
     t43 = m2 * t42;
     t44 = t35 + t43;
@@ -134,13 +134,13 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 
     let m2 = p.m2;
     let g = p.g;
     let (
-        t10,
-        t11,
+        t4,
+        t5,
+        t12,
+        t13,
+        t14,
         t15,
         t16,
-        t17,
-        t18,
-        t19,
         t47,
         t48,
         t49,
@@ -153,22 +153,22 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 
         t57,
         t58,
     ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
-    (t10, t11) = q1.sin_cos();
-    (t15, t16) = q2.sin_cos();
-    t17 = t10 * t16;
-    t18 = t11 * t15;
-    t19 = t17 + t18;
+    (t4, t5) = q1.sin_cos();
+    (t12, t13) = q2.sin_cos();
+    t14 = t4 * t13;
+    t15 = t5 * t12;
+    t16 = t14 + t15;
     t47 = lc1 * m1;
     t48 = l1 * m2;
     t49 = t47 + t48;
-    t50 = t10 * t49;
+    t50 = t4 * t49;
     t51 = lc2 * m2;
-    t53 = t19 * t51;
+    t53 = t16 * t51;
     t54 = t50 + t53;
     t55 = g * t54;
-    t56 = m2 * g;
+    t56 = g * m2;
     t57 = lc2 * t56;
-    t58 = t19 * t57;
+    t58 = t16 * t57;
     [t55, t58]
 }
 /// The `foot_position` output of the spec.
@@ -185,40 +185,40 @@ pub fn foot_position<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 
     let [q1, q2] = *q;
     let l1 = p.l1;
     let (
+        t3,
+        t4,
+        t5,
+        t8,
         t9,
-        t10,
-        t11,
         t12,
         t13,
+        t14,
         t15,
         t16,
         t17,
         t18,
         t19,
         t20,
-        t21,
         t22,
         t23,
-        t24,
-        t25,
         t59,
         t60,
     ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
-    t9 = T::from_f64(0.0);
-    (t10, t11) = q1.sin_cos();
-    t12 = l1 * t10;
-    t13 = l1 * t11;
-    (t15, t16) = q2.sin_cos();
-    t17 = t10 * t16;
-    t18 = t11 * t15;
-    t19 = t17 + t18;
-    t20 = t11 * t16;
-    t21 = t10 * t15;
-    t22 = t20 - t21;
-    t23 = T::from_f64(0.6);
-    t24 = t19 * t23;
-    t25 = t22 * t23;
-    t59 = t12 + t24;
-    t60 = t13 + t25;
-    [t59, t9, t60]
+    t3 = T::from_f64(0.0);
+    (t4, t5) = q1.sin_cos();
+    t8 = t4 * l1;
+    t9 = t5 * l1;
+    (t12, t13) = q2.sin_cos();
+    t14 = t4 * t13;
+    t15 = t5 * t12;
+    t16 = t14 + t15;
+    t17 = t5 * t13;
+    t18 = t4 * t12;
+    t19 = t17 - t18;
+    t20 = T::from_f64(0.6);
+    t22 = t16 * t20;
+    t23 = t19 * t20;
+    t59 = t8 + t22;
+    t60 = t9 + t23;
+    [t59, t3, t60]
 }
