@@ -3,8 +3,8 @@ name: two_link
 parameters:
   L1: { value: 0.3, unit: m }
   L2: { value: 0.3, unit: m }
-  xc1: { value: 0.15, unit: m }
-  xc2: { value: 0.12, unit: m }
+  c1: { value: 0.15, unit: m }
+  c2: { value: 0.12, unit: m }
   m1: { value: 1.2, unit: kg }
   m2: { value: 0.6, unit: kg }
   g: { value: 9.81, unit: m/s² }
@@ -16,12 +16,12 @@ links:
   - rotation: [[0, 0, 1], [1, 0, 0], [0, 1, 0]]
     axis: [0, 0, 1]
     tip: [L1, 0, 0]
-    com: [xc1, 0, 0]
+    com: [c1, 0, 0]
     mass: m1
     inertia: [0.001, 0.01, 0.01]
   - axis: [0, 0, 1]
     tip: [L2, 0, 0]
-    com: [xc2, 0, 0]
+    com: [c2, 0, 0]
     mass: m2
     inertia: [0.0005, 0.005, 0.005]
 outputs:

@@ -12,13 +12,13 @@ mod tests {
     #[test]
     fn hanging_leg_gravity_torque_follows_the_parameters() {
         // Straight down (q = 0) there is no gravity torque; at the hip at 90° the moment is
-        // g (m1 xc1 + m2 L1 + m2 xc2) about the hip.
+        // g (m1 c1 + m2 L1 + m2 c2) about the hip.
         let mut p = leg::Params::<f64>::nominal();
         let down = leg::gravity_torques(&p, &[0.0, 0.0], &[0.0; 3]);
         assert!(down.iter().all(|t| t.abs() < 1e-12), "{down:?}");
         let half_pi = core::f64::consts::FRAC_PI_2;
         let side = leg::gravity_torques(&p, &[half_pi, 0.0], &[0.0; 3]);
-        let want = |p: &leg::Params<f64>| p.g * (p.m1 * p.xc1 + p.m2 * (p.L1 + p.xc2));
+        let want = |p: &leg::Params<f64>| p.g * (p.m1 * p.c1 + p.m2 * (p.L1 + p.c2));
         assert!((side[0].abs() - want(&p)).abs() < 1e-12, "{side:?}");
         p.L1 = 0.5;
         let side = leg::gravity_torques(&p, &[half_pi, 0.0], &[0.0; 3]);
