@@ -10,6 +10,7 @@
 //! infinite input gives NaN or infinite outputs and never a panic; this wrapper and
 //! [`crate::ik`] report them as errors.
 
+use crate::scalar::finite;
 use crate::{Scalar, wright1999_runtime as leg};
 
 /// Why forward dynamics has no answer.
@@ -25,10 +26,6 @@ pub enum DynamicsError<T> {
     },
     /// An input or the result is NaN or infinite.
     NotFinite,
-}
-
-fn finite<T: Scalar + PartialOrd>(x: T) -> bool {
-    x.abs() < T::from_f64(f64::INFINITY)
 }
 
 /// [`leg::forward_dynamics`] with the mass matrix's pivots checked first.

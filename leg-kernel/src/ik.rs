@@ -18,6 +18,7 @@
 //! Ranges: q1, q2, q4 in (−π, π]; q3 in [0, π] for [`Knee::Positive`] and [−π, 0] for
 //! [`Knee::Negative`].
 
+use crate::scalar::finite;
 use crate::{Scalar, wright1999, wright1999_runtime};
 
 /// The generated formulas the inverse kinematics needs, from a baked or a runtime kernel.
@@ -163,11 +164,6 @@ pub enum IkError<T> {
     },
     /// An input is NaN or infinite.
     NotFinite,
-}
-
-fn finite<T: Scalar + PartialOrd>(x: T) -> bool {
-    // False for NaN (every comparison is) and for ±∞.
-    x.abs() < T::from_f64(f64::INFINITY)
 }
 
 /// The solution of one branch for target `target` (foot tip from the shoulder, body

@@ -104,6 +104,11 @@ impl_scalar!(
     libm::fabsf
 );
 
+/// Whether `x` is finite: false for NaN (every comparison is) and for ±∞.
+pub(crate) fn finite<T: Scalar + PartialOrd>(x: T) -> bool {
+    x.abs() < T::from_f64(f64::INFINITY)
+}
+
 fn sin32(x: f32) -> f32 {
     sincos32(x).0
 }

@@ -81,7 +81,7 @@ pub fn scale(values: &[f64], floor: f64) -> f64 {
 
 /// Link velocities from geometry alone: v_c = Σ_k z_k q̇_k × (c − p_k), ω = Σ_k z_k q̇_k
 /// (fixed body). Independent of the Newton–Euler recursion.
-pub fn link_velocities(k: &Kinematics, qd: &[f64]) -> Vec<(Vector3<f64>, Vector3<f64>)> {
+fn link_velocities(k: &Kinematics, qd: &[f64]) -> Vec<(Vector3<f64>, Vector3<f64>)> {
     (0..k.coms.len())
         .map(|j| {
             let mut v = Vector3::zeros();
