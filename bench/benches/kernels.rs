@@ -6,44 +6,12 @@
 //! leg, which `tests/urdf.rs` checks against the reference, so its work is a subset of ours.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use leg_bench::{dynibo_robot, fixed_base_states, full_states, reference_chain};
-use leg_codegen::check::Sample;
+use leg_bench::{Args, dynibo_robot, fixed_base_states, full_states, reference_chain};
 use leg_kernel::ik::{self, Baked, Branch, FootOrientation};
 use leg_kernel::{wright1999 as paper, wright1999_derived as derived, wright1999_runtime as runtime};
 use std::hint::black_box;
 
 const STATES: usize = 256;
-
-/// The kernels' arguments of one sample, in f64 and f32.
-struct Args<T> {
-    q: [T; 4],
-    qd: [T; 4],
-    qdd: [T; 4],
-    tau: [T; 4],
-    euler: [T; 3],
-    omega0: [T; 3],
-    alpha0: [T; 3],
-    r0dd: [T; 3],
-    fg: [T; 3],
-}
-
-fn args<T: leg_kernel::Scalar>(x: &Sample) -> Args<T> {
-    let c = |v: f64| T::from_f64(v);
-    let a4 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2]), c(v[3])];
-    let a3 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2])];
-    let s = &x.state;
-    Args {
-        q: a4(&s.q),
-        qd: a4(&s.qd),
-        qdd: a4(&s.qdd),
-        tau: a4(&x.tau),
-        euler: a3(&s.euler),
-        omega0: a3(s.omega0.as_slice()),
-        alpha0: a3(s.alpha0.as_slice()),
-        r0dd: a3(s.r0dd.as_slice()),
-        fg: a3(s.fg.as_slice()),
-    }
-}
 
 /// Runs `f` on the states in turn.
 fn cycle<T>(states: &[T], mut f: impl FnMut(&T)) -> impl FnMut() {
@@ -58,7 +26,7 @@ fn benches(c: &mut Criterion) {
     let full = full_states(STATES, 1);
     let fixed = fixed_base_states(STATES, 1);
     let (a64, a32): (Vec<Args<f64>>, Vec<Args<f32>>) =
-        (full.iter().map(args).collect(), full.iter().map(args).collect());
+        (full.iter().map(Args::new).collect(), full.iter().map(Args::new).collect());
     let chain = reference_chain();
     let p64 = runtime::Params::<f64>::nominal();
     let mut robot = dynibo_robot();

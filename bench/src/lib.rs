@@ -51,3 +51,46 @@ pub fn full_states(n: usize, seed: u64) -> Vec<Sample> {
     let mut rng = Rng::new(seed);
     (0..n).map(|_| random_sample(&chain, &mut rng)).collect()
 }
+
+/// The kernels' arguments of one sample, in f64 and f32.
+pub struct Args<T> {
+    /// Joint angles.
+    pub q: [T; 4],
+    /// Joint rates.
+    pub qd: [T; 4],
+    /// Joint accelerations.
+    pub qdd: [T; 4],
+    /// Joint torques (the reference's, for forward dynamics).
+    pub tau: [T; 4],
+    /// Body Euler angles.
+    pub euler: [T; 3],
+    /// Body angular velocity.
+    pub omega0: [T; 3],
+    /// Body angular acceleration.
+    pub alpha0: [T; 3],
+    /// Body centre-of-mass acceleration.
+    pub r0dd: [T; 3],
+    /// Ground force on the foot tip, body components.
+    pub fg: [T; 3],
+}
+
+impl<T: leg_kernel::Scalar> Args<T> {
+    /// The arguments of `x` in `T`.
+    pub fn new(x: &Sample) -> Self {
+        let c = |v: f64| T::from_f64(v);
+        let a4 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2]), c(v[3])];
+        let a3 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2])];
+        let s = &x.state;
+        Self {
+            q: a4(&s.q),
+            qd: a4(&s.qd),
+            qdd: a4(&s.qdd),
+            tau: a4(&x.tau),
+            euler: a3(&s.euler),
+            omega0: a3(s.omega0.as_slice()),
+            alpha0: a3(s.alpha0.as_slice()),
+            r0dd: a3(s.r0dd.as_slice()),
+            fg: a3(s.fg.as_slice()),
+        }
+    }
+}
