@@ -1,13 +1,17 @@
 //! `cargo bench -p leg-bench`: the generated kernels of the paper's leg against the numeric
-//! reference and dynibo, per operation, on the same seeded states (cycled through 256).
+//! reference, dynibo and k, per operation, on the same seeded states (cycled through 256).
 //!
 //! Peers: the reference evaluates every term (body motion, gravity, ground force) like the
 //! kernels; dynibo runs its fixed-base algorithms (no body motion, no ground force) on the same
 //! leg, which `tests/urdf.rs` checks against the reference, so its work is a subset of ours.
+//! k's iterative inverse kinematics solves the targets the closed form solves, checked in
+//! `tests/k_ik.rs` (both reach them: k to 1e-12 m, the closed form to 3e-16 m).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use leg_bench::{Args, dynibo_robot, fixed_base_states, full_states, reference_chain};
-use leg_kernel::ik::{self, Baked, Branch, FootOrientation};
+use leg_bench::{
+    Args, KSolver, dynibo_robot, fixed_base_states, full_states, ik_targets, k_leg, reference_chain,
+};
+use leg_kernel::ik::{self, Baked, FootOrientation};
 use leg_kernel::{wright1999 as paper, wright1999_derived as derived, wright1999_runtime as runtime};
 use std::hint::black_box;
 
@@ -155,8 +159,8 @@ fn benches(c: &mut Criterion) {
     });
     g.finish();
 
-    let targets: Vec<([f64; 3], f64)> =
-        a64.iter().map(|a| (paper::foot_position(&a.q), paper::foot_angle(&a.q))).collect();
+    let targets = ik_targets(STATES, 1);
+    let (arm, k_solver) = (k_leg(), KSolver::default());
     let mut g = c.benchmark_group("kinematics");
     g.bench_function("foot_position paper f64", |b| {
         b.iter(cycle(&a64, |a| {
@@ -173,9 +177,20 @@ fn benches(c: &mut Criterion) {
             black_box(chain.foot(&x.state.q));
         }))
     });
-    g.bench_function("inverse_kinematics f64", |b| {
-        b.iter(cycle(&targets, |(x, phi)| {
-            let _ = black_box(ik::solve(&Baked, x, FootOrientation::Angle(*phi), Branch::default(), 0.0));
+    g.bench_function("inverse_kinematics f64 (closed form, the target's branch)", |b| {
+        b.iter(cycle(&targets, |t| {
+            let _ =
+                black_box(ik::solve(&Baked, &t.foot, FootOrientation::Angle(t.foot_angle), t.branch, t.q[0]));
+        }))
+    });
+    g.bench_function("inverse_kinematics f64 (closed form, all four branches)", |b| {
+        b.iter(cycle(&targets, |t| {
+            let _ = black_box(ik::solve_all(&Baked, &t.foot, FootOrientation::Angle(t.foot_angle), t.q[0]));
+        }))
+    });
+    g.bench_function("inverse_kinematics k (iterative, warm start)", |b| {
+        b.iter(cycle(&targets, |t| {
+            black_box(k_solver.solve(&arm, t));
         }))
     });
     g.finish();

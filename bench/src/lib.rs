@@ -2,8 +2,11 @@
 //! reference (`leg_codegen::reference`) and dynibo (from `wright1999.urdf`).
 
 use dynibo::{Frame, Robot};
+use k::InverseKinematicsSolver;
 use leg_codegen::check::{Rng, Sample, random_sample};
 use leg_codegen::reference::Chain;
+use leg_kernel::ik::{self, Baked, Branch, FootOrientation};
+use leg_kernel::wright1999 as paper;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// The standard gravity dynibo uses (it has no setting for it).
@@ -24,6 +27,107 @@ pub fn dynibo_robot() -> Robot {
     let frame: Frame = Isometry3::from_parts(Translation3::identity(), roll);
     robot.set_base_frame(frame).expect("a valid frame");
     robot
+}
+
+/// The paper's leg for `k`'s iterative inverse kinematics: `wright1999.urdf` (the body frame
+/// as its root, not rolled: k has no gravity) with the foot tip added as a fixed frame, so that
+/// the chain's end is the point the closed form places.
+pub fn k_leg() -> k::SerialChain<f64> {
+    let chain = k::Chain::<f64>::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/wright1999.urdf"))
+        .expect("the URDF loads");
+    let tip = reference_chain().links[3].tip;
+    let foot: k::Node<f64> = k::NodeBuilder::new()
+        .name("foot_tip")
+        .translation(k::Translation3::new(tip.x, tip.y, tip.z))
+        .joint_type(k::JointType::Fixed)
+        .finalize()
+        .into();
+    let ankle = chain.find("ankle").expect("the URDF has the ankle joint");
+    foot.set_parent(ankle);
+    k::SerialChain::from_end(&foot)
+}
+
+/// How `k` is asked to solve: Newton steps (multiplier 1), at most 100 of them, stopping at
+/// 1e-12 m and 1e-12 rad, warm-started 0.05 rad from the answer in every joint, as a control
+/// loop starts from its previous solution. (From one fixed posture for all targets, k's Newton
+/// iteration misses half of them: the joints span the whole circle.)
+pub struct KSolver {
+    solver: k::JacobianIkSolver<f64>,
+    offset: [f64; 4],
+}
+
+impl Default for KSolver {
+    fn default() -> Self {
+        Self { solver: k::JacobianIkSolver::new(1e-12, 1e-12, 1.0, 100), offset: [0.05, -0.05, 0.05, -0.05] }
+    }
+}
+
+impl KSolver {
+    /// The joint angles reaching `target`, or `None` when k does not converge.
+    pub fn solve(&self, arm: &k::SerialChain<f64>, target: &IkTarget) -> Option<[f64; 4]> {
+        let start: Vec<f64> = target.q.iter().zip(&self.offset).map(|(q, d)| q + d).collect();
+        arm.set_joint_positions_unchecked(&start);
+        self.solver.solve_with_constraints(arm, &target.pose, &target.constraints).ok()?;
+        let q = arm.joint_positions();
+        Some([q[0], q[1], q[2], q[3]])
+    }
+}
+
+/// One inverse-kinematics problem, posed to both solvers from the same configuration.
+pub struct IkTarget {
+    /// The configuration the target was made from.
+    pub q: [f64; 4],
+    /// For the closed form: the foot tip from the shoulder, body components.
+    pub foot: [f64; 3],
+    /// For the closed form: the foot angle q2 + q3 + q4.
+    pub foot_angle: f64,
+    /// For the closed form: the branch `q` lies on (the others are other configurations).
+    pub branch: Branch,
+    /// For k: the foot frame's pose in the body frame.
+    pub pose: k::Isometry3<f64>,
+    /// For k: which of the pose's coordinates to reach. Four joints reach four: the position and
+    /// the rotation about the body axis (x or y) nearest the foot's pitch axis, the axis the
+    /// foot angle turns about (the rest of the orientation follows from q1, fixed by the
+    /// position).
+    pub constraints: k::Constraints,
+}
+
+/// `n` seeded targets, each made from the joint angles of a random state.
+pub fn ik_targets(n: usize, seed: u64) -> Vec<IkTarget> {
+    let arm = k_leg();
+    full_states(n, seed)
+        .iter()
+        .map(|x| {
+            let q = [x.state.q[0], x.state.q[1], x.state.q[2], x.state.q[3]];
+            let (foot, foot_angle) = (paper::foot_position(&q), paper::foot_angle(&q));
+            // The branch whose solution is q itself (angles compared modulo 2π).
+            let gap =
+                |s: &[f64; 4]| s.iter().zip(&q).map(|(a, b)| wrap_angle(a - b).abs()).fold(0.0, f64::max);
+            let branch = ik::solve_all(&Baked, &foot, FootOrientation::Angle(foot_angle), q[0])
+                .into_iter()
+                .flatten()
+                .min_by(|a, b| gap(&a.q).total_cmp(&gap(&b.q)))
+                .expect("a configuration's own foot is reachable")
+                .branch;
+            arm.set_joint_positions_unchecked(&q);
+            let pose = arm.end_transform();
+            let pitch_axis = pose.rotation * k::Vector3::z();
+            let about_x = pitch_axis.x.abs() >= pitch_axis.y.abs();
+            let constraints = k::Constraints {
+                rotation_x: about_x,
+                rotation_y: !about_x,
+                rotation_z: false,
+                ..Default::default()
+            };
+            IkTarget { q, foot, foot_angle, branch, pose, constraints }
+        })
+        .collect()
+}
+
+/// `a` wrapped into [−π, π].
+fn wrap_angle(a: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    a - tau * (a / tau).round()
 }
 
 /// `n` seeded states, level body at rest (a fixed base: the setting dynibo's fixed-base
