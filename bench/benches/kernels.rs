@@ -7,10 +7,11 @@
 //! k's iterative inverse kinematics solves the targets the closed form solves, checked in
 //! `tests/k_ik.rs` (both reach them: k to 1e-12 m, the closed form to 3e-16 m).
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use leg_bench::{
     Args, KSolver, dynibo_robot, fixed_base_states, full_states, ik_targets, k_leg, reference_chain,
 };
+use leg_kernel::batch;
 use leg_kernel::ik::{self, Baked, FootOrientation};
 use leg_kernel::{wright1999 as paper, wright1999_derived as derived, wright1999_runtime as runtime};
 use std::hint::black_box;
@@ -196,5 +197,32 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(kernels, benches);
+/// One state's arguments of inverse dynamics, as a tuple for `batch`.
+type IdInputs<T> = ([T; 4], [T; 4], [T; 4], [T; 3], [T; 3], [T; 3], [T; 3], [T; 3]);
+
+fn id_inputs<T: Copy>(a: &Args<T>) -> IdInputs<T> {
+    (a.q, a.qd, a.qdd, a.euler, a.omega0, a.alpha0, a.r0dd, a.fg)
+}
+
+fn id<T: leg_kernel::Scalar>(x: &IdInputs<T>) -> [T; 4] {
+    derived::inverse_dynamics(&x.0, &x.1, &x.2, &x.3, &x.4, &x.5, &x.6, &x.7)
+}
+
+/// Throughput of inverse dynamics (derived form) over a batch of states: scalar calls against
+/// the same generated body on SIMD lanes.
+fn batches(c: &mut Criterion) {
+    let full = full_states(STATES, 1);
+    let x64: Vec<IdInputs<f64>> = full.iter().map(|x| id_inputs(&Args::new(x))).collect();
+    let x32: Vec<IdInputs<f32>> = full.iter().map(|x| id_inputs(&Args::new(x))).collect();
+    let (mut y64, mut y32) = (vec![[0.0f64; 4]; STATES], vec![[0.0f32; 4]; STATES]);
+    let mut g = c.benchmark_group("batch_inverse_dynamics");
+    g.throughput(Throughput::Elements(STATES as u64));
+    g.bench_function("f64 scalar", |b| b.iter(|| batch::map(black_box(&x64), &mut y64, id)));
+    g.bench_function("f64x4 lanes", |b| b.iter(|| batch::map_lanes(black_box(&x64), &mut y64, |w| id(&w))));
+    g.bench_function("f32 scalar", |b| b.iter(|| batch::map(black_box(&x32), &mut y32, id)));
+    g.bench_function("f32x8 lanes", |b| b.iter(|| batch::map_lanes(black_box(&x32), &mut y32, |w| id(&w))));
+    g.finish();
+}
+
+criterion_group!(kernels, benches, batches);
 criterion_main!(kernels);

@@ -18,6 +18,7 @@
 //! [`ik`] adds the closed-form inverse kinematics (eq 43): its formulas are generated too, only
 //! the choice of branch and the reach checks are written by hand. [`checked`] is forward
 //! dynamics that reports a singular mass matrix (degenerate runtime parameters) as an error.
+//! [`batch`] evaluates a kernel over slices of states, with the `simd` feature on SIMD lanes.
 //!
 //! Contracts: no generated function can panic (straight-line IEEE arithmetic; the firmware build
 //! in CI proves that no panic machinery is linked) or allocate. NaN or infinite inputs give NaN
@@ -48,6 +49,7 @@
 // The generated code names the scalar trait `::leg_kernel::Scalar`, as it does in other crates.
 extern crate self as leg_kernel;
 
+pub mod batch;
 pub mod checked;
 pub mod ik;
 mod scalar;

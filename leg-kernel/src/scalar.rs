@@ -104,6 +104,63 @@ impl_scalar!(
     libm::fabsf
 );
 
+/// SIMD lanes: the same generated body evaluates 4 (f64) or 8 (f32) states at once. The
+/// transcendental functions are `wide`'s (Cephes polynomials, lane-wise); `tan` is sin/cos.
+#[cfg(feature = "simd")]
+macro_rules! impl_scalar_lanes {
+    ($t:ty, $e:ty) => {
+        impl Scalar for $t {
+            const EPSILON: f64 = <$e>::EPSILON as f64;
+            #[inline]
+            fn from_f64(v: f64) -> Self {
+                <$t>::splat(v as $e)
+            }
+            #[inline]
+            fn sin(self) -> Self {
+                <$t>::sin_cos(self).0
+            }
+            #[inline]
+            fn cos(self) -> Self {
+                <$t>::sin_cos(self).1
+            }
+            #[inline]
+            fn sin_cos(self) -> (Self, Self) {
+                <$t>::sin_cos(self)
+            }
+            #[inline]
+            fn tan(self) -> Self {
+                let (s, c) = <$t>::sin_cos(self);
+                s / c
+            }
+            #[inline]
+            fn asin(self) -> Self {
+                <$t>::asin(self)
+            }
+            #[inline]
+            fn acos(self) -> Self {
+                <$t>::acos(self)
+            }
+            #[inline]
+            fn atan2(self, x: Self) -> Self {
+                <$t>::atan2(self, x)
+            }
+            #[inline]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+            #[inline]
+            fn abs(self) -> Self {
+                <$t>::abs(self)
+            }
+        }
+    };
+}
+
+#[cfg(feature = "simd")]
+impl_scalar_lanes!(wide::f64x4, f64);
+#[cfg(feature = "simd")]
+impl_scalar_lanes!(wide::f32x8, f32);
+
 /// Whether `x` is finite: false for NaN (every comparison is) and for ±∞.
 pub(crate) fn finite<T: Scalar + PartialOrd>(x: T) -> bool {
     x.abs() < T::from_f64(f64::INFINITY)

@@ -1,0 +1,140 @@
+//! Many states per call, for simulation sweeps and design studies: [`map`] runs a kernel over
+//! slices of inputs; with the `simd` feature, [`map_lanes`] runs the *same generated body* on
+//! `wide` SIMD lanes (f64x4, f32x8), several states per evaluation.
+//!
+//! ```
+//! use leg_kernel::{batch, wright1999 as leg};
+//! let q: Vec<[f64; 4]> = (0..10).map(|i| [0.1 * i as f64, 0.4, -0.8, 0.3]).collect();
+//! let mut h = vec![[[0.0; 4]; 4]; q.len()];
+//! batch::map(&q, &mut h, |q| leg::mass_matrix(q)).unwrap();
+//! # #[cfg(feature = "simd")]
+//! batch::map_lanes(&q, &mut h, |q| leg::mass_matrix(&q)).unwrap();
+//! ```
+
+/// The input and output slices of a batch differ in length; nothing was evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LengthMismatch {
+    /// Number of inputs.
+    pub inputs: usize,
+    /// Number of outputs.
+    pub outputs: usize,
+}
+
+impl core::fmt::Display for LengthMismatch {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "{} inputs but room for {} outputs", self.inputs, self.outputs)
+    }
+}
+
+fn same_length(inputs: usize, outputs: usize) -> Result<(), LengthMismatch> {
+    if inputs == outputs { Ok(()) } else { Err(LengthMismatch { inputs, outputs }) }
+}
+
+/// `outputs[i] = kernel(&inputs[i])` for every `i`.
+pub fn map<I, O>(inputs: &[I], outputs: &mut [O], kernel: impl Fn(&I) -> O) -> Result<(), LengthMismatch> {
+    same_length(inputs.len(), outputs.len())?;
+    for (x, y) in inputs.iter().zip(outputs) {
+        *y = kernel(x);
+    }
+    Ok(())
+}
+
+/// A kernel argument or result that packs into `W` SIMD lanes: f64 into `wide::f64x4`
+/// (`W` = 4), f32 into `wide::f32x8` (`W` = 8), and arrays and tuples of those element-wise.
+#[cfg(feature = "simd")]
+pub trait Lanes<const W: usize>: Copy + Default {
+    /// The packed type, which implements [`Scalar`](crate::Scalar) for scalars.
+    type Wide: Copy;
+    /// Packs the values `item(0)`, …, `item(W − 1)`, one per lane.
+    fn gather(item: impl Fn(usize) -> Self) -> Self::Wide;
+    /// The value in lane `j` (the default for `j ≥ W`).
+    fn lane(wide: &Self::Wide, j: usize) -> Self;
+}
+
+#[cfg(feature = "simd")]
+macro_rules! lanes_scalar {
+    ($t:ty, $wide:ty, $w:literal) => {
+        impl Lanes<$w> for $t {
+            type Wide = $wide;
+            #[inline]
+            fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+                <$wide>::new(core::array::from_fn(item))
+            }
+            #[inline]
+            fn lane(wide: &Self::Wide, j: usize) -> Self {
+                wide.to_array().get(j).copied().unwrap_or_default()
+            }
+        }
+    };
+}
+
+#[cfg(feature = "simd")]
+lanes_scalar!(f64, wide::f64x4, 4);
+#[cfg(feature = "simd")]
+lanes_scalar!(f32, wide::f32x8, 8);
+
+#[cfg(feature = "simd")]
+impl<const W: usize, T: Lanes<W>, const N: usize> Lanes<W> for [T; N]
+where
+    [T; N]: Default,
+{
+    type Wide = [T::Wide; N];
+    #[inline]
+    fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+        core::array::from_fn(|i| T::gather(|j| item(j).get(i).copied().unwrap_or_default()))
+    }
+    #[inline]
+    fn lane(wide: &Self::Wide, j: usize) -> Self {
+        wide.map(|w| T::lane(&w, j))
+    }
+}
+
+#[cfg(feature = "simd")]
+macro_rules! lanes_tuple {
+    ($($name:ident $idx:tt),+) => {
+        impl<const W: usize, $($name: Lanes<W>),+> Lanes<W> for ($($name,)+) {
+            type Wide = ($($name::Wide,)+);
+            #[inline]
+            fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+                ($($name::gather(|j| item(j).$idx),)+)
+            }
+            #[inline]
+            fn lane(wide: &Self::Wide, j: usize) -> Self {
+                ($($name::lane(&wide.$idx, j),)+)
+            }
+        }
+    };
+}
+
+#[cfg(feature = "simd")]
+mod tuples {
+    use super::Lanes;
+    lanes_tuple!(A 0);
+    lanes_tuple!(A 0, B 1);
+    lanes_tuple!(A 0, B 1, C 2);
+    lanes_tuple!(A 0, B 1, C 2, D 3);
+    lanes_tuple!(A 0, B 1, C 2, D 3, E 4);
+    lanes_tuple!(A 0, B 1, C 2, D 3, E 4, F 5);
+    lanes_tuple!(A 0, B 1, C 2, D 3, E 4, F 5, G 6);
+    lanes_tuple!(A 0, B 1, C 2, D 3, E 4, F 5, G 6, H 7);
+}
+
+/// `outputs[i] = kernel(inputs[i])` for every `i`, `W` states per call of `kernel`, which is a
+/// generated function instantiated at the lane type. A last, partial group fills its spare
+/// lanes with its first state (computed and discarded). Inputs of several arguments are tuples.
+#[cfg(feature = "simd")]
+pub fn map_lanes<const W: usize, I: Lanes<W>, O: Lanes<W>>(
+    inputs: &[I],
+    outputs: &mut [O],
+    kernel: impl Fn(I::Wide) -> O::Wide,
+) -> Result<(), LengthMismatch> {
+    same_length(inputs.len(), outputs.len())?;
+    for (xs, ys) in inputs.chunks(W).zip(outputs.chunks_mut(W)) {
+        let first = xs.first().copied().unwrap_or_default();
+        let wide = kernel(I::gather(|j| xs.get(j).copied().unwrap_or(first)));
+        for (j, y) in ys.iter_mut().enumerate() {
+            *y = O::lane(&wide, j);
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,103 @@
+//! Batches: `batch::map` over slices, and `batch::map_lanes` running the generated body on SIMD
+//! lanes (f64x4, f32x8), against the scalar kernel state by state. 1,001 states, so that the
+//! last group of lanes is partial.
+//!
+//! Tolerances, of each output's scale: the lanes run the same body and differ from the scalar
+//! kernel only in sin/cos (wide's Cephes polynomials against libm, a few ulps), so each is as far
+//! from the exact value as the scalar kernel is (f64: 7.2e-16, f32: 4.9e-7 of scale against the
+//! reference), and the two can differ by the sum, with the spread of the worst state: 1e-14 for
+//! f64 lanes, 4e-6 for f32 lanes.
+
+use leg_kernel::batch::{self, LengthMismatch};
+use leg_kernel::wright1999_derived as k;
+use leg_tests::{Worst, flat, samples, scale, vec_of, wright};
+
+type Inputs<T> = ([T; 4], [T; 4], [T; 4], [T; 3], [T; 3], [T; 3], [T; 3], [T; 3]);
+
+fn inputs<T: leg_kernel::Scalar>(n: usize) -> Vec<Inputs<T>> {
+    let chain = leg_codegen::reference::Chain::from_spec(&wright());
+    let c = |v: f64| T::from_f64(v);
+    samples(&chain, n, 7)
+        .iter()
+        .map(|x| {
+            let s = &x.state;
+            let v4 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2]), c(v[3])];
+            let v3 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2])];
+            (
+                v4(&s.q),
+                v4(&s.qd),
+                v4(&s.qdd),
+                v3(&s.euler),
+                v3(s.omega0.as_slice()),
+                v3(s.alpha0.as_slice()),
+                v3(s.r0dd.as_slice()),
+                v3(s.fg.as_slice()),
+            )
+        })
+        .collect()
+}
+
+fn id<T: leg_kernel::Scalar>(x: &Inputs<T>) -> [T; 4] {
+    k::inverse_dynamics(&x.0, &x.1, &x.2, &x.3, &x.4, &x.5, &x.6, &x.7)
+}
+
+fn rows<T: Copy + Into<f64>>(v: &[[T; 4]]) -> Vec<Vec<f64>> {
+    v.iter().map(|r| vec_of(*r)).collect()
+}
+
+fn compare(name: &str, tol: f64, got: &[Vec<f64>], want: &[Vec<f64>]) {
+    let mut w = Worst::new(name, tol);
+    for (i, (g, e)) in got.iter().zip(want).enumerate() {
+        w.see_all(g, e, scale(e, 1.0), i);
+    }
+    w.assert();
+}
+
+#[test]
+fn slices_give_the_scalar_kernel_state_by_state() {
+    let x = inputs::<f64>(1001);
+    let want: Vec<[f64; 4]> = x.iter().map(id).collect();
+    let mut got = vec![[0.0; 4]; x.len()];
+    batch::map(&x, &mut got, id).expect("equal lengths");
+    assert_eq!(got, want);
+}
+
+#[test]
+fn f64_lanes_give_the_scalar_kernel() {
+    let x = inputs::<f64>(1001);
+    let want: Vec<[f64; 4]> = x.iter().map(id).collect();
+    let mut got = vec![[f64::NAN; 4]; x.len()];
+    batch::map_lanes(&x, &mut got, |w| id(&w)).expect("equal lengths");
+    compare("inverse dynamics, f64x4 lanes vs scalar", 1e-14, &rows(&got), &rows(&want));
+    let mut h = vec![[[0.0; 4]; 4]; x.len()];
+    batch::map_lanes(&x, &mut h, |w| k::mass_matrix(&w.0)).expect("equal lengths");
+    let want: Vec<Vec<f64>> = x.iter().map(|xi| flat(k::mass_matrix(&xi.0))).collect();
+    compare(
+        "mass matrix, f64x4 lanes vs scalar",
+        1e-14,
+        &h.iter().map(|m| flat(*m)).collect::<Vec<_>>(),
+        &want,
+    );
+}
+
+#[test]
+fn f32_lanes_give_the_scalar_kernel() {
+    let x = inputs::<f32>(1001);
+    let want: Vec<[f32; 4]> = x.iter().map(id).collect();
+    let mut got = vec![[f32::NAN; 4]; x.len()];
+    batch::map_lanes(&x, &mut got, |w| id(&w)).expect("equal lengths");
+    compare("inverse dynamics, f32x8 lanes vs scalar", 4e-6, &rows(&got), &rows(&want));
+}
+
+#[test]
+fn mismatched_lengths_are_an_error_and_write_nothing() {
+    let x = inputs::<f64>(5);
+    let mut out = vec![[7.0; 4]; 4];
+    let err = LengthMismatch { inputs: 5, outputs: 4 };
+    assert_eq!(batch::map(&x, &mut out, id), Err(err));
+    assert_eq!(batch::map_lanes(&x, &mut out, |w| id(&w)), Err(err));
+    assert!(out.iter().all(|o| *o == [7.0; 4]));
+    assert_eq!(err.to_string(), "5 inputs but room for 4 outputs");
+    let mut none: Vec<[f64; 4]> = Vec::new();
+    assert_eq!(batch::map_lanes(&x[..0], &mut none, |w| id(&w)), Ok(()));
+}
