@@ -1,5 +1,5 @@
-//! A `no_std`, `no_main` image that links every f32 kernel function of `leg-kernel`, as a
-//! Cortex-M4F firmware would. Each function is exported under a C name so that its code size
+//! A `no_std`, `no_main` image that links every f32 kernel function of the paper's leg, as a
+//! Cortex-M4F firmware would, each in its smaller form (paper or derived). Each function is exported under a C name so that its code size
 //! can be read from the ELF symbol table (`.ci/elf_report.py`); `_start` calls them all.
 //! The panic handler is never reached: the report checks that no panic machinery is linked.
 #![no_std]
@@ -7,7 +7,7 @@
 
 use core::hint::black_box;
 use leg_kernel::ik::{self, Baked, Branch, FootOrientation};
-use leg_kernel::wright1999 as k;
+use leg_kernel::{wright1999 as paper, wright1999_derived as derived};
 
 type V3 = [f32; 3];
 type V4 = [f32; 4];
@@ -61,13 +61,13 @@ pub extern "C" fn inverse_kinematics(i: &Inputs, out: &mut V4) -> bool {
 }
 
 macro_rules! export {
-    ($($name:ident($($arg:ident),*) -> $ty:ty;)*) => {
+    ($($form:ident::$name:ident($($arg:ident),*) -> $ty:ty;)*) => {
         $(
             // Kept out of line so that each function's size shows in the symbol table.
             #[unsafe(no_mangle)]
             #[inline(never)]
             pub extern "C" fn $name(i: &Inputs, out: &mut $ty) {
-                *out = k::$name($(&i.$arg),*);
+                *out = $form::$name($(&i.$arg),*);
             }
         )*
 
@@ -92,33 +92,37 @@ macro_rules! export {
     };
 }
 
+// Each function in the form with fewer operations (`leg-codegen check specs/wright1999.yaml`
+// prints both); both forms are validated against the reference. The derived form wins where
+// the recursion shares work the paper's expanded entries repeat: inverse dynamics 404 against
+// 1,201 operations, forward dynamics 533 against 1,220, body-motion terms 541 against 950.
 export! {
-    mass_matrix(q) -> [V4; 4];
-    velocity_products(qd) -> [f32; 10];
-    velocity_matrix(q) -> [[f32; 10]; 4];
-    velocity_terms(q, qd) -> V4;
-    gravity_direction(q, euler) -> V3;
-    gravity_matrix(q) -> [V3; 4];
-    gravity_terms(q, euler) -> V4;
-    ground_force_map(q) -> [V3; 4];
-    ground_torques(q, fg_foot) -> V4;
-    ground_torques_body(q, fg) -> V4;
-    body_motion_terms(q, qd, omega0, alpha0, r0dd) -> V4;
-    inverse_dynamics(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V4;
-    forward_dynamics(q, qd, tau, euler, omega0, alpha0, r0dd, fg) -> V4;
-    mass_matrix_pivots(q) -> V4;
-    shoulder_force(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V3;
-    shoulder_torque(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V3;
-    spring_torque(q, qd) -> V4;
-    foot_position(q) -> V3;
-    foot_frame(q) -> [V3; 3];
-    foot_jacobian(q) -> [V4; 3];
-    body_rotation(euler) -> [V3; 3];
-    omega0_from_euler_rates(euler, euler_d) -> V3;
-    alpha0_from_euler(euler, euler_d, euler_dd) -> V3;
-    euler_rates_from_omega0(euler, omega0) -> V3;
-    foot_angle(q) -> f32;
-    foot_jacobian_dot_qd(q, qd) -> V3;
+    paper::mass_matrix(q) -> [V4; 4];
+    paper::velocity_products(qd) -> [f32; 10];
+    paper::velocity_matrix(q) -> [[f32; 10]; 4];
+    paper::velocity_terms(q, qd) -> V4;
+    paper::gravity_direction(q, euler) -> V3;
+    paper::gravity_matrix(q) -> [V3; 4];
+    paper::gravity_terms(q, euler) -> V4;
+    paper::ground_force_map(q) -> [V3; 4];
+    derived::ground_torques(q, fg_foot) -> V4;
+    paper::ground_torques_body(q, fg) -> V4;
+    derived::body_motion_terms(q, qd, omega0, alpha0, r0dd) -> V4;
+    derived::inverse_dynamics(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V4;
+    derived::forward_dynamics(q, qd, tau, euler, omega0, alpha0, r0dd, fg) -> V4;
+    paper::mass_matrix_pivots(q) -> V4;
+    derived::shoulder_force(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V3;
+    derived::shoulder_torque(q, qd, qdd, euler, omega0, alpha0, r0dd, fg) -> V3;
+    paper::spring_torque(q, qd) -> V4;
+    paper::foot_position(q) -> V3;
+    paper::foot_frame(q) -> [V3; 3];
+    derived::foot_jacobian(q) -> [V4; 3];
+    paper::body_rotation(euler) -> [V3; 3];
+    paper::omega0_from_euler_rates(euler, euler_d) -> V3;
+    paper::alpha0_from_euler(euler, euler_d, euler_dd) -> V3;
+    paper::euler_rates_from_omega0(euler, omega0) -> V3;
+    paper::foot_angle(q) -> f32;
+    derived::foot_jacobian_dot_qd(q, qd) -> V3;
 }
 
 #[panic_handler]
