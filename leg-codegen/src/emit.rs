@@ -9,7 +9,7 @@ use crate::ir::{Graph, Group, InputKey, Node, NodeId};
 use crate::lower::{Model, Params, Shape};
 use crate::spec::Spec;
 use proc_macro2::{Ident, Span, TokenStream};
-use quote::{format_ident, quote};
+use quote::quote;
 use std::collections::HashMap;
 
 /// Options of emission.
@@ -30,11 +30,14 @@ fn ident(s: &str) -> Ident {
 }
 
 fn lit(v: f64) -> TokenStream {
+    lit_text(v).parse().expect("a float literal")
+}
+
+fn lit_text(v: f64) -> String {
     // `{:?}` prints the shortest text that reads back as the same f64, so output is exact
     // and deterministic.
     let text = format!("{v:?}");
-    let text = if text.contains(['.', 'e', 'E']) { text } else { format!("{text}.0") };
-    text.parse().expect("a float literal")
+    if text.contains(['.', 'e', 'E']) { text } else { format!("{text}.0") }
 }
 
 fn input_name(spec: &Spec, key: InputKey) -> String {
@@ -52,8 +55,8 @@ fn input_name(spec: &Spec, key: InputKey) -> String {
     }
 }
 
-/// The whole generated item list of a model.
-pub fn items(spec: &Spec, model: &Model, opts: &EmitOptions) -> TokenStream {
+/// The whole generated item list of a model, as Rust source text.
+pub fn items(spec: &Spec, model: &Model, opts: &EmitOptions) -> String {
     let dof = spec.dof();
     let mut out = TokenStream::new();
     let dof_doc = format!(" Number of joints of the `{}` leg.", spec.name);
@@ -77,10 +80,11 @@ pub fn items(spec: &Spec, model: &Model, opts: &EmitOptions) -> TokenStream {
     if model.params == Params::Runtime {
         out.extend(params_struct(spec, opts));
     }
+    let mut source = out.to_string();
     for output in &model.outputs {
-        out.extend(function(spec, model, output, opts));
+        source.push_str(&function(spec, model, output, opts));
     }
-    out
+    source
 }
 
 fn params_struct(spec: &Spec, opts: &EmitOptions) -> TokenStream {
@@ -119,14 +123,13 @@ fn params_struct(spec: &Spec, opts: &EmitOptions) -> TokenStream {
     }
 }
 
-fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &EmitOptions) -> TokenStream {
+fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &EmitOptions) -> String {
     let g: &Graph = &model.graph;
     let scalar = &opts.scalar_trait;
     let roots = &output.value.nodes;
     let live = g.reachable(roots);
     let used = g.used_inputs(roots);
 
-    let mut names: HashMap<NodeId, TokenStream> = HashMap::new();
     let mut args = Vec::new();
     let mut binds = Vec::new();
     let mut arg_docs = Vec::new();
@@ -181,73 +184,57 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
         }
     }
 
-    // (the temporaries an assignment defines, the assignment)
-    let mut lets: Vec<(Vec<Ident>, TokenStream)> = Vec::new();
+    // The statements are written as text, which rustc (or syn, for the formatted file) lexes
+    // once: building them token by token, cloning each operand's tokens into every use, was
+    // most of the generator's time.
+    // `names[i]`: the Rust name holding node i's value.
+    let mut names: Vec<Option<String>> = vec![None; g.nodes().len()];
+    // (how many temporaries an assignment defines and their names, the assignment)
+    let mut lets: Vec<(usize, String, String)> = Vec::new();
     for (i, node) in g.nodes().iter().enumerate() {
         if !live[i] {
             continue;
         }
-        let id = NodeId(i as u32);
-        let name = |i: usize| format_ident!("t{}", i);
-        let r = |c: NodeId| names[&c].clone();
+        let r = |c: NodeId| names[c.index()].as_deref().expect("children are named before parents");
         let expr = match *node {
             Node::Input(k) => {
-                let n = ident(&input_name(spec, g.inputs()[k as usize]));
-                names.insert(id, quote! { #n });
+                names[i] = Some(input_name(spec, g.inputs()[k as usize]));
                 continue;
             }
-            Node::Const(bits) => {
-                let v = lit(f64::from_bits(bits));
-                quote! { T::from_f64(#v) }
-            }
-            Node::Add(a, b) => {
-                let (a, b) = (r(a), r(b));
-                quote! { #a + #b }
-            }
-            Node::Sub(a, b) => {
-                let (a, b) = (r(a), r(b));
-                quote! { #a - #b }
-            }
-            Node::Mul(a, b) => {
-                let (a, b) = (r(a), r(b));
-                quote! { #a * #b }
-            }
-            Node::Div(a, b) => {
-                let (a, b) = (r(a), r(b));
-                quote! { #a / #b }
-            }
-            Node::Neg(a) => {
-                let a = r(a);
-                quote! { -#a }
-            }
+            Node::Const(bits) => format!("T::from_f64({})", lit_text(f64::from_bits(bits))),
+            Node::Add(a, b) => format!("{} + {}", r(a), r(b)),
+            Node::Sub(a, b) => format!("{} - {}", r(a), r(b)),
+            Node::Mul(a, b) => format!("{} * {}", r(a), r(b)),
+            Node::Div(a, b) => format!("{} / {}", r(a), r(b)),
+            Node::Neg(a) => format!("-{}", r(a)),
             Node::Sin(a) | Node::Cos(a) if sin_of.contains_key(&a) && cos_of.contains_key(&a) => {
                 let (s, c) = (sin_of[&a], cos_of[&a]);
                 if i == s.min(c) {
-                    let (sn, cn, arg) = (name(s), name(c), r(a));
-                    lets.push((vec![sn.clone(), cn.clone()], quote! { (#sn, #cn) = #arg.sin_cos(); }));
-                    names.insert(NodeId(s as u32), quote! { #sn });
-                    names.insert(NodeId(c as u32), quote! { #cn });
+                    let assign = format!("(t{s}, t{c}) = {}.sin_cos();", r(a));
+                    lets.push((2, format!("t{s}, t{c},"), assign));
+                    names[s] = Some(format!("t{s}"));
+                    names[c] = Some(format!("t{c}"));
                 }
                 continue;
             }
-            Node::Sin(a) => call(r(a), "sin"),
-            Node::Cos(a) => call(r(a), "cos"),
-            Node::Tan(a) => call(r(a), "tan"),
-            Node::Asin(a) => call(r(a), "asin"),
-            Node::Acos(a) => call(r(a), "acos"),
-            Node::Sqrt(a) => call(r(a), "sqrt"),
-            Node::Abs(a) => call(r(a), "abs"),
-            Node::Atan2(y, x) => {
-                let (y, x) = (r(y), r(x));
-                quote! { #y.atan2(#x) }
-            }
+            Node::Sin(a) => format!("{}.sin()", r(a)),
+            Node::Cos(a) => format!("{}.cos()", r(a)),
+            Node::Tan(a) => format!("{}.tan()", r(a)),
+            Node::Asin(a) => format!("{}.asin()", r(a)),
+            Node::Acos(a) => format!("{}.acos()", r(a)),
+            Node::Sqrt(a) => format!("{}.sqrt()", r(a)),
+            Node::Abs(a) => format!("{}.abs()", r(a)),
+            Node::Atan2(y, x) => format!("{}.atan2({})", r(y), r(x)),
         };
-        let n = name(i);
-        lets.push((vec![n.clone()], quote! { #n = #expr; }));
-        names.insert(id, quote! { #n });
+        lets.push((1, format!("t{i},"), format!("t{i} = {expr};")));
+        names[i] = Some(format!("t{i}"));
     }
 
-    let leaf = |n: &NodeId| names[n].clone();
+    let leaf = |n: &NodeId| {
+        let name = names[n.index()].as_deref().expect("outputs are named");
+        let id = ident(name);
+        quote! { #id }
+    };
     let (ret_ty, ret) = match output.value.shape {
         Shape::Scalar => (quote! { T }, leaf(&roots[0])),
         Shape::Vector(n) => {
@@ -270,27 +257,30 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
     // would nest one lexical scope per statement, and LLVM's debug-info emission recurses
     // through them: a few thousand crash rustc in debug builds (SIGSEGV). Release code is
     // identical either way.
-    let mut body = Vec::new();
-    let mut chunk: Vec<&(Vec<Ident>, TokenStream)> = Vec::new();
+    let mut text = String::new();
+    let mut chunk: Vec<&(usize, String, String)> = Vec::new();
     let mut width = 0;
-    let flush = |chunk: &mut Vec<&(Vec<Ident>, TokenStream)>, body: &mut Vec<TokenStream>| {
-        let names: Vec<&Ident> = chunk.iter().flat_map(|(n, _)| n).collect();
-        if names.is_empty() {
+    let flush = |chunk: &mut Vec<&(usize, String, String)>, text: &mut String| {
+        if chunk.is_empty() {
             return;
         }
-        let tys = names.iter().map(|_| quote! { T });
-        body.push(quote! { let (#(#names,)*): (#(#tys,)*); });
-        body.extend(chunk.drain(..).map(|(_, a)| a.clone()));
+        let count: usize = chunk.iter().map(|(n, _, _)| n).sum();
+        text.push_str("let (");
+        chunk.iter().for_each(|(_, names, _)| text.push_str(names));
+        text.push_str("): (");
+        (0..count).for_each(|_| text.push_str("T,"));
+        text.push_str(");");
+        chunk.drain(..).for_each(|(_, _, assign)| text.push_str(assign));
     };
     for entry in &lets {
-        if width + entry.0.len() > 64 {
-            flush(&mut chunk, &mut body);
+        if width + entry.0 > 64 {
+            flush(&mut chunk, &mut text);
             width = 0;
         }
-        width += entry.0.len();
+        width += entry.0;
         chunk.push(entry);
     }
-    flush(&mut chunk, &mut body);
+    flush(&mut chunk, &mut text);
 
     let counts = g.op_counts(roots);
     let mut doc = Vec::new();
@@ -310,28 +300,20 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
         quote! { #[doc = #line] }
     });
     let fname = ident(&output.name);
-    quote! {
+    let signature = quote! {
         #(#doc)*
         #[allow(non_snake_case, clippy::all)]
         #[inline]
         #[must_use]
-        pub fn #fname<T: #scalar>(#(#args),*) -> #ret_ty {
-            #(#binds)*
-            #(#body)*
-            #ret
-        }
-    }
-}
-
-fn call(a: TokenStream, f: &str) -> TokenStream {
-    let f = ident(f);
-    quote! { #a.#f() }
+        pub fn #fname<T: #scalar>(#(#args),*) -> #ret_ty
+    };
+    let binds = quote! { #(#binds)* };
+    format!("{signature} {{ {binds} {text} {ret} }}")
 }
 
 /// Formats generated items as a file with the `@generated` header.
-pub fn file(spec: &Spec, tokens: &TokenStream) -> Result<String, crate::Error> {
-    let parsed: syn::File =
-        syn::parse2(tokens.clone()).map_err(|e| crate::Error::Format { message: e.to_string() })?;
+pub fn file(spec: &Spec, source: &str) -> Result<String, crate::Error> {
+    let parsed = syn::parse_file(source).map_err(|e| crate::Error::Format { message: e.to_string() })?;
     let source = spec.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
     Ok(format!(
         "// @generated by leg-codegen from {source} (spec `{}`). Do not edit: change the spec.\n\n{}",

@@ -46,7 +46,6 @@ pub use lower::{Form, Model, Params, Shape};
 pub use parse::{load_spec, parse_spec};
 pub use spec::Spec;
 
-use proc_macro2::TokenStream;
 use std::path::{Path, PathBuf};
 
 /// Options of one generated kernel.
@@ -65,8 +64,8 @@ pub struct Options {
 pub struct Generated {
     /// The simplified model: one graph for all outputs, sin/cos of angle sums expanded.
     pub model: Model,
-    /// The generated items.
-    pub tokens: TokenStream,
+    /// The generated items, as Rust source text (not formatted: see [`generate_file`]).
+    pub source: String,
 }
 
 impl Generated {
@@ -100,19 +99,20 @@ pub fn compile(spec: &Spec, params: Params, form: Form) -> Result<Model, Error> 
 /// The pure core: a spec in, the kernel's items out.
 pub fn generate(spec: &Spec, opts: &Options) -> Result<Generated, Error> {
     let model = compile(spec, opts.params, opts.form)?;
-    let tokens = emit::items(spec, &model, &opts.emit);
-    Ok(Generated { model, tokens })
+    let source = emit::items(spec, &model, &opts.emit);
+    Ok(Generated { model, source })
 }
 
 /// The formatted source file of a kernel, with the `@generated` header.
 pub fn generate_file(spec: &Spec, opts: &Options) -> Result<String, Error> {
     let g = generate(spec, opts)?;
-    emit::file(spec, &g.tokens)
+    emit::file(spec, &g.source)
 }
 
-/// The expansion of `leg_kernel!`: a module named `module` (default: the spec's name) holding
-/// the kernel, which also includes the spec's bytes so that editing the spec rebuilds the crate.
-pub fn expand(spec_path: &Path, module: Option<&str>, opts: &Options) -> Result<TokenStream, Error> {
+/// The expansion of `leg_kernel!`, as source text for rustc to lex: a module named `module`
+/// (default: the spec's name) holding the kernel, which also includes the spec's bytes so that
+/// editing the spec rebuilds the crate.
+pub fn expand(spec_path: &Path, module: Option<&str>, opts: &Options) -> Result<String, Error> {
     let spec = load_spec(spec_path)?;
     let g = generate(&spec, opts)?;
     let name = proc_macro2::Ident::new(module.unwrap_or(&spec.name), proc_macro2::Span::call_site());
@@ -131,16 +131,14 @@ pub fn expand(spec_path: &Path, module: Option<&str>, opts: &Options) -> Result<
         spec.name
     );
     let description = spec.description.clone().map(|d| format!(" {d}")).unwrap_or_default();
-    let tokens = g.tokens;
-    Ok(quote::quote! {
+    let head = quote::quote! {
         #[doc = #doc]
         #[doc = ""]
         #[doc = #description]
-        pub mod #name {
-            const _SPEC: &[u8] = include_bytes!(#path);
-            #tokens
-        }
-    })
+        pub mod #name
+    };
+    let path = proc_macro2::Literal::string(&path);
+    Ok(format!("{head} {{ const _SPEC: &[u8] = include_bytes!({path}); {} }}", g.source))
 }
 
 /// Generates a kernel from `build.rs`, as prost-build does for protobuf.

@@ -91,8 +91,17 @@ pub fn leg_kernel(input: TokenStream) -> TokenStream {
         opts.emit.scalar_trait = s;
     }
     let module = args.module.map(|m| m.to_string());
-    match leg_codegen::expand(&path, module.as_deref(), &opts) {
-        Ok(tokens) => tokens.into(),
+    // The generator works with proc-macro2's own tokens and hands rustc source text to lex in
+    // one piece: built through the compiler's proc-macro bridge one token at a time, the three
+    // kernels of the paper's spec took 85 ms longer to expand than to generate.
+    proc_macro2::fallback::force();
+    let expanded = leg_codegen::expand(&path, module.as_deref(), &opts);
+    proc_macro2::fallback::unforce();
+    match expanded {
+        Ok(text) => text.parse().unwrap_or_else(|e| {
+            let msg = format!("leg-codegen produced code rustc cannot lex (a generator bug): {e}");
+            quote_spanned! {args.spec.span()=> compile_error!(#msg); }.into()
+        }),
         Err(e) => errors(&e, &args.spec).into(),
     }
 }
