@@ -49,31 +49,47 @@ fn start() -> State {
     ([0.3, 0.5, -0.8, 0.9], [1.0, -0.5, 0.8, 2.0])
 }
 
-/// The largest |E(t) − E0| / E0 over 10 s of the undamped passive leg at time step `dt`.
-fn drift(dt: f64) -> f64 {
+/// The foot-spring mode's frequency at `q`: ω² = k (H⁻¹)₄₄, (H⁻¹)₄₄ being the ankle's
+/// acceleration under a unit ankle torque at rest.
+fn spring_frequency(p: &leg::Params<f64>, q: &[f64; 4]) -> f64 {
+    let z = [0.0; 3];
+    let a = leg::forward_dynamics(p, q, &[0.0; 4], &[0.0, 0.0, 0.0, 1.0], &z, &z, &z, &z, &z);
+    (p.k_foot * a[3]).sqrt()
+}
+
+/// Over 10 s of the undamped passive leg at time step `dt`: the largest |E(t) − E0| / E0, and
+/// the loss RK4 alone would cause if all the energy were in the spring mode, Σ (ω dt)⁶ / 72
+/// with ω along the trajectory (RK4 multiplies an oscillator's energy by 1 − (ω dt)⁶/72 + … per
+/// step).
+fn drift(dt: f64) -> (f64, f64) {
     let p = leg::Params { g: 0.0, c_foot: 0.0, ..leg::Params::nominal() };
     let mut s = start();
     let e0 = energy(&p, &s);
-    let mut worst = 0.0f64;
+    let (mut worst, mut rk4_loss) = (0.0f64, 0.0);
     for _ in 0..(10.0 / dt).round() as usize {
+        rk4_loss += (spring_frequency(&p, &s.0) * dt).powi(6) / 72.0;
         s = rk4_dt(&p, &s, dt);
         worst = worst.max((energy(&p, &s) - e0).abs() / e0);
     }
     assert!(s.0.iter().chain(&s.1).all(|v| v.is_finite()));
-    worst
+    (worst, rk4_loss)
 }
 
 #[test]
 fn passive_undamped_leg_keeps_its_energy() {
-    // The foot spring makes a stiff mode, ω = √(k / J) ≈ √(12 / 0.00068) ≈ 133 rad/s. RK4 damps
-    // a mode by (ω dt)⁶ / 36 per step: 1.5e-13 at dt = 0.1 ms, 1.5e-8 over 10 s. So at 0.1 ms
-    // the drift (3.6e-8) is the integrator's, whatever the kernel; the kernel's part shows as
-    // the drift's convergence to zero with dt at RK4's order. Asserted: order ≥ 4 over two
-    // halvings, and the issue's 1e-8 at the step where RK4's own error allows it.
-    let [d2, d1, d05] = [2e-4, DT, 5e-5].map(drift);
+    // The foot spring makes a stiff mode: ω = √(k (H⁻¹)₄₄) runs from 149 to 177 rad/s along
+    // this trajectory. RK4's own loss on that mode over 10 s at 0.1 ms is 2.9e-8 of the energy:
+    // the issue's 1e-8 at 0.1 ms is below what RK4 can do on this leg, whatever the kernel. So
+    // asserted: the drift is RK4's, i.e. within 2× its loss on the spring mode at 0.1 ms (the
+    // margin: ω changes along the path, which the linear estimate ignores) and converging at
+    // RK4's order (≥ 4 over two halvings; a kernel error would leave a floor); and 1e-8 at
+    // 0.05 ms, the step at which RK4 allows it.
+    let [(d2, _), (d1, loss1), (d05, _)] = [2e-4, DT, 5e-5].map(drift);
     eprintln!(
-        "undamped passive leg, 10 s: drift {d2:.3e} (dt 0.2 ms), {d1:.3e} (0.1 ms), {d05:.3e} (0.05 ms)"
+        "undamped passive leg, 10 s: drift {d2:.3e} (dt 0.2 ms), {d1:.3e} (0.1 ms; RK4's loss on the \
+         spring mode {loss1:.3e}), {d05:.3e} (0.05 ms)"
     );
+    assert!(d1 <= 2.0 * loss1, "drift {d1:e} at 0.1 ms is more than RK4's {loss1:e} explains");
     assert!(
         d2 / d1 >= 16.0 && d1 / d05 >= 16.0,
         "drift does not converge at RK4's order: {d2:e}, {d1:e}, {d05:e}"
