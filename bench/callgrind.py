@@ -14,7 +14,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "release", "instructions")
 KERNELS = ["inverse_dynamics_derived", "inverse_dynamics_paper", "forward_dynamics_derived",
            "forward_dynamics_paper", "mass_matrix_paper", "mass_matrix_derived", "foot_position_paper",
-           "foot_jacobian_derived", "inverse_kinematics", "reference_rnea"]
+           "foot_jacobian_derived", "inverse_kinematics", "reference_rnea", "dynibo_rnea", "dynibo_crba",
+           "dynibo_aba", "k_inverse_kinematics"]
 LOW, HIGH = 1000, 3000
 
 def total(kernel, calls):

@@ -2,8 +2,8 @@
 //! `bench/callgrind.py`, which runs this under `valgrind --tool=callgrind` at two call counts
 //! and reports the difference per call (so set-up and process start cancel out).
 
-use leg_bench::{Args, full_states};
-use leg_kernel::ik::{self, Baked, Branch, FootOrientation};
+use leg_bench::{Args, KSolver, dynibo_robot, fixed_base_states, full_states, ik_targets, k_leg};
+use leg_kernel::ik::{self, Baked, FootOrientation};
 use leg_kernel::{wright1999 as paper, wright1999_derived as derived};
 use std::hint::black_box;
 
@@ -19,6 +19,10 @@ const KERNELS: &[&str] = &[
     "foot_jacobian_derived",
     "inverse_kinematics",
     "reference_rnea",
+    "dynibo_rnea",
+    "dynibo_crba",
+    "dynibo_aba",
+    "k_inverse_kinematics",
 ];
 
 fn main() {
@@ -30,8 +34,11 @@ fn main() {
     let states = full_states(64, 1);
     let args: Vec<Args<f64>> = states.iter().map(Args::new).collect();
     let chain = leg_bench::reference_chain();
-    let targets: Vec<([f64; 3], f64)> =
-        args.iter().map(|a| (paper::foot_position(&a.q), paper::foot_angle(&a.q))).collect();
+    let targets = ik_targets(64, 1);
+    let fixed = fixed_base_states(64, 1);
+    let mut robot = dynibo_robot();
+    let (arm, k_solver) = (k_leg(), KSolver::default());
+    let (mut out4, mut out16) = (vec![0.0; 4], vec![0.0; 16]);
     for i in 0..calls {
         let a = black_box(&args[i % args.len()]);
         match kernel.as_str() {
@@ -68,8 +75,32 @@ fn main() {
                 black_box(derived::foot_jacobian(&a.q));
             }
             "inverse_kinematics" => {
-                let (x, phi) = black_box(&targets[i % targets.len()]);
-                let _ = black_box(ik::solve(&Baked, x, FootOrientation::Angle(*phi), Branch::default(), 0.0));
+                let t = black_box(&targets[i % targets.len()]);
+                let _ = black_box(ik::solve(
+                    &Baked,
+                    &t.foot,
+                    FootOrientation::Angle(t.foot_angle),
+                    t.branch,
+                    t.q[0],
+                ));
+            }
+            "k_inverse_kinematics" => {
+                black_box(k_solver.solve(&arm, black_box(&targets[i % targets.len()])));
+            }
+            "dynibo_rnea" => {
+                let s = &black_box(&fixed[i % fixed.len()]).state;
+                robot.inverse_dynamics(&s.q, &s.qd, &s.qdd, &[], &mut out4).expect("rnea");
+                black_box(&out4);
+            }
+            "dynibo_crba" => {
+                let s = &black_box(&fixed[i % fixed.len()]).state;
+                robot.mass_matrix(&s.q, &mut out16).expect("crba");
+                black_box(&out16);
+            }
+            "dynibo_aba" => {
+                let x = black_box(&fixed[i % fixed.len()]);
+                robot.forward_dynamics(&x.state.q, &x.state.qd, &x.tau, &[], &mut out4).expect("aba");
+                black_box(&out4);
             }
             "reference_rnea" => {
                 black_box(chain.rnea(&black_box(&states[i % states.len()]).state));
