@@ -290,6 +290,8 @@ pub struct OutputCheck {
     pub name: String,
     /// Its operation count.
     pub ops: crate::OpCounts,
+    /// Its critical path: the longest chain of dependent operations (a sin or cos counts one).
+    pub depth: usize,
     /// The largest |kernel − reference| over states and entries, divided by the scale; `None`
     /// when the output has no reference.
     pub error: Option<f64>,
@@ -336,6 +338,7 @@ pub fn check(spec: &Spec, form: Form, samples: usize, seed: u64) -> Result<Vec<O
         .map(|o| OutputCheck {
             name: o.name.clone(),
             ops: model.graph.op_counts(&o.value.nodes),
+            depth: model.graph.depth(&o.value.nodes),
             error: None,
             scale: 1e-300,
             worst: (0, 0),

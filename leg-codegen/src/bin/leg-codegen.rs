@@ -138,8 +138,8 @@ fn run(cli: Cli) -> Result<bool, Error> {
 /// Prints one form's results against the reference and records the failures.
 fn table(results: &[OutputCheck], failed: &mut Vec<String>, prefix: &str) {
     println!(
-        "{:<26} {:>6} {:>5} {:>5} {:>5} {:>12} {:>8}  status",
-        "output", "ops", "add", "mul", "trig", "max error", "tol"
+        "{:<26} {:>6} {:>5} {:>5} {:>5} {:>6} {:>12} {:>8}  status",
+        "output", "ops", "add", "mul", "trig", "depth", "max error", "tol"
     );
     for r in results {
         let err = r.error.map_or("no reference".to_string(), |e| format!("{e:.2e}"));
@@ -149,12 +149,13 @@ fn table(results: &[OutputCheck], failed: &mut Vec<String>, prefix: &str) {
             (Some(_), false) => "MISMATCH",
         };
         println!(
-            "{:<26} {:>6} {:>5} {:>5} {:>5} {:>12} {:>8.0e}  {status}",
+            "{:<26} {:>6} {:>5} {:>5} {:>5} {:>6} {:>12} {:>8.0e}  {status}",
             r.name,
             r.ops.total(),
             r.ops.add,
             r.ops.mul,
             r.ops.trig,
+            r.depth,
             err,
             r.tolerance.0
         );
