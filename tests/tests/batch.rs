@@ -3,10 +3,10 @@
 //! last group of lanes is partial.
 //!
 //! Tolerances, of each output's scale: the lanes run the same body and differ from the scalar
-//! kernel only in sin/cos (wide's Cephes polynomials against libm, a few ulps), so each is as far
-//! from the exact value as the scalar kernel is (f64: 7.2e-16, f32: 4.9e-7 of scale against the
-//! reference), and the two can differ by the sum, with the spread of the worst state: 1e-14 for
-//! f64 lanes, 4e-6 for f32 lanes.
+//! kernel only in sin/cos (wide's Cephes polynomials against libm, a few ulps), whose rounding
+//! the kernel carries like any other. The scalar kernel's own error against the reference is
+//! 7.2e-16 (f64) and 4.9e-7 (f32) of scale over 10,000 states; two such evaluations may differ by
+//! a small multiple of it: 1e-14 for f64 lanes, 4e-6 for f32 lanes (measured 2.0e-15, 1.1e-6).
 
 use leg_kernel::batch::{self, LengthMismatch};
 use leg_kernel::wright1999_derived as k;
