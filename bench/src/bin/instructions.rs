@@ -1,6 +1,7 @@
 //! `instructions <kernel> <calls>`: calls one kernel `calls` times on the seeded states, for
-//! `bench/callgrind.py`, which runs this under `valgrind --tool=callgrind` at two call counts
-//! and reports the difference per call (so set-up and process start cancel out).
+//! `bench/callgrind.py`, which runs this under `valgrind --tool=callgrind` counting only inside
+//! the loop (`repeat`).
+//! `instructions --list` prints the kernels' names.
 
 use leg_bench::{Args, KSolver, dynibo_robot, fixed_base_states, full_states, ik_targets, k_leg};
 use leg_kernel::ik::{self, Baked, FootOrientation};
@@ -27,7 +28,12 @@ const KERNELS: &[&str] = &[
 
 fn main() {
     let mut argv = std::env::args().skip(1);
-    let (Some(kernel), Some(calls)) = (argv.next(), argv.next().and_then(|n| n.parse::<usize>().ok())) else {
+    let kernel = argv.next();
+    if kernel.as_deref() == Some("--list") {
+        KERNELS.iter().for_each(|k| println!("{k}"));
+        return;
+    }
+    let (Some(kernel), Some(calls)) = (kernel, argv.next().and_then(|n| n.parse::<usize>().ok())) else {
         eprintln!("usage: instructions <kernel> <calls>; kernels: {}", KERNELS.join(", "));
         std::process::exit(2);
     };
@@ -39,76 +45,87 @@ fn main() {
     let mut robot = dynibo_robot();
     let (arm, k_solver) = (k_leg(), KSolver::default());
     let (mut out4, mut out16) = (vec![0.0; 4], vec![0.0; 16]);
-    for i in 0..calls {
-        let a = black_box(&args[i % args.len()]);
-        match kernel.as_str() {
-            "inverse_dynamics_derived" => {
-                black_box(derived::inverse_dynamics(
-                    &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-                ));
-            }
-            "inverse_dynamics_paper" => {
-                black_box(paper::inverse_dynamics(
-                    &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-                ));
-            }
-            "forward_dynamics_derived" => {
-                black_box(derived::forward_dynamics(
-                    &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-                ));
-            }
-            "forward_dynamics_paper" => {
-                black_box(paper::forward_dynamics(
-                    &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-                ));
-            }
-            "mass_matrix_paper" => {
-                black_box(paper::mass_matrix(&a.q));
-            }
-            "mass_matrix_derived" => {
-                black_box(derived::mass_matrix(&a.q));
-            }
-            "foot_position_paper" => {
-                black_box(paper::foot_position(&a.q));
-            }
-            "foot_jacobian_derived" => {
-                black_box(derived::foot_jacobian(&a.q));
-            }
-            "inverse_kinematics" => {
-                let t = black_box(&targets[i % targets.len()]);
-                let _ = black_box(ik::solve(
-                    &Baked,
-                    &t.foot,
-                    FootOrientation::Angle(t.foot_angle),
-                    t.branch,
-                    t.q[0],
-                ));
-            }
-            "k_inverse_kinematics" => {
-                black_box(k_solver.solve(&arm, black_box(&targets[i % targets.len()])));
-            }
-            "dynibo_rnea" => {
-                let s = &black_box(&fixed[i % fixed.len()]).state;
-                robot.inverse_dynamics(&s.q, &s.qd, &s.qdd, &[], &mut out4).expect("rnea");
-                black_box(&out4);
-            }
-            "dynibo_crba" => {
-                let s = &black_box(&fixed[i % fixed.len()]).state;
-                robot.mass_matrix(&s.q, &mut out16).expect("crba");
-                black_box(&out16);
-            }
-            "dynibo_aba" => {
-                let x = black_box(&fixed[i % fixed.len()]);
-                robot.forward_dynamics(&x.state.q, &x.state.qd, &x.tau, &[], &mut out4).expect("aba");
-                black_box(&out4);
-            }
-            "reference_rnea" => {
-                black_box(chain.rnea(&black_box(&states[i % states.len()]).state));
-            }
-            other => {
-                eprintln!("unknown kernel `{other}`; kernels: {}", KERNELS.join(", "));
-                std::process::exit(2);
-            }
+    let arg = |i: usize| black_box(&args[i % args.len()]);
+    match kernel.as_str() {
+        "inverse_dynamics_derived" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(derived::inverse_dynamics(
+                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }),
+        "inverse_dynamics_paper" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(paper::inverse_dynamics(
+                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }),
+        "forward_dynamics_derived" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(derived::forward_dynamics(
+                &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }),
+        "forward_dynamics_paper" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(paper::forward_dynamics(
+                &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
+            ));
+        }),
+        "mass_matrix_paper" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(paper::mass_matrix(&a.q));
+        }),
+        "mass_matrix_derived" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(derived::mass_matrix(&a.q));
+        }),
+        "foot_position_paper" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(paper::foot_position(&a.q));
+        }),
+        "foot_jacobian_derived" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(derived::foot_jacobian(&a.q));
+        }),
+        "inverse_kinematics" => repeat(calls, |i| {
+            let t = black_box(&targets[i % targets.len()]);
+            let _ =
+                black_box(ik::solve(&Baked, &t.foot, FootOrientation::Angle(t.foot_angle), t.branch, t.q[0]));
+        }),
+        "k_inverse_kinematics" => repeat(calls, |i| {
+            black_box(k_solver.solve(&arm, black_box(&targets[i % targets.len()])));
+        }),
+        "dynibo_rnea" => repeat(calls, |i| {
+            let s = &black_box(&fixed[i % fixed.len()]).state;
+            robot.inverse_dynamics(&s.q, &s.qd, &s.qdd, &[], &mut out4).expect("rnea");
+            black_box(&out4);
+        }),
+        "dynibo_crba" => repeat(calls, |i| {
+            let s = &black_box(&fixed[i % fixed.len()]).state;
+            robot.mass_matrix(&s.q, &mut out16).expect("crba");
+            black_box(&out16);
+        }),
+        "dynibo_aba" => repeat(calls, |i| {
+            let x = black_box(&fixed[i % fixed.len()]);
+            robot.forward_dynamics(&x.state.q, &x.state.qd, &x.tau, &[], &mut out4).expect("aba");
+            black_box(&out4);
+        }),
+        "reference_rnea" => repeat(calls, |i| {
+            black_box(chain.rnea(&black_box(&states[i % states.len()]).state));
+        }),
+        other => {
+            eprintln!("unknown kernel `{other}`; kernels: {}", KERNELS.join(", "));
+            std::process::exit(2);
         }
+    }
+}
+
+/// Calls `f(0)`, …, `f(calls − 1)`. Out of line, one instance per kernel, so each kernel is
+/// compiled in a loop of its own, whatever else `main` holds, and the kernel is chosen once,
+/// not on every call.
+#[inline(never)]
+fn repeat(calls: usize, mut f: impl FnMut(usize)) {
+    for i in 0..calls {
+        f(i);
     }
 }
