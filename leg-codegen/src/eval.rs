@@ -9,10 +9,10 @@
 //! Outputs that need a spec-declared input (such as the inverse-kinematics pieces) are left out:
 //! a state line does not carry them.
 
-use crate::check::Sample;
 use crate::ir::{Group, InputKey};
 use crate::lower::{Params, Shape};
-use crate::reference::{Chain, State};
+use crate::validate::check::Sample;
+use crate::validate::reference::{Chain, State};
 use crate::{Error, Spec};
 use nalgebra::Vector3;
 use serde_json::{Map, Value, json};
@@ -77,7 +77,10 @@ pub fn parse_request(line: &str, dof: usize) -> Result<Request, String> {
         "q", "qd", "qdd", "tau", "euler", "euler_d", "euler_dd", "omega0", "alpha0", "r0dd", "fg", "fg_foot",
     ];
     if let Some(k) = obj.keys().find(|k| !KNOWN.contains(&k.as_str())) {
-        return Err(format!("unknown field `{k}`{}", crate::parse::suggestion(k, KNOWN.iter().copied())));
+        return Err(format!(
+            "unknown field `{k}`{}",
+            crate::spec::read::suggestion(k, KNOWN.iter().copied())
+        ));
     }
     Ok(Request {
         q: numbers(obj, "q", dof, true)?,

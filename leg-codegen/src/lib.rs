@@ -21,30 +21,29 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
-pub mod derive;
-mod diff;
 mod emit;
 mod error;
 pub mod ir;
 pub mod lower;
-pub mod parse;
-mod simplify;
+pub mod mechanics;
 pub mod spec;
-mod yaml;
-
 #[cfg(feature = "reference")]
-pub mod check;
+pub mod validate;
+
 #[cfg(feature = "cli")]
 pub mod eval;
+
+pub use mechanics::rnea as derive;
+pub use spec::read as parse;
 #[cfg(feature = "reference")]
-pub mod reference;
+pub use validate::{check, reference};
 
 pub use emit::EmitOptions;
 pub use error::{Diagnostic, Error, Loc};
 pub use ir::OpCounts;
 pub use lower::{Form, Model, Params, Shape};
-pub use parse::{load_spec, parse_spec};
 pub use spec::Spec;
+pub use spec::read::{load_spec, parse_spec};
 
 use std::path::{Path, PathBuf};
 
@@ -83,7 +82,7 @@ impl Generated {
 pub fn compile(spec: &Spec, params: Params, form: Form) -> Result<Model, Error> {
     let model = lower::lower(spec, params, form)?;
     let roots: Vec<ir::NodeId> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
-    let (graph, new_roots) = simplify::expand_angle_sums(&model.graph, &roots);
+    let (graph, new_roots) = ir::build::expand_angle_sums(&model.graph, &roots);
     let mut it = new_roots.into_iter();
     let outputs = model
         .outputs

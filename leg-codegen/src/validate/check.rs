@@ -5,7 +5,7 @@
 
 use crate::ir::{Group, InputKey};
 use crate::lower::{Form, Model, Params};
-use crate::reference::{self, Chain, State};
+use crate::validate::reference::{self, Chain, State};
 use crate::{Error, Spec};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 

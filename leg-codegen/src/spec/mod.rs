@@ -5,6 +5,9 @@
 use crate::error::Loc;
 use std::path::PathBuf;
 
+pub mod read;
+mod yaml;
+
 /// A whole spec, as read from one YAML file.
 #[derive(Debug, Clone)]
 pub struct Spec {
@@ -260,7 +263,7 @@ impl Spec {
             .chain(s.outputs.iter_mut())
             .find(|d| d.name == name)
             .ok_or_else(|| format!("no definition or output `{name}`"))?;
-        let ast = crate::parse::parse_formula(text)?;
+        let ast = crate::spec::read::parse_formula(text)?;
         d.value = FormulaValue::Expr(Formula { text: text.to_string(), loc: d.loc, ast });
         Ok(s)
     }

@@ -3,9 +3,12 @@
 //! Nodes live in a `Vec` with children before parents, so index order is a valid evaluation
 //! order; an identical node is stored once (the memo table), which is the common-subexpression
 //! elimination. Constants are keyed by `f64::to_bits`. The simplifying constructors
-//! (`add`, `mul`, `sin`, …) are in [`crate::simplify`].
+//! (`add`, `mul`, `sin`, …) are in [`crate::ir::build`].
 
 use std::collections::HashMap;
+
+pub(crate) mod build;
+mod diff;
 
 /// Index of a node in a [`Graph`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]

@@ -4,8 +4,8 @@
 //! a spec's errors, each with its line and column.
 
 use crate::error::{Ctxt, Diagnostic, Error, Loc};
+use crate::spec::yaml::{self, Kind, Node};
 use crate::spec::*;
-use crate::yaml::{self, Kind, Node};
 use std::collections::HashMap;
 use std::path::Path;
 

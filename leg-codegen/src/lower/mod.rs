@@ -4,10 +4,10 @@
 //! them): the inputs, the parameters, the rotation matrices of eqs 11, 13 and 15, the unit
 //! vectors e_ij, the link vectors and the joint angular velocities Ω_i, all in body components.
 
-use crate::derive::{self, Algebra, M3, Motion, V3};
 use crate::error::{Ctxt, Diagnostic, Error};
 use crate::ir::{Graph, Group, InputKey, NodeId};
-use crate::parse::suggestion;
+use crate::mechanics::rnea::{self as derive, Algebra, M3, Motion, V3};
+use crate::spec::read::suggestion;
 use crate::spec::{Ast, BinOp, Definition, Formula, FormulaValue, Quantity, Spec};
 use std::collections::HashMap;
 
@@ -27,7 +27,7 @@ pub enum Form {
     /// The spec's formulas (for the paper's leg: the paper's equations, corrected).
     #[default]
     Paper,
-    /// Derived by symbolic Newton–Euler from the spec's kinematics alone ([`crate::derive`]);
+    /// Derived by symbolic Newton–Euler from the spec's kinematics alone ([`crate::mechanics::rnea`]);
     /// the spec's other outputs (those with non-standard names) are kept.
     Derived,
 }

@@ -1,0 +1,3 @@
+//! Symbolic mechanics on the IR: the Newton–Euler recursion the derived form is built from.
+
+pub mod rnea;
