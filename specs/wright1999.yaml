@@ -92,9 +92,9 @@ links:
 inputs:
   target: { size: 3, doc: "X_d: the foot-tip target relative to the shoulder, body components, m" }
   target_foot_angle: { doc: "The foot's global angle q2 + q3 + q4 to reach, rad" }
-  reach: { doc: "The signed horizontal reach r of the target in the leg's plane, m" }
+  signed_reach: { doc: "The signed horizontal reach r of the target in the leg's plane, m" }
   wrist: { size: 2, doc: "[ρ1, ρ2]: the ankle (joint 4) in the leg's plane, down and out, m" }
-  knee: { size: 2, doc: "[cos q3, sin q3] of the chosen knee solution" }
+  knee_solution: { size: 2, doc: "[cos q3, sin q3] of the chosen knee solution" }
 
 # Named intermediate formulas (eqs 19, 20, 22-39). Rust expression syntax; the built-in names
 # (q1, qd2, e11, x2, Omega3, I4, A40, ...) are listed in docs/spec.md.
@@ -270,7 +270,7 @@ definitions:
   foot_tip: { value: x1 + x2 + x3 + x4 }
   # Eq 43, with atan2 for the bare tan⁻¹ of the paper (errata E18).
   rho_1: { value: target_3 - L1 - L4 * cos(target_foot_angle), eq: "43" }
-  rho_2: { value: reach - L4 * sin(target_foot_angle), eq: "43" }
+  rho_2: { value: signed_reach - L4 * sin(target_foot_angle), eq: "43" }
   ankle_d2: { value: rho_1.powi(2) + rho_2.powi(2), doc: "Squared distance of the ankle from the hip" }
   # sin² q3 in product form, not 1 − cos² q3: near the stretched or folded knee 1 − cos² loses
   # all its digits and the folded ankle (at the hip when L2 = L3) would be placed ~L²ε/d off.
@@ -396,23 +396,28 @@ outputs:
       - psi_rate
   foot_angle:
     eq: "43"
-    doc: "The foot's global angle q2 + q3 + q4 (the paper's n_d3 is its cosine)."
+    doc: "The foot's angle q2 + q3 + q4 in the leg's plane, relative to the body (the paper's n_d3 is its cosine)."
+    unchecked: "a definition (q2 + q3 + q4), not a quantity the reference computes; the inverse-kinematics round trips check it"
     value: q2 + q3 + q4
   foot_jacobian_dot_qd:
     doc: "J̇ q̇: the foot tip's acceleration at q̈ = 0 on a fixed body, body components (operational-space control)."
     value: ddt(foot_jacobian) * qd
   ik_azimuth:
+    unchecked: "a piece of the inverse kinematics (eq 43); tests/kinematics.rs checks the whole by round trips through the forward kinematics"
     eq: "43"
     doc: "[r_xy, q1 (forward reach), q1 (reversed reach)]: the target's horizontal distance from the yaw axis and the two azimuths."
     value: "[sqrt(target_1.powi(2) + target_2.powi(2)), atan2(-target_1, target_2), atan2(target_1, -target_2)]"
   ik_wrist:
+    unchecked: "a piece of the inverse kinematics (eq 43); tests/kinematics.rs checks the whole by round trips through the forward kinematics"
     eq: "43"
     doc: "[ρ1, ρ2, cos q3, sin² q3]: the ankle in the leg's plane and the knee; sin² q3 < 0 when out of reach."
     value: "[rho_1, rho_2, (ankle_d2 - L2.powi(2) - L3.powi(2)) / (2 * L2 * L3), ((L2 + L3).powi(2) - ankle_d2) * (ankle_d2 - (L2 - L3).powi(2)) / (2 * L2 * L3).powi(2)]"
   ik_hip:
+    unchecked: "a piece of the inverse kinematics (eq 43); tests/kinematics.rs checks the whole by round trips through the forward kinematics"
     eq: "43"
     doc: "q2 for the knee solution (cos q3, sin q3), by atan2 of the paper's ratio."
-    value: "atan2((L3 * knee_1 + L2) * wrist_2 - L3 * knee_2 * wrist_1, (L3 * knee_1 + L2) * wrist_1 + L3 * knee_2 * wrist_2)"
+    value: "atan2((L3 * knee_solution_1 + L2) * wrist_2 - L3 * knee_solution_2 * wrist_1, (L3 * knee_solution_1 + L2) * wrist_1 + L3 * knee_solution_2 * wrist_2)"
   ik_reach:
+    unchecked: "a piece of the inverse kinematics (eq 43); tests/kinematics.rs checks the whole by round trips through the forward kinematics"
     doc: "[L2 + L3, |L2 − L3|]: the largest and smallest distances of the ankle from the hip."
     value: "[L2 + L3, abs(L2 - L3)]"

@@ -1,6 +1,7 @@
 //! Generates two kernels for the tests: the paper's leg with other link parameters, as a design
 //! study would (`changing_a_parameter_changes_the_kernel`), and a kernel of seeded random
-//! formulas, which `tests/properties.rs` compares with the interpreter.
+//! formulas, which `tests/properties.rs` compares with the interpreter. Both through the
+//! `Builder` a user's build script calls, from specs held in memory.
 
 use std::path::PathBuf;
 
@@ -9,20 +10,17 @@ fn main() {
     println!("cargo:rerun-if-changed={}", spec_path.display());
     let spec = leg_codegen::load_spec(&spec_path).unwrap_or_else(|e| panic!("{e}"));
     let long = spec.with_parameter("L3", 0.42).expect("the spec has L3");
-    let text =
-        leg_codegen::generate_file(&long, &leg_codegen::Options::default()).unwrap_or_else(|e| panic!("{e}"));
-    let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"))
-        .join("wright1999_long_shank.rs");
-    std::fs::write(&out, text).expect("OUT_DIR is writable");
+    leg_codegen::Builder::from_spec(long)
+        .file_name("wright1999_long_shank.rs")
+        .generate()
+        .unwrap_or_else(|e| panic!("{e}"));
 
-    let dir = out.parent().expect("OUT_DIR").to_path_buf();
+    let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     let yaml = random_spec(RANDOM_SEED, RANDOM_COUNT);
-    let path = dir.join("random_formulas.yaml");
+    let path = out.join("random_formulas.yaml");
     std::fs::write(&path, &yaml).expect("OUT_DIR is writable");
     let spec = leg_codegen::parse_spec(&yaml, &path).unwrap_or_else(|e| panic!("{e}"));
-    let text =
-        leg_codegen::generate_file(&spec, &leg_codegen::Options::default()).unwrap_or_else(|e| panic!("{e}"));
-    std::fs::write(dir.join("random_formulas.rs"), text).expect("OUT_DIR is writable");
+    leg_codegen::Builder::from_spec(spec).generate().unwrap_or_else(|e| panic!("{e}"));
     println!("cargo:rerun-if-changed=src/random_formulas.rs");
 }
 

@@ -5,15 +5,15 @@
 //! prettyplease, as the CLI and the build.rs builder write files.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use leg_codegen::{Form, Options, Params};
+use leg_codegen::{Form, Options, ParamMode};
 use std::hint::black_box;
 use std::path::Path;
 
 const SPEC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../specs/wright1999.yaml");
 
 /// The three kernels `leg-kernel` generates from the paper's spec.
-const KERNELS: [(Params, Form); 3] =
-    [(Params::Baked, Form::Paper), (Params::Runtime, Form::Paper), (Params::Baked, Form::Derived)];
+const KERNELS: [(ParamMode, Form); 3] =
+    [(ParamMode::Baked, Form::Paper), (ParamMode::Runtime, Form::Paper), (ParamMode::Baked, Form::Derived)];
 
 fn generation(c: &mut Criterion) {
     let mut g = c.benchmark_group("generation");

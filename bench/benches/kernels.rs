@@ -9,7 +9,7 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use leg_bench::{
-    Args, KSolver, dynibo_robot, fixed_base_states, full_states, ik_targets, k_leg, reference_chain,
+    Args, KSolver, args, dynibo_robot, fixed_base_states, full_states, ik_targets, k_leg, reference_chain,
 };
 use leg_kernel::batch;
 use leg_kernel::ik::{self, Baked, FootOrientation};
@@ -31,7 +31,7 @@ fn benches(c: &mut Criterion) {
     let full = full_states(STATES, 1);
     let fixed = fixed_base_states(STATES, 1);
     let (a64, a32): (Vec<Args<f64>>, Vec<Args<f32>>) =
-        (full.iter().map(Args::new).collect(), full.iter().map(Args::new).collect());
+        (full.iter().map(args).collect(), full.iter().map(args).collect());
     let chain = reference_chain();
     let p64 = runtime::Params::<f64>::nominal();
     let mut robot = dynibo_robot();
@@ -41,48 +41,37 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("inverse_dynamics");
     g.bench_function("paper f64", |b| {
         b.iter(cycle(&a64, |a| {
-            black_box(paper::inverse_dynamics(
-                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(paper::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
         }))
     });
     g.bench_function("derived f64", |b| {
         b.iter(cycle(&a64, |a| {
-            black_box(derived::inverse_dynamics(
-                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(derived::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
         }))
     });
     g.bench_function("paper runtime f64", |b| {
         b.iter(cycle(&a64, |a| {
-            black_box(runtime::inverse_dynamics(
-                &p64, &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(runtime::inverse_dynamics(&p64, &a.state, &a.qdd, &a.body, &a.force));
         }))
     });
     g.bench_function("paper f32", |b| {
         b.iter(cycle(&a32, |a| {
-            black_box(paper::inverse_dynamics(
-                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(paper::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
         }))
     });
     g.bench_function("derived f32", |b| {
         b.iter(cycle(&a32, |a| {
-            black_box(derived::inverse_dynamics(
-                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(derived::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
         }))
     });
     g.bench_function("reference (nalgebra)", |b| {
         b.iter(cycle(&full, |x| {
-            black_box(chain.rnea(&x.state));
+            black_box(chain.rnea(x));
         }))
     });
     g.bench_function("dynibo rnea (fixed base)", |b| {
         b.iter(cycle(&fixed, |x| {
-            let s = &x.state;
-            robot.inverse_dynamics(&s.q, &s.qd, &s.qdd, &[], &mut out4).expect("rnea");
+            robot.inverse_dynamics(&x.q, &x.qd, &x.qdd, &[], &mut out4).expect("rnea");
             black_box(&out4);
         }))
     });
@@ -111,12 +100,12 @@ fn benches(c: &mut Criterion) {
     });
     g.bench_function("reference (nalgebra)", |b| {
         b.iter(cycle(&full, |x| {
-            black_box(chain.mass_matrix(&x.state.q));
+            black_box(chain.mass_matrix(&x.q));
         }))
     });
     g.bench_function("dynibo crba", |b| {
         b.iter(cycle(&fixed, |x| {
-            robot.mass_matrix(&x.state.q, &mut out16).expect("crba");
+            robot.mass_matrix(&x.q, &mut out16).expect("crba");
             black_box(&out16);
         }))
     });
@@ -125,36 +114,30 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("forward_dynamics");
     g.bench_function("paper f64", |b| {
         b.iter(cycle(&a64, |a| {
-            black_box(paper::forward_dynamics(
-                &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(paper::forward_dynamics(&a.state, &a.tau, &a.body, &a.force));
         }))
     });
     g.bench_function("derived f64", |b| {
         b.iter(cycle(&a64, |a| {
-            black_box(derived::forward_dynamics(
-                &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(derived::forward_dynamics(&a.state, &a.tau, &a.body, &a.force));
         }))
     });
     g.bench_function("derived f32", |b| {
         b.iter(cycle(&a32, |a| {
-            black_box(derived::forward_dynamics(
-                &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(derived::forward_dynamics(&a.state, &a.tau, &a.body, &a.force));
         }))
     });
     g.bench_function("reference (nalgebra, H and bias, Cholesky)", |b| {
         b.iter(cycle(&full, |x| {
-            let s = &x.state;
-            let bias = chain.rnea(&leg_codegen::reference::State { qdd: vec![0.0; 4], ..s.clone() }).tau;
+            let bias =
+                chain.rnea(&leg_codegen::validate::sample::State { qdd: vec![0.0; 4], ..x.clone() }).tau;
             let rhs = nalgebra::DVector::from_iterator(4, x.tau.iter().zip(&bias).map(|(t, b)| t - b));
-            black_box(chain.mass_matrix(&s.q).cholesky().map(|c| c.solve(&rhs)));
+            black_box(chain.mass_matrix(&x.q).cholesky().map(|c| c.solve(&rhs)));
         }))
     });
     g.bench_function("dynibo aba (fixed base)", |b| {
         b.iter(cycle(&fixed, |x| {
-            robot.forward_dynamics(&x.state.q, &x.state.qd, &x.tau, &[], &mut out4).expect("aba");
+            robot.forward_dynamics(&x.q, &x.qd, &x.tau, &[], &mut out4).expect("aba");
             black_box(&out4);
         }))
     });
@@ -175,7 +158,7 @@ fn benches(c: &mut Criterion) {
     });
     g.bench_function("foot_position reference", |b| {
         b.iter(cycle(&full, |x| {
-            black_box(chain.foot(&x.state.q));
+            black_box(chain.foot(&x.q));
         }))
     });
     g.bench_function("inverse_kinematics f64 (closed form, the target's branch)", |b| {
@@ -198,22 +181,22 @@ fn benches(c: &mut Criterion) {
 }
 
 /// One state's arguments of inverse dynamics, as a tuple for `batch`.
-type IdInputs<T> = ([T; 4], [T; 4], [T; 4], [T; 3], [T; 3], [T; 3], [T; 3], [T; 3]);
+type IdInputs<T> = (derived::JointState<T>, [T; 4], derived::Body<T>, derived::GroundForce<T>);
 
 fn id_inputs<T: Copy>(a: &Args<T>) -> IdInputs<T> {
-    (a.q, a.qd, a.qdd, a.euler, a.omega0, a.alpha0, a.r0dd, a.fg)
+    (a.state, a.qdd, a.body, a.force)
 }
 
 fn id<T: leg_kernel::Scalar>(x: &IdInputs<T>) -> [T; 4] {
-    derived::inverse_dynamics(&x.0, &x.1, &x.2, &x.3, &x.4, &x.5, &x.6, &x.7)
+    derived::inverse_dynamics(&x.0, &x.1, &x.2, &x.3)
 }
 
 /// Throughput of inverse dynamics (derived form) over a batch of states: scalar calls against
 /// the same generated body on SIMD lanes.
 fn batches(c: &mut Criterion) {
     let full = full_states(STATES, 1);
-    let x64: Vec<IdInputs<f64>> = full.iter().map(|x| id_inputs(&Args::new(x))).collect();
-    let x32: Vec<IdInputs<f32>> = full.iter().map(|x| id_inputs(&Args::new(x))).collect();
+    let x64: Vec<IdInputs<f64>> = full.iter().map(|x| id_inputs(&args(x))).collect();
+    let x32: Vec<IdInputs<f32>> = full.iter().map(|x| id_inputs(&args(x))).collect();
     let (mut y64, mut y32) = (vec![[0.0f64; 4]; STATES], vec![[0.0f32; 4]; STATES]);
     let mut g = c.benchmark_group("batch_inverse_dynamics");
     g.throughput(Throughput::Elements(STATES as u64));

@@ -12,9 +12,9 @@ fn k_places_the_foot_where_the_reference_does() {
     let arm = k_leg();
     let mut worst = 0.0f64;
     for x in full_states(1000, 5) {
-        arm.set_joint_positions_unchecked(&x.state.q);
+        arm.set_joint_positions_unchecked(&x.q);
         let t = arm.end_transform().translation.vector;
-        let want = chain.foot(&x.state.q) + chain.shoulder;
+        let want = chain.foot(&x.q) + chain.shoulder;
         worst = worst.max((0..3).map(|i| (t[i] - want[i]).abs()).fold(0.0, f64::max));
     }
     eprintln!("k's foot vs the reference's: {worst:.3e} m");

@@ -12,7 +12,7 @@ fn dynibo_on_the_urdf_computes_what_the_reference_computes() {
     let (mut tau, mut h, mut qdd) = (vec![0.0; 4], vec![0.0; 16], vec![0.0; 4]);
     let (mut worst_tau, mut worst_h, mut worst_qdd) = (0.0f64, 0.0f64, 0.0f64);
     for x in fixed_base_states(1000, 3) {
-        let s = &x.state;
+        let s = &x;
         robot.inverse_dynamics(&s.q, &s.qd, &s.qdd, &[], &mut tau).expect("rnea");
         let want = chain.rnea(s).tau;
         let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));

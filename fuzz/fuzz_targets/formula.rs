@@ -3,6 +3,6 @@
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data) {
-        let _ = leg_codegen::parse::parse_formula(text);
+        let _ = leg_codegen::formula::parse_formula(text);
     }
 });

@@ -2,7 +2,7 @@
 //! panics are not.
 #![no_main]
 
-use leg_codegen::{Form, Options, Params};
+use leg_codegen::{Form, Options, ParamMode};
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
@@ -12,7 +12,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
         return;
     }
     for form in [Form::Paper, Form::Derived] {
-        for params in [Params::Baked, Params::Runtime] {
+        for params in [ParamMode::Baked, ParamMode::Runtime] {
             let _ = leg_codegen::generate_file(&spec, &Options { params, form, ..Options::default() });
         }
     }

@@ -1,27 +1,29 @@
-//! Emission: one straight-line generic function per output, with `quote`.
+//! Emission: the kernel module's items, from the lowered model and the interface.
 //!
-//! Each function binds the inputs it uses, then one `let` per operation in dependency order
-//! (the IR's index order), then returns fixed-size arrays. There are no loops, no heap, no
-//! indexing and no `unsafe`; the body is generic over the kernel's scalar trait, so f32, f64
-//! and SIMD lanes share it.
+//! Each output becomes one straight-line generic function whose arguments are the typed values
+//! its declared signature names; the body binds the entries the value reads, then one
+//! assignment per operation in dependency order (the IR's index order), then returns
+//! fixed-size arrays. No loops, no heap, no indexing, no `unsafe`; the body is generic over the
+//! kernel crate's `Scalar`, so f32, f64 and SIMD lanes share it.
 
-use crate::ir::{Graph, Group, InputKey, Node, NodeId};
-use crate::lower::{Model, Params, Shape};
-use crate::spec::Spec;
+use crate::interface::{Arg, Group, entry_names, group_doc};
+use crate::ir::{Graph, InputKey, Node, NodeId};
+use crate::lower::{Kernel, Model, Origin, Output, ParamMode, Shape, camel_case};
+use crate::spec::{Attitude, Base};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
-use std::collections::HashMap;
 
 /// Options of emission.
 #[derive(Debug, Clone)]
 pub struct EmitOptions {
-    /// The path of the scalar trait the functions are generic over.
-    pub scalar_trait: syn::Path,
+    /// The path of the kernel crate whose `Scalar` trait and input types the code uses
+    /// (default `::leg_kernel`).
+    pub kernel_crate: syn::Path,
 }
 
 impl Default for EmitOptions {
     fn default() -> Self {
-        EmitOptions { scalar_trait: syn::parse_quote!(::leg_kernel::Scalar) }
+        EmitOptions { kernel_crate: syn::parse_quote!(::leg_kernel) }
     }
 }
 
@@ -40,56 +42,118 @@ fn lit_text(v: f64) -> String {
     if text.contains(['.', 'e', 'E']) { text } else { format!("{text}.0") }
 }
 
-fn input_name(spec: &Spec, key: InputKey) -> String {
-    match key {
-        InputKey::State(Group::Euler, i) => ["phi", "theta", "psi"][i as usize].to_string(),
-        InputKey::State(Group::EulerD, i) => ["phi_d", "theta_d", "psi_d"][i as usize].to_string(),
-        InputKey::State(Group::EulerDd, i) => ["phi_dd", "theta_dd", "psi_dd"][i as usize].to_string(),
-        InputKey::State(g @ Group::Custom(_), i) => {
-            let (name, size, _) = crate::lower::input_group(spec, g);
-            if size == 1 { name } else { format!("{name}_{}", i + 1) }
+fn usize_lit(n: usize) -> proc_macro2::Literal {
+    proc_macro2::Literal::usize_unsuffixed(n)
+}
+
+/// The names of the entries of a group, as the generated code binds them.
+fn entries(k: &Kernel, group: Group) -> Vec<String> {
+    match group {
+        Group::Declared(i) => {
+            let d = &k.inputs[i as usize];
+            if d.size == 1 {
+                vec![d.name.clone()]
+            } else {
+                (1..=d.size).map(|j| format!("{}_{j}", d.name)).collect()
+            }
         }
-        InputKey::State(g, i) if g.per_joint() => format!("{}{}", g.name(), i + 1),
-        InputKey::State(g, i) => format!("{}_{}", g.name(), i + 1),
-        InputKey::Param(p) => spec.parameters[p as usize].name.clone(),
+        g => entry_names(g, k.dof, k.base),
+    }
+}
+
+fn input_name(k: &Kernel, key: InputKey) -> String {
+    match key {
+        InputKey::State(g, i) => entries(k, g)[i as usize].clone(),
+        InputKey::Param(p) => k.parameters[p as usize].name.clone(),
+    }
+}
+
+/// The attitude type of a moving base, in the kernel crate.
+fn attitude_type(a: Attitude) -> &'static str {
+    match a {
+        Attitude::Euler321 => "Euler321",
+        Attitude::Quaternion => "Quaternion",
+        Attitude::RotationMatrix => "RotationMatrix",
+        Attitude::Down => "Down",
     }
 }
 
 /// The whole generated item list of a model, as Rust source text.
-pub fn items(spec: &Spec, model: &Model, opts: &EmitOptions) -> String {
-    let dof = spec.dof();
+pub fn items(model: &Model, opts: &EmitOptions) -> String {
+    let k = &model.kernel;
+    let kc = &opts.kernel_crate;
+    let dof = usize_lit(k.dof);
     let mut out = TokenStream::new();
-    let dof_doc = format!(" Number of joints of the `{}` leg.", spec.name);
-    let dof = proc_macro2::Literal::usize_unsuffixed(dof);
+    let dof_doc = format!(" Number of joints of the `{}` leg.", k.name);
     out.extend(quote! {
         #[doc = #dof_doc]
         pub const DOF: usize = #dof;
     });
-    let limits = spec.links.iter().map(|l| {
-        let (lo, hi) = match &l.limits {
-            Some([lo, hi]) => (lit(spec.value(lo)), lit(spec.value(hi))),
-            None => (quote! { f64::NEG_INFINITY }, quote! { f64::INFINITY }),
-        };
-        quote! { [#lo, #hi] }
+    let limits = k.joint_limits.iter().map(|l| match l {
+        Some([lo, hi]) => {
+            let (lo, hi) = (lit(*lo), lit(*hi));
+            quote! { [#lo, #hi] }
+        }
+        None => quote! { [f64::NEG_INFINITY, f64::INFINITY] },
     });
     out.extend(quote! {
         /// The joints' ranges of motion [lower, upper] from the spec, rad (±∞ where none is given).
         #[allow(clippy::approx_constant)]
         pub const JOINT_LIMITS: [[f64; 2]; #dof] = [#(#limits),*];
+        /// This leg's joint state: the angles `q` (rad) and rates `qd` (rad/s).
+        pub type JointState<T> = #kc::JointState<T, #dof>;
+        // The input types this kernel's signatures name, so that `leg::GroundForce(f)` reads.
+        #[allow(unused_imports)]
+        pub use #kc::{GroundForce, GroundForceFoot};
     });
-    if model.params == Params::Runtime {
-        out.extend(params_struct(spec, opts));
+    if let Base::Moving(a) = k.base {
+        let ty = ident(attitude_type(a));
+        let doc =
+            format!(" The body's attitude as this kernel takes it: {}.", group_doc(Group::Attitude, k.base));
+        out.extend(quote! {
+            #[doc = #doc]
+            pub type Attitude<T> = #kc::#ty<T>;
+            /// The body's attitude and motion (ω0, α0, R̈0), as this kernel takes them.
+            pub type Body<T> = #kc::BodyMotion<T, Attitude<T>>;
+            #[allow(unused_imports)]
+            pub use #kc::#ty;
+        });
+        if a == Attitude::Euler321 {
+            out.extend(quote! {
+                #[allow(unused_imports)]
+                pub use #kc::{EulerAccelerations, EulerRates};
+            });
+        }
+    }
+    for d in &k.inputs {
+        let ty = ident(&camel_case(&d.name));
+        let doc =
+            format!(" {} (the spec's declared input `{}`).", d.doc.as_deref().unwrap_or("An input"), d.name);
+        let inner = if d.size == 1 {
+            quote! { T }
+        } else {
+            let n = usize_lit(d.size);
+            quote! { [T; #n] }
+        };
+        out.extend(quote! {
+            #[doc = #doc]
+            #[derive(Debug, Clone, Copy, PartialEq, Default)]
+            pub struct #ty<T>(pub #inner);
+        });
+    }
+    if k.params == ParamMode::Runtime {
+        out.extend(params_struct(k, opts));
     }
     let mut source = out.to_string();
     for output in &model.outputs {
-        source.push_str(&function(spec, model, output, opts));
+        source.push_str(&function(model, output, opts));
     }
     source
 }
 
-fn params_struct(spec: &Spec, opts: &EmitOptions) -> TokenStream {
-    let scalar = &opts.scalar_trait;
-    let fields = spec.parameters.iter().map(|p| {
+fn params_struct(k: &Kernel, opts: &EmitOptions) -> TokenStream {
+    let kc = &opts.kernel_crate;
+    let fields = k.parameters.iter().map(|p| {
         let name = ident(&p.name);
         let doc = match (&p.doc, &p.unit) {
             (Some(d), Some(u)) => format!(" {d} ({u})."),
@@ -99,12 +163,12 @@ fn params_struct(spec: &Spec, opts: &EmitOptions) -> TokenStream {
         };
         quote! { #[doc = #doc] pub #name: T, }
     });
-    let nominal = spec.parameters.iter().map(|p| {
+    let nominal = k.parameters.iter().map(|p| {
         let name = ident(&p.name);
         let v = lit(p.value);
         quote! { #name: T::from_f64(#v), }
     });
-    let doc = format!(" The link parameters of the `{}` spec, read at run time.", spec.name);
+    let doc = format!(" The link parameters of the `{}` spec, read at run time.", k.name);
     quote! {
         #[doc = #doc]
         #[allow(non_snake_case)]
@@ -112,77 +176,165 @@ fn params_struct(spec: &Spec, opts: &EmitOptions) -> TokenStream {
         pub struct Params<T> { #(#fields)* }
 
         #[allow(clippy::approx_constant)]
-        impl<T: #scalar> Params<T> {
+        impl<T: #kc::Scalar> Params<T> {
             /// The values written in the spec.
             pub fn nominal() -> Self { Params { #(#nominal)* } }
         }
 
-        impl<T: #scalar> Default for Params<T> {
+        impl<T: #kc::Scalar> Default for Params<T> {
             fn default() -> Self { Self::nominal() }
         }
     }
 }
 
-fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &EmitOptions) -> String {
+/// An argument's Rust type, its doc, and for each of its groups the place its entries are read
+/// from (`state.q`, `body.attitude`, …).
+fn arg_parts(k: &Kernel, arg: Arg) -> (String, TokenStream, String, Vec<(Group, String)>) {
+    let n = usize_lit(k.dof);
+    let p = arg.param();
+    let doc = |g: Group| group_doc(g, k.base);
+    match arg {
+        Arg::Positions => {
+            ("q".into(), quote! { &[T; #n] }, doc(Group::Q).into(), vec![(Group::Q, "*q".into())])
+        }
+        Arg::State => (
+            p.into(),
+            quote! { &JointState<T> },
+            format!("the joint state: {}, and {}", doc(Group::Q), doc(Group::Qd)),
+            vec![(Group::Q, "state.q".into()), (Group::Qd, "state.qd".into())],
+        ),
+        Arg::Accelerations => {
+            (p.into(), quote! { &[T; #n] }, doc(Group::Qdd).into(), vec![(Group::Qdd, "*qdd".into())])
+        }
+        Arg::Torques => {
+            (p.into(), quote! { &[T; #n] }, doc(Group::Tau).into(), vec![(Group::Tau, "*tau".into())])
+        }
+        Arg::Attitude => (
+            p.into(),
+            quote! { &Attitude<T> },
+            doc(Group::Attitude).into(),
+            vec![(Group::Attitude, "attitude".into())],
+        ),
+        Arg::Body => (
+            p.into(),
+            quote! { &Body<T> },
+            format!(
+                "the body: `attitude`, {}; `omega0`, {}; `alpha0`, {}; `r0dd`, {}",
+                doc(Group::Attitude),
+                doc(Group::Omega0),
+                doc(Group::Alpha0),
+                doc(Group::R0dd)
+            ),
+            vec![
+                (Group::Attitude, "body.attitude".into()),
+                (Group::Omega0, "body.omega0".into()),
+                (Group::Alpha0, "body.alpha0".into()),
+                (Group::R0dd, "body.r0dd".into()),
+            ],
+        ),
+        Arg::GroundForce => {
+            (p.into(), quote! { &GroundForce<T> }, doc(Group::Fg).into(), vec![(Group::Fg, "force.0".into())])
+        }
+        Arg::GroundForceFoot => (
+            p.into(),
+            quote! { &GroundForceFoot<T> },
+            doc(Group::FgFoot).into(),
+            vec![(Group::FgFoot, "force.0".into())],
+        ),
+        Arg::EulerRates => (
+            p.into(),
+            quote! { &EulerRates<T> },
+            doc(Group::EulerD).into(),
+            vec![(Group::EulerD, "rates.0".into())],
+        ),
+        Arg::EulerAccelerations => (
+            p.into(),
+            quote! { &EulerAccelerations<T> },
+            doc(Group::EulerDd).into(),
+            vec![(Group::EulerDd, "accelerations.0".into())],
+        ),
+        Arg::Declared(i) => {
+            let d = &k.inputs[i as usize];
+            let ty = ident(&camel_case(&d.name));
+            let place = format!("{}.0", d.name);
+            (
+                d.name.clone(),
+                quote! { &#ty<T> },
+                d.doc.clone().unwrap_or_default(),
+                vec![(Group::Declared(i), place)],
+            )
+        }
+    }
+}
+
+/// `let` statements binding the used entries of one group read from `place`.
+fn bind(k: &Kernel, group: Group, place: &str, used: &[InputKey]) -> String {
+    let names = entries(k, group);
+    let name_of = |i: usize| {
+        if used.contains(&InputKey::State(group, i as u8)) { names[i].clone() } else { "_".to_string() }
+    };
+    match (group, k.base) {
+        (Group::Attitude, Base::Moving(Attitude::Quaternion)) => ["w", "x", "y", "z"]
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| name_of(*i) != "_")
+            .map(|(i, f)| format!("let {} = {place}.{f};", names[i]))
+            .collect(),
+        (Group::Attitude, Base::Moving(Attitude::RotationMatrix)) => {
+            let rows: Vec<String> = (0..3)
+                .map(|r| format!("[{}]", (0..3).map(|c| name_of(r * 3 + c)).collect::<Vec<_>>().join(", ")))
+                .collect();
+            format!("let [{}] = {place}.0;", rows.join(", "))
+        }
+        (Group::Attitude, _) => {
+            format!("let [{}] = {place}.0;", (0..names.len()).map(name_of).collect::<Vec<_>>().join(", "))
+        }
+        (Group::Declared(i), _) if k.inputs[i as usize].size == 1 => format!("let {} = {place};", names[0]),
+        _ => format!("let [{}] = {place};", (0..names.len()).map(name_of).collect::<Vec<_>>().join(", ")),
+    }
+}
+
+fn function(model: &Model, output: &Output, opts: &EmitOptions) -> String {
+    let k = &model.kernel;
     let g: &Graph = &model.graph;
-    let scalar = &opts.scalar_trait;
+    let kc = &opts.kernel_crate;
     let roots = &output.value.nodes;
     let live = g.reachable(roots);
     let used = g.used_inputs(roots);
 
     let mut args = Vec::new();
-    let mut binds = Vec::new();
+    let mut binds = String::new();
     let mut arg_docs = Vec::new();
-    if model.params == Params::Runtime {
+    if k.params == ParamMode::Runtime {
         args.push(quote! { p: &Params<T> });
         arg_docs.push("- `p`: the link parameters".to_string());
     }
-    for group in crate::lower::input_groups(spec) {
-        let (gname, len, gdoc) = crate::lower::input_group(spec, group);
-        let n = proc_macro2::Literal::usize_unsuffixed(len);
-        if !used.iter().any(|k| matches!(k, InputKey::State(gr, _) if *gr == group)) {
-            continue;
-        }
-        let arg = ident(&gname);
-        arg_docs.push(format!("- `{gname}`: {gdoc}"));
-        if matches!(group, Group::Custom(_)) && len == 1 {
-            // A declared scalar input is passed by value under its own name.
-            args.push(quote! { #arg: T });
-            continue;
-        }
-        let pats = (0..len).map(|i| {
-            let key = InputKey::State(group, i as u8);
-            if used.contains(&key) {
-                let n = ident(&input_name(spec, key));
-                quote! { #n }
-            } else {
-                quote! { _ }
+    for &arg in &output.args {
+        let (name, ty, doc, places) = arg_parts(k, arg);
+        let param = ident(&name);
+        args.push(quote! { #param: #ty });
+        arg_docs.push(format!("- `{name}`: {doc}"));
+        let mut any = false;
+        for (group, place) in places {
+            if used.iter().any(|key| matches!(key, InputKey::State(gr, _) if *gr == group)) {
+                binds.push_str(&bind(k, group, &place, &used));
+                any = true;
             }
-        });
-        args.push(quote! { #arg: &[T; #n] });
-        binds.push(quote! { let [#(#pats),*] = *#arg; });
+        }
+        if !any {
+            // Declared by the interface but not read by this value: the signature stays.
+            binds.push_str(&format!("let _ = {name};"));
+        }
     }
     for key in &used {
         if let InputKey::Param(_) = key {
-            let n = ident(&input_name(spec, *key));
-            binds.push(quote! { let #n = p.#n; });
+            let n = input_name(k, *key);
+            binds.push_str(&format!("let {n} = p.{n};"));
         }
     }
 
     // sin and cos of the same angle become one `sin_cos` call.
-    let mut sin_of: HashMap<NodeId, usize> = HashMap::new();
-    let mut cos_of: HashMap<NodeId, usize> = HashMap::new();
-    for (i, n) in g.nodes().iter().enumerate().filter(|(i, _)| live[*i]) {
-        match *n {
-            Node::Sin(a) => {
-                sin_of.insert(a, i);
-            }
-            Node::Cos(a) => {
-                cos_of.insert(a, i);
-            }
-            _ => {}
-        }
-    }
+    let pairs = g.sin_cos(&live);
 
     // The statements are written as text, which rustc (or syn, for the formatted file) lexes
     // once: building them token by token, cloning each operand's tokens into every use, was
@@ -197,8 +349,8 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
         }
         let r = |c: NodeId| names[c.index()].as_deref().expect("children are named before parents");
         let expr = match *node {
-            Node::Input(k) => {
-                names[i] = Some(input_name(spec, g.inputs()[k as usize]));
+            Node::Input(key) => {
+                names[i] = Some(input_name(k, g.inputs()[key as usize]));
                 continue;
             }
             Node::Const(bits) => format!("T::from_f64({})", lit_text(f64::from_bits(bits))),
@@ -207,8 +359,8 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
             Node::Mul(a, b) => format!("{} * {}", r(a), r(b)),
             Node::Div(a, b) => format!("{} / {}", r(a), r(b)),
             Node::Neg(a) => format!("-{}", r(a)),
-            Node::Sin(a) | Node::Cos(a) if sin_of.contains_key(&a) && cos_of.contains_key(&a) => {
-                let (s, c) = (sin_of[&a], cos_of[&a]);
+            Node::Sin(a) | Node::Cos(a) if pairs[&a].paired().is_some() => {
+                let (s, c) = pairs[&a].paired().map(|(s, c)| (s.index(), c.index())).expect("paired");
                 if i == s.min(c) {
                     let assign = format!("(t{s}, t{c}) = {}.sin_cos();", r(a));
                     lets.push((2, format!("t{s}, t{c},"), assign));
@@ -238,13 +390,12 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
     let (ret_ty, ret) = match output.value.shape {
         Shape::Scalar => (quote! { T }, leaf(&roots[0])),
         Shape::Vector(n) => {
-            let n = proc_macro2::Literal::usize_unsuffixed(n);
+            let n = usize_lit(n);
             let items = roots.iter().map(leaf);
             (quote! { [T; #n] }, quote! { [#(#items),*] })
         }
         Shape::Matrix(r, c) => {
-            let (r, cl) =
-                (proc_macro2::Literal::usize_unsuffixed(r), proc_macro2::Literal::usize_unsuffixed(c));
+            let (r, cl) = (usize_lit(r), usize_lit(c));
             let rows = roots.chunks(c).map(|row| {
                 let items = row.iter().map(leaf);
                 quote! { [#(#items),*] }
@@ -284,17 +435,47 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
 
     let counts = g.op_counts(roots);
     let mut doc = Vec::new();
-    doc.push(output.doc.clone().unwrap_or_else(|| format!("The `{}` output of the spec.", output.name)));
-    doc.push(String::new());
-    if let Some(eq) = &output.eq {
-        doc.push(format!("From eq {eq} of Wright (1999), as corrected in `docs/errata.md`."));
+    match (output.standard, &output.doc) {
+        (Some(s), _) => doc.push(s.doc.to_string()),
+        (None, Some(d)) => doc.push(d.clone()),
+        (None, None) => doc.push(format!("The `{}` output of the spec.", output.name)),
     }
-    doc.push(format!("Generated from `{}` by leg-codegen: {counts}.", spec.name));
+    doc.push(String::new());
+    let eq = output.eq.as_ref().map(|e| format!(" (eq {e})")).unwrap_or_default();
+    match (output.origin, output.standard) {
+        (Origin::Derived, _) => {
+            doc.push("Derived form: from the spec's kinematics by symbolic Newton–Euler.".into())
+        }
+        (Origin::Formula, Some(_)) => {
+            doc.push(format!("Paper form: the spec's formula{eq}."));
+            if let Some(d) = &output.doc {
+                doc.push(d.clone());
+            }
+        }
+        (Origin::Formula, None) if !eq.is_empty() => doc.push(format!("The spec's formula{eq}.")),
+        (Origin::Formula, None) => {}
+    }
+    doc.push(format!("Generated from `{}` by leg-codegen: {counts}.", k.name));
     if !arg_docs.is_empty() {
         doc.push(String::new());
         doc.push("# Arguments".into());
         doc.extend(arg_docs);
     }
+    let read: Vec<String> = used
+        .iter()
+        .filter(|k| matches!(k, InputKey::State(..)))
+        .map(|key| format!("`{}`", input_name(k, *key)))
+        .collect();
+    doc.push(String::new());
+    doc.push("# Inputs read".into());
+    doc.push(if read.is_empty() {
+        "None: the value is constant for these parameters.".into()
+    } else {
+        format!(
+            "{}. A NaN in any of these gives a NaN in the result; no other entry of the arguments can change it.",
+            read.join(", ")
+        )
+    });
     let doc = doc.iter().map(|line| {
         let line = format!(" {line}");
         quote! { #[doc = #line] }
@@ -305,19 +486,18 @@ fn function(spec: &Spec, model: &Model, output: &crate::lower::Output, opts: &Em
         #[allow(non_snake_case, clippy::all)]
         #[inline]
         #[must_use]
-        pub fn #fname<T: #scalar>(#(#args),*) -> #ret_ty
+        pub fn #fname<T: #kc::Scalar>(#(#args),*) -> #ret_ty
     };
-    let binds = quote! { #(#binds)* };
     format!("{signature} {{ {binds} {text} {ret} }}")
 }
 
 /// Formats generated items as a file with the `@generated` header.
-pub fn file(spec: &Spec, source: &str) -> Result<String, crate::Error> {
+pub fn file(kernel: &Kernel, source: &str) -> Result<String, crate::Error> {
     let parsed = syn::parse_file(source).map_err(|e| crate::Error::Format { message: e.to_string() })?;
-    let source = spec.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
     Ok(format!(
-        "// @generated by leg-codegen from {source} (spec `{}`). Do not edit: change the spec.\n\n{}",
-        spec.name,
+        "// @generated by leg-codegen from {} (spec `{}`). Do not edit: change the spec.\n\n{}",
+        kernel.file,
+        kernel.name,
         prettyplease::unparse(&parsed)
     ))
 }

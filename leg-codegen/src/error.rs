@@ -1,9 +1,11 @@
-//! Errors of the generator: every problem of a spec is collected and reported at once.
+//! Errors of the generator: every problem of a spec is collected and reported at once, each at
+//! its line and column, by one renderer that the CLI, `build.rs` and the macro all use.
 
+use crate::formula::FormulaError;
 use std::fmt;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-/// A position in a spec file (1-based line and column).
+/// A position in a spec file (1-based line and column, columns in chars).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct Loc {
     /// Line, from 1.
@@ -12,34 +14,61 @@ pub struct Loc {
     pub col: u32,
 }
 
+/// What is wrong, by cause.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Problem {
+    /// A formula's problem.
+    Formula(FormulaError),
+    /// A problem of the spec's structure or physics (a missing key, a negative mass, ...).
+    Spec(String),
+}
+
 /// One problem found in a spec, with where it is and the formula it concerns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostic {
     /// Where in the YAML file.
     pub loc: Loc,
-    /// What is wrong, in a sentence.
-    pub message: String,
+    /// What is wrong.
+    pub problem: Problem,
     /// The formula text concerned, if any.
     pub formula: Option<String>,
 }
 
 impl Diagnostic {
-    /// A diagnostic without a formula.
-    pub fn new(loc: Loc, message: String) -> Self {
-        Diagnostic { loc, message, formula: None }
+    /// A diagnostic of the spec's structure or physics.
+    pub fn new(loc: Loc, message: impl Into<String>) -> Self {
+        Diagnostic { loc, problem: Problem::Spec(message.into()), formula: None }
     }
 
-    /// Attaches the formula text the problem was found in.
-    pub fn in_formula(mut self, text: &str) -> Self {
-        self.formula = Some(text.to_string());
-        self
+    /// A formula's diagnostic, at the offending node's position, quoting the formula.
+    pub fn formula(loc: Loc, error: FormulaError, text: &str) -> Self {
+        Diagnostic { loc, problem: Problem::Formula(error), formula: Some(text.to_string()) }
+    }
+
+    /// What is wrong, in a sentence.
+    pub fn message(&self) -> String {
+        match &self.problem {
+            Problem::Formula(e) => e.to_string(),
+            Problem::Spec(m) => m.clone(),
+        }
+    }
+
+    /// `file:line:col: message`, and the formula on a second line when there is one.
+    pub fn render(&self, path: &Path) -> String {
+        let mut s = format!("{}:{}:{}: {}", path.display(), self.loc.line, self.loc.col, self.message());
+        if let Some(text) = &self.formula {
+            s.push_str(&format!("\n    in formula `{text}`"));
+        }
+        s
     }
 }
 
-/// Everything that can go wrong in `leg-codegen`.
+/// Everything that can go wrong in `leg-codegen`, one variant per cause.
 #[derive(Debug)]
+#[non_exhaustive]
 pub enum Error {
-    /// The spec file could not be read.
+    /// A file could not be read or written.
     Io {
         /// The file.
         path: PathBuf,
@@ -58,10 +87,12 @@ pub enum Error {
         /// The parser's message.
         message: String,
     },
-    /// `check` found formula outputs that disagree with the numeric reference.
-    Mismatch {
-        /// The names of the disagreeing outputs.
-        outputs: Vec<String>,
+    /// An output was asked for by a name the kernel does not have.
+    UnknownOutput {
+        /// The name asked for.
+        name: String,
+        /// The kernel's outputs.
+        available: Vec<String>,
     },
 }
 
@@ -78,21 +109,22 @@ impl Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::Io { path, source } => write!(f, "cannot read {}: {source}", path.display()),
+            Error::Io { path, source } => write!(f, "cannot read or write {}: {source}", path.display()),
             Error::Spec { path, diagnostics } => {
                 let n = diagnostics.len();
                 write!(f, "{n} error{} in {}", if n == 1 { "" } else { "s" }, path.display())?;
                 for d in diagnostics {
-                    write!(f, "\n{}:{}:{}: {}", path.display(), d.loc.line, d.loc.col, d.message)?;
-                    if let Some(text) = &d.formula {
-                        write!(f, "\n    in formula `{text}`")?;
-                    }
+                    write!(f, "\n{}", d.render(path))?;
                 }
                 Ok(())
             }
             Error::Format { message } => write!(f, "generated code does not parse: {message}"),
-            Error::Mismatch { outputs } => {
-                write!(f, "outputs disagreeing with the reference: {}", outputs.join(", "))
+            Error::UnknownOutput { name, available } => {
+                write!(f, "the kernel has no output `{name}`")?;
+                match nearest(name, available.iter().map(String::as_str)) {
+                    Some(s) => write!(f, " (did you mean `{s}`?)"),
+                    None => write!(f, "; it has {}", available.join(", ")),
+                }
             }
         }
     }
@@ -114,9 +146,9 @@ pub struct Ctxt {
 }
 
 impl Ctxt {
-    /// Records a problem.
+    /// Records a problem of the spec's structure or physics.
     pub fn error(&mut self, loc: Loc, message: impl Into<String>) {
-        self.diagnostics.push(Diagnostic::new(loc, message.into()));
+        self.diagnostics.push(Diagnostic::new(loc, message));
     }
 
     /// Records a prepared diagnostic.
@@ -125,12 +157,60 @@ impl Ctxt {
     }
 
     /// Ends collection: the diagnostics in file order, or `Ok(())`.
-    pub fn finish(mut self, path: &std::path::Path) -> Result<(), Error> {
+    pub fn finish(mut self, path: &Path) -> Result<(), Error> {
         if self.diagnostics.is_empty() {
             return Ok(());
         }
         self.diagnostics.sort_by_key(|d| d.loc);
         self.diagnostics.dedup();
         Err(Error::Spec { path: path.to_path_buf(), diagnostics: self.diagnostics })
+    }
+}
+
+/// The Levenshtein distance, for "did you mean" suggestions.
+fn distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+/// The nearest candidate to `name`, if it is near enough to be a likely typo.
+pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = (name.chars().count() / 3).max(2);
+    candidates
+        .into_iter()
+        .map(|c| {
+            // Ties go to the longer common prefix: typos rarely hit the first letters.
+            let prefix = name.chars().zip(c.chars()).take_while(|(a, b)| a == b).count();
+            (distance(name, c), std::cmp::Reverse(prefix), c)
+        })
+        .filter(|(d, _, _)| *d <= limit)
+        .min()
+        .map(|(_, _, c)| c)
+}
+
+/// " (did you mean `x`?)" or nothing.
+pub fn suggestion<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    nearest(name, candidates).map(|c| format!(" (did you mean `{c}`?)")).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions_find_typos() {
+        let keys = ["name", "rotation", "axis", "tip", "com", "mass", "inertia"];
+        assert_eq!(nearest("inertai", keys), Some("inertia"));
+        assert_eq!(nearest("zzzzzz", keys), None);
     }
 }

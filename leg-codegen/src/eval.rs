@@ -1,124 +1,202 @@
 //! JSON-lines evaluation: one state per input line, one object of outputs per output line.
 //!
-//! Input fields (README, "JSON-lines evaluation"): `q`, `qd`, `qdd` (one number per joint),
-//! `euler` ([φ, θ, ψ]), `omega0`, `alpha0`, `r0dd`, `fg` (body components); optional `tau`,
-//! `euler_d`, `euler_dd` (default zero) and `fg_foot` (default: `fg` turned into foot-frame
-//! components). Output: every output of the spec by name, plus `tau` (inverse dynamics), `H`
-//! (mass matrix, nested rows) and `foot` (foot position) when the spec has them. A malformed
-//! line is answered with `{"line": N, "error": "..."}` naming the field, and evaluation goes on.
-//! Outputs that need a spec-declared input (such as the inverse-kinematics pieces) are left out:
-//! a state line does not carry them.
+//! The fields a line may carry are the kernel's declared inputs (README, "JSON-lines
+//! evaluation"): `q`, `qd`, `qdd`, `tau` (one number per joint); the attitude in the kernel's
+//! form (`euler` [φ, θ, ψ], `quaternion` [w, x, y, z], `rotation` (3 rows, body → world) or
+//! `down`), `euler_d`, `euler_dd`, `omega0`, `alpha0`, `r0dd`, `fg`, `fg_foot` (3 numbers each,
+//! body components but `fg_foot`); the spec's declared inputs by name. A line must give the
+//! fields the selected outputs read, except `tau`, `euler_d`, `euler_dd` (zero when absent) and
+//! `fg_foot` (from `fg` in foot-frame components). The answer holds every selected output by
+//! name, plus `tau` (inverse dynamics), `H` (the mass matrix) and `foot` (the foot position)
+//! when selected. A malformed line is answered with `{"line": N, "error": "..."}` naming the
+//! field, and evaluation goes on.
 
-use crate::ir::{Group, InputKey};
-use crate::lower::{Params, Shape};
-use crate::validate::check::Sample;
-use crate::validate::reference::{Chain, State};
-use crate::{Error, Spec};
-use nalgebra::Vector3;
+use crate::interface::{Group, group_len, group_name};
+use crate::lower::{Model, Shape};
+use crate::validate::check::evaluate;
+use crate::validate::reference::Chain;
+use crate::validate::sample::{AttitudeValue, State};
+use crate::{Base, Error, Form, ParamMode, Spec, suggestion};
+use nalgebra::{Matrix3, Vector3};
 use serde_json::{Map, Value, json};
+use std::collections::BTreeSet;
 use std::io::{BufRead, Write};
 
-/// One parsed request line.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Request {
-    /// Joint angles.
-    pub q: Vec<f64>,
-    /// Joint rates.
-    pub qd: Vec<f64>,
-    /// Joint accelerations.
-    pub qdd: Vec<f64>,
-    /// Joint torques (forward dynamics).
-    pub tau: Vec<f64>,
-    /// Euler angles.
-    pub euler: [f64; 3],
-    /// Euler-angle rates.
-    pub euler_d: [f64; 3],
-    /// Euler-angle accelerations.
-    pub euler_dd: [f64; 3],
-    /// Body angular velocity.
-    pub omega0: [f64; 3],
-    /// Body angular acceleration.
-    pub alpha0: [f64; 3],
-    /// Body centre-of-mass acceleration.
-    pub r0dd: [f64; 3],
-    /// Ground force, body components.
-    pub fg: [f64; 3],
-    /// Ground force, foot-frame components, if given.
-    pub fg_foot: Option<[f64; 3]>,
+/// A kernel ready to answer JSON lines: its outputs, the ones selected, and the fields they read.
+#[derive(Debug, Clone)]
+pub struct Evaluator {
+    model: Model,
+    chain: Chain,
+    /// Indices of the selected outputs.
+    selected: Vec<usize>,
+    /// The groups the selected outputs read.
+    required: BTreeSet<Group>,
 }
 
-fn numbers(obj: &Map<String, Value>, field: &str, len: usize, required: bool) -> Result<Vec<f64>, String> {
-    let Some(v) = obj.get(field) else {
-        return if required { Err(format!("field `{field}` is missing")) } else { Ok(vec![0.0; len]) };
+/// The groups a line may leave out, with their default.
+fn defaulted(g: Group) -> bool {
+    matches!(g, Group::Tau | Group::EulerD | Group::EulerDd | Group::FgFoot)
+}
+
+impl Evaluator {
+    /// The interpreter of `spec`'s kernel in `form`, answering `outputs` (all outputs that need
+    /// no declared input when `None`).
+    pub fn new(spec: &Spec, form: Form, outputs: Option<&[String]>) -> Result<Evaluator, Error> {
+        let model = crate::compile(spec, ParamMode::Baked, form)?;
+        let selected: Vec<usize> = match outputs {
+            Some(names) => names
+                .iter()
+                .map(|n| {
+                    model.outputs.iter().position(|o| &o.name == n).ok_or_else(|| Error::UnknownOutput {
+                        name: n.clone(),
+                        available: model.outputs.iter().map(|o| o.name.clone()).collect(),
+                    })
+                })
+                .collect::<Result<_, _>>()?,
+            None => (0..model.outputs.len())
+                .filter(|&i| {
+                    !model.outputs[i].args.iter().any(|a| matches!(a, crate::interface::Arg::Declared(_)))
+                })
+                .collect(),
+        };
+        let mut required: BTreeSet<Group> =
+            selected.iter().flat_map(|&i| model.outputs[i].args.iter().flat_map(|a| a.groups())).collect();
+        if required.contains(&Group::FgFoot) {
+            // The default F_G turns `fg` into foot components at `q`.
+            required.insert(Group::Q);
+        }
+        Ok(Evaluator { chain: Chain::from_spec(spec), model, selected, required })
+    }
+
+    /// The kernel's base.
+    fn base(&self) -> Base {
+        self.model.kernel.base
+    }
+
+    /// The JSON field of a group.
+    fn field(&self, g: Group) -> String {
+        match g {
+            Group::Declared(i) => self.model.kernel.inputs[i as usize].name.clone(),
+            g => group_name(g, self.base()).unwrap_or_default().to_string(),
+        }
+    }
+
+    /// Every field this kernel knows.
+    fn groups(&self) -> Vec<Group> {
+        let declared = (0..self.model.kernel.inputs.len()).map(|i| Group::Declared(i as u16));
+        Group::BUILT_IN.into_iter().filter(|g| g.exists(self.base())).chain(declared).collect()
+    }
+
+    /// Parses one line into a state.
+    pub fn parse(&self, line: &str) -> Result<State, String> {
+        let v: Value = serde_json::from_str(line).map_err(|e| format!("not JSON: {e}"))?;
+        let obj = v.as_object().ok_or("a line must be a JSON object")?;
+        let groups = self.groups();
+        let fields: Vec<String> = groups.iter().map(|&g| self.field(g)).collect();
+        if let Some(k) = obj.keys().find(|k| !fields.contains(k)) {
+            return Err(format!("unknown field `{k}`{}", suggestion(k, fields.iter().map(String::as_str))));
+        }
+        let n = self.model.kernel.dof;
+        let mut s = State::zero(n, self.base());
+        let mut fg_foot_given = false;
+        for (&g, field) in groups.iter().zip(&fields) {
+            let len = match g {
+                Group::Declared(i) => self.model.kernel.inputs[i as usize].size,
+                g => group_len(g, n, self.base()),
+            };
+            let values = match obj.get(field) {
+                Some(v) => numbers(field, v, g, len, self.base())?,
+                None if self.required.contains(&g) && !defaulted(g) => {
+                    return Err(format!("field `{field}` is missing"));
+                }
+                None => continue,
+            };
+            let three = || [values[0], values[1], values[2]];
+            match g {
+                Group::Q => s.q = values,
+                Group::Qd => s.qd = values,
+                Group::Qdd => s.qdd = values,
+                Group::Tau => s.tau = values,
+                Group::Attitude => {
+                    s.attitude = match self.base() {
+                        Base::Moving(crate::Attitude::Euler321) => AttitudeValue::Euler(three()),
+                        Base::Moving(crate::Attitude::Quaternion) => {
+                            AttitudeValue::Quaternion([values[0], values[1], values[2], values[3]])
+                        }
+                        Base::Moving(crate::Attitude::RotationMatrix) => {
+                            AttitudeValue::Matrix(std::array::from_fn(|r| {
+                                std::array::from_fn(|c| values[r * 3 + c])
+                            }))
+                        }
+                        Base::Moving(crate::Attitude::Down) => AttitudeValue::Down(three()),
+                        Base::Fixed => AttitudeValue::Fixed,
+                    }
+                }
+                Group::EulerD => s.euler_d = three(),
+                Group::EulerDd => s.euler_dd = three(),
+                Group::Omega0 => s.omega0 = three(),
+                Group::Alpha0 => s.alpha0 = three(),
+                Group::R0dd => s.r0dd = three(),
+                Group::Fg => s.fg = three(),
+                Group::FgFoot => {
+                    s.fg_foot = three();
+                    fg_foot_given = true;
+                }
+                Group::Declared(i) => {
+                    s.declared.resize(i as usize + 1, Vec::new());
+                    s.declared[i as usize] = values;
+                }
+            }
+        }
+        if !fg_foot_given {
+            let foot = self.chain.kinematics(&s.q).frames.last().copied().unwrap_or_else(Matrix3::identity);
+            s.fg_foot = (foot.transpose() * Vector3::from(s.fg)).into();
+        }
+        Ok(s)
+    }
+
+    /// The answer to one state: every selected output by name, and the aliases.
+    pub fn answer(&self, s: &State) -> Map<String, Value> {
+        let vals = evaluate(&self.model, s);
+        let mut out = Map::new();
+        for &i in &self.selected {
+            let o = &self.model.outputs[i];
+            out.insert(o.name.clone(), shaped(o.value.shape, &vals[i]));
+        }
+        add_aliases(&mut out);
+        out
+    }
+}
+
+fn numbers(field: &str, v: &Value, g: Group, len: usize, base: Base) -> Result<Vec<f64>, String> {
+    let number = |x: &Value| {
+        x.as_f64().filter(|v| v.is_finite()).ok_or_else(|| format!("field `{field}` holds a non-number: {x}"))
     };
+    if g == Group::Attitude && base == Base::Moving(crate::Attitude::RotationMatrix) {
+        let rows = v
+            .as_array()
+            .filter(|r| r.len() == 3)
+            .ok_or_else(|| format!("field `{field}` must be 3 rows of 3 numbers"))?;
+        let mut out = Vec::with_capacity(9);
+        for r in rows {
+            let r = r
+                .as_array()
+                .filter(|r| r.len() == 3)
+                .ok_or_else(|| format!("field `{field}` must be 3 rows of 3 numbers"))?;
+            for x in r {
+                out.push(number(x)?);
+            }
+        }
+        return Ok(out);
+    }
+    if len == 1 && !v.is_array() {
+        return Ok(vec![number(v)?]);
+    }
     let items = v.as_array().ok_or_else(|| format!("field `{field}` must be an array of {len} numbers"))?;
     if items.len() != len {
         return Err(format!("field `{field}` must have {len} numbers, found {}", items.len()));
     }
-    items
-        .iter()
-        .map(|x| {
-            x.as_f64()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("field `{field}` holds a non-number: {x}"))
-        })
-        .collect()
-}
-
-fn arr3(v: Vec<f64>) -> [f64; 3] {
-    [v[0], v[1], v[2]]
-}
-
-/// Parses one line for a leg with `dof` joints.
-pub fn parse_request(line: &str, dof: usize) -> Result<Request, String> {
-    let v: Value = serde_json::from_str(line).map_err(|e| format!("not JSON: {e}"))?;
-    let obj = v.as_object().ok_or("a line must be a JSON object")?;
-    const KNOWN: &[&str] = &[
-        "q", "qd", "qdd", "tau", "euler", "euler_d", "euler_dd", "omega0", "alpha0", "r0dd", "fg", "fg_foot",
-    ];
-    if let Some(k) = obj.keys().find(|k| !KNOWN.contains(&k.as_str())) {
-        return Err(format!(
-            "unknown field `{k}`{}",
-            crate::spec::read::suggestion(k, KNOWN.iter().copied())
-        ));
-    }
-    Ok(Request {
-        q: numbers(obj, "q", dof, true)?,
-        qd: numbers(obj, "qd", dof, true)?,
-        qdd: numbers(obj, "qdd", dof, true)?,
-        tau: numbers(obj, "tau", dof, false)?,
-        euler: arr3(numbers(obj, "euler", 3, true)?),
-        euler_d: arr3(numbers(obj, "euler_d", 3, false)?),
-        euler_dd: arr3(numbers(obj, "euler_dd", 3, false)?),
-        omega0: arr3(numbers(obj, "omega0", 3, true)?),
-        alpha0: arr3(numbers(obj, "alpha0", 3, true)?),
-        r0dd: arr3(numbers(obj, "r0dd", 3, true)?),
-        fg: arr3(numbers(obj, "fg", 3, true)?),
-        fg_foot: if obj.contains_key("fg_foot") {
-            Some(arr3(numbers(obj, "fg_foot", 3, true)?))
-        } else {
-            None
-        },
-    })
-}
-
-impl Request {
-    /// The request as a [`Sample`], with F_G in foot components from the chain's foot frame.
-    pub fn sample(&self, chain: &Chain) -> Sample {
-        let state = State {
-            q: self.q.clone(),
-            qd: self.qd.clone(),
-            qdd: self.qdd.clone(),
-            euler: self.euler,
-            omega0: self.omega0.into(),
-            alpha0: self.alpha0.into(),
-            r0dd: self.r0dd.into(),
-            fg: self.fg.into(),
-        };
-        let foot = chain.kinematics(&self.q).frames.last().map(|f| f.transpose() * state.fg);
-        let fg_foot = self.fg_foot.map(Vector3::from).or(foot).unwrap_or_else(Vector3::zeros);
-        Sample { state, tau: self.tau.clone(), fg_foot, euler_d: self.euler_d, euler_dd: self.euler_dd }
-    }
+    items.iter().map(number).collect()
 }
 
 /// The JSON form of an output's entries.
@@ -139,17 +217,12 @@ pub fn add_aliases(out: &mut Map<String, Value>) {
     }
 }
 
-/// Evaluates every line of `input` with the interpreter; returns the number of bad lines.
-pub fn eval_stream(spec: &Spec, input: impl BufRead, mut output: impl Write) -> Result<usize, Error> {
-    let mut model = crate::compile(spec, Params::Baked, crate::Form::Paper)?;
-    let graph = &model.graph;
-    let declared = |o: &crate::lower::Output| {
-        graph.used_inputs(&o.value.nodes).iter().any(|k| matches!(k, InputKey::State(Group::Custom(_), _)))
-    };
-    let outputs: Vec<_> = model.outputs.iter().filter(|o| !declared(o)).cloned().collect();
-    model.outputs = outputs;
-    let chain = Chain::from_spec(spec);
-    let roots: Vec<_> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
+/// Answers every line of `input` with `evaluator`; returns the number of malformed lines.
+pub fn eval_stream(
+    evaluator: &Evaluator,
+    input: impl BufRead,
+    mut output: impl Write,
+) -> Result<usize, Error> {
     let io = |e: std::io::Error| Error::Io { path: "<stdin/stdout>".into(), source: e };
     let mut bad = 0;
     for (k, line) in input.lines().enumerate() {
@@ -157,20 +230,8 @@ pub fn eval_stream(spec: &Spec, input: impl BufRead, mut output: impl Write) -> 
         if line.trim().is_empty() {
             continue;
         }
-        let reply = match parse_request(&line, spec.dof()) {
-            Ok(req) => {
-                let x = req.sample(&chain);
-                let vals = model.graph.eval(&roots, &|key| x.input(key).unwrap_or(0.0));
-                let mut out = Map::new();
-                let mut at = 0;
-                for o in &model.outputs {
-                    let n = o.value.nodes.len();
-                    out.insert(o.name.clone(), shaped(o.value.shape, &vals[at..at + n]));
-                    at += n;
-                }
-                add_aliases(&mut out);
-                Value::Object(out)
-            }
+        let reply = match evaluator.parse(&line) {
+            Ok(s) => Value::Object(evaluator.answer(&s)),
             Err(msg) => {
                 bad += 1;
                 json!({ "line": k + 1, "error": msg })

@@ -2,6 +2,12 @@
 //! allocation-free `no_std` dynamics kernels, and checks them against a numeric Newton–Euler
 //! reference.
 //!
+//! The pipeline, one module each: [`spec`] (YAML → typed spec, with the physics rules) →
+//! [`formula`] (the formula language) → [`interface`] (the declared standard outputs and their
+//! typed arguments) → [`ir`] (the expression graph) → [`mechanics`] (kinematics and the
+//! Newton–Euler derivation on the graph) → [`lower`] (spec → one graph of outputs) → emit
+//! (Rust source) → [`validate`] (the numeric reference and `check`).
+//!
 //! The layers, as in prost-build:
 //! - [`load_spec`] / [`parse_spec`] read a spec (all errors at once, each with line:column);
 //! - [`generate`] is the pure core: spec in, kernel source out;
@@ -12,7 +18,8 @@
 //! ```no_run
 //! // In the build.rs of a firmware crate (`examples/build-rs` is a complete one):
 //! leg_codegen::Builder::new("specs/wright1999.yaml")
-//!     .params(leg_codegen::Params::Baked)
+//!     .params(leg_codegen::ParamMode::Baked)
+//!     .form(leg_codegen::Form::Derived)
 //!     .generate()
 //!     .expect("leg spec");
 //! // and in its src/lib.rs:
@@ -23,9 +30,12 @@
 
 mod emit;
 mod error;
+pub mod formula;
+pub mod interface;
 pub mod ir;
 pub mod lower;
 pub mod mechanics;
+pub mod rng;
 pub mod spec;
 #[cfg(feature = "reference")]
 pub mod validate;
@@ -33,17 +43,13 @@ pub mod validate;
 #[cfg(feature = "cli")]
 pub mod eval;
 
-pub use mechanics::rnea as derive;
-pub use spec::read as parse;
-#[cfg(feature = "reference")]
-pub use validate::{check, reference};
-
 pub use emit::EmitOptions;
-pub use error::{Diagnostic, Error, Loc};
+pub use error::{Ctxt, Diagnostic, Error, Loc, Problem, nearest, suggestion};
+pub use interface::{Form, ParamMode};
 pub use ir::OpCounts;
-pub use lower::{Form, Model, Params, Shape};
-pub use spec::Spec;
+pub use lower::{Model, Shape};
 pub use spec::read::{load_spec, parse_spec};
+pub use spec::{Attitude, Base, Spec};
 
 use std::path::{Path, PathBuf};
 
@@ -51,10 +57,12 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, Default)]
 pub struct Options {
     /// Baked (constants folded; the firmware default) or runtime parameters.
-    pub params: Params,
+    pub params: ParamMode,
     /// The spec's formulas (paper form) or the derivation from its kinematics.
     pub form: Form,
-    /// Emission options (the scalar trait's path).
+    /// Another base than the spec declares (a fixed rig, or another attitude form), if any.
+    pub base: Option<Base>,
+    /// Emission options (the kernel crate's path).
     pub emit: EmitOptions,
 }
 
@@ -67,45 +75,34 @@ pub struct Generated {
     pub source: String,
 }
 
-impl Generated {
-    /// The operation counts of each output function, in spec order.
-    pub fn op_counts(&self) -> Vec<(String, OpCounts)> {
-        self.model
-            .outputs
-            .iter()
-            .map(|o| (o.name.clone(), self.model.graph.op_counts(&o.value.nodes)))
-            .collect()
-    }
-}
-
-/// Lowers a spec and simplifies it: the model both the emitter and the interpreter use.
-pub fn compile(spec: &Spec, params: Params, form: Form) -> Result<Model, Error> {
-    let model = lower::lower(spec, params, form)?;
+/// Lowers a spec on its declared base and simplifies it: the model both the emitter and the
+/// interpreter use.
+pub fn compile(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error> {
+    let mut model = lower::lower(spec, params, form)?;
     let roots: Vec<ir::NodeId> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let (graph, new_roots) = ir::build::expand_angle_sums(&model.graph, &roots);
     let mut it = new_roots.into_iter();
-    let outputs = model
-        .outputs
-        .into_iter()
-        .map(|mut o| {
-            o.value.nodes = it.by_ref().take(o.value.nodes.len()).collect();
-            o
-        })
-        .collect();
-    Ok(Model { graph, outputs, params })
+    for o in &mut model.outputs {
+        o.value.nodes = it.by_ref().take(o.value.nodes.len()).collect();
+    }
+    model.graph = graph;
+    Ok(model)
 }
 
 /// The pure core: a spec in, the kernel's items out.
 pub fn generate(spec: &Spec, opts: &Options) -> Result<Generated, Error> {
-    let model = compile(spec, opts.params, opts.form)?;
-    let source = emit::items(spec, &model, &opts.emit);
+    let model = match opts.base {
+        Some(base) => compile(&spec.with_base(base), opts.params, opts.form)?,
+        None => compile(spec, opts.params, opts.form)?,
+    };
+    let source = emit::items(&model, &opts.emit);
     Ok(Generated { model, source })
 }
 
 /// The formatted source file of a kernel, with the `@generated` header.
 pub fn generate_file(spec: &Spec, opts: &Options) -> Result<String, Error> {
     let g = generate(spec, opts)?;
-    emit::file(spec, &g.source)
+    emit::file(&g.model.kernel, &g.source)
 }
 
 /// The expansion of `leg_kernel!`, as source text for rustc to lex: a module named `module`
@@ -114,22 +111,26 @@ pub fn generate_file(spec: &Spec, opts: &Options) -> Result<String, Error> {
 pub fn expand(spec_path: &Path, module: Option<&str>, opts: &Options) -> Result<String, Error> {
     let spec = load_spec(spec_path)?;
     let g = generate(&spec, opts)?;
-    let name = proc_macro2::Ident::new(module.unwrap_or(&spec.name), proc_macro2::Span::call_site());
+    let k = &g.model.kernel;
+    let name = proc_macro2::Ident::new(module.unwrap_or(&k.name), proc_macro2::Span::call_site());
     let path = spec_path.to_string_lossy().into_owned();
-    let mode = match opts.params {
-        Params::Baked => "Link parameters are baked into constants.",
-        Params::Runtime => "Link parameters are read from a [`Params`] argument at run time.",
+    let params = match k.params {
+        ParamMode::Baked => "Link parameters are baked into constants.",
+        ParamMode::Runtime => "Link parameters are read from a [`Params`] argument at run time.",
     };
-    let mode = match opts.form {
-        Form::Paper => format!("{mode} Paper form: the spec's formulas."),
-        Form::Derived => format!("{mode} Derived form: the dynamics derived from the spec's kinematics."),
+    let form = match k.form {
+        Form::Paper => "Paper form: the spec's formulas.",
+        Form::Derived => "Derived form: the dynamics derived from the spec's kinematics.",
+    };
+    let base = match k.base {
+        Base::Fixed => "Fixed base: no body inputs.".to_string(),
+        Base::Moving(a) => format!("Moving base, attitude as `{}`.", a.name()),
     };
     let doc = format!(
-        " Kernel generated by leg-codegen from `{}` (spec `{}`). {mode}",
-        spec_path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(),
-        spec.name
+        " Kernel generated by leg-codegen from `{}` (spec `{}`). {params} {form} {base}",
+        k.file, k.name
     );
-    let description = spec.description.clone().map(|d| format!(" {d}")).unwrap_or_default();
+    let description = k.description.clone().map(|d| format!(" {d}")).unwrap_or_default();
     let head = quote::quote! {
         #[doc = #doc]
         #[doc = ""]
@@ -140,10 +141,19 @@ pub fn expand(spec_path: &Path, module: Option<&str>, opts: &Options) -> Result<
     Ok(format!("{head} {{ const _SPEC: &[u8] = include_bytes!({path}); {} }}", g.source))
 }
 
+/// Where a [`Builder`]'s spec comes from.
+#[derive(Debug, Clone)]
+enum Source {
+    /// A file, watched with `cargo:rerun-if-changed`.
+    File(PathBuf),
+    /// A spec built in memory (a design study, a spec with changed parameters).
+    Spec(Box<Spec>),
+}
+
 /// Generates a kernel from `build.rs`, as prost-build does for protobuf.
 #[derive(Debug, Clone)]
 pub struct Builder {
-    spec: PathBuf,
+    source: Source,
     out_dir: Option<PathBuf>,
     file_name: Option<String>,
     opts: Options,
@@ -153,18 +163,46 @@ impl Builder {
     /// A builder for the spec at `spec` (relative paths are relative to the crate's root, where
     /// cargo runs build scripts).
     pub fn new(spec: impl Into<PathBuf>) -> Self {
-        Builder { spec: spec.into(), out_dir: None, file_name: None, opts: Options::default() }
+        Builder {
+            source: Source::File(spec.into()),
+            out_dir: None,
+            file_name: None,
+            opts: Options::default(),
+        }
+    }
+
+    /// A builder for a spec already in memory, such as a loaded spec with other parameters
+    /// ([`Spec::with_parameter`]); nothing is watched for changes.
+    pub fn from_spec(spec: Spec) -> Self {
+        Builder {
+            source: Source::Spec(Box::new(spec)),
+            out_dir: None,
+            file_name: None,
+            opts: Options::default(),
+        }
     }
 
     /// Baked (default) or runtime parameters.
-    pub fn params(mut self, params: Params) -> Self {
+    pub fn params(mut self, params: ParamMode) -> Self {
         self.opts.params = params;
         self
     }
 
-    /// The path of the scalar trait (default `::leg_kernel::Scalar`).
-    pub fn scalar_trait(mut self, path: syn::Path) -> Self {
-        self.opts.emit.scalar_trait = path;
+    /// The paper form (default: the spec's formulas) or the derived form.
+    pub fn form(mut self, form: Form) -> Self {
+        self.opts.form = form;
+        self
+    }
+
+    /// Another base than the spec declares: a fixed rig, or another attitude form.
+    pub fn base(mut self, base: Base) -> Self {
+        self.opts.base = Some(base);
+        self
+    }
+
+    /// The path of the kernel crate (default `::leg_kernel`).
+    pub fn kernel_crate(mut self, path: syn::Path) -> Self {
+        self.opts.emit.kernel_crate = path;
         self
     }
 
@@ -181,11 +219,18 @@ impl Builder {
     }
 
     /// Generates the kernel, writes it if its content changed, prints `cargo:rerun-if-changed`
-    /// and returns the path written.
+    /// for a spec file, and returns the path written.
     pub fn generate(&self) -> Result<PathBuf, Error> {
-        println!("cargo:rerun-if-changed={}", self.spec.display());
-        let spec = load_spec(&self.spec)?;
-        let text = generate_file(&spec, &self.opts)?;
+        let loaded;
+        let spec = match &self.source {
+            Source::File(path) => {
+                println!("cargo:rerun-if-changed={}", path.display());
+                loaded = load_spec(path)?;
+                &loaded
+            }
+            Source::Spec(spec) => spec.as_ref(),
+        };
+        let text = generate_file(spec, &self.opts)?;
         let dir = match &self.out_dir {
             Some(d) => d.clone(),
             None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or_else(|| Error::Io {

@@ -52,7 +52,8 @@ fn bad_spec_reports_every_error_with_file_line_column() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
     assert!(err.contains("2 errors in"), "{err}");
-    assert!(err.contains(&format!("bad.yaml:{s2}:16: unknown name `q22` (did you mean `q2`?)")), "{err}");
+    // Each at its offending token: the name `q22`, the call of `cos`.
+    assert!(err.contains(&format!("bad.yaml:{s2}:20: unknown name `q22` (did you mean `q2`?)")), "{err}");
     assert!(err.contains(&format!("bad.yaml:{c2}:16: `cos` takes a scalar, found a 3-vector")), "{err}");
 }
 

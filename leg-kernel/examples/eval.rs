@@ -2,7 +2,8 @@
 //!
 //! `cargo run -p leg-kernel --example eval < states.jsonl`: one state per line in, one object
 //! of outputs per line out, the same fields as `leg-codegen eval SPEC` (README, "JSON-lines
-//! evaluation"). The request parser is the generator's, so both tools read lines alike.
+//! evaluation"). Lines are read by the generator's parser for this kernel, so both tools read
+//! them alike.
 //!
 //! A line with `target` is an inverse-kinematics request instead: `target` (the foot tip from
 //! the shoulder, body components, m), `foot_angle` (q2 + q3 + q4, rad), optional `branch`
@@ -10,8 +11,8 @@
 //! forward) and `q1_hint` (used on the yaw axis, default 0). It is answered with `q` and
 //! `azimuth`, or with an `error` object (`kind` and the amount).
 
-use leg_codegen::eval::{Request, add_aliases, parse_request};
-use leg_codegen::reference::Chain;
+use leg_codegen::eval::{Evaluator, add_aliases};
+use leg_codegen::validate::sample::State;
 use leg_kernel::ik::{self, Azimuth, Baked, Branch, FootOrientation, IkError, Knee, Reach};
 use leg_kernel::wright1999 as k;
 use serde_json::{Map, Value, json};
@@ -21,41 +22,47 @@ fn rows<const R: usize, const C: usize>(m: [[f64; C]; R]) -> Value {
     json!(m.iter().map(|r| r.to_vec()).collect::<Vec<_>>())
 }
 
-fn evaluate(r: &Request, chain: &Chain) -> Map<String, Value> {
+/// Every output of the compiled kernel that needs no declared input.
+fn evaluate(s: &State) -> Map<String, Value> {
     let a4 = |v: &[f64]| [v[0], v[1], v[2], v[3]];
-    let (q, qd, qdd, tau) = (a4(&r.q), a4(&r.qd), a4(&r.qdd), a4(&r.tau));
-    let (eu, w0, al, r0, fg) = (&r.euler, &r.omega0, &r.alpha0, &r.r0dd, &r.fg);
-    let fgf: [f64; 3] = r.sample(chain).fg_foot.into();
+    let q = a4(&s.q);
+    let x = k::JointState { q, qd: a4(&s.qd) };
+    let (qdd, tau) = (a4(&s.qdd), a4(&s.tau));
+    let euler = s.attitude.euler().expect("the parser of an Euler-attitude kernel gives Euler angles");
+    let attitude = k::Euler321(euler);
+    let body = k::Body { attitude, omega0: s.omega0, alpha0: s.alpha0, r0dd: s.r0dd };
+    let (f, f_foot) = (k::GroundForce(s.fg), k::GroundForceFoot(s.fg_foot));
+    let (rates, accelerations) = (k::EulerRates(s.euler_d), k::EulerAccelerations(s.euler_dd));
     let mut o = Map::new();
     let mut put = |name: &str, v: Value| {
         o.insert(name.to_string(), v);
     };
     put("mass_matrix", rows(k::mass_matrix(&q)));
-    put("velocity_products", json!(k::velocity_products(&qd)));
+    put("velocity_products", json!(k::velocity_products(&x)));
     put("velocity_matrix", rows(k::velocity_matrix(&q)));
-    put("velocity_terms", json!(k::velocity_terms(&q, &qd)));
-    put("gravity_direction", json!(k::gravity_direction(&q, eu)));
+    put("velocity_terms", json!(k::velocity_terms(&x)));
+    put("gravity_direction", json!(k::gravity_direction(&q, &attitude)));
     put("gravity_matrix", rows(k::gravity_matrix(&q)));
-    put("gravity_terms", json!(k::gravity_terms(&q, eu)));
+    put("gravity_terms", json!(k::gravity_terms(&q, &attitude)));
     put("ground_force_map", rows(k::ground_force_map(&q)));
-    put("ground_torques", json!(k::ground_torques(&q, &fgf)));
-    put("ground_torques_body", json!(k::ground_torques_body(&q, fg)));
-    put("body_motion_terms", json!(k::body_motion_terms(&q, &qd, w0, al, r0)));
-    put("inverse_dynamics", json!(k::inverse_dynamics(&q, &qd, &qdd, eu, w0, al, r0, fg)));
-    put("forward_dynamics", json!(k::forward_dynamics(&q, &qd, &tau, eu, w0, al, r0, fg)));
+    put("ground_torques", json!(k::ground_torques(&q, &f_foot)));
+    put("ground_torques_body", json!(k::ground_torques_body(&q, &f)));
+    put("body_motion_terms", json!(k::body_motion_terms(&x, &body)));
+    put("inverse_dynamics", json!(k::inverse_dynamics(&x, &qdd, &body, &f)));
+    put("forward_dynamics", json!(k::forward_dynamics(&x, &tau, &body, &f)));
     put("mass_matrix_pivots", json!(k::mass_matrix_pivots(&q)));
-    put("shoulder_force", json!(k::shoulder_force(&q, &qd, &qdd, eu, w0, al, r0, fg)));
-    put("shoulder_torque", json!(k::shoulder_torque(&q, &qd, &qdd, eu, w0, al, r0, fg)));
-    put("spring_torque", json!(k::spring_torque(&q, &qd)));
+    put("shoulder_force", json!(k::shoulder_force(&x, &qdd, &body, &f)));
+    put("shoulder_torque", json!(k::shoulder_torque(&x, &qdd, &body, &f)));
+    put("spring_torque", json!(k::spring_torque(&x)));
     put("foot_position", json!(k::foot_position(&q)));
     put("foot_frame", rows(k::foot_frame(&q)));
     put("foot_jacobian", rows(k::foot_jacobian(&q)));
-    put("body_rotation", rows(k::body_rotation(eu)));
-    put("omega0_from_euler_rates", json!(k::omega0_from_euler_rates(eu, &r.euler_d)));
-    put("alpha0_from_euler", json!(k::alpha0_from_euler(eu, &r.euler_d, &r.euler_dd)));
-    put("euler_rates_from_omega0", json!(k::euler_rates_from_omega0(eu, w0)));
+    put("body_rotation", rows(k::body_rotation(&attitude)));
+    put("omega0_from_euler_rates", json!(k::omega0_from_euler_rates(&attitude, &rates)));
+    put("alpha0_from_euler", json!(k::alpha0_from_euler(&attitude, &rates, &accelerations)));
+    put("euler_rates_from_omega0", json!(k::euler_rates_from_omega0(&body)));
     put("foot_angle", json!(k::foot_angle(&q)));
-    put("foot_jacobian_dot_qd", json!(k::foot_jacobian_dot_qd(&q, &qd)));
+    put("foot_jacobian_dot_qd", json!(k::foot_jacobian_dot_qd(&x)));
     put("ik_reach", json!(k::ik_reach::<f64>()));
     add_aliases(&mut o);
     o
@@ -119,11 +126,16 @@ fn inverse_kinematics(line: &str) -> Result<Value, String> {
     })
 }
 
-fn main() -> std::io::Result<()> {
+/// The parser of the paper's kernel lines (the spec supplies the foot frame that turns `fg`
+/// into F_G when `fg_foot` is absent).
+fn parser() -> Result<Evaluator, leg_codegen::Error> {
     let spec_path = concat!(env!("CARGO_MANIFEST_DIR"), "/../specs/wright1999.yaml");
-    // The spec supplies only the foot frame that turns `fg` into F_G when `fg_foot` is absent.
-    let spec = leg_codegen::load_spec(spec_path.as_ref()).map_err(std::io::Error::other)?;
-    let chain = Chain::from_spec(&spec);
+    let spec = leg_codegen::load_spec(spec_path.as_ref())?;
+    Evaluator::new(&spec, leg_codegen::Form::Paper, None)
+}
+
+fn main() -> std::io::Result<()> {
+    let parser = parser().map_err(std::io::Error::other)?;
     let (stdin, stdout) = (std::io::stdin(), std::io::stdout());
     let mut out = stdout.lock();
     let mut bad = 0;
@@ -135,7 +147,7 @@ fn main() -> std::io::Result<()> {
         let answer = if line.contains("\"target\"") {
             inverse_kinematics(&line)
         } else {
-            parse_request(&line, k::DOF).map(|r| Value::Object(evaluate(&r, &chain)))
+            parser.parse(&line).map(|s| Value::Object(evaluate(&s)))
         };
         let reply = answer.unwrap_or_else(|e| {
             bad += 1;
@@ -153,15 +165,16 @@ fn main() -> std::io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use leg_codegen::check::{Rng, random_sample};
+    use leg_codegen::validate::reference::Chain;
+    use leg_codegen::validate::sample::AttitudeValue;
+    use leg_codegen::validate::sample::{Ranges, random_states};
 
-    fn line(x: &leg_codegen::check::Sample) -> String {
-        let s = &x.state;
+    fn line(s: &State) -> String {
+        let AttitudeValue::Euler(euler) = s.attitude else { panic!("Euler attitude") };
         json!({
-            "q": s.q, "qd": s.qd, "qdd": s.qdd, "tau": x.tau, "euler": s.euler,
-            "euler_d": x.euler_d, "euler_dd": x.euler_dd,
-            "omega0": s.omega0.as_slice(), "alpha0": s.alpha0.as_slice(), "r0dd": s.r0dd.as_slice(),
-            "fg": s.fg.as_slice(),
+            "q": s.q, "qd": s.qd, "qdd": s.qdd, "tau": s.tau, "euler": euler,
+            "euler_d": s.euler_d, "euler_dd": s.euler_dd,
+            "omega0": s.omega0, "alpha0": s.alpha0, "r0dd": s.r0dd, "fg": s.fg,
         })
         .to_string()
     }
@@ -205,11 +218,12 @@ mod tests {
             leg_codegen::load_spec(concat!(env!("CARGO_MANIFEST_DIR"), "/../specs/wright1999.yaml").as_ref())
                 .expect("spec loads");
         let chain = Chain::from_spec(&spec);
-        let mut rng = Rng::new(99);
-        let mut input: Vec<String> = (0..200).map(|_| line(&random_sample(&chain, &mut rng))).collect();
+        let states = random_states(&chain, spec.body.base, &Ranges::for_leg(&chain), 200, 99);
+        let mut input: Vec<String> = states.iter().map(line).collect();
         input.push(r#"{"q": [1, 2, 3]}"#.into());
+        let interpreter = parser().expect("the spec compiles");
         let mut interp = Vec::new();
-        let bad = leg_codegen::eval::eval_stream(&spec, input.join("\n").as_bytes(), &mut interp)
+        let bad = leg_codegen::eval::eval_stream(&interpreter, input.join("\n").as_bytes(), &mut interp)
             .expect("evaluates");
         assert_eq!(bad, 1);
         let interp: Vec<Value> = String::from_utf8(interp)
@@ -220,8 +234,8 @@ mod tests {
         assert_eq!(interp.len(), input.len());
         let mut worst = 0.0f64;
         for (l, want) in input.iter().zip(&interp) {
-            let got = match parse_request(l, k::DOF) {
-                Ok(r) => Value::Object(evaluate(&r, &chain)),
+            let got = match interpreter.parse(l) {
+                Ok(s) => Value::Object(evaluate(&s)),
                 Err(e) => json!({ "error": e }),
             };
             let (Some(g), Some(w)) = (got.as_object(), want.as_object()) else { panic!("objects") };
@@ -231,15 +245,9 @@ mod tests {
             }
             let mut keys: Vec<&String> = w.keys().collect();
             keys.sort();
-            assert_eq!(
-                keys,
-                {
-                    let mut k: Vec<&String> = g.keys().collect();
-                    k.sort();
-                    k
-                },
-                "same fields"
-            );
+            let mut got_keys: Vec<&String> = g.keys().collect();
+            got_keys.sort();
+            assert_eq!(keys, got_keys, "same fields");
             for key in keys {
                 let (mut a, mut b) = (Vec::new(), Vec::new());
                 numbers(&g[key], &mut a);

@@ -9,6 +9,16 @@
 //! batch::map(&q, &mut h, |q| leg::mass_matrix(q)).unwrap();
 //! # #[cfg(feature = "simd")]
 //! batch::map_lanes(&q, &mut h, |q| leg::mass_matrix(&q)).unwrap();
+//!
+//! // Several arguments: tuples of the typed inputs, packed field by field.
+//! let states: Vec<_> = q
+//!     .iter()
+//!     .map(|&q| (leg::JointState { q, qd: [0.0; 4] }, [0.0; 4], leg::Body::at_rest(leg::Euler321([0.0; 3])), leg::GroundForce([0.0; 3])))
+//!     .collect();
+//! let mut tau = vec![[0.0; 4]; states.len()];
+//! batch::map(&states, &mut tau, |(x, qdd, body, f)| leg::inverse_dynamics(x, qdd, body, f)).unwrap();
+//! # #[cfg(feature = "simd")]
+//! batch::map_lanes(&states, &mut tau, |(x, qdd, body, f)| leg::inverse_dynamics(&x, &qdd, &body, &f)).unwrap();
 //! ```
 
 /// The input and output slices of a batch differ in length; nothing was evaluated.
@@ -117,6 +127,105 @@ mod tuples {
     lanes_tuple!(A 0, B 1, C 2, D 3, E 4, F 5);
     lanes_tuple!(A 0, B 1, C 2, D 3, E 4, F 5, G 6);
     lanes_tuple!(A 0, B 1, C 2, D 3, E 4, F 5, G 6, H 7);
+}
+
+/// The kernels' typed inputs pack field by field: a `JointState<f64, 4>` of lanes is a
+/// `JointState<f64x4, 4>`, which the generated functions take like any other.
+#[cfg(feature = "simd")]
+mod inputs {
+    use super::Lanes;
+    use crate::input::*;
+
+    macro_rules! lanes_newtype {
+        ($($ty:ident($inner:ty => $wide:ty)),*) => {$(
+            impl<const W: usize, T: Lanes<W>> Lanes<W> for $ty<T>
+            where
+                $inner: Lanes<W, Wide = $wide>,
+            {
+                type Wide = $ty<T::Wide>;
+                #[inline]
+                fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+                    $ty(<$inner>::gather(|j| item(j).0))
+                }
+                #[inline]
+                fn lane(wide: &Self::Wide, j: usize) -> Self {
+                    $ty(<$inner>::lane(&wide.0, j))
+                }
+            }
+        )*};
+    }
+
+    lanes_newtype!(
+        Euler321([T; 3] => [T::Wide; 3]),
+        RotationMatrix([[T; 3]; 3] => [[T::Wide; 3]; 3]),
+        Down([T; 3] => [T::Wide; 3]),
+        GroundForce([T; 3] => [T::Wide; 3]),
+        GroundForceFoot([T; 3] => [T::Wide; 3]),
+        EulerRates([T; 3] => [T::Wide; 3]),
+        EulerAccelerations([T; 3] => [T::Wide; 3])
+    );
+
+    impl<const W: usize, T: Lanes<W>> Lanes<W> for Quaternion<T> {
+        type Wide = Quaternion<T::Wide>;
+        #[inline]
+        fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+            Quaternion {
+                w: T::gather(|j| item(j).w),
+                x: T::gather(|j| item(j).x),
+                y: T::gather(|j| item(j).y),
+                z: T::gather(|j| item(j).z),
+            }
+        }
+        #[inline]
+        fn lane(wide: &Self::Wide, j: usize) -> Self {
+            Quaternion {
+                w: T::lane(&wide.w, j),
+                x: T::lane(&wide.x, j),
+                y: T::lane(&wide.y, j),
+                z: T::lane(&wide.z, j),
+            }
+        }
+    }
+
+    impl<const W: usize, T: Lanes<W>, const N: usize> Lanes<W> for JointState<T, N>
+    where
+        [T; N]: Lanes<W, Wide = [T::Wide; N]>,
+    {
+        type Wide = JointState<T::Wide, N>;
+        #[inline]
+        fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+            JointState { q: <[T; N]>::gather(|j| item(j).q), qd: <[T; N]>::gather(|j| item(j).qd) }
+        }
+        #[inline]
+        fn lane(wide: &Self::Wide, j: usize) -> Self {
+            JointState { q: <[T; N]>::lane(&wide.q, j), qd: <[T; N]>::lane(&wide.qd, j) }
+        }
+    }
+
+    impl<const W: usize, T: Lanes<W>, A: Lanes<W>> Lanes<W> for BodyMotion<T, A>
+    where
+        [T; 3]: Lanes<W, Wide = [T::Wide; 3]>,
+    {
+        type Wide = BodyMotion<T::Wide, A::Wide>;
+        #[inline]
+        fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+            BodyMotion {
+                attitude: A::gather(|j| item(j).attitude),
+                omega0: <[T; 3]>::gather(|j| item(j).omega0),
+                alpha0: <[T; 3]>::gather(|j| item(j).alpha0),
+                r0dd: <[T; 3]>::gather(|j| item(j).r0dd),
+            }
+        }
+        #[inline]
+        fn lane(wide: &Self::Wide, j: usize) -> Self {
+            BodyMotion {
+                attitude: A::lane(&wide.attitude, j),
+                omega0: <[T; 3]>::lane(&wide.omega0, j),
+                alpha0: <[T; 3]>::lane(&wide.alpha0, j),
+                r0dd: <[T; 3]>::lane(&wide.r0dd, j),
+            }
+        }
+    }
 }
 
 /// `outputs[i] = kernel(inputs[i])` for every `i`, `W` states per call of `kernel`, which is a

@@ -1,17 +1,30 @@
-//! Forward dynamics that reports a singular mass matrix instead of returning inf or NaN.
+//! Forward dynamics that reports a singular mass matrix instead of returning inf or NaN, for any
+//! kernel.
 //!
 //! The generated `forward_dynamics` is straight-line code: it divides by the pivots of
 //! H = L D Lᵀ without looking at them, so a degenerate parameter set (a massless, inertia-free
 //! end link, say) gives inf or NaN. With runtime parameters that can happen at run time; this
-//! wrapper checks the pivots (the generated `mass_matrix_pivots`) first. Baked kernels with the
+//! check looks at the pivots (the generated `mass_matrix_pivots`) first. Baked kernels with the
 //! spec's parameters are checked once and for all by the tests: their H is positive definite.
 //!
-//! Non-finite inputs: every generated function is IEEE arithmetic without branches, so a NaN or
-//! infinite input gives NaN or infinite outputs and never a panic; this wrapper and
-//! [`crate::ik`] report them as errors.
+//! ```
+//! use leg_kernel::{checked, wright1999_runtime as leg};
+//! let p = leg::Params::<f64>::nominal();
+//! let x = leg::JointState { q: [0.1, 0.4, -0.8, 0.3], qd: [0.0; 4] };
+//! let body = leg::Body::at_rest(leg::Euler321([0.0; 3]));
+//! let f = leg::GroundForce([0.0; 3]);
+//! let qdd = checked::forward_dynamics(leg::mass_matrix_pivots(&p, &x.q), || {
+//!     leg::forward_dynamics(&p, &x, &[0.0; 4], &body, &f)
+//! });
+//! assert!(qdd.is_ok());
+//! ```
+//!
+//! Non-finite inputs: every generated function is IEEE arithmetic without branches, so a NaN in
+//! an input the function reads gives NaN outputs and never a panic (each function's doc lists
+//! what it reads); this check and [`crate::ik`] report them as errors.
 
+use crate::Scalar;
 use crate::scalar::finite;
-use crate::{Scalar, wright1999_runtime as leg};
 
 /// Why forward dynamics has no answer.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,20 +41,12 @@ pub enum DynamicsError<T> {
     NotFinite,
 }
 
-/// [`leg::forward_dynamics`] with the mass matrix's pivots checked first.
-#[allow(clippy::too_many_arguments)]
-pub fn forward_dynamics<T: Scalar + PartialOrd>(
-    p: &leg::Params<T>,
-    q: &[T; 4],
-    qd: &[T; 4],
-    tau: &[T; 4],
-    euler: &[T; 3],
-    omega0: &[T; 3],
-    alpha0: &[T; 3],
-    r0dd: &[T; 3],
-    fg: &[T; 3],
-) -> Result<[T; 4], DynamicsError<T>> {
-    let pivots = leg::mass_matrix_pivots(p, q);
+/// `forward_dynamics()` of any kernel, run only when `pivots` (that kernel's
+/// `mass_matrix_pivots` at the same q and parameters) show H positive definite.
+pub fn forward_dynamics<T: Scalar + PartialOrd, const N: usize>(
+    pivots: [T; N],
+    forward_dynamics: impl FnOnce() -> [T; N],
+) -> Result<[T; N], DynamicsError<T>> {
     if !pivots.iter().all(|&d| finite(d)) {
         return Err(DynamicsError::NotFinite);
     }
@@ -52,25 +57,40 @@ pub fn forward_dynamics<T: Scalar + PartialOrd>(
     if let Some(index) = pivots.iter().position(|&d| d <= floor) {
         return Err(DynamicsError::SingularMassMatrix { index, pivot: pivots[index] });
     }
-    let qdd = leg::forward_dynamics(p, q, qd, tau, euler, omega0, alpha0, r0dd, fg);
+    let qdd = forward_dynamics();
     if qdd.iter().all(|&a| finite(a)) { Ok(qdd) } else { Err(DynamicsError::NotFinite) }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{planar3, wright1999_runtime as leg};
 
     #[test]
     fn a_massless_inertia_free_foot_is_reported() {
-        let z = [0.0; 3];
-        let (q, qd, tau) = ([0.1, 0.4, -0.8, 0.3], [0.0; 4], [0.0; 4]);
+        let x = leg::JointState { q: [0.1, 0.4, -0.8, 0.3], qd: [0.0; 4] };
+        let (body, f) = (leg::Body::at_rest(leg::Euler321([0.0; 3])), leg::GroundForce([0.0; 3]));
+        let fd = |p: &leg::Params<f64>, x: &leg::JointState<f64>| {
+            forward_dynamics(leg::mass_matrix_pivots(p, &x.q), || {
+                leg::forward_dynamics(p, x, &[0.0; 4], &body, &f)
+            })
+        };
         let nominal = leg::Params::<f64>::nominal();
-        let ok = forward_dynamics(&nominal, &q, &qd, &tau, &z, &z, &z, &z, &z);
-        assert!(ok.is_ok(), "{ok:?}");
+        assert!(fd(&nominal, &x).is_ok());
         let degenerate = leg::Params { m4: 0.0, I4_11: 0.0, I4_22: 0.0, I4_33: 0.0, ..nominal };
-        let err = forward_dynamics(&degenerate, &q, &qd, &tau, &z, &z, &z, &z, &z);
+        let err = fd(&degenerate, &x);
         assert!(matches!(err, Err(DynamicsError::SingularMassMatrix { index: 3, .. })), "{err:?}");
-        let nan = forward_dynamics(&nominal, &[f64::NAN, 0.0, 0.0, 0.0], &qd, &tau, &z, &z, &z, &z, &z);
-        assert_eq!(nan, Err(DynamicsError::NotFinite));
+        let nan = leg::JointState { q: [f64::NAN, 0.0, 0.0, 0.0], ..x };
+        assert_eq!(fd(&nominal, &nan), Err(DynamicsError::NotFinite));
+    }
+
+    #[test]
+    fn any_kernel_any_joint_count() {
+        let x = planar3::JointState { q: [0.2f64, -0.5, 0.9], qd: [1.0, 0.0, -1.0] };
+        let (body, f) = (planar3::Body::at_rest(planar3::Euler321([0.0; 3])), planar3::GroundForce([0.0; 3]));
+        let qdd = forward_dynamics(planar3::mass_matrix_pivots(&x.q), || {
+            planar3::forward_dynamics(&x, &[0.0; 3], &body, &f)
+        });
+        assert!(qdd.is_ok_and(|a| a.iter().all(|v| v.is_finite())));
     }
 }

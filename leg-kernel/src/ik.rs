@@ -39,32 +39,38 @@ pub struct Baked;
 
 impl<T: Scalar> Formulas<T> for Baked {
     fn azimuth(&self, target: &[T; 3]) -> [T; 3] {
-        wright1999::ik_azimuth(target)
+        use wright1999 as k;
+        k::ik_azimuth(&k::Target(*target))
     }
     fn reach(&self) -> [T; 2] {
         wright1999::ik_reach()
     }
     fn wrist(&self, target: &[T; 3], foot_angle: T, reach: T) -> [T; 4] {
-        wright1999::ik_wrist(target, foot_angle, reach)
+        use wright1999 as k;
+        k::ik_wrist(&k::Target(*target), &k::TargetFootAngle(foot_angle), &k::SignedReach(reach))
     }
     fn hip(&self, wrist: &[T; 2], knee: &[T; 2]) -> T {
-        wright1999::ik_hip(wrist, knee)
+        use wright1999 as k;
+        k::ik_hip(&k::Wrist(*wrist), &k::KneeSolution(*knee))
     }
 }
 
 /// The runtime kernel [`wright1999_runtime`], with these link parameters.
 impl<T: Scalar> Formulas<T> for wright1999_runtime::Params<T> {
     fn azimuth(&self, target: &[T; 3]) -> [T; 3] {
-        wright1999_runtime::ik_azimuth(self, target)
+        use wright1999_runtime as k;
+        k::ik_azimuth(self, &k::Target(*target))
     }
     fn reach(&self) -> [T; 2] {
         wright1999_runtime::ik_reach(self)
     }
     fn wrist(&self, target: &[T; 3], foot_angle: T, reach: T) -> [T; 4] {
-        wright1999_runtime::ik_wrist(self, target, foot_angle, reach)
+        use wright1999_runtime as k;
+        k::ik_wrist(self, &k::Target(*target), &k::TargetFootAngle(foot_angle), &k::SignedReach(reach))
     }
     fn hip(&self, wrist: &[T; 2], knee: &[T; 2]) -> T {
-        wright1999_runtime::ik_hip(self, wrist, knee)
+        use wright1999_runtime as k;
+        k::ik_hip(self, &k::Wrist(*wrist), &k::KneeSolution(*knee))
     }
 }
 

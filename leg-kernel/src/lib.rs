@@ -24,20 +24,22 @@
 //! in CI proves that no panic machinery is linked) or allocate. NaN or infinite inputs give NaN
 //! or infinite outputs; [`ik`] and [`checked`] turn them into errors.
 //!
-//! Every generated function is straight-line code, generic over [`Scalar`] (f32 and f64 here), with
-//! plain arrays in and out: no allocation, no loop, no panic, no `unsafe`.
+//! Every generated function is straight-line code, generic over [`Scalar`] (f32, f64 and, with
+//! the `simd` feature, SIMD lanes), whose arguments are the typed values of [`input`]: the
+//! signature of each standard output is declared (docs/spec.md, "Standard outputs") and depends
+//! only on the joint count and the spec's base, never on the parameters' values.
 //!
 //! ```
 //! use leg_kernel::wright1999 as leg;
-//! let q: [f64; 4] = [0.1, 0.4, -0.8, 0.3];
-//! let qd = [0.5, -1.0, 2.0, 0.0];
+//! let x = leg::JointState { q: [0.1f64, 0.4, -0.8, 0.3], qd: [0.5, -1.0, 2.0, 0.0] };
 //! let qdd = [0.0; 4];
-//! let euler = [0.0, 0.0, 0.0];
-//! let zero = [0.0; 3];
-//! // The motor torques holding the leg in this motion on a body at rest (R̈0 = 0), no contact.
-//! let tau = leg::inverse_dynamics(&q, &qd, &qdd, &euler, &zero, &zero, &zero, &zero);
+//! // A body at rest, level (Euler angles zero), no ground contact.
+//! let body = leg::Body::at_rest(leg::Euler321([0.0; 3]));
+//! let contact = leg::GroundForce([0.0; 3]);
+//! // The motor torques holding the leg in this motion.
+//! let tau = leg::inverse_dynamics(&x, &qdd, &body, &contact);
 //! // Forward dynamics takes them back to the accelerations.
-//! let back = leg::forward_dynamics(&q, &qd, &tau, &euler, &zero, &zero, &zero, &zero);
+//! let back = leg::forward_dynamics(&x, &tau, &body, &contact);
 //! assert!(back.iter().zip(&qdd).all(|(a, b)| (a - b).abs() < 1e-9));
 //! let h: [[f32; 4]; 4] = leg::mass_matrix(&[0.1f32, 0.4, -0.8, 0.3]);
 //! assert_eq!(h[0][1], 0.0); // the paper's block structure
@@ -52,7 +54,12 @@ extern crate self as leg_kernel;
 pub mod batch;
 pub mod checked;
 pub mod ik;
+pub mod input;
 mod scalar;
+pub use input::{
+    BodyMotion, Down, Euler321, EulerAccelerations, EulerRates, GroundForce, GroundForceFoot, JointState,
+    Quaternion, RotationMatrix,
+};
 pub use scalar::Scalar;
 
 leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml");

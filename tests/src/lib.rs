@@ -1,10 +1,16 @@
-//! Shared helpers of the validation harness: the reference leg, seeded random states, and a
-//! recorder of the largest residual each test sees (printed with `--nocapture`, so that a
-//! closing note can quote them).
+//! Shared helpers of the validation harness: the reference leg, seeded random states, the one
+//! conversion of a [`State`] into a kernel's typed arguments, and a recorder of the largest
+//! residual each test sees (printed with `--nocapture`, so that a closing note can quote them).
 
-use leg_codegen::Spec;
-use leg_codegen::check::{self, Rng, Sample, reference_value};
-use leg_codegen::reference::{Chain, Kinematics};
+use leg_codegen::interface::Standard;
+use leg_codegen::validate::oracle;
+use leg_codegen::validate::reference::{Chain, Kinematics};
+use leg_codegen::validate::sample::{AttitudeValue, Ranges, State, random_states};
+use leg_codegen::{Base, Spec};
+use leg_kernel::{
+    BodyMotion, Down, Euler321, EulerAccelerations, EulerRates, GroundForce, GroundForceFoot, JointState,
+    Quaternion, RotationMatrix, Scalar,
+};
 use nalgebra::Vector3;
 use std::path::PathBuf;
 
@@ -13,15 +19,104 @@ pub fn spec_path(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../specs").join(name)
 }
 
-/// The project's reference leg, `specs/wright1999.yaml`.
-pub fn wright() -> Spec {
-    leg_codegen::load_spec(&spec_path("wright1999.yaml")).expect("the reference spec loads")
+/// The spec `specs/<name>.yaml`.
+pub fn spec(name: &str) -> Spec {
+    leg_codegen::load_spec(&spec_path(&format!("{name}.yaml"))).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// `n` seeded random samples over the kernel issue's ranges.
-pub fn samples(chain: &Chain, n: usize, seed: u64) -> Vec<Sample> {
-    let mut rng = Rng::new(seed);
-    (0..n).map(|_| check::random_sample(chain, &mut rng)).collect()
+/// The project's reference leg, `specs/wright1999.yaml`.
+pub fn wright() -> Spec {
+    spec("wright1999")
+}
+
+/// `n` seeded random states of `chain` on `base`, in the ranges scaled to the leg.
+pub fn states(chain: &Chain, base: Base, n: usize, seed: u64) -> Vec<State> {
+    random_states(chain, base, &Ranges::for_leg(chain), n, seed)
+}
+
+/// `n` seeded random states for the Euler-attitude kernels of the crate.
+pub fn samples(chain: &Chain, n: usize, seed: u64) -> Vec<State> {
+    states(chain, Base::default(), n, seed)
+}
+
+/// An attitude type of the kernel crate, made from the state's value of that form.
+pub trait AttitudeInput<T>: Sized + Copy {
+    /// The kernel's attitude from the state's (`None` when the state holds another form).
+    fn from_value(v: &AttitudeValue) -> Option<Self>;
+}
+
+impl<T: Scalar> AttitudeInput<T> for Euler321<T> {
+    fn from_value(v: &AttitudeValue) -> Option<Self> {
+        v.euler().map(|e| Euler321(e.map(T::from_f64)))
+    }
+}
+
+impl<T: Scalar> AttitudeInput<T> for Quaternion<T> {
+    fn from_value(v: &AttitudeValue) -> Option<Self> {
+        let AttitudeValue::Quaternion(q) = v else { return None };
+        let [w, x, y, z] = q.map(T::from_f64);
+        Some(Quaternion { w, x, y, z })
+    }
+}
+
+impl<T: Scalar> AttitudeInput<T> for RotationMatrix<T> {
+    fn from_value(v: &AttitudeValue) -> Option<Self> {
+        let AttitudeValue::Matrix(m) = v else { return None };
+        Some(RotationMatrix(m.map(|r| r.map(T::from_f64))))
+    }
+}
+
+impl<T: Scalar> AttitudeInput<T> for Down<T> {
+    fn from_value(v: &AttitudeValue) -> Option<Self> {
+        let AttitudeValue::Down(d) = v else { return None };
+        Some(Down(d.map(T::from_f64)))
+    }
+}
+
+/// A state as a kernel takes it: every typed argument a standard output can have.
+#[derive(Debug, Clone, Copy)]
+pub struct Typed<T, const N: usize, A> {
+    /// The joint angles alone.
+    pub q: [T; N],
+    /// The joint state.
+    pub state: JointState<T, N>,
+    /// Joint accelerations.
+    pub qdd: [T; N],
+    /// Joint torques.
+    pub tau: [T; N],
+    /// The body's attitude.
+    pub attitude: A,
+    /// The body's attitude and motion.
+    pub body: BodyMotion<T, A>,
+    /// The ground force, body components.
+    pub force: GroundForce<T>,
+    /// The ground force, foot-frame components.
+    pub force_foot: GroundForceFoot<T>,
+    /// Euler-angle rates.
+    pub rates: EulerRates<T>,
+    /// Euler-angle accelerations.
+    pub accelerations: EulerAccelerations<T>,
+}
+
+/// `x` as the typed arguments of an `N`-joint kernel in scalar `T` with attitude type `A`.
+pub fn typed<T: Scalar, const N: usize, A: AttitudeInput<T>>(x: &State) -> Typed<T, N, A> {
+    let c = T::from_f64;
+    let n = |v: &[f64]| -> [T; N] { std::array::from_fn(|i| c(v[i])) };
+    let v3 = |v: [f64; 3]| v.map(c);
+    let attitude = A::from_value(&x.attitude).expect("the state holds the kernel's attitude form");
+    let q = n(&x.q);
+    Typed {
+        q,
+        state: JointState { q, qd: n(&x.qd) },
+        qdd: n(&x.qdd),
+        tau: n(&x.tau),
+        attitude,
+        body: BodyMotion { attitude, omega0: v3(x.omega0), alpha0: v3(x.alpha0), r0dd: v3(x.r0dd) },
+        force: GroundForce(v3(x.fg)),
+        force_foot: GroundForceFoot(v3(x.fg_foot)),
+        rates: EulerRates(v3(x.euler_d)),
+        accelerations: EulerAccelerations(v3(x.euler_dd)),
+    }
 }
 
 /// Records the largest residual of a test and where it occurred.
@@ -56,6 +151,11 @@ impl Worst {
         for (g, w) in got.iter().zip(want) {
             self.see((g - w).abs() / scale, at);
         }
+    }
+
+    /// The largest residual so far.
+    pub fn max(&self) -> f64 {
+        self.max
     }
 
     /// Prints the result; returns whether the largest residual is within the tolerance.
@@ -110,31 +210,36 @@ pub fn kinetic_energy(chain: &Chain, q: &[f64], qd: &[f64]) -> f64 {
         .sum()
 }
 
-/// The sample with every input rounded to f32 (and τ, F_G recomputed from the rounded state),
+/// The state with every input rounded to f32 (and τ, F_G recomputed from the rounded state),
 /// so that an f32 kernel is compared with the reference at the inputs it actually saw.
-pub fn rounded_to_f32(chain: &Chain, x: &Sample) -> Sample {
+pub fn rounded_to_f32(chain: &Chain, x: &State) -> State {
     let r = |v: f64| f64::from(v as f32);
     let rv = |v: &[f64]| v.iter().map(|&a| r(a)).collect::<Vec<f64>>();
-    let r3 = |v: Vector3<f64>| v.map(r);
-    let mut s = x.state.clone();
+    let mut s = x.clone();
     s.q = rv(&s.q);
     s.qd = rv(&s.qd);
     s.qdd = rv(&s.qdd);
-    s.euler = s.euler.map(r);
-    s.omega0 = r3(s.omega0);
-    s.alpha0 = r3(s.alpha0);
-    s.r0dd = r3(s.r0dd);
-    s.fg = r3(s.fg);
-    let mut y = check::complete(chain, s, x.euler_d.map(r), x.euler_dd.map(r));
+    s.attitude = match s.attitude {
+        AttitudeValue::Euler(e) => AttitudeValue::Euler(e.map(r)),
+        AttitudeValue::Quaternion(q) => AttitudeValue::Quaternion(q.map(r)),
+        AttitudeValue::Matrix(m) => AttitudeValue::Matrix(m.map(|row| row.map(r))),
+        AttitudeValue::Down(d) => AttitudeValue::Down(d.map(r)),
+        AttitudeValue::Fixed => AttitudeValue::Fixed,
+    };
+    for v in [&mut s.omega0, &mut s.alpha0, &mut s.r0dd, &mut s.fg, &mut s.euler_d, &mut s.euler_dd] {
+        *v = v.map(r);
+    }
+    let mut y = s.completed(chain);
     y.tau = rv(&y.tau);
-    y.fg_foot = r3(y.fg_foot);
+    y.fg_foot = y.fg_foot.map(r);
     y
 }
 
 /// Edge states: straight leg, folded leg (q3 = ±π), q2 = 0, all rates zero, everything zero,
-/// each with the other inputs of a random sample.
-pub fn edge_samples(chain: &Chain) -> Vec<Sample> {
+/// each with the other inputs of a random state (the first `n` joint angles of each pattern).
+pub fn edge_samples(chain: &Chain) -> Vec<State> {
     let pi = std::f64::consts::PI;
+    let n = chain.dof();
     let base = samples(chain, 1, 77).remove(0);
     let qs: [[f64; 4]; 7] = [
         [0.0, 0.0, 0.0, 0.0],
@@ -148,35 +253,33 @@ pub fn edge_samples(chain: &Chain) -> Vec<Sample> {
     let mut out = Vec::new();
     for q in qs {
         for rates in [true, false] {
-            let mut s = base.state.clone();
-            s.q = q.to_vec();
+            let mut s = base.clone();
+            s.q = (0..n).map(|i| q.get(i).copied().unwrap_or(0.0)).collect();
             if !rates {
-                s.qd = vec![0.0; 4];
-                s.qdd = vec![0.0; 4];
-                s.omega0 = Vector3::zeros();
-                s.alpha0 = Vector3::zeros();
+                s.qd = vec![0.0; n];
+                s.qdd = vec![0.0; n];
+                s.omega0 = [0.0; 3];
+                s.alpha0 = [0.0; 3];
+                s.euler_d = [0.0; 3];
+                s.euler_dd = [0.0; 3];
             }
-            let (ed, edd) = if rates { (base.euler_d, base.euler_dd) } else { ([0.0; 3], [0.0; 3]) };
-            out.push(check::complete(chain, s, ed, edd));
+            out.push(s.completed(chain));
         }
     }
-    let mut zero = leg_codegen::reference::State::zero(4);
-    zero.euler = [0.0; 3];
-    out.push(check::complete(chain, zero, [0.0; 3], [0.0; 3]));
+    out.push(State::zero(n, Base::default()).completed(chain));
     out
 }
 
 /// Values for the spec's declared inputs (the inverse-kinematics pieces), derived from a
-/// sample so that compiled code and interpreter see the same numbers: `target`,
-/// `target_foot_angle`, `reach`, `wrist`, `knee`, in the spec's order.
-pub fn declared_inputs(x: &Sample) -> [Vec<f64>; 5] {
-    let s = &x.state;
-    [
-        s.fg.iter().map(|f| f / 1000.0).collect(),
-        vec![s.q[0]],
-        vec![0.1 * s.q[1]],
-        vec![0.1 * s.q[2], 0.1 * s.q[3]],
-        vec![s.q[2].cos(), s.q[2].sin()],
+/// state so that compiled code and interpreter see the same numbers: `target`,
+/// `target_foot_angle`, `signed_reach`, `wrist`, `knee_solution`, in the spec's order.
+pub fn declared_inputs(x: &State) -> Vec<Vec<f64>> {
+    vec![
+        x.fg.iter().map(|f| f / 1000.0).collect(),
+        vec![x.q[0]],
+        vec![0.1 * x.q[1]],
+        vec![0.1 * x.q[2], 0.1 * x.q[3]],
+        vec![x.q[2].cos(), x.q[2].sin()],
     ]
 }
 
@@ -193,65 +296,60 @@ pub fn vec_of<T: Copy + Into<f64>, const N: usize>(v: [T; N]) -> Vec<f64> {
     v.iter().map(|&a| a.into()).collect()
 }
 
-/// Outputs the reference does not know: the foot angle is q2 + q3 + q4 by definition, and the
-/// inverse-kinematics pieces are checked by round trips in `tests/kinematics.rs`.
-pub const NO_REFERENCE: &[&str] = &["foot_angle", "ik_azimuth", "ik_wrist", "ik_hip", "ik_reach"];
-
-/// Compares `call` with the reference over `xs`, one recorder per output.
+/// Compares `call` with the reference over `xs`, one recorder per output; outputs that are not
+/// standard (the inverse-kinematics pieces, the foot angle) are checked elsewhere by round trips
+/// and left out here. Each output is held to `tol` or its own tolerance from the interface table,
+/// whichever is larger (the reference's finite differences set the floor for the Euler rates).
 pub fn against_reference(
-    spec: &Spec,
     chain: &Chain,
-    xs: &[Sample],
+    xs: &[State],
     tol: f64,
     label: &str,
-    call: impl Fn(&Sample) -> Outputs,
+    call: impl Fn(&State) -> Outputs,
 ) {
     let first = call(&xs[0]);
+    let standard: Vec<Option<&Standard>> = first.iter().map(|(name, _)| Standard::get(name)).collect();
     let mut scales = vec![1e-300f64; first.len()];
     let mut rows = Vec::with_capacity(xs.len());
     for x in xs {
         let got = call(x);
         let mut row = Vec::new();
-        for (j, (name, vals)) in got.into_iter().enumerate() {
-            let want = match reference_value(spec, chain, name, x) {
-                Some(w) => w,
-                None if NO_REFERENCE.contains(&name) => vals.clone(),
-                None => panic!("no reference for {name}"),
+        for (j, (_, vals)) in got.into_iter().enumerate() {
+            let want = match standard[j] {
+                Some(s) => {
+                    oracle::value(chain, s, x).unwrap_or_else(|| panic!("{}: no reference value", s.name))
+                }
+                None => vals.clone(),
             };
             scales[j] = want.iter().fold(scales[j], |m, v| m.max(v.abs()));
-            row.push((name, vals, want));
+            row.push((vals, want));
         }
         rows.push(row);
     }
     let mut failed = Vec::new();
-    for j in 0..first.len() {
-        let name = first[j].0;
-        if NO_REFERENCE.contains(&name) {
-            continue;
-        }
-        // The reference's finite differences set the floor for the Euler-rate outputs.
-        let tol = tol.max(leg_codegen::check::tolerance(name).0);
+    for (j, (name, _)) in first.iter().enumerate() {
+        let Some(s) = standard[j] else { continue };
+        let tol = tol.max(s.tolerance.0);
         let mut w = Worst::new(format!("{label} {name}"), tol);
-        if name == "forward_dynamics" && tol >= 1e-6 {
-            // Backward error (see the module doc): the torques the kernel's q̈ needs, against τ.
+        if *name == "forward_dynamics" && tol >= 1e-6 {
+            // Backward error (tests/kernel.rs): the torques the kernel's q̈ needs, against τ.
             let mut tau_scale = 1.0f64;
             let mut res = Vec::new();
             for (x, row) in xs.iter().zip(&rows) {
-                let s = leg_codegen::reference::State { qdd: row[j].1.clone(), ..x.state.clone() };
-                let need = chain.rnea(&s).tau;
+                let s = State { qdd: row[j].0.clone(), ..x.clone() };
                 tau_scale = x.tau.iter().fold(tau_scale, |m, t| m.max(t.abs()));
-                res.push((need, x.tau.clone()));
+                res.push((chain.rnea(&s).tau, x.tau.clone()));
             }
             for (k, (need, tau)) in res.iter().enumerate() {
                 w.see_all(need, tau, tau_scale, k);
             }
         } else {
             for (k, row) in rows.iter().enumerate() {
-                w.see_all(&row[j].1, &row[j].2, scales[j], k);
+                w.see_all(&row[j].0, &row[j].1, scales[j], k);
             }
         }
         if !w.report() {
-            failed.push(name);
+            failed.push(*name);
         }
     }
     assert!(failed.is_empty(), "{label}: outputs disagreeing with the reference: {failed:?}");

@@ -1,20 +1,12 @@
 // Seeded random formulas, shared by `tests/build.rs` (which compiles them into a kernel) and
-// the property tests (which interpret the same text): `include!`d by both.
-
-/// A SplitMix64 step.
-fn next(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
+// the property tests (which interpret the same text): `include!`d by both, drawn with the
+// generator's own SplitMix64.
 
 /// A random well-formed scalar formula over q1..q4 and the parameters `a`, `b`, kept inside
 /// every function's domain (a square root of a square plus a constant, a division by a sum of
 /// squares plus a constant), so that both evaluators see finite numbers.
-pub fn random_formula(state: &mut u64, depth: u32) -> String {
-    let pick = |state: &mut u64, n: u64| next(state) % n;
+pub fn random_formula(state: &mut leg_codegen::rng::Rng, depth: u32) -> String {
+    let pick = |state: &mut leg_codegen::rng::Rng, n: u64| state.next_u64() % n;
     if depth == 0 || pick(state, 4) == 0 {
         return match pick(state, 7) {
             0 => "q1".into(),
@@ -26,7 +18,7 @@ pub fn random_formula(state: &mut u64, depth: u32) -> String {
             _ => format!("{:?}", (pick(state, 2000) as f64) / 400.0),
         };
     }
-    let sub = |state: &mut u64| random_formula(state, depth - 1);
+    let sub = |state: &mut leg_codegen::rng::Rng| random_formula(state, depth - 1);
     match pick(state, 13) {
         0 => format!("({} + {})", sub(state), sub(state)),
         1 => format!("({} - {})", sub(state), sub(state)),
@@ -55,7 +47,7 @@ pub fn random_formula(state: &mut u64, depth: u32) -> String {
 /// The spec the build script compiles: `count` random formulas as one vector output (the last
 /// entries name every input, so the function's signature is fixed).
 pub fn random_spec(seed: u64, count: usize) -> String {
-    let mut state = seed;
+    let mut state = leg_codegen::rng::Rng::new(seed);
     let mut text = String::from(
         "name: random_formulas\nparameters:\n  a: 0.7\n  b: -1.3\nbody:\n  gravity: 9.81\n  shoulder: [0, 0, 0]\nlinks:\n",
     );

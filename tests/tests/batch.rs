@@ -9,36 +9,25 @@
 //! a small multiple of it: 1e-14 for f64 lanes, 4e-6 for f32 lanes (measured 2.0e-15, 1.1e-6).
 
 use leg_kernel::batch::{self, LengthMismatch};
-use leg_kernel::wright1999_derived as k;
-use leg_tests::{Worst, flat, samples, scale, vec_of, wright};
+use leg_kernel::{Euler321, wright1999_derived as k};
+use leg_tests::{Worst, flat, samples, scale, typed, vec_of, wright};
 
-type Inputs<T> = ([T; 4], [T; 4], [T; 4], [T; 3], [T; 3], [T; 3], [T; 3], [T; 3]);
+/// One state's arguments of inverse dynamics, as the kernel takes them.
+type Inputs<T> = (k::JointState<T>, [T; 4], k::Body<T>, k::GroundForce<T>);
 
 fn inputs<T: leg_kernel::Scalar>(n: usize) -> Vec<Inputs<T>> {
-    let chain = leg_codegen::reference::Chain::from_spec(&wright());
-    let c = |v: f64| T::from_f64(v);
+    let chain = leg_codegen::validate::reference::Chain::from_spec(&wright());
     samples(&chain, n, 7)
         .iter()
         .map(|x| {
-            let s = &x.state;
-            let v4 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2]), c(v[3])];
-            let v3 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2])];
-            (
-                v4(&s.q),
-                v4(&s.qd),
-                v4(&s.qdd),
-                v3(&s.euler),
-                v3(s.omega0.as_slice()),
-                v3(s.alpha0.as_slice()),
-                v3(s.r0dd.as_slice()),
-                v3(s.fg.as_slice()),
-            )
+            let a = typed::<T, 4, Euler321<T>>(x);
+            (a.state, a.qdd, a.body, a.force)
         })
         .collect()
 }
 
 fn id<T: leg_kernel::Scalar>(x: &Inputs<T>) -> [T; 4] {
-    k::inverse_dynamics(&x.0, &x.1, &x.2, &x.3, &x.4, &x.5, &x.6, &x.7)
+    k::inverse_dynamics(&x.0, &x.1, &x.2, &x.3)
 }
 
 fn rows<T: Copy + Into<f64>>(v: &[[T; 4]]) -> Vec<Vec<f64>> {
@@ -70,8 +59,8 @@ fn f64_lanes_give_the_scalar_kernel() {
     batch::map_lanes(&x, &mut got, |w| id(&w)).expect("equal lengths");
     compare("inverse dynamics, f64x4 lanes vs scalar", 1e-14, &rows(&got), &rows(&want));
     let mut h = vec![[[0.0; 4]; 4]; x.len()];
-    batch::map_lanes(&x, &mut h, |w| k::mass_matrix(&w.0)).expect("equal lengths");
-    let want: Vec<Vec<f64>> = x.iter().map(|xi| flat(k::mass_matrix(&xi.0))).collect();
+    batch::map_lanes(&x, &mut h, |w| k::mass_matrix(&w.0.q)).expect("equal lengths");
+    let want: Vec<Vec<f64>> = x.iter().map(|xi| flat(k::mass_matrix(&xi.0.q))).collect();
     compare(
         "mass matrix, f64x4 lanes vs scalar",
         1e-14,

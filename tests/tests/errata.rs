@@ -4,7 +4,7 @@
 //! `cargo test -p leg-tests --test errata -- --nocapture` prints the table the errata quote.
 
 use leg_codegen::Form;
-use leg_codegen::check::check;
+use leg_codegen::validate::check::{OutputCheck, Settings, check};
 use leg_tests::wright;
 
 /// (erratum id, definition, the printed form in the spec's names, the output that shows it)
@@ -97,19 +97,21 @@ const STATES: usize = 300;
 #[test]
 fn every_printed_error_fails_and_its_correction_passes() {
     let spec = wright();
-    let corrected = check(&spec, Form::Paper, STATES, 42).expect("the spec checks");
-    let error_of = |results: &[leg_codegen::check::OutputCheck], name: &str| {
+    let settings = Settings::new(STATES, 42);
+    let corrected = check(&spec, Form::Paper, &settings).expect("the spec checks").outputs;
+    let error_of = |results: &[OutputCheck], name: &str| {
         results
             .iter()
             .find(|r| r.name == name)
-            .and_then(|r| r.error)
+            .and_then(|r| r.error())
             .unwrap_or_else(|| panic!("{name} has a reference"))
     };
     eprintln!("{:<5} {:<18} {:<20} {:>12} {:>12}", "id", "formula", "output", "printed", "corrected");
     let mut wrong = Vec::new();
     for &(id, def, printed, output) in PRINTED {
         let variant = spec.with_formula(def, printed).unwrap_or_else(|e| panic!("{id} {def}: {e}"));
-        let before = error_of(&check(&variant, Form::Paper, STATES, 42).expect("the variant checks"), output);
+        let before =
+            error_of(&check(&variant, Form::Paper, &settings).expect("the variant checks").outputs, output);
         let after = error_of(&corrected, output);
         eprintln!("{id:<5} {def:<18} {output:<20} {before:>12.3e} {after:>12.3e}");
         if before <= 1e-3 || after > 1e-10 {
@@ -124,7 +126,7 @@ fn block_structure_needs_the_papers_simplifications() {
     // h12 = h13 = h14 = 0 holds because every centre of mass lies on its link's axis (in the
     // plane of links 2-4) and the inertias are diagonal in the link frames. Move link 3's centre
     // of mass off the plane, or give it a product of inertia, and the coupling appears.
-    use leg_codegen::reference::Chain;
+    use leg_codegen::validate::reference::Chain;
     let spec = wright();
     let q = [0.3, 0.7, -1.1, 0.4];
     let coupling = |chain: &Chain| {

@@ -4,7 +4,8 @@
 //! Golden files are re-blessed only on purpose: `LEG_CODEGEN_BLESS=1 cargo test -p leg-tests
 //! --test generator`. Without it, a difference fails the test.
 
-use leg_codegen::{Options, Params, generate_file, parse_spec};
+use leg_codegen::validate::check::Settings;
+use leg_codegen::{Options, ParamMode, generate_file, parse_spec};
 use leg_tests::{spec_path, wright};
 use std::path::{Path, PathBuf};
 
@@ -13,7 +14,7 @@ fn golden_dir() -> PathBuf {
 }
 
 fn runtime() -> Options {
-    Options { params: Params::Runtime, ..Options::default() }
+    Options { params: ParamMode::Runtime, ..Options::default() }
 }
 
 #[test]
@@ -89,12 +90,12 @@ impl<'a> syn::visit::Visit<'a> for Hygiene {
 /// Parses `yaml` and returns its diagnostics as "line:col: message".
 fn errors(yaml: &str) -> Vec<String> {
     let err = match parse_spec(yaml, Path::new("bad.yaml"))
-        .and_then(|s| leg_codegen::compile(&s, Params::Baked, leg_codegen::Form::Paper))
+        .and_then(|s| leg_codegen::compile(&s, ParamMode::Baked, leg_codegen::Form::Paper))
     {
         Ok(_) => return Vec::new(),
         Err(e) => e,
     };
-    err.diagnostics().iter().map(|d| format!("{}:{}: {}", d.loc.line, d.loc.col, d.message)).collect()
+    err.diagnostics().iter().map(|d| format!("{}:{}: {}", d.loc.line, d.loc.col, d.message())).collect()
 }
 
 const BASE: &str = "name: bad
@@ -129,7 +130,7 @@ fn every_error_class_is_reported_with_its_location() {
     );
     assert_errors(
         &with("outputs:\n  t: \"[m * gravty]\"\n"),
-        &["15:6: unknown name `gravty` (did you mean `gravity`?)"],
+        &["15:12: unknown name `gravty` (did you mean `gravity`?)"],
     );
     assert_errors(
         &with("definitions:\n  a: b + 1\n  b: a * 2\noutputs:\n  t: \"[a]\"\n"),
@@ -141,13 +142,16 @@ fn every_error_class_is_reported_with_its_location() {
     );
     assert_errors(
         &with("outputs:\n  t: \"[m + x1]\"\n"),
-        &["15:6: dimension mismatch: a scalar + a 3-vector"],
+        &["15:8: dimension mismatch: a scalar + a 3-vector"],
     );
     assert_errors(
         &with("outputs:\n  t: \"I1 * m * [1, 2]\"\n"),
-        &["15:6: dimension mismatch: a 3×3 matrix * a 2-vector"],
+        &["15:7: dimension mismatch: a 3×3 matrix * a 2-vector"],
     );
-    assert_errors(&with("outputs:\n  t: \"[atan2(m)]\"\n"), &["15:6: `atan2` takes 2 arguments, found 1"]);
+    assert_errors(
+        &with("outputs:\n  t: \"[atan2(m)]\"\n"),
+        &["15:8: `atan2` takes 2 arguments (y, x), found 1"],
+    );
     assert_errors(&with("outputs:\n  t: \"[m * 1e999]\"\n"), &["15:6: constant `1e999` is not finite"]);
     assert_errors(
         &with("outputs:\n  t:\n    - [m, L]\n    - [m]\n"),
@@ -155,7 +159,7 @@ fn every_error_class_is_reported_with_its_location() {
     );
     assert_errors(
         &with("outputs:\n  t: \"[sqr(m)]\"\n"),
-        &["15:6: unknown function `sqr` (did you mean `sqrt`?)"],
+        &["15:8: unknown function `sqr` (did you mean `sqrt`?)"],
     );
 }
 
@@ -206,10 +210,10 @@ fn errors_of_one_spec_are_all_reported_in_file_order() {
     assert_eq!(
         errors(&yaml),
         [
-            "15:6: `cross` takes 3-vectors, found a scalar",
-            "17:6: unknown name `lenght`",
-            "17:6: `sin` takes a scalar, found a 3-vector",
-            "18:6: dimension mismatch: a 3-vector * a 3-vector (use dot(a, b) or cross(a, b))",
+            "15:7: `cross` takes 3-vectors, found a scalar",
+            "17:12: unknown name `lenght`",
+            "17:20: `sin` takes a scalar, found a 3-vector",
+            "18:7: dimension mismatch: a 3-vector * a 3-vector (use dot(a, b) or cross(a, b))",
         ]
     );
 }
@@ -223,11 +227,13 @@ fn both_forms_of_every_spec_in_specs_match_the_reference_and_each_other() {
         }
         let spec = leg_codegen::load_spec(&path).unwrap_or_else(|e| panic!("{e}"));
         for form in [leg_codegen::Form::Paper, leg_codegen::Form::Derived] {
-            for r in leg_codegen::check::check(&spec, form, 200, 7).unwrap_or_else(|e| panic!("{e}")) {
-                assert!(r.passed(), "{} ({form:?}): {} error {:?}", path.display(), r.name, r.error);
+            let report = leg_codegen::validate::check::check(&spec, form, &Settings::new(200, 7));
+            for r in report.unwrap_or_else(|e| panic!("{e}")).outputs {
+                assert!(r.passed(&[]), "{} ({form:?}): {} {:?}", path.display(), r.name, r.verdict);
             }
         }
-        for d in leg_codegen::check::compare_forms(&spec, 200, 7).unwrap_or_else(|e| panic!("{e}")) {
+        let diffs = leg_codegen::validate::check::compare_forms(&spec, &Settings::new(200, 7));
+        for d in diffs.unwrap_or_else(|e| panic!("{e}")) {
             let (entry, diff, state) = d.worst();
             assert!(
                 diff <= 1e-10,
@@ -269,7 +275,7 @@ fn physics_rules_name_the_parameter_its_value_the_rule_and_the_location() {
     assert_eq!(
         case("  gravity: 9.81", "  gravity: -9.81"),
         [
-            "6:12: `body.gravity`: -9.81 is negative (gravity acts along E3, which points down: g is not negative)"
+            "6:12: `body.gravity`: -9.81 is negative (a single number is g along E3, which points down: g is not negative (write a vector such as [0, 0, -9.81] for another direction))"
         ]
     );
     assert_eq!(

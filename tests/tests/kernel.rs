@@ -11,12 +11,13 @@
 //! - compiled vs interpreter (f64): 1e-14. The same operations in the same order; only
 //!   `sin_cos` against separate `sin` and `cos` may differ by an ulp.
 
-use leg_codegen::Params;
-use leg_codegen::check::{Sample, reference_value};
-use leg_codegen::reference::Chain;
-use leg_kernel::{Scalar, wright1999, wright1999_runtime};
+use leg_codegen::ParamMode;
+use leg_codegen::validate::oracle;
+use leg_codegen::validate::reference::Chain;
+use leg_codegen::validate::sample::State;
+use leg_kernel::{Euler321, wright1999, wright1999_runtime};
 use leg_tests::{
-    Outputs, Worst, against_reference, edge_samples, flat, rounded_to_f32, samples, vec_of, wright,
+    Outputs, Worst, against_reference, edge_samples, flat, rounded_to_f32, samples, typed, vec_of, wright,
 };
 
 const STATES: usize = 10_000;
@@ -28,52 +29,47 @@ mod long_shank {
     include!(concat!(env!("OUT_DIR"), "/wright1999_long_shank.rs"));
 }
 
-/// Calls every kernel function of a module on one sample, in scalar type `$t`; `$p` is the
+/// Calls every kernel function of a module on one state, in scalar type `$t`; `$p` is the
 /// parameters argument of runtime kernels.
 macro_rules! call_all {
     ($k:path, $t:ty, $x:expr $(, $p:expr)?) => {{
         use $k as k;
-        let x: &Sample = $x;
-        let c = |v: f64| <$t>::from_f64(v);
-        let a4 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2]), c(v[3])];
-        let a3 = |v: &[f64]| [c(v[0]), c(v[1]), c(v[2])];
-        let s = &x.state;
-        let (q, qd, qdd, tau) = (a4(&s.q), a4(&s.qd), a4(&s.qdd), a4(&x.tau));
-        let (eu, w0, al0, r0) = (a3(&s.euler), a3(s.omega0.as_slice()), a3(s.alpha0.as_slice()), a3(s.r0dd.as_slice()));
-        let (fg, fgf) = (a3(s.fg.as_slice()), a3(x.fg_foot.as_slice()));
-        let (ed, edd) = (a3(&x.euler_d), a3(&x.euler_dd));
-        let [target, angle, reach, wrist, knee] = leg_tests::declared_inputs(x);
-        let (target, angle, reach) = (a3(&target), c(angle[0]), c(reach[0]));
-        let (wrist, knee) = ([c(wrist[0]), c(wrist[1])], [c(knee[0]), c(knee[1])]);
+        let x: &State = $x;
+        let a = typed::<$t, 4, Euler321<$t>>(x);
+        let c = |v: f64| v as $t;
+        let d = leg_tests::declared_inputs(x);
+        let target = k::Target([c(d[0][0]), c(d[0][1]), c(d[0][2])]);
+        let (angle, reach) = (k::TargetFootAngle(c(d[1][0])), k::SignedReach(c(d[2][0])));
+        let (wrist, knee) = (k::Wrist([c(d[3][0]), c(d[3][1])]), k::KneeSolution([c(d[4][0]), c(d[4][1])]));
         let out: Outputs = vec![
-            ("mass_matrix", flat(k::mass_matrix($($p,)? &q))),
-            ("velocity_products", vec_of(k::velocity_products($($p,)? &qd))),
-            ("velocity_matrix", flat(k::velocity_matrix($($p,)? &q))),
-            ("velocity_terms", vec_of(k::velocity_terms($($p,)? &q, &qd))),
-            ("gravity_direction", vec_of(k::gravity_direction($($p,)? &q, &eu))),
-            ("gravity_matrix", flat(k::gravity_matrix($($p,)? &q))),
-            ("gravity_terms", vec_of(k::gravity_terms($($p,)? &q, &eu))),
-            ("ground_force_map", flat(k::ground_force_map($($p,)? &q))),
-            ("ground_torques", vec_of(k::ground_torques($($p,)? &q, &fgf))),
-            ("ground_torques_body", vec_of(k::ground_torques_body($($p,)? &q, &fg))),
-            ("body_motion_terms", vec_of(k::body_motion_terms($($p,)? &q, &qd, &w0, &al0, &r0))),
-            ("inverse_dynamics", vec_of(k::inverse_dynamics($($p,)? &q, &qd, &qdd, &eu, &w0, &al0, &r0, &fg))),
-            ("forward_dynamics", vec_of(k::forward_dynamics($($p,)? &q, &qd, &tau, &eu, &w0, &al0, &r0, &fg))),
-            ("mass_matrix_pivots", vec_of(k::mass_matrix_pivots($($p,)? &q))),
-            ("shoulder_force", vec_of(k::shoulder_force($($p,)? &q, &qd, &qdd, &eu, &w0, &al0, &r0, &fg))),
-            ("shoulder_torque", vec_of(k::shoulder_torque($($p,)? &q, &qd, &qdd, &eu, &w0, &al0, &r0, &fg))),
-            ("spring_torque", vec_of(k::spring_torque($($p,)? &q, &qd))),
-            ("foot_position", vec_of(k::foot_position($($p,)? &q))),
-            ("foot_frame", flat(k::foot_frame($($p,)? &q))),
-            ("foot_jacobian", flat(k::foot_jacobian($($p,)? &q))),
-            ("body_rotation", flat(k::body_rotation($($p,)? &eu))),
-            ("omega0_from_euler_rates", vec_of(k::omega0_from_euler_rates($($p,)? &eu, &ed))),
-            ("alpha0_from_euler", vec_of(k::alpha0_from_euler($($p,)? &eu, &ed, &edd))),
-            ("euler_rates_from_omega0", vec_of(k::euler_rates_from_omega0($($p,)? &eu, &w0))),
-            ("foot_angle", vec![k::foot_angle($($p,)? &q).into()]),
-            ("foot_jacobian_dot_qd", vec_of(k::foot_jacobian_dot_qd($($p,)? &q, &qd))),
+            ("mass_matrix", flat(k::mass_matrix($($p,)? &a.q))),
+            ("velocity_products", vec_of(k::velocity_products($($p,)? &a.state))),
+            ("velocity_matrix", flat(k::velocity_matrix($($p,)? &a.q))),
+            ("velocity_terms", vec_of(k::velocity_terms($($p,)? &a.state))),
+            ("gravity_direction", vec_of(k::gravity_direction($($p,)? &a.q, &a.attitude))),
+            ("gravity_matrix", flat(k::gravity_matrix($($p,)? &a.q))),
+            ("gravity_terms", vec_of(k::gravity_terms($($p,)? &a.q, &a.attitude))),
+            ("ground_force_map", flat(k::ground_force_map($($p,)? &a.q))),
+            ("ground_torques", vec_of(k::ground_torques($($p,)? &a.q, &a.force_foot))),
+            ("ground_torques_body", vec_of(k::ground_torques_body($($p,)? &a.q, &a.force))),
+            ("body_motion_terms", vec_of(k::body_motion_terms($($p,)? &a.state, &a.body))),
+            ("inverse_dynamics", vec_of(k::inverse_dynamics($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
+            ("forward_dynamics", vec_of(k::forward_dynamics($($p,)? &a.state, &a.tau, &a.body, &a.force))),
+            ("mass_matrix_pivots", vec_of(k::mass_matrix_pivots($($p,)? &a.q))),
+            ("shoulder_force", vec_of(k::shoulder_force($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
+            ("shoulder_torque", vec_of(k::shoulder_torque($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
+            ("spring_torque", vec_of(k::spring_torque($($p,)? &a.state))),
+            ("foot_position", vec_of(k::foot_position($($p,)? &a.q))),
+            ("foot_frame", flat(k::foot_frame($($p,)? &a.q))),
+            ("foot_jacobian", flat(k::foot_jacobian($($p,)? &a.q))),
+            ("body_rotation", flat(k::body_rotation($($p,)? &a.attitude))),
+            ("omega0_from_euler_rates", vec_of(k::omega0_from_euler_rates($($p,)? &a.attitude, &a.rates))),
+            ("alpha0_from_euler", vec_of(k::alpha0_from_euler($($p,)? &a.attitude, &a.rates, &a.accelerations))),
+            ("euler_rates_from_omega0", vec_of(k::euler_rates_from_omega0($($p,)? &a.body))),
+            ("foot_angle", vec![k::foot_angle($($p,)? &a.q).into()]),
+            ("foot_jacobian_dot_qd", vec_of(k::foot_jacobian_dot_qd($($p,)? &a.state))),
             ("ik_azimuth", vec_of(k::ik_azimuth($($p,)? &target))),
-            ("ik_wrist", vec_of(k::ik_wrist($($p,)? &target, angle, reach))),
+            ("ik_wrist", vec_of(k::ik_wrist($($p,)? &target, &angle, &reach))),
             ("ik_hip", vec![k::ik_hip($($p,)? &wrist, &knee).into()]),
             ("ik_reach", vec_of(k::ik_reach::<$t>($($p)?))),
         ];
@@ -83,26 +79,22 @@ macro_rules! call_all {
 
 #[test]
 fn f64_kernels_match_the_reference() {
-    let spec = wright();
-    let chain = Chain::from_spec(&spec);
+    let chain = Chain::from_spec(&wright());
     let mut xs = samples(&chain, STATES, 11);
     xs.extend(edge_samples(&chain));
-    against_reference(&spec, &chain, &xs, 1e-10, "f64 baked", |x| call_all!(wright1999, f64, x));
+    against_reference(&chain, &xs, 1e-10, "f64 baked", |x| call_all!(wright1999, f64, x));
     let p = wright1999_runtime::Params::<f64>::nominal();
-    against_reference(&spec, &chain, &xs, 1e-10, "f64 runtime", |x| {
-        call_all!(wright1999_runtime, f64, x, &p)
-    });
+    against_reference(&chain, &xs, 1e-10, "f64 runtime", |x| call_all!(wright1999_runtime, f64, x, &p));
 }
 
 #[test]
 fn f32_kernels_match_the_reference() {
-    let spec = wright();
-    let chain = Chain::from_spec(&spec);
-    let mut xs: Vec<Sample> = samples(&chain, STATES, 12).iter().map(|x| rounded_to_f32(&chain, x)).collect();
+    let chain = Chain::from_spec(&wright());
+    let mut xs: Vec<State> = samples(&chain, STATES, 12).iter().map(|x| rounded_to_f32(&chain, x)).collect();
     xs.extend(edge_samples(&chain).iter().map(|x| rounded_to_f32(&chain, x)));
-    against_reference(&spec, &chain, &xs, 1e-4, "f32 baked", |x| call_all!(wright1999, f32, x));
+    against_reference(&chain, &xs, 1e-4, "f32 baked", |x| call_all!(wright1999, f32, x));
     let p = wright1999_runtime::Params::<f32>::nominal();
-    against_reference(&spec, &chain, &xs, 1e-4, "f32 runtime", |x| call_all!(wright1999_runtime, f32, x, &p));
+    against_reference(&chain, &xs, 1e-4, "f32 runtime", |x| call_all!(wright1999_runtime, f32, x, &p));
 }
 
 #[test]
@@ -110,17 +102,13 @@ fn compiled_code_matches_the_interpreter() {
     let spec = wright();
     let chain = Chain::from_spec(&spec);
     let model =
-        leg_codegen::compile(&spec, Params::Baked, leg_codegen::Form::Paper).expect("the spec compiles");
+        leg_codegen::compile(&spec, ParamMode::Baked, leg_codegen::Form::Paper).expect("the spec compiles");
     let roots: Vec<_> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let mut w = Worst::new("compiled f64 vs interpreter (relative)", 1e-14);
     for (k, x) in samples(&chain, 1000, 13).iter().enumerate() {
-        let declared = leg_tests::declared_inputs(x);
-        let interp = model.graph.eval(&roots, &|key| match key {
-            leg_codegen::ir::InputKey::State(leg_codegen::ir::Group::Custom(i), k) => {
-                declared[i as usize][k as usize]
-            }
-            _ => x.input(key).expect("a state input"),
-        });
+        let x = State { declared: leg_tests::declared_inputs(x), ..x.clone() };
+        let interp = model.graph.eval(&roots, &|key| x.input(key).expect("every input has a value"));
+        let x = &x;
         let compiled: Vec<f64> = call_all!(wright1999, f64, x).into_iter().flat_map(|(_, v)| v).collect();
         assert_eq!(interp.len(), compiled.len(), "the kernel exposes every output, in spec order");
         let sc = interp.iter().fold(1.0f64, |m, v| m.max(v.abs()));
@@ -139,29 +127,15 @@ fn forward_dynamics_inverts_inverse_dynamics() {
     // f32: the backward error, as in the module doc: id(fd(τ)) − τ relative to the torque scale.
     let mut f32s = Worst::new("f32: id(fd(id(q̈))) − id(q̈), relative to max |τ|", 1e-4);
     for (k, x) in samples(&chain, STATES, 14).iter().enumerate() {
-        let s = &x.state;
-        let a4 = |v: &[f64]| [v[0], v[1], v[2], v[3]];
-        let a3 = |v: &[f64]| [v[0], v[1], v[2]];
-        let (q, qd, qdd) = (a4(&s.q), a4(&s.qd), a4(&s.qdd));
-        let (eu, w0, al, r0, fg) = (
-            s.euler,
-            a3(s.omega0.as_slice()),
-            a3(s.alpha0.as_slice()),
-            a3(s.r0dd.as_slice()),
-            a3(s.fg.as_slice()),
-        );
-        let tau = wright1999::inverse_dynamics(&q, &qd, &qdd, &eu, &w0, &al, &r0, &fg);
-        let back = wright1999::forward_dynamics(&q, &qd, &tau, &eu, &w0, &al, &r0, &fg);
-        f64s.see_all(&back, &qdd, 100.0, k);
-        let f = |v: &[f64]| v.iter().map(|&a| a as f32).collect::<Vec<f32>>();
-        let (q, qd, qdd) = (f(&q), f(&qd), f(&qdd));
-        let (q, qd, qdd4) =
-            ([q[0], q[1], q[2], q[3]], [qd[0], qd[1], qd[2], qd[3]], [qdd[0], qdd[1], qdd[2], qdd[3]]);
-        let g3 = |v: [f64; 3]| v.map(|a| a as f32);
-        let (eu, w0, al, r0, fg) = (g3(eu), g3(w0), g3(al), g3(r0), g3(fg));
-        let tau = wright1999::inverse_dynamics(&q, &qd, &qdd4, &eu, &w0, &al, &r0, &fg);
-        let back = wright1999::forward_dynamics(&q, &qd, &tau, &eu, &w0, &al, &r0, &fg);
-        let again = wright1999::inverse_dynamics(&q, &qd, &back, &eu, &w0, &al, &r0, &fg);
+        use wright1999 as leg;
+        let a = typed::<f64, 4, Euler321<f64>>(x);
+        let tau = leg::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force);
+        let back = leg::forward_dynamics(&a.state, &tau, &a.body, &a.force);
+        f64s.see_all(&back, &a.qdd, 100.0, k);
+        let a = typed::<f32, 4, Euler321<f32>>(x);
+        let tau = leg::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force);
+        let back = leg::forward_dynamics(&a.state, &tau, &a.body, &a.force);
+        let again = leg::inverse_dynamics(&a.state, &back, &a.body, &a.force);
         let tau_scale = tau.iter().fold(1.0f32, |m, t| m.max(t.abs()));
         f32s.see_all(&vec_of(again), &vec_of(tau), f64::from(tau_scale), k);
     }
@@ -178,19 +152,18 @@ fn changing_a_parameter_changes_the_kernel() {
     let mut differs = 0.0f64;
     let mut w = Worst::new("regenerated kernel (L3 = 0.42) vs its reference", 1e-10);
     for (k, x) in samples(&chain, 1000, 15).iter().enumerate() {
-        let s = &x.state;
-        let a4 = |v: &[f64]| [v[0], v[1], v[2], v[3]];
-        let q = a4(&s.q);
+        let q = [x.q[0], x.q[1], x.q[2], x.q[3]];
         let h_long = flat(long_shank::mass_matrix(&q));
         let h = flat(wright1999::mass_matrix(&q));
-        let want_long = reference_value(&long, &long_chain, "mass_matrix", x).expect("standard output");
-        let want = reference_value(&spec, &chain, "mass_matrix", x).expect("standard output");
+        let standard = |name| leg_codegen::interface::Standard::get(name).expect("standard output");
+        let want_long = oracle::value(&long_chain, standard("mass_matrix"), x).expect("a reference");
+        let want = oracle::value(&chain, standard("mass_matrix"), x).expect("a reference");
         let sc = leg_tests::scale(&want_long, 1e-3);
         w.see_all(&h_long, &want_long, sc, k);
         w.see_all(&h, &want, sc, k);
         differs = differs.max(h_long.iter().zip(&h).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max));
         let foot = long_shank::foot_position(&q);
-        let want = reference_value(&long, &long_chain, "foot_position", x).expect("standard output");
+        let want = oracle::value(&long_chain, standard("foot_position"), x).expect("a reference");
         w.see_all(&vec_of(foot), &want, 1.0, k);
     }
     w.assert();

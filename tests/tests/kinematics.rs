@@ -6,7 +6,7 @@
 //! issue's), ~50 ulps of the 0.78 m leg in f64; f32 carries 6e-8 relative, so ~5e-8 m per
 //! rounding, and the angles pass through acos, atan2 and the forward kinematics.
 
-use leg_codegen::check::Rng;
+use leg_codegen::rng::Rng;
 use leg_kernel::ik::{self, Azimuth, Baked, Branch, FootOrientation, IkError, Knee, Reach, solve, solve_all};
 use leg_kernel::{wright1999 as k, wright1999_runtime as kr};
 use leg_tests::Worst;
@@ -52,7 +52,7 @@ fn f64_round_trip_over_reachable_targets() {
         }
         // The branch the target came from always has a solution.
         let knee = if q[2] >= 0.0 { Knee::Positive } else { Knee::Negative };
-        let r = k::ik_azimuth(&x);
+        let r = k::ik_azimuth(&k::Target(x));
         let reach = if angle_diff(r[1], q[0]).abs() < 1e-6 { Reach::Forward } else { Reach::Reversed };
         if solve(&Baked, &x, FootOrientation::Angle(phi), Branch { knee, reach }, 0.0).is_ok() {
             own += 1;
@@ -230,7 +230,7 @@ fn jacobian_and_its_rate_match_finite_differences() {
         };
         let (p1, m1, p2, m2) = (at(h), at(-h), at(2.0 * h), at(-2.0 * h));
         let want = [0, 1, 2].map(|r| (8.0 * (p1[r] - m1[r]) - (p2[r] - m2[r])) / (12.0 * h));
-        let got = k::foot_jacobian_dot_qd(&q, &qd);
+        let got = k::foot_jacobian_dot_qd(&k::JointState { q, qd });
         let scale = want.iter().fold(1.0f64, |s, v| s.max(v.abs()));
         for r in 0..3 {
             jdw.see((got[r] - want[r]).abs() / scale, n);

@@ -1,8 +1,8 @@
 //! Property tests on stable, in the normal suite: bad input never panics, formulas survive a
 //! print → parse round trip, and compiled code agrees with the interpreter on random formulas.
 
-use leg_codegen::spec::{Ast, BinOp};
-use leg_codegen::{Form, Options, Params, parse::parse_formula, parse_spec};
+use leg_codegen::formula::{Ast, AstKind, BinOp, parse_formula};
+use leg_codegen::{Form, Options, ParamMode, parse_spec};
 use proptest::prelude::*;
 use std::path::Path;
 
@@ -15,24 +15,26 @@ mod random_formulas {
 const SPEC: &str = include_str!("../../specs/wright1999.yaml");
 
 fn ast() -> impl Strategy<Value = Ast> {
+    let node = |k: AstKind| Ast::from(k);
     let leaf = prop_oneof![
-        (0u32..100_000).prop_map(|n| Ast::Num(f64::from(n) / 64.0)),
+        (0u32..100_000).prop_map(move |n| node(AstKind::Num(f64::from(n) / 64.0))),
         prop::sample::select(vec!["q1", "q2", "L3", "x_C2", "alpha_11", "omega0", "I3"])
-            .prop_map(|n| Ast::Var(n.into())),
+            .prop_map(move |n| node(AstKind::Var(n.into()))),
     ];
-    leaf.prop_recursive(5, 64, 3, |inner| {
+    leaf.prop_recursive(5, 64, 3, move |inner| {
         prop_oneof![
-            inner.clone().prop_map(|a| Ast::Neg(Box::new(a))),
+            inner.clone().prop_map(move |a| node(AstKind::Neg(Box::new(a)))),
             (
                 prop::sample::select(vec![BinOp::Add, BinOp::Sub, BinOp::Mul, BinOp::Div]),
                 inner.clone(),
                 inner.clone()
             )
-                .prop_map(|(op, a, b)| Ast::Bin(op, Box::new(a), Box::new(b))),
+                .prop_map(move |(op, a, b)| node(AstKind::Bin(op, Box::new(a), Box::new(b)))),
             (prop::sample::select(vec!["sin", "cos", "sqrt", "abs"]), inner.clone())
-                .prop_map(|(f, a)| Ast::Call(f.into(), vec![a])),
-            (inner.clone(), inner.clone()).prop_map(|(a, b)| Ast::Call("cross".into(), vec![a, b])),
-            prop::collection::vec(inner, 1..4).prop_map(Ast::List),
+                .prop_map(move |(f, a)| node(AstKind::Call(f.into(), vec![a]))),
+            (inner.clone(), inner.clone())
+                .prop_map(move |(a, b)| node(AstKind::Call("cross".into(), vec![a, b]))),
+            prop::collection::vec(inner, 1..4).prop_map(move |v| node(AstKind::List(v))),
         ]
     })
 }
@@ -74,7 +76,7 @@ proptest! {
         let text = format!("{}{}{}", &SPEC[..at], insert, &SPEC[end..]);
         if let Ok(spec) = parse_spec(&text, Path::new("mutated.yaml")) {
             for form in [Form::Paper, Form::Derived] {
-                let _ = leg_codegen::generate(&spec, &Options { params: Params::Runtime, form, ..Options::default() });
+                let _ = leg_codegen::generate(&spec, &Options { params: ParamMode::Runtime, form, ..Options::default() });
             }
         }
     }
@@ -87,9 +89,9 @@ fn compiled_random_formulas_match_the_interpreter() {
     // they agree to the last bit but for sin_cos against separate sin and cos (an ulp).
     let path = Path::new(concat!(env!("OUT_DIR"), "/random_formulas.yaml"));
     let spec = leg_codegen::load_spec(path).expect("the build script wrote it");
-    let model = leg_codegen::compile(&spec, Params::Baked, Form::Paper).expect("compiles");
+    let model = leg_codegen::compile(&spec, ParamMode::Baked, Form::Paper).expect("compiles");
     let roots = &model.outputs[0].value.nodes;
-    let mut rng = leg_codegen::check::Rng::new(5);
+    let mut rng = leg_codegen::rng::Rng::new(5);
     let mut worst = 0.0f64;
     for _ in 0..200 {
         let q = [rng.sym(3.0), rng.sym(3.0), rng.sym(3.0), rng.sym(3.0)];

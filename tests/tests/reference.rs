@@ -1,7 +1,9 @@
 //! The numeric Newton–Euler reference, proved right without trusting it: each test compares
 //! the recursion with something computed another way, over 1,000 seeded random states.
 
-use leg_codegen::reference::{self, Chain, ChainLink, State};
+use leg_codegen::Base;
+use leg_codegen::validate::reference::{Chain, ChainLink};
+use leg_codegen::validate::sample::State;
 use leg_tests::{Worst, kinetic_energy, samples, scale, wright};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -49,10 +51,10 @@ fn free_fall_gives_zero_torque() {
         let mut tau = Worst::new(format!("{name}: free fall |τ| (N·m)"), 1e-12);
         let mut force = Worst::new(format!("{name}: free fall |shoulder force| (N)"), 1e-12);
         for (k, x) in samples(&chain, STATES, 1).iter().enumerate() {
-            let mut s = State::zero(chain.dof());
-            s.q = x.state.q.clone();
-            s.euler = x.state.euler;
-            s.r0dd = chain.gravity * reference::down(s.euler);
+            let mut s = State::zero(chain.dof(), Base::default());
+            s.q = x.q.clone();
+            s.attitude = x.attitude;
+            s.r0dd = chain.g_body(&s).into();
             let r = chain.rnea(&s);
             tau.see_all(&r.tau, &vec![0.0; chain.dof()], 1.0, k);
             force.see(r.shoulder_force.norm(), k);
@@ -69,12 +71,12 @@ fn locked_leg_on_accelerating_body_feels_effective_gravity() {
     let chain = chain();
     let mut w = Worst::new("locked leg, accelerating body vs g − a", 1e-13);
     for (k, x) in samples(&chain, STATES, 2).iter().enumerate() {
-        let mut s = State::zero(4);
-        s.q = x.state.q.clone();
-        s.euler = x.state.euler;
-        s.r0dd = x.state.r0dd;
+        let mut s = State::zero(4, Base::default());
+        s.q = x.q.clone();
+        s.attitude = x.attitude;
+        s.r0dd = x.r0dd;
         let got = chain.rnea(&s).tau;
-        let want = static_torques(&chain, &s.q, chain.gravity * reference::down(s.euler) - s.r0dd);
+        let want = static_torques(&chain, &s.q, chain.g_body(&s) - Vector3::from(s.r0dd));
         w.see_all(&got, &want, scale(&want, 1.0), k);
     }
     w.assert();
@@ -88,6 +90,7 @@ fn pendulum_link(len: f64, com: f64, mass: f64, iyy: f64) -> ChainLink {
         com: Vector3::new(0.0, 0.0, com),
         mass,
         inertia: Matrix3::from_diagonal(&Vector3::new(0.7 * iyy, iyy, 0.3 * iyy)),
+        spring: None,
     }
 }
 
@@ -95,11 +98,15 @@ fn pendulum_link(len: f64, com: f64, mass: f64, iyy: f64) -> ChainLink {
 fn single_pendulum_matches_its_closed_form() {
     // A link hanging along E3 about a horizontal axis: τ = (I + m l²) q̈ + m g l sin q.
     let (l, m, i, g) = (0.4, 1.3, 0.02, 9.81);
-    let chain = Chain { links: vec![pendulum_link(0.5, l, m, i)], shoulder: Vector3::zeros(), gravity: g };
-    let mut rng = leg_codegen::check::Rng::new(3);
+    let chain = Chain {
+        links: vec![pendulum_link(0.5, l, m, i)],
+        shoulder: Vector3::zeros(),
+        gravity: Vector3::new(0.0, 0.0, g),
+    };
+    let mut rng = leg_codegen::rng::Rng::new(3);
     let mut w = Worst::new("pendulum vs (I + m l²) q̈ + m g l sin q", 1e-14);
     for k in 0..STATES {
-        let mut s = State::zero(1);
+        let mut s = State::zero(1, Base::default());
         s.q = vec![rng.sym(std::f64::consts::PI)];
         s.qd = vec![rng.sym(20.0)];
         s.qdd = vec![rng.sym(100.0)];
@@ -119,12 +126,12 @@ fn planar_two_link_arm_matches_its_closed_form() {
     let chain = Chain {
         links: vec![pendulum_link(l1, lc1, m1, i1), pendulum_link(0.6, lc2, m2, i2)],
         shoulder: Vector3::zeros(),
-        gravity: g,
+        gravity: Vector3::new(0.0, 0.0, g),
     };
-    let mut rng = leg_codegen::check::Rng::new(4);
+    let mut rng = leg_codegen::rng::Rng::new(4);
     let mut w = Worst::new("two-link arm vs textbook closed form", 1e-13);
     for k in 0..STATES {
-        let mut s = State::zero(2);
+        let mut s = State::zero(2, Base::default());
         s.q = vec![rng.sym(std::f64::consts::PI), rng.sym(std::f64::consts::PI)];
         s.qd = vec![rng.sym(20.0), rng.sym(20.0)];
         s.qdd = vec![rng.sym(100.0), rng.sym(100.0)];
@@ -154,7 +161,7 @@ fn power_balance_on_a_fixed_body() {
         let n = chain.dof();
         let mut w = Worst::new(format!("{name}: power balance q̇ᵀτ vs dT/dt"), 1e-8);
         for (k, x) in samples(&chain, STATES, 5).iter().enumerate() {
-            let s = &x.state;
+            let s = x;
             let energy = |t: f64| {
                 let q: Vec<f64> = (0..n).map(|i| s.q[i] + s.qd[i] * t + 0.5 * s.qdd[i] * t * t).collect();
                 let qd: Vec<f64> = (0..n).map(|i| s.qd[i] + s.qdd[i] * t).collect();
@@ -163,7 +170,7 @@ fn power_balance_on_a_fixed_body() {
             let dt = 1e-4;
             let dtdt =
                 (8.0 * (energy(dt) - energy(-dt)) - (energy(2.0 * dt) - energy(-2.0 * dt))) / (12.0 * dt);
-            let mut fixed = State::zero(n);
+            let mut fixed = State::zero(n, Base::default());
             fixed.q = s.q.clone();
             fixed.qd = s.qd.clone();
             fixed.qdd = s.qdd.clone();
@@ -189,7 +196,7 @@ fn mass_matrix_is_the_hessian_of_kinetic_energy_and_spd() {
         let mut block = Worst::new(format!("{name}: h12, h13, h14 / max |H|"), 1e-15);
         let mut min_eig = f64::INFINITY;
         for (k, x) in samples(&chain, STATES, 6).iter().enumerate() {
-            let q = &x.state.q;
+            let q = &x.q;
             let h = chain.mass_matrix(q);
             let t = |a: usize, b: usize| {
                 let mut v = vec![0.0; n];
@@ -232,10 +239,10 @@ fn ground_force_torques_are_minus_jacobian_transpose_and_jacobian_matches_differ
     let mut jt = Worst::new("ground torques vs −Jᵀ F (relative)", 1e-13);
     let mut fd = Worst::new("J vs finite differences (m/rad)", 1e-9);
     for (k, x) in samples(&chain, STATES, 7).iter().enumerate() {
-        let s = &x.state;
+        let (s, fg) = (x, Vector3::from(x.fg));
         let j = chain.jacobian(&s.q);
-        let want: Vec<f64> = (-(j.transpose() * s.fg)).iter().copied().collect();
-        jt.see_all(&chain.ground_torques(&s.q, s.fg), &want, scale(&want, 1.0), k);
+        let want: Vec<f64> = (-(j.transpose() * fg)).iter().copied().collect();
+        jt.see_all(&chain.ground_torques(&s.q, fg), &want, scale(&want, 1.0), k);
         let h = 1e-6;
         for i in 0..4 {
             let mut a = s.q.clone();
@@ -257,12 +264,12 @@ fn spinning_body_gives_the_centrifugal_torques_of_circular_motion() {
     let chain = chain();
     let mut w = Worst::new("spinning body vs circular-motion torques", 1e-13);
     for (k, x) in samples(&chain, STATES, 8).iter().enumerate() {
-        let mut s = State::zero(4);
-        s.q = x.state.q.clone();
-        s.omega0 = x.state.omega0;
+        let mut s = State::zero(4, Base::default());
+        s.q = x.q.clone();
+        s.omega0 = x.omega0;
         let got = chain.rnea_with_gravity(&s, Vector3::zeros()).tau;
         let kin = chain.kinematics(&s.q);
-        let w0 = s.omega0;
+        let w0 = Vector3::from(s.omega0);
         let want: Vec<f64> = (0..4)
             .map(|i| {
                 let m: Vector3<f64> = (i..4)
@@ -287,11 +294,11 @@ fn parts_sum_to_the_whole_recursion() {
     let chain = chain();
     let mut w = Worst::new("sum of parts vs full recursion", 1e-13);
     for (k, x) in samples(&chain, STATES, 9).iter().enumerate() {
-        let s = &x.state;
+        let s = x;
         let hq = chain.mass_matrix(&s.q) * nalgebra::DVector::from(s.qdd.clone());
         let v = chain.velocity_terms(&s.q, &s.qd);
-        let g = chain.gravity_terms(&s.q, s.euler);
-        let f = chain.ground_torques(&s.q, s.fg);
+        let g = chain.gravity_terms(&s.q, chain.g_body(s));
+        let f = chain.ground_torques(&s.q, Vector3::from(s.fg));
         let d = chain.body_motion_torques(s);
         let sum: Vec<f64> = (0..4).map(|i| hq[i] + v[i] + g[i] + f[i] + d[i]).collect();
         let full = chain.rnea(s).tau;

@@ -13,9 +13,14 @@ const STEPS: usize = 100_000;
 type State = ([f64; 4], [f64; 4]);
 
 fn accel(p: &leg::Params<f64>, (q, qd): &State) -> [f64; 4] {
-    let tau = leg::spring_torque(p, q, qd);
-    let z = [0.0; 3];
-    leg::forward_dynamics(p, q, qd, &tau, &z, &z, &z, &z, &z)
+    let x = leg::JointState { q: *q, qd: *qd };
+    let tau = leg::spring_torque(p, &x);
+    leg::forward_dynamics(p, &x, &tau, &at_rest(), &leg::GroundForce([0.0; 3]))
+}
+
+/// The body fixed and level.
+fn at_rest() -> leg::Body<f64> {
+    leg::Body::at_rest(leg::Euler321([0.0; 3]))
 }
 
 fn rk4(p: &leg::Params<f64>, s: &State) -> State {
@@ -52,8 +57,8 @@ fn start() -> State {
 /// The foot-spring mode's frequency at `q`: ω² = k (H⁻¹)₄₄, (H⁻¹)₄₄ being the ankle's
 /// acceleration under a unit ankle torque at rest.
 fn spring_frequency(p: &leg::Params<f64>, q: &[f64; 4]) -> f64 {
-    let z = [0.0; 3];
-    let a = leg::forward_dynamics(p, q, &[0.0; 4], &[0.0, 0.0, 0.0, 1.0], &z, &z, &z, &z, &z);
+    let x = leg::JointState { q: *q, qd: [0.0; 4] };
+    let a = leg::forward_dynamics(p, &x, &[0.0, 0.0, 0.0, 1.0], &at_rest(), &leg::GroundForce([0.0; 3]));
     (p.k_foot * a[3]).sqrt()
 }
 

@@ -3,7 +3,7 @@
 //! the loop (`repeat`).
 //! `instructions --list` prints the kernels' names.
 
-use leg_bench::{Args, KSolver, dynibo_robot, fixed_base_states, full_states, ik_targets, k_leg};
+use leg_bench::{Args, KSolver, args, dynibo_robot, fixed_base_states, full_states, ik_targets, k_leg};
 use leg_kernel::ik::{self, Baked, FootOrientation};
 use leg_kernel::{wright1999 as paper, wright1999_derived as derived};
 use std::hint::black_box;
@@ -38,7 +38,7 @@ fn main() {
         std::process::exit(2);
     };
     let states = full_states(64, 1);
-    let args: Vec<Args<f64>> = states.iter().map(Args::new).collect();
+    let args: Vec<Args<f64>> = states.iter().map(args).collect();
     let chain = leg_bench::reference_chain();
     let targets = ik_targets(64, 1);
     let fixed = fixed_base_states(64, 1);
@@ -49,27 +49,19 @@ fn main() {
     match kernel.as_str() {
         "inverse_dynamics_derived" => repeat(calls, |i| {
             let a = arg(i);
-            black_box(derived::inverse_dynamics(
-                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(derived::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
         }),
         "inverse_dynamics_paper" => repeat(calls, |i| {
             let a = arg(i);
-            black_box(paper::inverse_dynamics(
-                &a.q, &a.qd, &a.qdd, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(paper::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
         }),
         "forward_dynamics_derived" => repeat(calls, |i| {
             let a = arg(i);
-            black_box(derived::forward_dynamics(
-                &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(derived::forward_dynamics(&a.state, &a.tau, &a.body, &a.force));
         }),
         "forward_dynamics_paper" => repeat(calls, |i| {
             let a = arg(i);
-            black_box(paper::forward_dynamics(
-                &a.q, &a.qd, &a.tau, &a.euler, &a.omega0, &a.alpha0, &a.r0dd, &a.fg,
-            ));
+            black_box(paper::forward_dynamics(&a.state, &a.tau, &a.body, &a.force));
         }),
         "mass_matrix_paper" => repeat(calls, |i| {
             let a = arg(i);
@@ -96,22 +88,22 @@ fn main() {
             black_box(k_solver.solve(&arm, black_box(&targets[i % targets.len()])));
         }),
         "dynibo_rnea" => repeat(calls, |i| {
-            let s = &black_box(&fixed[i % fixed.len()]).state;
+            let s = black_box(&fixed[i % fixed.len()]);
             robot.inverse_dynamics(&s.q, &s.qd, &s.qdd, &[], &mut out4).expect("rnea");
             black_box(&out4);
         }),
         "dynibo_crba" => repeat(calls, |i| {
-            let s = &black_box(&fixed[i % fixed.len()]).state;
+            let s = black_box(&fixed[i % fixed.len()]);
             robot.mass_matrix(&s.q, &mut out16).expect("crba");
             black_box(&out16);
         }),
         "dynibo_aba" => repeat(calls, |i| {
             let x = black_box(&fixed[i % fixed.len()]);
-            robot.forward_dynamics(&x.state.q, &x.state.qd, &x.tau, &[], &mut out4).expect("aba");
+            robot.forward_dynamics(&x.q, &x.qd, &x.tau, &[], &mut out4).expect("aba");
             black_box(&out4);
         }),
         "reference_rnea" => repeat(calls, |i| {
-            black_box(chain.rnea(&black_box(&states[i % states.len()]).state));
+            black_box(chain.rnea(black_box(&states[i % states.len()])));
         }),
         other => {
             eprintln!("unknown kernel `{other}`; kernels: {}", KERNELS.join(", "));

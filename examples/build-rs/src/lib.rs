@@ -14,14 +14,15 @@ mod tests {
         // Straight down (q = 0) there is no gravity torque; at the hip at 90° the moment is
         // g (m1 c1 + m2 L1 + m2 c2) about the hip.
         let mut p = leg::Params::<f64>::nominal();
-        let down = leg::gravity_torques(&p, &[0.0, 0.0], &[0.0; 3]);
+        let level = leg::Euler321([0.0; 3]);
+        let down = leg::gravity_torques(&p, &[0.0, 0.0], &level);
         assert!(down.iter().all(|t| t.abs() < 1e-12), "{down:?}");
         let half_pi = core::f64::consts::FRAC_PI_2;
-        let side = leg::gravity_torques(&p, &[half_pi, 0.0], &[0.0; 3]);
+        let side = leg::gravity_torques(&p, &[half_pi, 0.0], &level);
         let want = |p: &leg::Params<f64>| p.g * (p.m1 * p.c1 + p.m2 * (p.L1 + p.c2));
         assert!((side[0].abs() - want(&p)).abs() < 1e-12, "{side:?}");
         p.L1 = 0.5;
-        let side = leg::gravity_torques(&p, &[half_pi, 0.0], &[0.0; 3]);
+        let side = leg::gravity_torques(&p, &[half_pi, 0.0], &level);
         assert!((side[0].abs() - want(&p)).abs() < 1e-12, "{side:?}");
     }
 }

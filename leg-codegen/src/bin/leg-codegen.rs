@@ -1,8 +1,10 @@
 //! The `leg-codegen` command line: a thin layer over the library.
 
-use clap::{Parser, Subcommand};
-use leg_codegen::check::OutputCheck;
-use leg_codegen::{Error, Form, Options, Params};
+use clap::{Args, Parser, Subcommand};
+use leg_codegen::validate::check::{Report, Settings, Verdict};
+use leg_codegen::validate::reference::Chain;
+use leg_codegen::validate::sample::Ranges;
+use leg_codegen::{Attitude, Base, Error, Form, Options, ParamMode, Spec};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -18,47 +20,113 @@ struct Cli {
     command: Command,
 }
 
+/// The kernel to build from a spec.
+#[derive(Args)]
+struct Kernel {
+    /// The spec file.
+    spec: PathBuf,
+    /// Derive the dynamics from the kinematics instead of using the spec's formulas.
+    #[arg(long)]
+    derived: bool,
+    /// Mount the leg on a fixed base instead of the spec's (no body inputs).
+    #[arg(long)]
+    fixed_base: bool,
+    /// Take the body's attitude in another form than the spec's: euler_321, quaternion,
+    /// rotation_matrix or down.
+    #[arg(long, value_parser = parse_attitude)]
+    attitude: Option<Attitude>,
+}
+
+fn parse_attitude(s: &str) -> Result<Attitude, String> {
+    Attitude::from_name(s).ok_or_else(|| {
+        let forms: Vec<&str> = Attitude::ALL.iter().map(|a| a.name()).collect();
+        format!("one of {}", forms.join(", "))
+    })
+}
+
+impl Kernel {
+    /// The spec, on the base the options ask for.
+    fn load(&self) -> Result<Spec, Error> {
+        let spec = leg_codegen::load_spec(&self.spec)?;
+        Ok(match (self.fixed_base, self.attitude) {
+            (true, _) => spec.with_base(Base::Fixed),
+            (false, Some(a)) => spec.with_base(Base::Moving(a)),
+            (false, None) => spec,
+        })
+    }
+
+    fn form(&self) -> Form {
+        if self.derived { Form::Derived } else { Form::Paper }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Print (or write) the generated, formatted kernel source.
     Generate {
-        /// The spec file.
-        spec: PathBuf,
+        #[command(flatten)]
+        kernel: Kernel,
         /// Write to this file instead of standard output.
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// Read link parameters from a `Params` argument at run time instead of baking them.
         #[arg(long)]
         runtime: bool,
-        /// Derive the dynamics from the kinematics instead of using the spec's formulas.
-        #[arg(long)]
-        derived: bool,
     },
-    /// Validate the spec and compare every formula output with the Newton–Euler reference.
+    /// Validate the spec and compare every output of both forms with the Newton–Euler reference.
     Check {
-        /// The spec file.
-        spec: PathBuf,
+        #[command(flatten)]
+        kernel: Kernel,
         /// Number of random states.
         #[arg(long, default_value_t = 1000)]
         samples: usize,
         /// Seed of the random states.
         #[arg(long, default_value_t = 1999)]
         seed: u64,
+        /// Outputs (comma-separated) that may pass without a reference.
+        #[arg(long, value_delimiter = ',')]
+        allow_unchecked: Vec<String>,
+        /// Largest ground force per component, N (default: 10 times the leg's weight).
+        #[arg(long)]
+        ground_force: Option<f64>,
+        /// Largest body acceleration per component, m/s² (default: 5 g).
+        #[arg(long)]
+        body_acceleration: Option<f64>,
+        /// Largest body angular acceleration per component, rad/s² (default 100).
+        #[arg(long)]
+        body_angular_acceleration: Option<f64>,
+        /// Largest body rate per component, rad/s (default 5).
+        #[arg(long)]
+        body_rate: Option<f64>,
+        /// Largest joint rate, rad/s (default 20).
+        #[arg(long)]
+        joint_rate: Option<f64>,
+        /// Largest joint acceleration, rad/s² (default 100).
+        #[arg(long)]
+        joint_acceleration: Option<f64>,
     },
     /// Evaluate JSON lines of states from standard input with the interpreter.
     Eval {
-        /// The spec file.
-        spec: PathBuf,
+        #[command(flatten)]
+        kernel: Kernel,
+        /// Only these outputs (comma-separated); a line then needs only the fields they read.
+        #[arg(long, value_delimiter = ',')]
+        outputs: Option<Vec<String>>,
     },
 }
 
 fn run(cli: Cli) -> Result<bool, Error> {
     match cli.command {
-        Command::Generate { spec, output, runtime, derived } => {
-            let spec = leg_codegen::load_spec(&spec)?;
-            let params = if runtime { Params::Runtime } else { Params::Baked };
-            let form = if derived { Form::Derived } else { Form::Paper };
-            let opts = Options { params, form, ..Options::default() };
+        Command::Generate { kernel, output, runtime } => {
+            let spec = kernel.load()?;
+            let params = if runtime { ParamMode::Runtime } else { ParamMode::Baked };
+            let opts = Options { params, form: kernel.form(), ..Options::default() };
+            if kernel.form() == Form::Paper && spec.outputs.is_empty() {
+                eprintln!(
+                    "note: `{}` writes no formula outputs: its standard outputs come from --derived",
+                    spec.name
+                );
+            }
             let text = leg_codegen::generate_file(&spec, &opts)?;
             match output {
                 Some(path) => std::fs::write(&path, text).map_err(|source| Error::Io { path, source })?,
@@ -66,36 +134,67 @@ fn run(cli: Cli) -> Result<bool, Error> {
             }
             Ok(true)
         }
-        Command::Check { spec, samples, seed } => {
+        Command::Check {
+            kernel,
+            samples,
+            seed,
+            allow_unchecked,
+            ground_force,
+            body_acceleration,
+            body_angular_acceleration,
+            body_rate,
+            joint_rate,
+            joint_acceleration,
+        } => {
             let t0 = Instant::now();
-            let spec = leg_codegen::load_spec(&spec)?;
+            let spec = kernel.load()?;
             for form in [Form::Paper, Form::Derived] {
-                for params in [Params::Baked, Params::Runtime] {
+                for params in [ParamMode::Baked, ParamMode::Runtime] {
                     leg_codegen::generate(&spec, &Options { params, form, ..Options::default() })?;
                 }
             }
             let gen_time = t0.elapsed();
             let t1 = Instant::now();
+            let base = match spec.body.base {
+                Base::Fixed => "fixed base".to_string(),
+                Base::Moving(a) => format!("moving base, attitude `{}`", a.name()),
+            };
             println!(
-                "spec `{}` ({} joints): parsed, derived and generated (paper and derived form, baked and runtime) in {:.1} ms",
+                "spec `{}` ({} joints, {base}, {:.4} kg): parsed, derived and generated (paper and derived form, baked and runtime) in {:.1} ms",
                 spec.name,
                 spec.dof(),
+                spec.leg_mass(),
                 gen_time.as_secs_f64() * 1e3
             );
-            println!("{samples} random states (seed {seed}); errors relative to each output's scale");
+            let mut ranges = Ranges::for_leg(&Chain::from_spec(&spec));
+            let set = |slot: &mut f64, v: Option<f64>| *slot = v.unwrap_or(*slot);
+            set(&mut ranges.ground_force, ground_force);
+            set(&mut ranges.body_acceleration, body_acceleration);
+            set(&mut ranges.body_angular_acceleration, body_angular_acceleration);
+            set(&mut ranges.body_rate, body_rate);
+            set(&mut ranges.joint_rate, joint_rate);
+            set(&mut ranges.joint_acceleration, joint_acceleration);
+            let settings = Settings { samples, seed, ranges: Some(ranges) };
+            println!("{samples} random states (seed {seed}): {ranges}");
+            println!("errors relative to each output's scale");
             let mut failed = Vec::new();
             for (form, title) in
                 [(Form::Paper, "paper form (the spec's formulas)"), (Form::Derived, "derived form")]
             {
-                let results = leg_codegen::check::check(&spec, form, samples, seed)?;
-                if results.is_empty() {
+                if form == Form::Paper && spec.outputs.is_empty() {
                     println!("\n{title}: the spec writes no formula outputs");
                     continue;
                 }
+                let report = leg_codegen::validate::check::check(&spec, form, &settings)?;
                 println!("\n{title} against the Newton–Euler reference");
-                table(&results, &mut failed, if form == Form::Derived { "derived " } else { "" });
+                table(
+                    &report,
+                    &allow_unchecked,
+                    &mut failed,
+                    if form == Form::Derived { "derived " } else { "" },
+                );
             }
-            let diffs = leg_codegen::check::compare_forms(&spec, samples, seed)?;
+            let diffs = leg_codegen::validate::check::compare_forms(&spec, &settings)?;
             if !diffs.is_empty() {
                 println!("\npaper form against derived form, entry by entry");
                 println!(
@@ -121,12 +220,24 @@ fn run(cli: Cli) -> Result<bool, Error> {
                 }
             }
             println!("\nchecked in {:.1} ms", t1.elapsed().as_secs_f64() * 1e3);
-            if failed.is_empty() { Ok(true) } else { Err(Error::Mismatch { outputs: failed }) }
+            if failed.is_empty() {
+                Ok(true)
+            } else {
+                eprintln!("error: outputs that fail the check: {}", failed.join(", "));
+                Ok(false)
+            }
         }
-        Command::Eval { spec } => {
-            let spec = leg_codegen::load_spec(&spec)?;
+        Command::Eval { kernel, outputs } => {
+            let spec = kernel.load()?;
+            let form = if kernel.form() == Form::Paper && spec.outputs.is_empty() {
+                eprintln!("note: `{}` writes no formula outputs: evaluating its derived form", spec.name);
+                Form::Derived
+            } else {
+                kernel.form()
+            };
+            let evaluator = leg_codegen::eval::Evaluator::new(&spec, form, outputs.as_deref())?;
             let stdin = std::io::stdin();
-            let bad = leg_codegen::eval::eval_stream(&spec, stdin.lock(), std::io::stdout().lock())?;
+            let bad = leg_codegen::eval::eval_stream(&evaluator, stdin.lock(), std::io::stdout().lock())?;
             if bad > 0 {
                 eprintln!("{bad} malformed line(s)");
             }
@@ -136,20 +247,37 @@ fn run(cli: Cli) -> Result<bool, Error> {
 }
 
 /// Prints one form's results against the reference and records the failures.
-fn table(results: &[OutputCheck], failed: &mut Vec<String>, prefix: &str) {
+fn table(report: &Report, allowed: &[String], failed: &mut Vec<String>, prefix: &str) {
     println!(
         "{:<26} {:>6} {:>5} {:>5} {:>5} {:>6} {:>12} {:>8}  status",
         "output", "ops", "add", "mul", "trig", "depth", "max error", "tol"
     );
-    for r in results {
-        let err = r.error.map_or("no reference".to_string(), |e| format!("{e:.2e}"));
-        let status = match (r.error, r.passed()) {
-            (None, _) => "-",
-            (Some(_), true) => "ok",
-            (Some(_), false) => "MISMATCH",
+    for r in &report.outputs {
+        let (err, tol, status) = match &r.verdict {
+            Verdict::Checked { error, tolerance, .. } => {
+                let status = if r.passed(allowed) { "ok" } else { "MISMATCH" };
+                (format!("{error:.2e}"), format!("{:.0e}", tolerance.0), status.to_string())
+            }
+            Verdict::Unchecked { reason: Some(reason), .. } => {
+                ("-".into(), "-".into(), format!("unchecked (the spec: {reason})"))
+            }
+            Verdict::Unchecked { .. } if allowed.contains(&r.name) => {
+                ("-".into(), "-".into(), "unchecked (allowed by --allow-unchecked)".into())
+            }
+            Verdict::Unchecked { suggestion, .. } => {
+                let hint = suggestion.map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+                (
+                    "-".into(),
+                    "-".into(),
+                    format!(
+                        "UNCHECKED: not a standard output, so nothing to compare with{hint}; give it `unchecked: \"why\"` in the spec or pass --allow-unchecked {}",
+                        r.name
+                    ),
+                )
+            }
         };
         println!(
-            "{:<26} {:>6} {:>5} {:>5} {:>5} {:>6} {:>12} {:>8.0e}  {status}",
+            "{:<26} {:>6} {:>5} {:>5} {:>5} {:>6} {:>12} {:>8}  {status}",
             r.name,
             r.ops.total(),
             r.ops.add,
@@ -157,11 +285,13 @@ fn table(results: &[OutputCheck], failed: &mut Vec<String>, prefix: &str) {
             r.ops.trig,
             r.depth,
             err,
-            r.tolerance.0
+            tol
         );
-        if !r.passed() {
+        if !r.passed(allowed) {
             failed.push(format!("{prefix}{}", r.name));
-            println!("    worst at entry {} of state {} (scale {:.3e})", r.worst.0, r.worst.1, r.scale);
+            if let Verdict::Checked { scale, worst, .. } = &r.verdict {
+                println!("    worst at entry {} of state {} (scale {scale:.3e})", worst.0, worst.1);
+            }
         }
     }
 }

@@ -7,7 +7,7 @@
 //! [`expand_angle_sums`] then rewrites sin/cos of sums of angles with the sum formulas, so a
 //! kernel calls sin and cos once per joint angle and builds S23, C234 from them.
 
-use crate::ir::{Graph, Node, NodeId};
+use super::{Graph, Node, NodeId};
 
 impl Graph {
     fn is_const(&self, id: NodeId, v: f64) -> bool {

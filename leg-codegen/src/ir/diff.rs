@@ -2,29 +2,26 @@
 //!
 //! The rates of the inputs are inputs themselves: q → q̇ → q̈, Euler angles → their rates →
 //! their accelerations, ω0 → α0; parameters are constant. An expression that depends on any
-//! other input (R̈0, the ground force, τ, a declared input) has no derivative here.
+//! other input (R̈0, the ground force, τ, a quaternion or matrix attitude, a declared input) has
+//! no derivative here.
 
-use crate::ir::{Graph, Group, InputKey, Node, NodeId};
+use crate::ir::{Graph, InputKey, Node, NodeId};
+use crate::spec::Base;
 
-/// The input that is the time derivative of `key`: `Ok(None)` for a constant.
-fn rate(key: InputKey) -> Result<Option<InputKey>, InputKey> {
-    let next = |g| match g {
-        Group::Q => Some(Group::Qd),
-        Group::Qd => Some(Group::Qdd),
-        Group::Euler => Some(Group::EulerD),
-        Group::EulerD => Some(Group::EulerDd),
-        Group::Omega0 => Some(Group::Alpha0),
-        _ => None,
-    };
+/// The input that is the time derivative of `key` on `base`: `Ok(None)` for a constant.
+fn rate(key: InputKey, base: Base) -> Result<Option<InputKey>, InputKey> {
     match key {
         InputKey::Param(_) => Ok(None),
-        InputKey::State(g, i) => next(g).map(|r| Some(InputKey::State(r, i))).ok_or(key),
+        InputKey::State(g, i) => {
+            crate::interface::rate(g, base).map(|r| Some(InputKey::State(r, i))).ok_or(key)
+        }
     }
 }
 
 impl Graph {
-    /// d/dt of `root`. On failure, the input whose rate is unknown.
-    pub fn time_derivative(&mut self, root: NodeId) -> Result<NodeId, InputKey> {
+    /// d/dt of `root`, for a kernel on `base` (which says whether the attitude has rates).
+    /// On failure, the input whose rate is unknown.
+    pub fn time_derivative(&mut self, root: NodeId, base: Base) -> Result<NodeId, InputKey> {
         let live = self.reachable(&[root]);
         let mut d: Vec<Option<NodeId>> = vec![None; root.index() + 1];
         for i in 0..=root.index() {
@@ -35,7 +32,7 @@ impl Graph {
             let dd = |n: NodeId| d[n.index()].expect("children are differentiated first");
             let out = match self.node(id) {
                 Node::Const(_) => self.constant(0.0),
-                Node::Input(k) => match rate(self.inputs()[k as usize])? {
+                Node::Input(k) => match rate(self.inputs()[k as usize], base)? {
                     Some(r) => self.input(r),
                     None => self.constant(0.0),
                 },
@@ -102,6 +99,7 @@ impl Graph {
 #[cfg(test)]
 mod tests {
     use crate::ir::{Graph, Group, InputKey};
+    use crate::spec::Base;
 
     #[test]
     fn chain_rule_through_trig_and_products() {
@@ -109,7 +107,7 @@ mod tests {
         let q = g.input(InputKey::State(Group::Q, 0));
         let s = g.sin(q);
         let f = g.mul(s, q); // q sin q
-        let df = g.time_derivative(f).expect("differentiable");
+        let df = g.time_derivative(f, Base::default()).expect("differentiable");
         let (qv, qdv) = (0.7f64, -1.3f64);
         let v = g.eval(&[df], &|k| match k {
             InputKey::State(Group::Q, _) => qv,
@@ -123,6 +121,10 @@ mod tests {
     fn an_input_without_a_rate_is_reported() {
         let mut g = Graph::new();
         let f = g.input(InputKey::State(Group::Fg, 2));
-        assert_eq!(g.time_derivative(f), Err(InputKey::State(Group::Fg, 2)));
+        assert_eq!(g.time_derivative(f, Base::default()), Err(InputKey::State(Group::Fg, 2)));
+        let a = g.input(InputKey::State(Group::Attitude, 0));
+        let quaternion = Base::Moving(crate::spec::Attitude::Quaternion);
+        assert_eq!(g.time_derivative(a, quaternion), Err(InputKey::State(Group::Attitude, 0)));
+        assert!(g.time_derivative(a, Base::default()).is_ok());
     }
 }

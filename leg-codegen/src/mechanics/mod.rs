@@ -1,3 +1,7 @@
-//! Symbolic mechanics on the IR: the Newton–Euler recursion the derived form is built from.
+//! Symbolic mechanics on the IR: the chain's kinematics as typed nodes, vector algebra and the
+//! unrolled factorisation, the Newton–Euler recursion, and the derived form built from them.
 
+pub mod derived;
+pub mod kinematics;
+pub mod linalg;
 pub mod rnea;

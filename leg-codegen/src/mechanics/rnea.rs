@@ -1,18 +1,12 @@
-//! Symbolic mechanics: the equations of motion derived from a spec's kinematics alone.
-//!
-//! A recursive Newton–Euler pass over the IR, in link frames (as Featherstone's RNEA: vectors
+//! The recursive Newton–Euler pass over the IR, in link frames (as Featherstone's RNEA: vectors
 //! move between frames through the sparse A_{i,i-1}; inertia tensors never need rotating).
 //! Gravity enters as an acceleration of the base, R̈0 − g E3. Each part of the dynamics is the
 //! same pass with only its inputs switched on; inputs that are off are constant zeros, which
 //! the simplifier folds away, so structure (H's zero block, the sparsity of the rotations)
 //! emerges in the code without being assumed.
 
+use super::linalg::{Algebra, M3, V3};
 use crate::ir::{Graph, NodeId};
-
-/// A 3-vector of nodes.
-pub type V3 = [NodeId; 3];
-/// A 3×3 matrix of nodes, row-major.
-pub type M3 = [NodeId; 9];
 
 /// One link, in IR nodes.
 #[derive(Debug, Clone)]
@@ -51,7 +45,7 @@ pub struct Motion {
     pub omega0: V3,
     /// Body angular acceleration, body components.
     pub alpha0: V3,
-    /// Acceleration of the body's centre of mass minus gravity, body components.
+    /// Acceleration of the body frame's origin minus gravity, body components.
     pub base: V3,
     /// External force on the foot tip, in the last link's frame.
     pub tip_force: V3,
@@ -64,80 +58,6 @@ pub struct Pass {
     pub tau: Vec<NodeId>,
     /// The force and moment (about joint 1) that the body applies to link 1, body components.
     pub root: (V3, V3),
-}
-
-/// Vector algebra on graph nodes.
-pub struct Algebra<'g> {
-    /// The graph the nodes live in.
-    pub g: &'g mut Graph,
-}
-
-impl Algebra<'_> {
-    /// The zero vector.
-    pub fn zero(&mut self) -> V3 {
-        let z = self.g.constant(0.0);
-        [z, z, z]
-    }
-
-    /// a + b
-    pub fn add(&mut self, a: V3, b: V3) -> V3 {
-        [0, 1, 2].map(|i| self.g.add(a[i], b[i]))
-    }
-
-    /// a − b
-    pub fn sub(&mut self, a: V3, b: V3) -> V3 {
-        [0, 1, 2].map(|i| self.g.sub(a[i], b[i]))
-    }
-
-    /// k a
-    pub fn scale(&mut self, k: NodeId, a: V3) -> V3 {
-        [0, 1, 2].map(|i| self.g.mul(k, a[i]))
-    }
-
-    /// −a
-    pub fn neg(&mut self, a: V3) -> V3 {
-        [0, 1, 2].map(|i| self.g.neg(a[i]))
-    }
-
-    /// a × b
-    pub fn cross(&mut self, a: V3, b: V3) -> V3 {
-        [0, 1, 2].map(|i| {
-            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-            let p = self.g.mul(a[j], b[k]);
-            let q = self.g.mul(a[k], b[j]);
-            self.g.sub(p, q)
-        })
-    }
-
-    /// The acceleration of a point at `r` on a body whose reference point accelerates at `a`,
-    /// turning at `w` with angular acceleration `wd`: a + ẇ × r + w × (w × r).
-    pub fn carried(&mut self, a: V3, w: V3, wd: V3, r: V3) -> V3 {
-        let wr = self.cross(w, r);
-        let t = self.cross(wd, r);
-        let t2 = self.cross(w, wr);
-        let s = self.add(a, t);
-        self.add(s, t2)
-    }
-
-    /// a · b
-    pub fn dot(&mut self, a: V3, b: V3) -> NodeId {
-        let mut acc = self.g.constant(0.0);
-        for i in 0..3 {
-            let p = self.g.mul(a[i], b[i]);
-            acc = self.g.add(acc, p);
-        }
-        acc
-    }
-
-    /// M v
-    pub fn mul(&mut self, m: &M3, v: V3) -> V3 {
-        [0, 1, 2].map(|r| self.dot([m[3 * r], m[3 * r + 1], m[3 * r + 2]], v))
-    }
-
-    /// Mᵀ v
-    pub fn mul_t(&mut self, m: &M3, v: V3) -> V3 {
-        [0, 1, 2].map(|c| self.dot([m[c], m[3 + c], m[6 + c]], v))
-    }
 }
 
 impl Chain {

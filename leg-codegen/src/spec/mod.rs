@@ -1,11 +1,16 @@
-//! The typed form of a leg spec: parameters, kinematics and formula sections.
+//! The typed form of a leg spec: parameters, the body and its declared options, the kinematic
+//! chain, and the formula sections.
 //!
 //! The schema is documented for users in `docs/spec.md`; this module is its single definition.
+//! [`read`] builds a [`Spec`] from YAML (schema errors), [`validate`] holds the physics rules it
+//! applies on the way (masses, inertias, rotations).
 
 use crate::error::Loc;
+use crate::formula::{Ast, FormulaError, Span};
 use std::path::PathBuf;
 
 pub mod read;
+pub mod validate;
 mod yaml;
 
 /// A whole spec, as read from one YAML file.
@@ -19,7 +24,7 @@ pub struct Spec {
     pub description: Option<String>,
     /// Named link parameters, in file order.
     pub parameters: Vec<Parameter>,
-    /// The body: gravity and the shoulder's position.
+    /// The body: its base kind and attitude form, gravity, and the shoulder's position.
     pub body: Body,
     /// The serial chain, from the shoulder to the foot.
     pub links: Vec<Link>,
@@ -60,13 +65,80 @@ pub enum Quantity {
     },
 }
 
-/// The moving body the leg is attached to.
+/// What the leg is mounted on: a declared option that shapes every kernel signature.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Base {
+    /// A body that moves (the paper's walking vehicle): kernels take the body's attitude and
+    /// motion, in the given form.
+    Moving(Attitude),
+    /// A fixed base (a test stand, a leg on a rig, an arm): the base frame is the world, gravity
+    /// is constant in it, and kernels take no body inputs at all.
+    Fixed,
+}
+
+impl Default for Base {
+    fn default() -> Self {
+        Base::Moving(Attitude::Euler321)
+    }
+}
+
+/// How a moving-base kernel is handed the body's attitude.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Attitude {
+    /// Euler 3-2-1 angles [φ, θ, ψ] of eq 11 (the paper's; the kernel computes their sines and
+    /// cosines). Also gives the Euler-rate outputs of eq 12.
+    #[default]
+    Euler321,
+    /// A unit quaternion (w, x, y, z), the body's orientation in the world (body → world).
+    Quaternion,
+    /// A rotation matrix, the body's orientation in the world: body components → world
+    /// components (its columns are the body's axes in the world).
+    RotationMatrix,
+    /// Only the direction of gravity, a unit vector in body components; gravity is that times
+    /// the spec's |g|. Kernels needing the whole rotation are not available.
+    Down,
+}
+
+impl Attitude {
+    /// Every form, in documentation order.
+    pub const ALL: [Attitude; 4] =
+        [Attitude::Euler321, Attitude::Quaternion, Attitude::RotationMatrix, Attitude::Down];
+
+    /// The spec's and the macro's name of the form.
+    pub fn name(self) -> &'static str {
+        match self {
+            Attitude::Euler321 => "euler_321",
+            Attitude::Quaternion => "quaternion",
+            Attitude::RotationMatrix => "rotation_matrix",
+            Attitude::Down => "down",
+        }
+    }
+
+    /// The form with this name.
+    pub fn from_name(name: &str) -> Option<Attitude> {
+        Attitude::ALL.into_iter().find(|a| a.name() == name)
+    }
+}
+
+/// Gravity, as the spec writes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Gravity {
+    /// The paper's convention: g along the world's third axis E3, which points down.
+    Down(Quantity),
+    /// The gravitational acceleration in world components (the base frame at identity attitude):
+    /// a z-up robot writes `[0, 0, -9.81]`.
+    Vector([Quantity; 3]),
+}
+
+/// The body the leg is attached to.
 #[derive(Debug, Clone)]
 pub struct Body {
-    /// Gravitational acceleration, along the inertial E3 axis (down).
-    pub gravity: Quantity,
-    /// X0: the shoulder joint relative to the body's centre of mass, body components.
+    /// Gravity.
+    pub gravity: Gravity,
+    /// X0: the shoulder joint relative to the body frame's origin, body components.
     pub shoulder: [Quantity; 3],
+    /// A moving body (with its attitude form) or a fixed base.
+    pub base: Base,
 }
 
 /// One link with the revolute joint at its proximal end.
@@ -99,7 +171,7 @@ pub struct Link {
 pub struct InputDecl {
     /// The argument and formula name.
     pub name: String,
-    /// 1 for a scalar (passed by value), n for an `&[T; n]` array.
+    /// 1 for a scalar, n for an n-vector.
     pub size: usize,
     /// What it is, with its unit.
     pub doc: Option<String>,
@@ -129,6 +201,8 @@ pub struct Definition {
     pub doc: Option<String>,
     /// The formula, or a nested list of formulas for a vector or matrix.
     pub value: FormulaValue,
+    /// Why `check` may pass without a reference for this output (`unchecked: "..."`).
+    pub unchecked: Option<String>,
     /// Where the name is defined.
     pub loc: Loc,
 }
@@ -151,76 +225,25 @@ pub struct Formula {
     pub loc: Loc,
     /// The parsed expression.
     pub ast: Ast,
+    /// Where runs of the text stand in the file: (first char, one past the last, file
+    /// position of the first), so that a node's [`Span`] maps back to a line and column.
+    pub runs: Vec<(u32, u32, Loc)>,
 }
 
-/// The syntax of a formula (a small subset of Rust expressions).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Ast {
-    /// A number literal.
-    Num(f64),
-    /// A name: a parameter, input, built-in or definition.
-    Var(String),
-    /// Unary minus.
-    Neg(Box<Ast>),
-    /// A binary operation.
-    Bin(BinOp, Box<Ast>, Box<Ast>),
-    /// A function call (`sin(x)`, `cross(a, b)`; `x.powi(2)` is read as `powi(x, 2)`).
-    Call(String, Vec<Ast>),
-    /// A bracketed list: a vector, or with nested lists a matrix.
-    List(Vec<Ast>),
-}
+impl Formula {
+    /// A formula whose text does not come from a file (design studies, tests): every node is
+    /// placed at `loc`.
+    pub fn new(text: &str, loc: Loc) -> Result<Formula, FormulaError> {
+        let ast = crate::formula::parse_formula(text)?;
+        Ok(Formula { text: text.to_string(), loc, ast, runs: Vec::new() })
+    }
 
-/// The binary operators of the formula language.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BinOp {
-    /// `+`
-    Add,
-    /// `-`
-    Sub,
-    /// `*` (scalar, scalar × vector or matrix, matrix × vector or matrix)
-    Mul,
-    /// `/` (by a scalar)
-    Div,
-}
-
-/// Fully parenthesised Rust syntax that parses back to the same [`Ast`].
-impl std::fmt::Display for Ast {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let list = |f: &mut std::fmt::Formatter<'_>, items: &[Ast]| {
-            for (i, a) in items.iter().enumerate() {
-                if i > 0 {
-                    write!(f, ", ")?;
-                }
-                write!(f, "{a}")?;
-            }
-            Ok(())
-        };
-        match self {
-            // `{:?}` is the shortest text that reads back as the same f64.
-            Ast::Num(v) if *v < 0.0 => write!(f, "(-{:?})", -v),
-            Ast::Num(v) => write!(f, "{v:?}"),
-            Ast::Var(n) => write!(f, "{n}"),
-            Ast::Neg(a) => write!(f, "(-{a})"),
-            Ast::Bin(op, a, b) => {
-                let sym = match op {
-                    BinOp::Add => "+",
-                    BinOp::Sub => "-",
-                    BinOp::Mul => "*",
-                    BinOp::Div => "/",
-                };
-                write!(f, "({a} {sym} {b})")
-            }
-            Ast::Call(name, args) => {
-                write!(f, "{name}(")?;
-                list(f, args)?;
-                write!(f, ")")
-            }
-            Ast::List(items) => {
-                write!(f, "[")?;
-                list(f, items)?;
-                write!(f, "]")
-            }
-        }
+    /// The file position of the node at `span` (the formula's start when unknown).
+    pub fn loc_of(&self, span: Span) -> Loc {
+        self.runs
+            .iter()
+            .find(|(start, end, _)| (*start..*end).contains(&span.start))
+            .map_or(self.loc, |(start, _, at)| Loc { line: at.line, col: at.col + span.start - start })
     }
 }
 
@@ -245,7 +268,15 @@ impl Spec {
 
     /// The values of a 3-vector of quantities.
     pub fn vector(&self, v: &[Quantity; 3]) -> [f64; 3] {
-        [self.value(&v[0]), self.value(&v[1]), self.value(&v[2])]
+        v.map(|q| self.value(&q))
+    }
+
+    /// Gravity in world components (the base frame at identity attitude), m/s².
+    pub fn gravity(&self) -> [f64; 3] {
+        match &self.body.gravity {
+            Gravity::Down(g) => [0.0, 0.0, self.value(g)],
+            Gravity::Vector(v) => self.vector(v),
+        }
     }
 
     /// Number of joints.
@@ -253,18 +284,22 @@ impl Spec {
         self.links.len()
     }
 
+    /// The spec's total moving mass (the links'), kg.
+    pub fn leg_mass(&self) -> f64 {
+        self.links.iter().map(|l| self.value(&l.mass)).sum()
+    }
+
     /// A copy with the formula of definition or output `name` replaced by `text` (for design
     /// studies, and to measure a printed formula of the paper against the corrected one).
-    pub fn with_formula(&self, name: &str, text: &str) -> Result<Spec, String> {
+    pub fn with_formula(&self, name: &str, text: &str) -> Result<Spec, FormulaError> {
         let mut s = self.clone();
         let d = s
             .definitions
             .iter_mut()
             .chain(s.outputs.iter_mut())
             .find(|d| d.name == name)
-            .ok_or_else(|| format!("no definition or output `{name}`"))?;
-        let ast = crate::spec::read::parse_formula(text)?;
-        d.value = FormulaValue::Expr(Formula { text: text.to_string(), loc: d.loc, ast });
+            .ok_or_else(|| FormulaError::UnknownName { name: name.to_string(), suggestion: None })?;
+        d.value = FormulaValue::Expr(Formula::new(text, d.loc)?);
         Ok(s)
     }
 
@@ -273,5 +308,13 @@ impl Spec {
         let mut s = self.clone();
         s.parameters.iter_mut().find(|p| p.name == name)?.value = value;
         Some(s)
+    }
+
+    /// A copy on another base (a fixed rig, or another attitude form), as the generator options
+    /// can ask for.
+    pub fn with_base(&self, base: Base) -> Spec {
+        let mut s = self.clone();
+        s.body.base = base;
+        s
     }
 }

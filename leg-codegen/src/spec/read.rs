@@ -1,11 +1,14 @@
-//! Reading a spec: the marked YAML tree into [`Spec`], formula text into [`Ast`].
+//! Reading a spec: the marked YAML tree into [`Spec`], with the physics rules of
+//! [`super::validate`] applied to each entry and every formula parsed.
 //!
 //! Every problem is recorded in a [`Ctxt`] and reading goes on, so that one run reports all of
 //! a spec's errors, each with its line and column.
 
-use crate::error::{Ctxt, Diagnostic, Error, Loc};
-use crate::spec::yaml::{self, Kind, Node};
-use crate::spec::*;
+use super::validate;
+use super::yaml::{self, Kind, Node, Style};
+use super::*;
+use crate::error::{Ctxt, Diagnostic, Error, Loc, suggestion};
+use crate::formula::parse_formula;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -21,7 +24,8 @@ pub fn parse_spec(source: &str, path: &Path) -> Result<Spec, Error> {
     let root =
         yaml::parse(source).map_err(|d| Error::Spec { path: path.to_path_buf(), diagnostics: vec![d] })?;
     let mut cx = Ctxt::default();
-    let spec = read_spec(&mut cx, &root, path);
+    let lines: Vec<Vec<char>> = source.lines().map(|l| l.chars().collect()).collect();
+    let spec = read_spec(&mut cx, &root, path, &lines);
     cx.finish(path)?;
     Ok(spec)
 }
@@ -30,46 +34,10 @@ const TOP_KEYS: &[&str] =
     &["name", "description", "parameters", "body", "links", "inputs", "definitions", "outputs"];
 const INPUT_KEYS: &[&str] = &["size", "doc"];
 const PARAM_KEYS: &[&str] = &["value", "unit", "doc"];
-const BODY_KEYS: &[&str] = &["gravity", "shoulder"];
+const BODY_KEYS: &[&str] = &["gravity", "shoulder", "base", "attitude"];
 const LINK_KEYS: &[&str] = &["name", "rotation", "axis", "tip", "com", "mass", "inertia", "spring", "limits"];
 const SPRING_KEYS: &[&str] = &["stiffness", "rest_angle", "damping"];
-const FORMULA_KEYS: &[&str] = &["value", "eq", "doc"];
-
-/// The levenshtein distance, for "did you mean" suggestions.
-fn distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
-}
-
-/// The nearest candidate to `name`, if it is near enough to be a likely typo.
-pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
-    let limit = (name.chars().count() / 3).max(2);
-    candidates
-        .into_iter()
-        .map(|c| {
-            // Ties go to the longer common prefix: typos rarely hit the first letters.
-            let prefix = name.chars().zip(c.chars()).take_while(|(a, b)| a == b).count();
-            (distance(name, c), std::cmp::Reverse(prefix), c)
-        })
-        .filter(|(d, _, _)| *d <= limit)
-        .min()
-        .map(|(_, _, c)| c)
-}
-
-/// " (did you mean `x`?)" or nothing.
-pub fn suggestion<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
-    nearest(name, candidates).map(|c| format!(" (did you mean `{c}`?)")).unwrap_or_default()
-}
+const FORMULA_KEYS: &[&str] = &["value", "eq", "doc", "unchecked"];
 
 /// The entries of a mapping node, checking keys against `known` and for duplicates.
 fn entries<'n>(cx: &mut Ctxt, node: &'n Node, what: &str, known: &[&str]) -> HashMap<&'n str, &'n Node> {
@@ -261,63 +229,6 @@ impl Reader<'_> {
     }
 }
 
-/// The eigenvalues of a symmetric 3×3 matrix, ascending (the trigonometric method).
-pub fn symmetric_eigenvalues(a: [[f64; 3]; 3]) -> [f64; 3] {
-    let p1 = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
-    let mut e = if p1 == 0.0 {
-        [a[0][0], a[1][1], a[2][2]]
-    } else {
-        let q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
-        let p2 = (a[0][0] - q).powi(2) + (a[1][1] - q).powi(2) + (a[2][2] - q).powi(2) + 2.0 * p1;
-        let p = (p2 / 6.0).sqrt();
-        let b = |i: usize, j: usize| (a[i][j] - if i == j { q } else { 0.0 }) / p;
-        let det = b(0, 0) * (b(1, 1) * b(2, 2) - b(1, 2) * b(2, 1))
-            - b(0, 1) * (b(1, 0) * b(2, 2) - b(1, 2) * b(2, 0))
-            + b(0, 2) * (b(1, 0) * b(2, 1) - b(1, 1) * b(2, 0));
-        let phi = (det / 2.0).clamp(-1.0, 1.0).acos() / 3.0;
-        let big = q + 2.0 * p * phi.cos();
-        let small = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
-        [big, 3.0 * q - big - small, small]
-    };
-    e.sort_by(f64::total_cmp);
-    e
-}
-
-/// An inertia tensor must be symmetric, positive semi-definite, and its principal moments must
-/// satisfy the triangle inequality (no moment exceeds the sum of the other two).
-fn check_inertia(cx: &mut Ctxt, node: &Node, reader: &Reader, inertia: &[[Quantity; 3]; 3], what: &str) {
-    let m = inertia.map(|row| row.map(|q| reader.value(&q)));
-    if m.iter().flatten().any(|v| v.is_nan()) {
-        return;
-    }
-    let scale = m.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs())).max(f64::MIN_POSITIVE);
-    let tol = 1e-12 * scale;
-    for (i, j) in [(0, 1), (0, 2), (1, 2)] {
-        if (m[i][j] - m[j][i]).abs() > tol {
-            let (a, b) = (m[i][j], m[j][i]);
-            cx.error(
-                node.loc,
-                format!("{what} is not symmetric: I{}{} = {a} but I{}{} = {b}", i + 1, j + 1, j + 1, i + 1),
-            );
-            return;
-        }
-    }
-    let [l1, l2, l3] = symmetric_eigenvalues(m);
-    if l1 < -tol {
-        cx.error(
-            node.loc,
-            format!(
-                "{what} is not positive semi-definite: its principal moments are {l1:e}, {l2:e}, {l3:e} kg·m²"
-            ),
-        );
-    } else if l3 > l1 + l2 + tol {
-        cx.error(
-            node.loc,
-            format!("{what} violates the triangle inequality: the principal moment {l3:e} exceeds the sum of the others, {l1:e} + {l2:e} (no rigid body has such an inertia)"),
-        );
-    }
-}
-
 fn numbers3(cx: &mut Ctxt, node: &Node, what: &str) -> [f64; 3] {
     let mut v = [0.0; 3];
     if let Some(items) = list(cx, node, what, 3) {
@@ -328,7 +239,7 @@ fn numbers3(cx: &mut Ctxt, node: &Node, what: &str) -> [f64; 3] {
     v
 }
 
-fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path) -> Spec {
+fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Spec {
     let top = entries(cx, root, "the spec", TOP_KEYS);
     let name = match top.get("name") {
         Some(n) => match scalar_text(cx, n, "`name`") {
@@ -348,34 +259,13 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path) -> Spec {
     let parameters = top.get("parameters").map(|n| read_parameters(cx, n)).unwrap_or_default();
     let reader = Reader { params: &parameters };
     let body = match top.get("body") {
-        Some(n) => {
-            let b = entries(cx, n, "`body`", BODY_KEYS);
-            let gravity = match b.get("gravity") {
-                Some(g) => {
-                    let q = reader.quantity(cx, g, "`body.gravity`");
-                    let rule = "gravity acts along E3, which points down: g is not negative";
-                    reader.non_negative(cx, g, &q, "`body.gravity`", rule);
-                    q
-                }
-                None => {
-                    cx.error(n.loc, "`body` has no `gravity`");
-                    Quantity::Number(0.0)
-                }
-            };
-            let shoulder = match b.get("shoulder") {
-                Some(s) => reader.vector(cx, s, "`body.shoulder`"),
-                None => {
-                    cx.error(n.loc, "`body` has no `shoulder`");
-                    [Quantity::Number(0.0), Quantity::Number(0.0), Quantity::Number(0.0)]
-                }
-            };
-            Body { gravity, shoulder }
-        }
+        Some(n) => read_body(cx, &reader, n),
         None => {
             cx.error(root.loc, "the spec has no `body`");
             Body {
-                gravity: Quantity::Number(0.0),
-                shoulder: [Quantity::Number(0.0), Quantity::Number(0.0), Quantity::Number(0.0)],
+                gravity: Gravity::Down(Quantity::Number(0.0)),
+                shoulder: [Quantity::Number(0.0); 3],
+                base: Base::default(),
             }
         }
     };
@@ -388,8 +278,8 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path) -> Spec {
     };
     let inputs = top.get("inputs").map(|n| read_inputs(cx, n)).unwrap_or_default();
     let definitions =
-        top.get("definitions").map(|n| read_formulas(cx, n, "`definitions`")).unwrap_or_default();
-    let outputs = top.get("outputs").map(|n| read_formulas(cx, n, "`outputs`")).unwrap_or_default();
+        top.get("definitions").map(|n| read_formulas(cx, n, "`definitions`", lines)).unwrap_or_default();
+    let outputs = top.get("outputs").map(|n| read_formulas(cx, n, "`outputs`", lines)).unwrap_or_default();
     let mut first: HashMap<&str, Loc> = HashMap::new();
     let names = parameters.iter().map(|p| (p.name.as_str(), p.loc));
     let names = names.chain(inputs.iter().map(|i| (i.name.as_str(), i.loc)));
@@ -510,7 +400,9 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
             reader.positive(cx, n, &mass, &format!("{what} `mass`"), "a mass must be positive");
         }
         if let Some(n) = inertia_n {
-            check_inertia(cx, n, reader, &inertia, &format!("{what} `inertia`"));
+            if let Err(msg) = validate::inertia(inertia.map(|row| row.map(|q| reader.value(&q)))) {
+                cx.error(n.loc, format!("{what} `inertia` {msg}"));
+            }
         }
         let spring = e.get("spring").map(|n| {
             let what = format!("{what} `spring`");
@@ -560,184 +452,185 @@ fn read_rotation(cx: &mut Ctxt, node: &Node, what: &str) -> [[f64; 3]; 3] {
             m[r] = numbers3(cx, row, what);
         }
     }
-    // A_{i,i-1}(0) must be a proper rotation: orthonormal rows, determinant +1.
-    let mut worst = 0.0f64;
-    for i in 0..3 {
-        for j in 0..3 {
-            let dot: f64 = (0..3).map(|k| m[i][k] * m[j][k]).sum();
-            worst = worst.max((dot - f64::from(u8::from(i == j))).abs());
-        }
-    }
-    let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-    if worst > 1e-9 || (det - 1.0).abs() > 1e-9 {
-        cx.error(
-            node.loc,
-            format!("{what} is not a rotation matrix (orthonormality error {worst:.3e}, determinant {det})"),
-        );
+    if let Err(msg) = validate::rotation(m) {
+        cx.error(node.loc, format!("{what} {msg}"));
     }
     m
 }
 
 fn read_axis(cx: &mut Ctxt, node: &Node, what: &str) -> [f64; 3] {
     let a = numbers3(cx, node, what);
-    let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-    if (n - 1.0).abs() > 1e-12 {
-        cx.error(node.loc, format!("{what} must be a unit vector, its length is {n}"));
+    if let Err(msg) = validate::unit_axis(a) {
+        cx.error(node.loc, format!("{what} {msg}"));
     }
     a
 }
 
-fn read_formulas(cx: &mut Ctxt, node: &Node, what: &str) -> Vec<Definition> {
+fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
+    let b = entries(cx, n, "`body`", BODY_KEYS);
+    let gravity = match b.get("gravity") {
+        Some(g) if matches!(g.kind, Kind::Seq(_)) => Gravity::Vector(reader.vector(cx, g, "`body.gravity`")),
+        Some(g) => {
+            let q = reader.quantity(cx, g, "`body.gravity`");
+            let rule = "a single number is g along E3, which points down: g is not negative (write a vector such as [0, 0, -9.81] for another direction)";
+            reader.non_negative(cx, g, &q, "`body.gravity`", rule);
+            Gravity::Down(q)
+        }
+        None => {
+            cx.error(n.loc, "`body` has no `gravity`");
+            Gravity::Down(Quantity::Number(0.0))
+        }
+    };
+    let shoulder = match b.get("shoulder") {
+        Some(s) => reader.vector(cx, s, "`body.shoulder`"),
+        None => {
+            cx.error(n.loc, "`body` has no `shoulder`");
+            [Quantity::Number(0.0); 3]
+        }
+    };
+    let word = |cx: &mut Ctxt, key: &str, known: &[&str]| {
+        let node = b.get(key)?;
+        let text = scalar_text(cx, node, &format!("`body.{key}`"))?;
+        if known.contains(&text) {
+            Some((text.to_string(), node.loc))
+        } else {
+            let hint = suggestion(text, known.iter().copied());
+            cx.error(node.loc, format!("`body.{key}` is one of {}, found `{text}`{hint}", known.join(", ")));
+            None
+        }
+    };
+    let forms: Vec<&str> = Attitude::ALL.iter().map(|a| a.name()).collect();
+    let attitude = word(cx, "attitude", &forms);
+    let base = match word(cx, "base", &["moving", "fixed"]) {
+        Some((w, _)) if w == "fixed" => {
+            if let Some((_, at)) = attitude {
+                cx.error(at, "a fixed base has no attitude: its frame is the world (drop `body.attitude`)");
+            }
+            Base::Fixed
+        }
+        _ => Base::Moving(attitude.and_then(|(w, _)| Attitude::from_name(&w)).unwrap_or_default()),
+    };
+    Body { gravity, shoulder, base }
+}
+
+fn read_formulas(cx: &mut Ctxt, node: &Node, what: &str, lines: &[Vec<char>]) -> Vec<Definition> {
     let mut out = Vec::new();
     for (name, key, v) in named_entries(cx, node, what) {
-        let (value_node, eq, doc) = match &v.kind {
+        let (value_node, eq, doc, unchecked) = match &v.kind {
             Kind::Map(_) => {
                 let e = entries(cx, v, &format!("`{name}`"), FORMULA_KEYS);
                 let text = |k: &str| e.get(k).and_then(|n| n.as_scalar()).map(str::to_string);
+                if let Some(u) = e.get("unchecked").filter(|_| what == "`definitions`") {
+                    cx.error(u.loc, format!("`unchecked` is for outputs (`check` validates outputs), not for the definition `{name}`"));
+                }
                 match e.get("value") {
-                    Some(n) => (*n, text("eq"), text("doc")),
+                    Some(n) => (*n, text("eq"), text("doc"), text("unchecked")),
                     None => {
                         cx.error(v.loc, format!("`{name}` has no `value`"));
                         continue;
                     }
                 }
             }
-            _ => (v, None, None),
+            _ => (v, None, None, None),
         };
-        let value = read_formula_value(cx, value_node);
-        out.push(Definition { name: name.to_string(), eq, doc, value, loc: key.loc });
+        let value = read_formula_value(cx, value_node, lines);
+        out.push(Definition { name: name.to_string(), eq, doc, value, unchecked, loc: key.loc });
     }
     out
 }
 
-fn read_formula_value(cx: &mut Ctxt, node: &Node) -> FormulaValue {
+fn read_formula_value(cx: &mut Ctxt, node: &Node, lines: &[Vec<char>]) -> FormulaValue {
     match &node.kind {
         Kind::Seq(items) => {
-            FormulaValue::List(items.iter().map(|i| read_formula_value(cx, i)).collect(), node.loc)
+            FormulaValue::List(items.iter().map(|i| read_formula_value(cx, i, lines)).collect(), node.loc)
         }
         Kind::Map(_) => {
             cx.error(node.loc, "a formula must be a string or a list, found a mapping");
             FormulaValue::List(Vec::new(), node.loc)
         }
-        Kind::Scalar { text, .. } => {
+        Kind::Scalar { text, style } => {
+            let runs = runs(lines, node.loc, *style, text);
             let ast = match parse_formula(text) {
                 Ok(ast) => ast,
-                Err(msg) => {
-                    cx.push(Diagnostic::new(node.loc, msg).in_formula(text));
-                    Ast::Num(0.0)
+                Err(e) => {
+                    cx.push(Diagnostic::formula(node.loc, e, text));
+                    crate::formula::AstKind::Num(0.0).into()
                 }
             };
-            FormulaValue::Expr(Formula { text: text.clone(), loc: node.loc, ast })
+            FormulaValue::Expr(Formula { text: text.clone(), loc: node.loc, ast, runs })
         }
     }
 }
 
-/// Parses formula text (Rust expression syntax, through `syn`) into an [`Ast`].
-pub fn parse_formula(text: &str) -> Result<Ast, String> {
-    if text.trim().is_empty() {
-        return Err("empty formula".into());
+/// Where the runs of non-blank text of a scalar stand in the file, found by walking the file
+/// from the scalar's start alongside its text (YAML folds line breaks and indentation into
+/// spaces, so any blank run of one matches any blank run of the other). The walk stops at the
+/// first character that differs (an escape sequence): later runs fall back to the scalar's start.
+fn runs(lines: &[Vec<char>], start: Loc, style: Style, text: &str) -> Vec<(u32, u32, Loc)> {
+    let (mut line, mut col) = (start.line as usize - 1, start.col as usize - 1);
+    // yaml-rust2 marks a quoted scalar at its quote, a plain or block scalar at its text.
+    if matches!(style, Style::SingleQuoted | Style::DoubleQuoted) {
+        col += 1;
     }
-    let expr: syn::Expr = syn::parse_str(text).map_err(|e| {
-        let open = text.matches(['(', '[']).count();
-        let close = text.matches([')', ']']).count();
-        let hint = if open != close {
-            " (unbalanced brackets: inside a YAML flow collection, `{ ... }` or `[ ... ]`, a comma ends the formula: quote formulas that hold commas)"
-        } else {
-            ""
-        };
-        format!("formula does not parse: {e}{hint}")
-    })?;
-    to_ast(&expr)
-}
-
-fn to_ast(e: &syn::Expr) -> Result<Ast, String> {
-    use syn::Expr as E;
-    Ok(match e {
-        E::Lit(l) => Ast::Num(literal(&l.lit)?),
-        E::Path(p) if p.qself.is_none() && p.path.get_ident().is_some() => {
-            Ast::Var(p.path.get_ident().map(|i| i.to_string()).unwrap_or_default())
+    let at = |line: usize, col: usize| lines.get(line).map(|l| l.get(col).copied());
+    let text: Vec<char> = text.chars().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    loop {
+        while i < text.len() && text[i].is_whitespace() {
+            i += 1;
         }
-        E::Paren(p) => to_ast(&p.expr)?,
-        E::Group(g) => to_ast(&g.expr)?,
-        E::Unary(u) => match u.op {
-            syn::UnOp::Neg(_) => Ast::Neg(Box::new(to_ast(&u.expr)?)),
-            _ => return Err("only unary minus is allowed".into()),
-        },
-        E::Binary(b) => {
-            let op = match b.op {
-                syn::BinOp::Add(_) => BinOp::Add,
-                syn::BinOp::Sub(_) => BinOp::Sub,
-                syn::BinOp::Mul(_) => BinOp::Mul,
-                syn::BinOp::Div(_) => BinOp::Div,
-                _ => return Err("operator not allowed: formulas use + - * /".into()),
-            };
-            Ast::Bin(op, Box::new(to_ast(&b.left)?), Box::new(to_ast(&b.right)?))
-        }
-        E::Call(c) => {
-            let E::Path(p) = &*c.func else {
-                return Err("only named functions can be called".into());
-            };
-            let Some(name) = p.path.get_ident() else {
-                return Err("only named functions can be called".into());
-            };
-            let args = c.args.iter().map(to_ast).collect::<Result<_, _>>()?;
-            Ast::Call(name.to_string(), args)
-        }
-        E::MethodCall(m) => {
-            let mut args = vec![to_ast(&m.receiver)?];
-            for a in &m.args {
-                args.push(to_ast(a)?);
+        // Blanks, line ends and the next line's indentation in the file.
+        loop {
+            match at(line, col) {
+                Some(Some(c)) if c.is_whitespace() => col += 1,
+                Some(None) if line + 1 < lines.len() => (line, col) = (line + 1, 0),
+                _ => break,
             }
-            Ast::Call(m.method.to_string(), args)
         }
-        E::Array(a) => Ast::List(a.elems.iter().map(to_ast).collect::<Result<_, _>>()?),
-        _ => {
-            return Err("unsupported syntax: formulas use numbers, names, + - * /, calls and [lists]".into());
+        if i >= text.len() {
+            return out;
         }
-    })
-}
-
-fn literal(l: &syn::Lit) -> Result<f64, String> {
-    let v = match l {
-        syn::Lit::Int(i) if i.suffix().is_empty() => {
-            i.base10_digits().parse::<f64>().map_err(|e| e.to_string())?
+        let (first, loc) = (i, Loc { line: line as u32 + 1, col: col as u32 + 1 });
+        while i < text.len() && !text[i].is_whitespace() {
+            if at(line, col) != Some(Some(text[i])) {
+                return out;
+            }
+            i += 1;
+            col += 1;
         }
-        syn::Lit::Float(f) if f.suffix().is_empty() => {
-            f.base10_digits().parse::<f64>().map_err(|e| e.to_string())?
-        }
-        _ => return Err("only plain number literals are allowed (no suffix, no strings)".into()),
-    };
-    if !v.is_finite() {
-        return Err(format!("constant `{}` is not finite", quote::quote!(#l)));
+        out.push((first as u32, i as u32, loc));
     }
-    Ok(v)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn formulas_parse_as_rust_expressions() {
-        let a = parse_formula("-(x_C2 * S2).powi(2) + cross(a, [1, 2.5, 0])").unwrap();
-        let Ast::Bin(BinOp::Add, l, r) = a else { panic!() };
-        assert!(matches!(*l, Ast::Neg(_)));
-        assert!(matches!(*r, Ast::Call(ref n, ref args) if n == "cross" && args.len() == 2));
+    fn runs_of(source: &str) -> (Vec<(u32, u32, Loc)>, String) {
+        let root = yaml::parse(source).unwrap();
+        let Kind::Map(entries) = &root.kind else { panic!() };
+        let (_, v) = &entries[0];
+        let Kind::Scalar { text, style } = &v.kind else { panic!() };
+        let lines: Vec<Vec<char>> = source.lines().map(|l| l.chars().collect()).collect();
+        (runs(&lines, v.loc, *style, text), text.clone())
     }
 
     #[test]
-    fn bad_formulas_are_errors() {
-        assert!(parse_formula("a +").is_err());
-        assert!(parse_formula("a % b").unwrap_err().contains("not allowed"));
-        assert!(parse_formula("1e999").unwrap_err().contains("not finite"));
-        assert!(parse_formula("x[0]").unwrap_err().contains("unsupported"));
-    }
-
-    #[test]
-    fn suggestions_find_typos() {
-        assert_eq!(nearest("inertai", LINK_KEYS.iter().copied()), Some("inertia"));
-        assert_eq!(nearest("zzzzzz", LINK_KEYS.iter().copied()), None);
+    fn formula_positions_survive_quotes_and_folding() {
+        let (r, _) = runs_of("f: \"a + lenght\"\n");
+        assert_eq!(r.last(), Some(&(4, 10, Loc { line: 1, col: 9 })));
+        let (r, text) = runs_of("f: >-\n  a +\n  lenght * b\n");
+        assert_eq!(text, "a + lenght * b");
+        assert_eq!(r[2], (4, 10, Loc { line: 3, col: 3 }));
+        // A more indented line keeps its line break (YAML's folding rule): still found.
+        let (r, text) = runs_of("f: >-\n  a +\n    lenght * b\n");
+        assert_eq!(text, "a +\n  lenght * b");
+        assert_eq!(r[2], (6, 12, Loc { line: 3, col: 5 }));
+        let (r, _) = runs_of("f: a +\n  lenght\n");
+        assert_eq!(r[2], (4, 10, Loc { line: 2, col: 3 }));
+        // An escape stops the walk: what follows maps to the scalar's start.
+        let (r, _) = runs_of("f: \"a\\u0020 b\"\n");
+        assert!(r.len() <= 1);
     }
 }

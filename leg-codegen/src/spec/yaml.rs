@@ -6,7 +6,8 @@
 
 use crate::error::{Diagnostic, Loc};
 use yaml_rust2::parser::{Event, MarkedEventReceiver, Parser};
-use yaml_rust2::scanner::{Marker, TScalarStyle};
+use yaml_rust2::scanner::Marker;
+pub use yaml_rust2::scanner::TScalarStyle as Style;
 
 /// One YAML node with its position.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,8 +21,9 @@ pub struct Node {
 /// The shapes a YAML node can have.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Kind {
-    /// A scalar as written; `quoted` tells a string `"1"` from the number `1`.
-    Scalar { text: String, quoted: bool },
+    /// A scalar as written; its style tells a string `"1"` from the number `1`, and where its
+    /// text starts relative to the node (after a quote, or on the line after `>` and `|`).
+    Scalar { text: String, style: Style },
     /// A sequence.
     Seq(Vec<Node>),
     /// A mapping, in file order (duplicate keys are kept so that they can be reported).
@@ -32,7 +34,7 @@ impl Node {
     /// A short name of the node's shape, for messages.
     pub fn shape(&self) -> &'static str {
         match &self.kind {
-            Kind::Scalar { text, quoted } if !quoted && is_null(text) => "null",
+            Kind::Scalar { text, style: Style::Plain } if is_null(text) => "null",
             Kind::Scalar { .. } => "scalar",
             Kind::Seq(_) => "sequence",
             Kind::Map(_) => "mapping",
@@ -85,7 +87,7 @@ impl Builder {
                 } else if self.error.is_none() {
                     self.error = Some(Diagnostic::new(
                         node.loc,
-                        "a spec file holds one YAML document; found a second one".into(),
+                        "a spec file holds one YAML document; found a second one",
                     ));
                 }
             }
@@ -98,8 +100,7 @@ impl MarkedEventReceiver for Builder {
         let at = loc(mark);
         match ev {
             Event::Scalar(text, style, _, _) => {
-                let quoted = !matches!(style, TScalarStyle::Plain);
-                self.push_node(Node { loc: at, kind: Kind::Scalar { text, quoted } });
+                self.push_node(Node { loc: at, kind: Kind::Scalar { text, style } });
             }
             Event::SequenceStart(..) => self.stack.push(Frame::Seq(at, Vec::new())),
             Event::MappingStart(..) => self.stack.push(Frame::Map(at, Vec::new(), None)),
@@ -119,10 +120,13 @@ impl MarkedEventReceiver for Builder {
                 if self.error.is_none() {
                     self.error = Some(Diagnostic::new(
                         at,
-                        "YAML aliases (*name) are not supported in specs; write the value out".into(),
+                        "YAML aliases (*name) are not supported in specs; write the value out",
                     ));
                 }
-                self.push_node(Node { loc: at, kind: Kind::Scalar { text: String::new(), quoted: false } });
+                self.push_node(Node {
+                    loc: at,
+                    kind: Kind::Scalar { text: String::new(), style: Style::Plain },
+                });
             }
             Event::Nothing
             | Event::StreamStart
@@ -144,7 +148,7 @@ pub fn parse(source: &str) -> Result<Node, Diagnostic> {
     if let Some(e) = builder.error {
         return Err(e);
     }
-    builder.root.ok_or_else(|| Diagnostic::new(Loc { line: 1, col: 1 }, "the spec file is empty".into()))
+    builder.root.ok_or_else(|| Diagnostic::new(Loc { line: 1, col: 1 }, "the spec file is empty"))
 }
 
 #[cfg(test)]
@@ -158,13 +162,13 @@ mod tests {
         assert_eq!(entries[1].0.loc, Loc { line: 2, col: 1 });
         let Kind::Seq(items) = &entries[1].1.kind else { panic!("not a seq") };
         assert_eq!(items[1].loc, Loc { line: 4, col: 5 });
-        assert_eq!(items[1].kind, Kind::Scalar { text: "y".into(), quoted: true });
+        assert_eq!(items[1].kind, Kind::Scalar { text: "y".into(), style: Style::DoubleQuoted });
     }
 
     #[test]
     fn malformed_yaml_has_a_location() {
         let err = parse("a: [1, 2\nb: 3\n").unwrap_err();
-        assert!(err.message.starts_with("malformed YAML"), "{}", err.message);
+        assert!(err.message().starts_with("malformed YAML"), "{}", err.message());
         assert!(err.loc.line >= 1);
     }
 }

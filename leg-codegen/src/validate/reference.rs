@@ -5,11 +5,13 @@
 //! the paper and no symbolic code of this crate, so that it can judge both.
 //!
 //! Conventions (docs/spec.md): all vectors are in body components; the body frame rotates with
-//! ω0 and its centre of mass accelerates at R̈0 (inertial). Gravity is g·E3 (E3 down). The torque
-//! τ_i is what joint i must apply to satisfy the motion: τ = H q̈ + (velocity terms) + (gravity
-//! terms) + (ground-force torques) + (body-motion torques), each part being the recursion with
-//! only its input switched on; in the paper's notation the last two are −A F_G and −d.
+//! ω0 and its origin accelerates at R̈0 (inertial). Gravity is the spec's world vector turned
+//! into the body by the attitude. The torque τ_i is what joint i must apply to satisfy the
+//! motion: τ = H q̈ + (velocity terms) + (gravity terms) + (ground-force torques) + (body-motion
+//! torques), each part being the recursion with only its input switched on; in the paper's
+//! notation the last two are −A F_G and −d.
 
+use super::sample::State;
 use crate::spec::Spec;
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Unit, Vector3};
 
@@ -28,6 +30,9 @@ pub struct ChainLink {
     pub mass: f64,
     /// Inertia about the centre of mass, this link's frame, kg·m².
     pub inertia: Matrix3<f64>,
+    /// The joint's spring and damper: stiffness (N·m/rad), rest angle (rad), damping
+    /// (N·m·s/rad).
+    pub spring: Option<[f64; 3]>,
 }
 
 /// A serial chain on a moving body.
@@ -35,61 +40,24 @@ pub struct ChainLink {
 pub struct Chain {
     /// The links from the shoulder outwards.
     pub links: Vec<ChainLink>,
-    /// X0: the shoulder from the body's centre of mass, body components.
+    /// X0: the shoulder from the body frame's origin, body components.
     pub shoulder: Vector3<f64>,
-    /// Gravitational acceleration along E3.
-    pub gravity: f64,
-}
-
-/// The state and inputs of one evaluation.
-#[derive(Debug, Clone, PartialEq)]
-pub struct State {
-    /// Joint angles.
-    pub q: Vec<f64>,
-    /// Joint rates.
-    pub qd: Vec<f64>,
-    /// Joint accelerations.
-    pub qdd: Vec<f64>,
-    /// Body Euler angles (φ, θ, ψ) of eq 11.
-    pub euler: [f64; 3],
-    /// Body angular velocity, body components.
-    pub omega0: Vector3<f64>,
-    /// Body angular acceleration, body components.
-    pub alpha0: Vector3<f64>,
-    /// Inertial acceleration of the body's centre of mass, body components.
-    pub r0dd: Vector3<f64>,
-    /// Ground force on the foot tip, body components.
-    pub fg: Vector3<f64>,
-}
-
-impl State {
-    /// All zero: the joints at q = 0, at rest, the body level and unaccelerated.
-    pub fn zero(n: usize) -> Self {
-        State {
-            q: vec![0.0; n],
-            qd: vec![0.0; n],
-            qdd: vec![0.0; n],
-            euler: [0.0; 3],
-            omega0: Vector3::zeros(),
-            alpha0: Vector3::zeros(),
-            r0dd: Vector3::zeros(),
-            fg: Vector3::zeros(),
-        }
-    }
+    /// Gravity in world components (the body frame at identity attitude), m/s².
+    pub gravity: Vector3<f64>,
 }
 
 /// Positions and frames of a chain at some q.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Kinematics {
-    /// Each joint's position from the body's centre of mass, body components.
+    /// Each joint's position from the body frame's origin, body components.
     pub joints: Vec<Vector3<f64>>,
     /// Each link's frame: columns are its unit vectors e_i1, e_i2, e_i3 in body components.
     pub frames: Vec<Matrix3<f64>>,
     /// Each joint's axis, body components.
     pub axes: Vec<Vector3<f64>>,
-    /// Each link's centre of mass from the body's centre of mass, body components.
+    /// Each link's centre of mass from the body frame's origin, body components.
     pub coms: Vec<Vector3<f64>>,
-    /// The foot tip from the body's centre of mass, body components.
+    /// The foot tip from the body frame's origin, body components.
     pub tip: Vector3<f64>,
 }
 
@@ -114,16 +82,6 @@ fn passive(u: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
     Rotation3::from_axis_angle(&Unit::new_normalize(*u), angle).matrix().transpose()
 }
 
-/// A01 of eq 11: maps inertial components to body components.
-pub fn body_rotation(euler: [f64; 3]) -> Matrix3<f64> {
-    passive(&Vector3::x(), euler[0]) * passive(&Vector3::y(), euler[1]) * passive(&Vector3::z(), euler[2])
-}
-
-/// The gravity direction E3 in body components.
-pub fn down(euler: [f64; 3]) -> Vector3<f64> {
-    body_rotation(euler) * Vector3::z()
-}
-
 impl Chain {
     /// The chain a spec's kinematic section describes.
     pub fn from_spec(spec: &Spec) -> Chain {
@@ -138,9 +96,13 @@ impl Chain {
                 com: v(&l.com),
                 mass: spec.value(&l.mass),
                 inertia: Matrix3::from_fn(|r, c| spec.value(&l.inertia[r][c])),
+                spring: l
+                    .spring
+                    .as_ref()
+                    .map(|s| [s.stiffness, s.rest_angle, s.damping].map(|x| spec.value(&x))),
             })
             .collect();
-        Chain { links, shoulder: v(&spec.body.shoulder), gravity: spec.value(&spec.body.gravity) }
+        Chain { links, shoulder: v(&spec.body.shoulder), gravity: Vector3::from(spec.gravity()) }
     }
 
     /// Number of joints.
@@ -181,16 +143,24 @@ impl Chain {
         j
     }
 
-    /// The recursion with gravity g·E3 from the state's Euler angles.
+    /// Gravity in body components at the state's attitude.
+    pub fn g_body(&self, s: &State) -> Vector3<f64> {
+        s.attitude.g_body(self.gravity)
+    }
+
+    /// The recursion with gravity at the state's attitude.
     pub fn rnea(&self, s: &State) -> Rnea {
-        self.rnea_with_gravity(s, self.gravity * down(s.euler))
+        self.rnea_with_gravity(s, self.g_body(s))
     }
 
     /// The forward pass: each link's motion, and the foot tip's acceleration.
     fn forward(&self, k: &Kinematics, s: &State) -> (Vec<LinkMotion>, Vector3<f64>) {
         let n = self.dof();
-        let (mut w, mut wd) = (s.omega0, s.alpha0);
-        let mut a = s.r0dd + s.alpha0.cross(&self.shoulder) + s.omega0.cross(&s.omega0.cross(&self.shoulder));
+        let (omega0, alpha0) = (Vector3::from(s.omega0), Vector3::from(s.alpha0));
+        let (mut w, mut wd) = (omega0, alpha0);
+        let mut a = Vector3::from(s.r0dd)
+            + alpha0.cross(&self.shoulder)
+            + omega0.cross(&omega0.cross(&self.shoulder));
         let mut fwd = Vec::with_capacity(n);
         for i in 0..n {
             let z = k.axes[i];
@@ -219,7 +189,7 @@ impl Chain {
         let (fwd, _) = self.forward(&k, s);
         // Backward: f, m are the force and moment (about joint i) that link i-1 applies to link
         // i; the ground force acts at the tip like a child link applying fg.
-        let mut f_next = -s.fg;
+        let mut f_next = -Vector3::from(s.fg);
         let mut m_next = Vector3::zeros();
         let mut tau = vec![0.0; n];
         for i in (0..n).rev() {
@@ -238,14 +208,20 @@ impl Chain {
         Rnea { tau, shoulder_force: -f_next, shoulder_torque: -m_next }
     }
 
+    /// A state of this chain with only the joint angles (and then what `with` sets) on.
+    fn at(&self, q: &[f64], with: impl FnOnce(&mut State)) -> State {
+        let mut s = State::zero(self.dof(), crate::spec::Base::Fixed);
+        s.q = q.to_vec();
+        with(&mut s);
+        s
+    }
+
     /// H: column j is the torque of a unit q̈_j alone.
     pub fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
         let n = self.dof();
         let mut h = DMatrix::zeros(n, n);
         for j in 0..n {
-            let mut s = State::zero(n);
-            s.q = q.to_vec();
-            s.qdd[j] = 1.0;
+            let s = self.at(q, |s| s.qdd[j] = 1.0);
             h.set_column(j, &DVector::from(self.rnea_with_gravity(&s, Vector3::zeros()).tau));
         }
         h
@@ -253,43 +229,27 @@ impl Chain {
 
     /// The velocity terms B v: the torques of q̇ alone (fixed body, no gravity, no force).
     pub fn velocity_terms(&self, q: &[f64], qd: &[f64]) -> Vec<f64> {
-        let mut s = State::zero(self.dof());
-        s.q = q.to_vec();
-        s.qd = qd.to_vec();
-        self.rnea_with_gravity(&s, Vector3::zeros()).tau
+        self.rnea_with_gravity(&self.at(q, |s| s.qd = qd.to_vec()), Vector3::zeros()).tau
     }
 
-    /// The gravity terms g G n: the torques of gravity alone.
-    pub fn gravity_terms(&self, q: &[f64], euler: [f64; 3]) -> Vec<f64> {
-        let mut s = State::zero(self.dof());
-        s.q = q.to_vec();
-        s.euler = euler;
-        self.rnea(&s).tau
+    /// The gravity terms g G n: the torques of gravity `g_body` (body components) alone.
+    pub fn gravity_terms(&self, q: &[f64], g_body: Vector3<f64>) -> Vec<f64> {
+        self.rnea_with_gravity(&self.at(q, |_| {}), g_body).tau
     }
 
     /// The ground-force torques −A F_G = −Jᵀ F: the torques of the ground force alone.
     pub fn ground_torques(&self, q: &[f64], fg: Vector3<f64>) -> Vec<f64> {
-        let mut s = State::zero(self.dof());
-        s.q = q.to_vec();
-        s.fg = fg;
-        self.rnea_with_gravity(&s, Vector3::zeros()).tau
+        self.rnea_with_gravity(&self.at(q, |s| s.fg = fg.into()), Vector3::zeros()).tau
     }
 
     /// The body-motion torques −d: the torques the body's motion adds to those of q̇ alone.
     pub fn body_motion_torques(&self, s: &State) -> Vec<f64> {
-        let mut with = State::zero(self.dof());
-        with.q = s.q.clone();
-        with.qd = s.qd.clone();
-        let without = self.rnea_with_gravity(&with, Vector3::zeros()).tau;
-        with.omega0 = s.omega0;
-        with.alpha0 = s.alpha0;
-        with.r0dd = s.r0dd;
-        let full = self.rnea_with_gravity(&with, Vector3::zeros()).tau;
+        let without = self.velocity_terms(&s.q, &s.qd);
+        let moving = self.at(&s.q, |m| {
+            m.qd = s.qd.clone();
+            (m.omega0, m.alpha0, m.r0dd) = (s.omega0, s.alpha0, s.r0dd);
+        });
+        let full = self.rnea_with_gravity(&moving, Vector3::zeros()).tau;
         full.iter().zip(&without).map(|(a, b)| a - b).collect()
-    }
-
-    /// The ground force in body components, from foot-frame components (the paper's F_G).
-    pub fn force_from_foot_frame(&self, q: &[f64], f_foot: Vector3<f64>) -> Vector3<f64> {
-        self.kinematics(q).frames.last().map_or(f_foot, |r| r * f_foot)
     }
 }

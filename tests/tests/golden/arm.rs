@@ -8,19 +8,36 @@ pub const JOINT_LIMITS: [[f64; 2]; 2] = [
     [f64::NEG_INFINITY, f64::INFINITY],
     [f64::NEG_INFINITY, f64::INFINITY],
 ];
-/// The 2×2 mass matrix.
+/// This leg's joint state: the angles `q` (rad) and rates `qd` (rad/s).
+pub type JointState<T> = ::leg_kernel::JointState<T, 2>;
+#[allow(unused_imports)]
+pub use ::leg_kernel::{GroundForce, GroundForceFoot};
+/// The body's attitude as this kernel takes it: body Euler angles [φ, θ, ψ] of eq 11 (3-2-1), rad.
+pub type Attitude<T> = ::leg_kernel::Euler321<T>;
+/// The body's attitude and motion (ω0, α0, R̈0), as this kernel takes them.
+pub type Body<T> = ::leg_kernel::BodyMotion<T, Attitude<T>>;
+#[allow(unused_imports)]
+pub use ::leg_kernel::Euler321;
+#[allow(unused_imports)]
+pub use ::leg_kernel::{EulerAccelerations, EulerRates};
+/// The joint-space mass matrix H of τ = H q̈ + B v + g G n − A F_G − d (eq 18; its entries are eq 21): symmetric positive definite.
 ///
+/// Paper form: the spec's formula.
+/// The 2×2 mass matrix.
 /// Generated from `arm` by leg-codegen: 5 ops (2 add, 2 mul, 0 div, 0 neg, 0 sqrt, 1 trig).
 ///
 /// # Arguments
 /// - `q`: joint angles q, rad
+///
+/// # Inputs read
+/// `q2`. A NaN in any of these gives a NaN in the result; no other entry of the arguments can change it.
 #[allow(non_snake_case, clippy::all)]
 #[inline]
 #[must_use]
 pub fn mass_matrix<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [[T; 2]; 2] {
     let [_, q2] = *q;
-    let (t6, t10, t18, t21, t22, t23, t24, t25, t26): (T, T, T, T, T, T, T, T, T);
-    t6 = T::from_f64(0.5);
+    let (t5, t10, t18, t21, t22, t23, t24, t25, t26): (T, T, T, T, T, T, T, T, T);
+    t5 = T::from_f64(0.5);
     t10 = q2.cos();
     t18 = T::from_f64(0.3);
     t21 = T::from_f64(0.15);
@@ -28,24 +45,34 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [[T; 2]; 2] {
     t23 = T::from_f64(0.12);
     t24 = t22 + t23;
     t25 = t10 * t18;
-    t26 = t6 + t25;
+    t26 = t5 + t25;
     [[t26, t24], [t24, t23]]
 }
-/// Gravity torques.
+/// The gravity torques g G n of eq 18 (eq 24): the joint torques that hold the leg still against gravity.
 ///
+/// Paper form: the spec's formula.
+/// Gravity torques.
 /// Generated from `arm` by leg-codegen: 10 ops (2 add, 6 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
 ///
 /// # Arguments
 /// - `q`: joint angles q, rad
+/// - `attitude`: body Euler angles [φ, θ, ψ] of eq 11 (3-2-1), rad
+///
+/// # Inputs read
+/// `q1`, `q2`. A NaN in any of these gives a NaN in the result; no other entry of the arguments can change it.
 #[allow(non_snake_case, clippy::all)]
 #[inline]
 #[must_use]
-pub fn gravity_terms<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 2] {
+pub fn gravity_terms<T: ::leg_kernel::Scalar>(
+    q: &[T; 2],
+    attitude: &Attitude<T>,
+) -> [T; 2] {
     let [q1, q2] = *q;
+    let _ = attitude;
     let (
-        t2,
+        t0,
+        t3,
         t4,
-        t5,
         t9,
         t10,
         t11,
@@ -60,40 +87,44 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 2] {
         t33,
         t34,
     ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
-    t2 = T::from_f64(9.81);
-    (t4, t5) = q1.sin_cos();
+    t0 = T::from_f64(9.81);
+    (t3, t4) = q1.sin_cos();
     (t9, t10) = q2.sin_cos();
-    t11 = t4 * t10;
-    t12 = t5 * t9;
+    t11 = t3 * t10;
+    t12 = t4 * t9;
     t13 = t11 + t12;
     t18 = T::from_f64(0.3);
     t27 = T::from_f64(0.9);
-    t28 = t4 * t27;
+    t28 = t3 * t27;
     t30 = t13 * t18;
     t31 = t28 + t30;
-    t32 = t2 * t31;
+    t32 = t0 * t31;
     t33 = T::from_f64(2.943);
     t34 = t13 * t33;
     [t32, t34]
 }
-/// The `foot_position` output of the spec.
+/// The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components.
 ///
+/// Paper form: the spec's formula.
 /// Generated from `arm` by leg-codegen: 14 ops (4 add, 8 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
 ///
 /// # Arguments
 /// - `q`: joint angles q, rad
+///
+/// # Inputs read
+/// `q1`, `q2`. A NaN in any of these gives a NaN in the result; no other entry of the arguments can change it.
 #[allow(non_snake_case, clippy::all)]
 #[inline]
 #[must_use]
 pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
     let [q1, q2] = *q;
     let (
+        t1,
         t3,
         t4,
         t5,
         t6,
         t7,
-        t8,
         t9,
         t10,
         t11,
@@ -108,22 +139,22 @@ pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
         t35,
         t36,
     ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
-    t3 = T::from_f64(0.0);
-    (t4, t5) = q1.sin_cos();
-    t6 = T::from_f64(0.5);
-    t7 = t4 * t6;
-    t8 = t5 * t6;
+    t1 = T::from_f64(0.0);
+    (t3, t4) = q1.sin_cos();
+    t5 = T::from_f64(0.5);
+    t6 = t3 * t5;
+    t7 = t4 * t5;
     (t9, t10) = q2.sin_cos();
-    t11 = t4 * t10;
-    t12 = t5 * t9;
+    t11 = t3 * t10;
+    t12 = t4 * t9;
     t13 = t11 + t12;
-    t14 = t5 * t10;
-    t15 = t4 * t9;
+    t14 = t4 * t10;
+    t15 = t3 * t9;
     t16 = t14 - t15;
     t17 = T::from_f64(0.6);
     t19 = t13 * t17;
     t20 = t16 * t17;
-    t35 = t7 + t19;
-    t36 = t8 + t20;
-    [t35, t3, t36]
+    t35 = t6 + t19;
+    t36 = t7 + t20;
+    [t35, t1, t36]
 }

@@ -8,6 +8,18 @@ pub const JOINT_LIMITS: [[f64; 2]; 2] = [
     [f64::NEG_INFINITY, f64::INFINITY],
     [f64::NEG_INFINITY, f64::INFINITY],
 ];
+/// This leg's joint state: the angles `q` (rad) and rates `qd` (rad/s).
+pub type JointState<T> = ::leg_kernel::JointState<T, 2>;
+#[allow(unused_imports)]
+pub use ::leg_kernel::{GroundForce, GroundForceFoot};
+/// The body's attitude as this kernel takes it: body Euler angles [φ, θ, ψ] of eq 11 (3-2-1), rad.
+pub type Attitude<T> = ::leg_kernel::Euler321<T>;
+/// The body's attitude and motion (ω0, α0, R̈0), as this kernel takes them.
+pub type Body<T> = ::leg_kernel::BodyMotion<T, Attitude<T>>;
+#[allow(unused_imports)]
+pub use ::leg_kernel::Euler321;
+#[allow(unused_imports)]
+pub use ::leg_kernel::{EulerAccelerations, EulerRates};
 /// The link parameters of the `arm` spec, read at run time.
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,13 +59,18 @@ impl<T: ::leg_kernel::Scalar> Default for Params<T> {
         Self::nominal()
     }
 }
-/// The 2×2 mass matrix.
+/// The joint-space mass matrix H of τ = H q̈ + B v + g G n − A F_G − d (eq 18; its entries are eq 21): symmetric positive definite.
 ///
+/// Paper form: the spec's formula.
+/// The 2×2 mass matrix.
 /// Generated from `arm` by leg-codegen: 21 ops (8 add, 12 mul, 0 div, 0 neg, 0 sqrt, 1 trig).
 ///
 /// # Arguments
 /// - `p`: the link parameters
 /// - `q`: joint angles q, rad
+///
+/// # Inputs read
+/// `q2`. A NaN in any of these gives a NaN in the result; no other entry of the arguments can change it.
 #[allow(non_snake_case, clippy::all)]
 #[inline]
 #[must_use]
@@ -66,7 +83,7 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [[T; 2
     let m2 = p.m2;
     let i2 = p.i2;
     let (
-        t10,
+        t9,
         t13,
         t26,
         t27,
@@ -90,7 +107,7 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [[T; 2
         t45,
         t46,
     ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
-    t10 = T::from_f64(0.05);
+    t9 = T::from_f64(0.05);
     t13 = q2.cos();
     t26 = lc2 * lc2;
     t27 = l1 * lc2;
@@ -98,7 +115,7 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [[T; 2
     t29 = t26 + t28;
     t30 = m2 * t29;
     t31 = i2 + t30;
-    t32 = t10 + i2;
+    t32 = t9 + i2;
     t33 = lc1 * lc1;
     t34 = m1 * t33;
     t35 = t32 + t34;
@@ -115,18 +132,29 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [[T; 2
     t46 = i2 + t45;
     [[t44, t31], [t31, t46]]
 }
-/// Gravity torques.
+/// The gravity torques g G n of eq 18 (eq 24): the joint torques that hold the leg still against gravity.
 ///
+/// Paper form: the spec's formula.
+/// Gravity torques.
 /// Generated from `arm` by leg-codegen: 16 ops (3 add, 11 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
 ///
 /// # Arguments
 /// - `p`: the link parameters
 /// - `q`: joint angles q, rad
+/// - `attitude`: body Euler angles [φ, θ, ψ] of eq 11 (3-2-1), rad
+///
+/// # Inputs read
+/// `q1`, `q2`. A NaN in any of these gives a NaN in the result; no other entry of the arguments can change it.
 #[allow(non_snake_case, clippy::all)]
 #[inline]
 #[must_use]
-pub fn gravity_terms<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 2] {
+pub fn gravity_terms<T: ::leg_kernel::Scalar>(
+    p: &Params<T>,
+    q: &[T; 2],
+    attitude: &Attitude<T>,
+) -> [T; 2] {
     let [q1, q2] = *q;
+    let _ = attitude;
     let l1 = p.l1;
     let lc1 = p.lc1;
     let lc2 = p.lc2;
@@ -134,8 +162,8 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 
     let m2 = p.m2;
     let g = p.g;
     let (
+        t3,
         t4,
-        t5,
         t12,
         t13,
         t14,
@@ -153,15 +181,15 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 
         t57,
         t58,
     ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
-    (t4, t5) = q1.sin_cos();
+    (t3, t4) = q1.sin_cos();
     (t12, t13) = q2.sin_cos();
-    t14 = t4 * t13;
-    t15 = t5 * t12;
+    t14 = t3 * t13;
+    t15 = t4 * t12;
     t16 = t14 + t15;
     t47 = lc1 * m1;
     t48 = l1 * m2;
     t49 = t47 + t48;
-    t50 = t4 * t49;
+    t50 = t3 * t49;
     t51 = lc2 * m2;
     t53 = t16 * t51;
     t54 = t50 + t53;
@@ -171,13 +199,17 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 
     t58 = t16 * t57;
     [t55, t58]
 }
-/// The `foot_position` output of the spec.
+/// The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components.
 ///
+/// Paper form: the spec's formula.
 /// Generated from `arm` by leg-codegen: 14 ops (4 add, 8 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
 ///
 /// # Arguments
 /// - `p`: the link parameters
 /// - `q`: joint angles q, rad
+///
+/// # Inputs read
+/// `q1`, `q2`. A NaN in any of these gives a NaN in the result; no other entry of the arguments can change it.
 #[allow(non_snake_case, clippy::all)]
 #[inline]
 #[must_use]
@@ -185,11 +217,11 @@ pub fn foot_position<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 
     let [q1, q2] = *q;
     let l1 = p.l1;
     let (
+        t1,
         t3,
         t4,
-        t5,
+        t7,
         t8,
-        t9,
         t12,
         t13,
         t14,
@@ -204,21 +236,21 @@ pub fn foot_position<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 
         t59,
         t60,
     ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
-    t3 = T::from_f64(0.0);
-    (t4, t5) = q1.sin_cos();
+    t1 = T::from_f64(0.0);
+    (t3, t4) = q1.sin_cos();
+    t7 = t3 * l1;
     t8 = t4 * l1;
-    t9 = t5 * l1;
     (t12, t13) = q2.sin_cos();
-    t14 = t4 * t13;
-    t15 = t5 * t12;
+    t14 = t3 * t13;
+    t15 = t4 * t12;
     t16 = t14 + t15;
-    t17 = t5 * t13;
-    t18 = t4 * t12;
+    t17 = t4 * t13;
+    t18 = t3 * t12;
     t19 = t17 - t18;
     t20 = T::from_f64(0.6);
     t22 = t16 * t20;
     t23 = t19 * t20;
-    t59 = t8 + t22;
-    t60 = t9 + t23;
-    [t59, t3, t60]
+    t59 = t7 + t22;
+    t60 = t8 + t23;
+    [t59, t1, t60]
 }

@@ -1,0 +1,559 @@
+//! The declared kernel interface: the standard outputs, their typed arguments and shapes.
+//!
+//! One table ([`STANDARD`]) says, for every standard output, its name, what it is (with its
+//! equation), the arguments it takes and the shape it returns. The emitter writes signatures
+//! from it, `check` and `eval` read it, the numeric reference answers by it, and the tests and
+//! benchmarks call kernels through it. A signature is a function of the output, the joint count
+//! and the spec's declared base (fixed, or moving with an attitude form) only: what the
+//! simplifier keeps or drops never changes it.
+
+use crate::formula::Shape;
+use crate::spec::{Attitude, Base};
+
+/// How link parameters enter a kernel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum ParamMode {
+    /// Folded into constants at generation time (the firmware default).
+    #[default]
+    Baked,
+    /// Read at run time from a generated `Params<T>` struct, the first argument of every
+    /// function.
+    Runtime,
+}
+
+/// Where a kernel's standard outputs come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum Form {
+    /// The spec's formulas (for the paper's leg: the paper's equations, corrected).
+    #[default]
+    Paper,
+    /// Derived by symbolic Newton–Euler from the spec's kinematics alone
+    /// ([`crate::mechanics::derived`]); the spec's other outputs are kept.
+    Derived,
+}
+
+/// A group of kernel inputs: the IR's inputs are entries of these.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Group {
+    /// Joint angles q.
+    Q,
+    /// Joint rates q̇.
+    Qd,
+    /// Joint accelerations q̈.
+    Qdd,
+    /// Joint torques τ (input of forward dynamics).
+    Tau,
+    /// The body's attitude, in the kernel's form (Euler angles, quaternion, matrix or down).
+    Attitude,
+    /// Euler-angle rates (Euler attitude only).
+    EulerD,
+    /// Euler-angle accelerations (Euler attitude only).
+    EulerDd,
+    /// Body angular velocity ω0, body components.
+    Omega0,
+    /// Body angular acceleration α0, body components.
+    Alpha0,
+    /// Inertial acceleration of the body frame's origin R̈0, body components.
+    R0dd,
+    /// Ground force on the foot tip, body components.
+    Fg,
+    /// Ground force on the foot tip, foot-frame components (the paper's F_G).
+    FgFoot,
+    /// An input the spec declares, by index into `Spec::inputs`.
+    Declared(u16),
+}
+
+impl Group {
+    /// The built-in groups, in argument order.
+    pub const BUILT_IN: [Group; 12] = [
+        Group::Q,
+        Group::Qd,
+        Group::Qdd,
+        Group::Tau,
+        Group::Attitude,
+        Group::EulerD,
+        Group::EulerDd,
+        Group::Omega0,
+        Group::Alpha0,
+        Group::R0dd,
+        Group::Fg,
+        Group::FgFoot,
+    ];
+
+    /// Whether the group has one entry per joint.
+    pub fn per_joint(self) -> bool {
+        matches!(self, Group::Q | Group::Qd | Group::Qdd | Group::Tau)
+    }
+
+    /// Whether the kernel has this group at all (Euler rates need Euler angles; a fixed base has
+    /// no body inputs).
+    pub fn exists(self, base: Base) -> bool {
+        match self {
+            Group::Attitude | Group::Omega0 | Group::Alpha0 | Group::R0dd => matches!(base, Base::Moving(_)),
+            Group::EulerD | Group::EulerDd => base == Base::Moving(Attitude::Euler321),
+            _ => true,
+        }
+    }
+}
+
+/// The group whose entries are the time derivatives of `group`'s on `base` (q → q̇ → q̈,
+/// Euler angles → rates → accelerations, ω0 → α0); `None` where the rate is not an input.
+pub fn rate(group: Group, base: Base) -> Option<Group> {
+    match group {
+        Group::Q => Some(Group::Qd),
+        Group::Qd => Some(Group::Qdd),
+        Group::Attitude if base == Base::Moving(Attitude::Euler321) => Some(Group::EulerD),
+        Group::EulerD => Some(Group::EulerDd),
+        Group::Omega0 => Some(Group::Alpha0),
+        _ => None,
+    }
+}
+
+/// The name of a built-in group as a formula vector and a JSON field; `None` for a declared
+/// input (named by its declaration) and for the attitude of a fixed base.
+pub fn group_name(group: Group, base: Base) -> Option<&'static str> {
+    Some(match group {
+        Group::Q => "q",
+        Group::Qd => "qd",
+        Group::Qdd => "qdd",
+        Group::Tau => "tau",
+        Group::Attitude => match base {
+            Base::Moving(Attitude::Euler321) => "euler",
+            Base::Moving(Attitude::Quaternion) => "quaternion",
+            Base::Moving(Attitude::RotationMatrix) => "rotation",
+            Base::Moving(Attitude::Down) => "down",
+            Base::Fixed => return None,
+        },
+        Group::EulerD => "euler_d",
+        Group::EulerDd => "euler_dd",
+        Group::Omega0 => "omega0",
+        Group::Alpha0 => "alpha0",
+        Group::R0dd => "r0dd",
+        Group::Fg => "fg",
+        Group::FgFoot => "fg_foot",
+        Group::Declared(_) => return None,
+    })
+}
+
+/// The number of entries of a built-in group for `n` joints.
+pub fn group_len(group: Group, n: usize, base: Base) -> usize {
+    match (group, base) {
+        (g, _) if g.per_joint() => n,
+        (Group::Attitude, Base::Moving(Attitude::Quaternion)) => 4,
+        (Group::Attitude, Base::Moving(Attitude::RotationMatrix)) => 9,
+        _ => 3,
+    }
+}
+
+/// The names of a built-in group's entries, as formulas and the generated code know them.
+pub fn entry_names(group: Group, n: usize, base: Base) -> Vec<String> {
+    let fixed = |names: &[&str]| names.iter().map(|s| s.to_string()).collect();
+    match (group, base) {
+        (Group::Attitude, Base::Moving(Attitude::Euler321)) => fixed(&["phi", "theta", "psi"]),
+        (Group::Attitude, Base::Moving(Attitude::Quaternion)) => {
+            fixed(&["quat_w", "quat_x", "quat_y", "quat_z"])
+        }
+        (Group::Attitude, Base::Moving(Attitude::RotationMatrix)) => {
+            (1..=3).flat_map(|r| (1..=3).map(move |c| format!("rot_{r}{c}"))).collect()
+        }
+        (Group::EulerD, _) => fixed(&["phi_d", "theta_d", "psi_d"]),
+        (Group::EulerDd, _) => fixed(&["phi_dd", "theta_dd", "psi_dd"]),
+        (g, _) if g.per_joint() => {
+            let name = group_name(g, base).unwrap_or_default();
+            (1..=n).map(|i| format!("{name}{i}")).collect()
+        }
+        (g, _) => {
+            let name = group_name(g, base).unwrap_or_default();
+            (1..=group_len(g, n, base)).map(|i| format!("{name}_{i}")).collect()
+        }
+    }
+}
+
+/// What a built-in group is, with its unit, for generated docs and the JSON documentation.
+pub fn group_doc(group: Group, base: Base) -> &'static str {
+    match group {
+        Group::Q => "joint angles q, rad",
+        Group::Qd => "joint rates q̇, rad/s",
+        Group::Qdd => "joint accelerations q̈, rad/s²",
+        Group::Tau => "joint torques τ, N·m",
+        Group::Attitude => match base {
+            Base::Moving(Attitude::Euler321) => "body Euler angles [φ, θ, ψ] of eq 11 (3-2-1), rad",
+            Base::Moving(Attitude::Quaternion) => {
+                "body orientation as a unit quaternion (w, x, y, z), body → world"
+            }
+            Base::Moving(Attitude::RotationMatrix) => {
+                "body orientation as a rotation matrix, body → world components (rows)"
+            }
+            Base::Moving(Attitude::Down) => "the direction of gravity, a unit vector in body components",
+            Base::Fixed => "",
+        },
+        Group::EulerD => "Euler-angle rates [φ̇, θ̇, ψ̇], rad/s",
+        Group::EulerDd => "Euler-angle accelerations [φ̈, θ̈, ψ̈], rad/s²",
+        Group::Omega0 => "body angular velocity ω0, body components, rad/s",
+        Group::Alpha0 => "body angular acceleration α0, body components, rad/s²",
+        Group::R0dd => "inertial acceleration of the body frame's origin R̈0, body components, m/s²",
+        Group::Fg => "ground force on the foot tip, body components, N",
+        Group::FgFoot => "ground force on the foot tip F_G, foot-frame components (e41, e42, e43), N",
+        Group::Declared(_) => "",
+    }
+}
+
+/// One argument of a generated function: a typed value that carries one or more input groups.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Arg {
+    /// `q: &[T; N]`: the joint angles alone.
+    Positions,
+    /// `state: &JointState<T>`: the joint angles and rates.
+    State,
+    /// `qdd: &[T; N]`: the joint accelerations.
+    Accelerations,
+    /// `tau: &[T; N]`: the joint torques.
+    Torques,
+    /// `attitude: &Attitude<T>`: the body's attitude, in the kernel's form.
+    Attitude,
+    /// `body: &Body<T>`: the body's attitude and motion.
+    Body,
+    /// `force: &GroundForce<T>`: the ground force on the foot tip, body components.
+    GroundForce,
+    /// `force: &GroundForceFoot<T>`: the same force in foot-frame components.
+    GroundForceFoot,
+    /// `rates: &EulerRates<T>`.
+    EulerRates,
+    /// `accelerations: &EulerAccelerations<T>`.
+    EulerAccelerations,
+    /// A spec-declared input, by index into `Spec::inputs` (its own generated newtype).
+    Declared(u16),
+}
+
+impl Arg {
+    /// The input groups the argument carries, in the order of its fields.
+    pub fn groups(self) -> Vec<Group> {
+        match self {
+            Arg::Positions => vec![Group::Q],
+            Arg::State => vec![Group::Q, Group::Qd],
+            Arg::Accelerations => vec![Group::Qdd],
+            Arg::Torques => vec![Group::Tau],
+            Arg::Attitude => vec![Group::Attitude],
+            Arg::Body => vec![Group::Attitude, Group::Omega0, Group::Alpha0, Group::R0dd],
+            Arg::GroundForce => vec![Group::Fg],
+            Arg::GroundForceFoot => vec![Group::FgFoot],
+            Arg::EulerRates => vec![Group::EulerD],
+            Arg::EulerAccelerations => vec![Group::EulerDd],
+            Arg::Declared(i) => vec![Group::Declared(i)],
+        }
+    }
+
+    /// The parameter's name in generated code (a declared input is named by its declaration).
+    pub fn param(self) -> &'static str {
+        match self {
+            Arg::Positions => "q",
+            Arg::State => "state",
+            Arg::Accelerations => "qdd",
+            Arg::Torques => "tau",
+            Arg::Attitude => "attitude",
+            Arg::Body => "body",
+            Arg::GroundForce | Arg::GroundForceFoot => "force",
+            Arg::EulerRates => "rates",
+            Arg::EulerAccelerations => "accelerations",
+            Arg::Declared(_) => "",
+        }
+    }
+
+    /// The arguments a function reading `groups` takes, in argument order: the smallest typed
+    /// values that carry them (q alone, or the joint state when rates are read; the attitude
+    /// alone, or the whole body motion when ω0, α0 or R̈0 are read). Used for spec outputs
+    /// outside the standard table, from the names their formulas mention.
+    pub fn covering(groups: &[Group]) -> Vec<Arg> {
+        let has = |g: Group| groups.contains(&g);
+        let mut args = Vec::new();
+        if has(Group::Qd) {
+            args.push(Arg::State);
+        } else if has(Group::Q) {
+            args.push(Arg::Positions);
+        }
+        if has(Group::Qdd) {
+            args.push(Arg::Accelerations);
+        }
+        if has(Group::Tau) {
+            args.push(Arg::Torques);
+        }
+        if has(Group::Omega0) || has(Group::Alpha0) || has(Group::R0dd) {
+            args.push(Arg::Body);
+        } else if has(Group::Attitude) {
+            args.push(Arg::Attitude);
+        }
+        if has(Group::Fg) {
+            args.push(Arg::GroundForce);
+        }
+        if has(Group::FgFoot) {
+            args.push(Arg::GroundForceFoot);
+        }
+        if has(Group::EulerD) {
+            args.push(Arg::EulerRates);
+        }
+        if has(Group::EulerDd) {
+            args.push(Arg::EulerAccelerations);
+        }
+        let mut declared: Vec<u16> =
+            groups.iter().filter_map(|g| if let Group::Declared(i) = g { Some(*i) } else { None }).collect();
+        declared.sort_unstable();
+        declared.dedup();
+        args.extend(declared.into_iter().map(Arg::Declared));
+        args
+    }
+}
+
+/// The shape of a standard output as a function of the joint count n.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShapeRule {
+    /// n entries.
+    Joints,
+    /// 3 entries.
+    Three,
+    /// n × n.
+    JointsByJoints,
+    /// n × 3.
+    JointsByThree,
+    /// 3 × n.
+    ThreeByJoints,
+    /// 3 × 3.
+    ThreeByThree,
+    /// n(n + 1)/2 entries: the products q̇a q̇b, a ≤ b.
+    Products,
+    /// n × n(n + 1)/2.
+    JointsByProducts,
+}
+
+impl ShapeRule {
+    /// The shape for n joints.
+    pub fn shape(self, n: usize) -> Shape {
+        let p = n * (n + 1) / 2;
+        match self {
+            ShapeRule::Joints => Shape::Vector(n),
+            ShapeRule::Three => Shape::Vector(3),
+            ShapeRule::JointsByJoints => Shape::Matrix(n, n),
+            ShapeRule::JointsByThree => Shape::Matrix(n, 3),
+            ShapeRule::ThreeByJoints => Shape::Matrix(3, n),
+            ShapeRule::ThreeByThree => Shape::Matrix(3, 3),
+            ShapeRule::Products => Shape::Vector(p),
+            ShapeRule::JointsByProducts => Shape::Matrix(n, p),
+        }
+    }
+}
+
+/// Which kernels have an output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Needs {
+    /// Every kernel.
+    Any,
+    /// A moving base.
+    Moving,
+    /// The world's vertical E3 in body components: any base but the `down` attitude form.
+    Vertical,
+    /// The whole body rotation: a moving base whose attitude is not only `down`.
+    Rotation,
+    /// Euler angles (eq 12).
+    Euler,
+}
+
+/// The standard outputs, by identity (what the derivation and the reference match on).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[allow(missing_docs)]
+pub enum Id {
+    MassMatrix,
+    VelocityTerms,
+    GravityTerms,
+    GroundForceMap,
+    GroundTorques,
+    GroundTorquesBody,
+    BodyMotionTerms,
+    InverseDynamics,
+    ForwardDynamics,
+    MassMatrixPivots,
+    ShoulderForce,
+    ShoulderTorque,
+    SpringTorque,
+    FootPosition,
+    FootFrame,
+    FootJacobian,
+    FootJacobianDotQd,
+    BodyRotation,
+    Omega0FromEulerRates,
+    Alpha0FromEuler,
+    VelocityProducts,
+    VelocityMatrix,
+    GravityDirection,
+    GravityMatrix,
+    EulerRatesFromOmega0,
+}
+
+/// One standard output.
+#[derive(Debug, Clone, Copy)]
+pub struct Standard {
+    /// What it is.
+    pub id: Id,
+    /// Its function name.
+    pub name: &'static str,
+    /// What it is, with its equation (the generated function's doc).
+    pub doc: &'static str,
+    /// Its arguments for a moving base; a fixed base drops the attitude and body arguments.
+    pub args: &'static [Arg],
+    /// Its shape.
+    pub shape: ShapeRule,
+    /// Which kernels have it.
+    pub needs: Needs,
+    /// Whether the derived form provides it (otherwise only a spec's formula can).
+    pub derived: bool,
+    /// The tolerance `check` and the tests hold it to, relative to its scale, with the reason.
+    pub tolerance: (f64, &'static str),
+}
+
+const EXACT: (f64, &str) = (1e-10, "both sides are exact to a few hundred ulps of the output's scale (f64)");
+
+macro_rules! standard {
+    ($id:ident $name:literal, $shape:ident, [$($arg:ident),*], $needs:ident, $derived:literal, $doc:literal $(, $tol:expr)?) => {
+        Standard {
+            id: Id::$id,
+            name: $name,
+            doc: $doc,
+            args: &[$(Arg::$arg),*],
+            shape: ShapeRule::$shape,
+            needs: Needs::$needs,
+            derived: $derived,
+            tolerance: standard!(@tol $($tol)?),
+        }
+    };
+    (@tol) => { EXACT };
+    (@tol $tol:expr) => { $tol };
+}
+
+/// The standard outputs, in the order kernels list them.
+pub const STANDARD: &[Standard] = &[
+    standard!(MassMatrix "mass_matrix", JointsByJoints, [Positions], Any, true,
+        "The joint-space mass matrix H of τ = H q̈ + B v + g G n − A F_G − d (eq 18; its entries are eq 21): symmetric positive definite."),
+    standard!(VelocityTerms "velocity_terms", Joints, [State], Any, true,
+        "The velocity torques B v of eq 18 (eq 22): Coriolis and centrifugal torques on a body at rest."),
+    standard!(GravityTerms "gravity_terms", Joints, [Positions, Attitude], Any, true,
+        "The gravity torques g G n of eq 18 (eq 24): the joint torques that hold the leg still against gravity."),
+    standard!(GroundForceMap "ground_force_map", JointsByThree, [Positions], Any, true,
+        "The ground-force map A of eq 23, acting on F_G in foot-frame components: A F_G = Jᵀ F."),
+    standard!(GroundTorques "ground_torques", Joints, [Positions, GroundForceFoot], Any, true,
+        "The generalised ground force A F_G of eq 18, the force given in foot-frame components."),
+    standard!(GroundTorquesBody "ground_torques_body", Joints, [Positions, GroundForce], Any, true,
+        "The generalised ground force A F_G of eq 18, the force given in body components."),
+    standard!(BodyMotionTerms "body_motion_terms", Joints, [State, Body], Moving, true,
+        "The body-motion torques d of eq 18 (eqs 25–39): what the body's rotation and acceleration add to the torques of q̇ alone."),
+    standard!(InverseDynamics "inverse_dynamics", Joints, [State, Accelerations, Body, GroundForce], Any, true,
+        "Inverse dynamics: the joint torques τ = H q̈ + B v + g G n − A F_G − d of eq 18 (the ground force in body components)."),
+    standard!(ForwardDynamics "forward_dynamics", Joints, [State, Torques, Body, GroundForce], Any, true,
+        "Forward dynamics: q̈ = H⁻¹ (τ − B v − g G n + A F_G + d) from eq 18, by an unrolled LDLᵀ solve."),
+    standard!(MassMatrixPivots "mass_matrix_pivots", Joints, [Positions], Any, true,
+        "The pivots D of H = L D Lᵀ (the factorisation forward_dynamics uses): all positive exactly when H is positive definite."),
+    standard!(ShoulderForce "shoulder_force", Three, [State, Accelerations, Body, GroundForce], Any, true,
+        "The force the leg applies to the body at the shoulder (eqs 1 and 3 summed over the leg), body components."),
+    standard!(ShoulderTorque "shoulder_torque", Three, [State, Accelerations, Body, GroundForce], Any, true,
+        "The torque the leg applies to the body about the shoulder point (eqs 2 and 4 summed over the leg; joint 1's motor reaction included), body components."),
+    standard!(SpringTorque "spring_torque", Joints, [State], Any, true,
+        "The torque of each joint's spring and damper, −k (q − q_rest) − c q̇ (zero where a joint has none)."),
+    standard!(FootPosition "foot_position", Three, [Positions], Any, true,
+        "The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components."),
+    standard!(FootFrame "foot_frame", ThreeByThree, [Positions], Any, true,
+        "The foot frame: columns are the last link's unit vectors (eq 15), body components."),
+    standard!(FootJacobian "foot_jacobian", ThreeByJoints, [Positions], Any, true,
+        "The foot Jacobian J = ∂(foot tip)/∂q, body components."),
+    standard!(FootJacobianDotQd "foot_jacobian_dot_qd", Three, [State], Any, true,
+        "J̇ q̇: the foot tip's acceleration at q̈ = 0 on a body at rest, body components."),
+    standard!(BodyRotation "body_rotation", ThreeByThree, [Attitude], Rotation, true,
+        "A01 of eq 11: maps world (inertial) components to body components."),
+    standard!(Omega0FromEulerRates "omega0_from_euler_rates", Three, [Attitude, EulerRates], Euler, true,
+        "The body angular velocity ω0 (body components) from the Euler angles and their rates (eq 12).",
+        (1e-8, "the reference differentiates A01 by central differences, h = 1e-6: error ~h² + ε/h")),
+    standard!(Alpha0FromEuler "alpha0_from_euler", Three, [Attitude, EulerRates, EulerAccelerations], Euler, true,
+        "The body angular acceleration α0 = dω0/dt from the Euler angles, rates and accelerations (eq 12 differentiated).",
+        (1e-5, "the reference differentiates twice by central differences (h = 1e-4, 1e-6)")),
+    standard!(VelocityProducts "velocity_products", Products, [State], Any, false,
+        "The velocity-product vector v of eq 22: (q̇1², q̇1q̇2, …, q̇1q̇n, q̇2², …, q̇n²)."),
+    standard!(VelocityMatrix "velocity_matrix", JointsByProducts, [Positions], Any, false,
+        "The velocity matrix B of eq 22, columns in the order of velocity_products.",
+        (1e-10, "polarisation of the reference's quadratic terms loses a few ulps of the scale")),
+    standard!(GravityDirection "gravity_direction", Three, [Positions, Attitude], Vertical, false,
+        "n of eq 18: the components of the world's E3 along e13, e11, e12."),
+    standard!(GravityMatrix "gravity_matrix", JointsByThree, [Positions], Any, false,
+        "The gravity matrix G of eq 24, acting on n: G's columns are the torques of a unit gravity along e13, e11, e12."),
+    standard!(EulerRatesFromOmega0 "euler_rates_from_omega0", Three, [Body], Euler, false,
+        "Eq 12 inverted: the Euler-angle rates from ω0 (singular at θ = ±π/2).",
+        (1e-8, "the reference differentiates A01 by central differences, h = 1e-6: error ~h² + ε/h")),
+];
+
+impl Standard {
+    /// The standard output called `name`.
+    pub fn get(name: &str) -> Option<&'static Standard> {
+        STANDARD.iter().find(|s| s.name == name)
+    }
+
+    /// Whether a kernel on `base` has this output.
+    pub fn available(&self, base: Base) -> bool {
+        match self.needs {
+            Needs::Any => true,
+            Needs::Moving => matches!(base, Base::Moving(_)),
+            Needs::Vertical => base != Base::Moving(Attitude::Down),
+            Needs::Rotation => matches!(base, Base::Moving(a) if a != Attitude::Down),
+            Needs::Euler => base == Base::Moving(Attitude::Euler321),
+        }
+    }
+
+    /// Why a kernel on `base` does not have this output.
+    pub fn unavailable_because(&self) -> &'static str {
+        match self.needs {
+            Needs::Any => "",
+            Needs::Moving => "it needs a moving base",
+            Needs::Vertical => "it needs the world's vertical, which the `down` attitude form does not give",
+            Needs::Rotation => {
+                "it needs the whole body rotation, which the `down` attitude form does not give"
+            }
+            Needs::Euler => "it needs Euler angles (attitude: euler_321)",
+        }
+    }
+
+    /// Its arguments on `base`.
+    pub fn args(&self, base: Base) -> Vec<Arg> {
+        self.args
+            .iter()
+            .copied()
+            .filter(|a| base != Base::Fixed || !matches!(a, Arg::Attitude | Arg::Body))
+            .collect()
+    }
+}
+
+/// The standard outputs of `base` that the derived form provides, in table order.
+pub fn derived_outputs(base: Base) -> impl Iterator<Item = &'static Standard> {
+    STANDARD.iter().filter(move |s| s.derived && s.available(base))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_fixed_bases_take_no_body() {
+        for (i, s) in STANDARD.iter().enumerate() {
+            assert!(STANDARD[..i].iter().all(|t| t.name != s.name), "{} twice", s.name);
+            assert!(s.args(Base::Fixed).iter().all(|a| !matches!(a, Arg::Body | Arg::Attitude)));
+        }
+        let id = Standard::get("inverse_dynamics").expect("standard");
+        assert_eq!(id.args(Base::Fixed), [Arg::State, Arg::Accelerations, Arg::GroundForce]);
+        assert_eq!(id.args(Base::default()), [Arg::State, Arg::Accelerations, Arg::Body, Arg::GroundForce]);
+    }
+
+    #[test]
+    fn covering_arguments_are_the_smallest_typed_values() {
+        assert_eq!(Arg::covering(&[Group::Q]), [Arg::Positions]);
+        assert_eq!(Arg::covering(&[Group::Qd]), [Arg::State]);
+        assert_eq!(Arg::covering(&[Group::Attitude, Group::Q]), [Arg::Positions, Arg::Attitude]);
+        assert_eq!(Arg::covering(&[Group::Attitude, Group::Omega0]), [Arg::Body]);
+        assert_eq!(
+            Arg::covering(&[Group::Declared(2), Group::Declared(0)]),
+            [Arg::Declared(0), Arg::Declared(2)]
+        );
+    }
+}

@@ -1,0 +1,210 @@
+//! The derived form: every standard output the table marks derivable, from the spec's
+//! kinematics alone, by the symbolic Newton–Euler pass.
+//!
+//! Each part of the dynamics is the same recursion with only its inputs switched on (the
+//! inputs that are off are constant zeros, which fold away): H column by column from unit
+//! accelerations, B v from the rates alone, the gravity torques from gravity alone, and so on.
+
+use super::kinematics::{Kinematics, inputs};
+use super::linalg::{Algebra, M3, V3, ldl, solve_symmetric, transpose};
+use super::rnea::Motion;
+use crate::interface::{Group, Id, Standard, derived_outputs};
+use crate::ir::{Graph, InputKey, NodeId};
+use crate::spec::Base;
+
+/// The derived standard outputs of a kernel on `base`, in table order, each as its entries
+/// (row-major).
+pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base) -> Vec<(&'static Standard, Vec<NodeId>)> {
+    let n = kin.links.len();
+    let zero = g.constant(0.0);
+    let one = g.constant(1.0);
+    let (zn, z3) = (vec![zero; n], [zero; 3]);
+    let (qd, qdd, tau) = (inputs(g, Group::Qd, n), inputs(g, Group::Qdd, n), inputs(g, Group::Tau, n));
+    let mut three = |grp: Group| {
+        if grp.exists(base) {
+            let v = inputs(g, grp, 3);
+            [v[0], v[1], v[2]]
+        } else {
+            z3
+        }
+    };
+    let [omega0, alpha0, r0dd, fg, fg_foot] =
+        [Group::Omega0, Group::Alpha0, Group::R0dd, Group::Fg, Group::FgFoot].map(&mut three);
+    let chain = kin.chain();
+    let foot_from_body = kin.foot_rotation();
+    let mut al = Algebra { g };
+    let base_acc = al.sub(r0dd, kin.body.g_body);
+    let no_gravity = al.neg(kin.body.g_body);
+    let fg_tip = al.mul(&foot_from_body, fg);
+    let (fg_tip_push, fg_foot_push) = (al.neg(fg_tip), al.neg(fg_foot));
+    let motion = |qd: &[NodeId], qdd: &[NodeId], w: V3, wd: V3, base: V3, f: V3| Motion {
+        qd: qd.to_vec(),
+        qdd: qdd.to_vec(),
+        omega0: w,
+        alpha0: wd,
+        base,
+        tip_force: f,
+    };
+    let full = chain.rnea(g, &motion(&qd, &qdd, omega0, alpha0, base_acc, fg_tip));
+    let mut h = vec![zero; n * n];
+    for j in 0..n {
+        let mut unit = zn.clone();
+        unit[j] = one;
+        let col = chain.rnea(g, &motion(&zn, &unit, z3, z3, z3, z3)).tau;
+        // The lower triangle, mirrored: H is symmetric to the last bit.
+        for i in j..n {
+            h[i * n + j] = col[i];
+            h[j * n + i] = col[i];
+        }
+    }
+    let velocity = chain.rnea(g, &motion(&qd, &zn, z3, z3, z3, z3)).tau;
+    let gravity_terms = chain.rnea(g, &motion(&zn, &zn, z3, z3, no_gravity, z3)).tau;
+    // A F_G = Jᵀ F: the pass with the tip force reversed gives it with the sign of eq 18.
+    let ground_body = chain.rnea(g, &motion(&zn, &zn, z3, z3, z3, fg_tip_push)).tau;
+    let ground_foot = chain.rnea(g, &motion(&zn, &zn, z3, z3, z3, fg_foot_push)).tau;
+    let mut map = vec![zero; n * 3];
+    for k in 0..3 {
+        let mut e = [zero; 3];
+        e[k] = g.constant(-1.0);
+        let col = chain.rnea(g, &motion(&zn, &zn, z3, z3, z3, e)).tau;
+        for i in 0..n {
+            map[i * 3 + k] = col[i];
+        }
+    }
+    // d: what the body's motion adds to the torques of q̇ alone, with the sign of eq 18.
+    let moving = chain.rnea(g, &motion(&qd, &zn, omega0, alpha0, r0dd, z3)).tau;
+    let body_terms: Vec<NodeId> = (0..n).map(|i| g.sub(velocity[i], moving[i])).collect();
+    let bias = chain.rnea(g, &motion(&qd, &zn, omega0, alpha0, base_acc, fg_tip)).tau;
+    let rhs: Vec<NodeId> = (0..n).map(|i| g.sub(tau[i], bias[i])).collect();
+    let qdd_fd = solve_symmetric(g, &h, &rhs, n);
+    let pivots = ldl(g, &h, n).2;
+    let mut al = Algebra { g };
+    let shoulder_force = al.neg(full.root.0);
+    let shoulder_torque = al.neg(full.root.1);
+    let k = kinematic(g, kin, &qd, base);
+    derived_outputs(base)
+        .filter_map(|s| {
+            let value = match s.id {
+                Id::MassMatrix => h.clone(),
+                Id::VelocityTerms => velocity.clone(),
+                Id::GravityTerms => gravity_terms.clone(),
+                Id::GroundForceMap => map.clone(),
+                Id::GroundTorques => ground_foot.clone(),
+                Id::GroundTorquesBody => ground_body.clone(),
+                Id::BodyMotionTerms => body_terms.clone(),
+                Id::InverseDynamics => full.tau.clone(),
+                Id::ForwardDynamics => qdd_fd.clone(),
+                Id::MassMatrixPivots => pivots.clone(),
+                Id::ShoulderForce => shoulder_force.to_vec(),
+                Id::ShoulderTorque => shoulder_torque.to_vec(),
+                Id::SpringTorque => k.springs.clone(),
+                Id::FootPosition => k.foot_position.clone(),
+                Id::FootFrame => k.foot_frame.clone(),
+                Id::FootJacobian => k.jacobian.clone(),
+                Id::FootJacobianDotQd => k.jdot_qd.clone(),
+                // Present exactly where the table's `needs` makes them available (a test checks).
+                Id::BodyRotation => k.body_rotation.clone()?,
+                Id::Omega0FromEulerRates => k.euler.as_ref()?.0.clone(),
+                Id::Alpha0FromEuler => k.euler.as_ref()?.1.clone(),
+                // Not derivable: only a spec's formula gives them (the table says so).
+                Id::VelocityProducts
+                | Id::VelocityMatrix
+                | Id::GravityDirection
+                | Id::GravityMatrix
+                | Id::EulerRatesFromOmega0 => return None,
+            };
+            Some((s, value))
+        })
+        .collect()
+}
+
+/// The kinematic outputs of the derivation.
+struct KinematicOutputs {
+    springs: Vec<NodeId>,
+    foot_position: Vec<NodeId>,
+    foot_frame: Vec<NodeId>,
+    jacobian: Vec<NodeId>,
+    jdot_qd: Vec<NodeId>,
+    body_rotation: Option<Vec<NodeId>>,
+    /// ω0 and α0 from Euler angles, rates and accelerations.
+    euler: Option<(Vec<NodeId>, Vec<NodeId>)>,
+}
+
+/// The kinematic standard outputs: springs, the foot's position, frame, Jacobian and J̇ q̇, and
+/// the body's rotation and Euler rates where the attitude form has them.
+fn kinematic(g: &mut Graph, kin: &Kinematics, qd: &[NodeId], base: Base) -> KinematicOutputs {
+    let n = kin.links.len();
+    let zero = g.constant(0.0);
+    let springs: Vec<NodeId> = kin
+        .links
+        .iter()
+        .enumerate()
+        .map(|(i, l)| match l.spring {
+            Some([k, rest, c]) => {
+                let q = g.input(InputKey::State(Group::Q, i as u8));
+                let stretch = g.sub(q, rest);
+                let (ks, cv) = (g.mul(k, stretch), g.mul(c, qd[i]));
+                let t = g.add(ks, cv);
+                g.neg(t)
+            }
+            None => zero,
+        })
+        .collect();
+    let foot: M3 = kin.foot_rotation();
+    let mut al = Algebra { g };
+    // The tip from each joint, outermost first.
+    let mut from = vec![al.zero(); n];
+    let mut acc = al.zero();
+    for i in (0..n).rev() {
+        acc = al.add(acc, kin.links[i].x);
+        from[i] = acc;
+    }
+    let cols: Vec<V3> = (0..n).map(|i| al.cross(kin.links[i].z, from[i])).collect();
+    let jac: Vec<NodeId> = (0..3).flat_map(|r| cols.iter().map(move |c| c[r])).collect();
+    let mut jdot_qd = Vec::with_capacity(3);
+    for r in 0..3 {
+        let mut sum = g.constant(0.0);
+        for (c, &rate) in qd.iter().enumerate() {
+            let d = g.time_derivative(jac[r * n + c], base).expect("J depends on q only");
+            let t = g.mul(d, rate);
+            sum = g.add(sum, t);
+        }
+        jdot_qd.push(sum);
+    }
+    let mut out = KinematicOutputs {
+        springs,
+        foot_position: from[0].to_vec(),
+        foot_frame: transpose(&foot, 3, 3),
+        jacobian: jac,
+        jdot_qd,
+        body_rotation: None,
+        euler: None,
+    };
+    let Some(a01) = kin.body.a01.filter(|_| matches!(base, Base::Moving(_))) else {
+        return out;
+    };
+    out.body_rotation = Some(a01.to_vec());
+    if base != Base::Moving(crate::spec::Attitude::Euler321) {
+        return out;
+    }
+    // ω0 from Euler rates: [ω0]× = −Ȧ01 A01ᵀ, differentiated symbolically; α0 = dω0/dt.
+    let a01dot: Vec<NodeId> = a01
+        .iter()
+        .map(|&e| g.time_derivative(e, base).expect("A01 depends on the Euler angles only"))
+        .collect();
+    let mut entry = |r: usize, c: usize| {
+        let mut s = g.constant(0.0);
+        for k in 0..3 {
+            let p = g.mul(a01dot[r * 3 + k], a01[c * 3 + k]);
+            s = g.sub(s, p);
+        }
+        s
+    };
+    let omega = [entry(2, 1), entry(0, 2), entry(1, 0)];
+    let alpha: Vec<NodeId> = omega
+        .iter()
+        .map(|&w| g.time_derivative(w, base).expect("ω0 depends on the Euler angles and rates"))
+        .collect();
+    out.euler = Some((omega.to_vec(), alpha));
+    out
+}

@@ -1,0 +1,223 @@
+//! The symbolic kinematics of a spec: the body's attitude and gravity, and every link's frame,
+//! position, axis and angular velocity, as typed graph nodes.
+//!
+//! Built once per kernel; the formula language's built-in names (A01, E3, e13, x2, Omega3, …)
+//! are views of it, and the derivation reads it directly.
+
+use super::linalg::{Algebra, M3, V3};
+use super::rnea;
+use crate::interface::{Group, ParamMode};
+use crate::ir::{Graph, InputKey, NodeId};
+use crate::spec::{Attitude, Base, Gravity, Quantity, Spec};
+
+/// The body: attitude, gravity and the shoulder.
+#[derive(Debug, Clone)]
+pub struct Body {
+    /// A01 of eq 11: world components → body components (`None` when the attitude is only the
+    /// direction of gravity).
+    pub a01: Option<M3>,
+    /// The world's third axis E3 in body components (A01's third column; `None` likewise).
+    pub e3: Option<V3>,
+    /// |g|, m/s².
+    pub gravity: NodeId,
+    /// Gravity's acceleration in body components.
+    pub g_body: V3,
+    /// X0: the shoulder from the body frame's origin, body components.
+    pub shoulder: V3,
+}
+
+/// One link: its joint, frame, geometry and inertia.
+#[derive(Debug, Clone)]
+pub struct Link {
+    /// A_{i,i-1}(q_i): the previous frame's components → this frame's.
+    pub rotation: M3,
+    /// A_{i,0}: body components → this frame's.
+    pub to_link: M3,
+    /// The joint axis, this frame.
+    pub axis: V3,
+    /// The next joint (or the foot tip), this frame.
+    pub tip: V3,
+    /// The centre of mass from the joint, this frame.
+    pub com: V3,
+    /// The mass.
+    pub mass: NodeId,
+    /// The inertia about the centre of mass, this frame.
+    pub inertia: M3,
+    /// x_i: the link's tip from its joint, body components.
+    pub x: V3,
+    /// x_Ci: the centre of mass from the joint, body components.
+    pub xc: V3,
+    /// z_i: the joint axis, body components.
+    pub z: V3,
+    /// Ω_i = q̇_i z_i (eqs 14, 16), body components.
+    pub omega: V3,
+    /// The joint's spring and damper (stiffness, rest angle, damping), if any.
+    pub spring: Option<[NodeId; 3]>,
+}
+
+/// The whole chain on its body.
+#[derive(Debug, Clone)]
+pub struct Kinematics {
+    /// The body.
+    pub body: Body,
+    /// The links from the shoulder out.
+    pub links: Vec<Link>,
+}
+
+/// A spec quantity as a node: a constant when baked, a parameter input at run time.
+pub fn quantity(g: &mut Graph, spec: &Spec, params: ParamMode, q: &Quantity) -> NodeId {
+    match (*q, params) {
+        (Quantity::Number(v), _) => g.constant(v),
+        (Quantity::Param { .. }, ParamMode::Baked) => g.constant(spec.value(q)),
+        (Quantity::Param { index, negate }, ParamMode::Runtime) => {
+            let p = g.input(InputKey::Param(index as u32));
+            if negate { g.neg(p) } else { p }
+        }
+    }
+}
+
+/// The nodes of input group `group`, entries `0..len`.
+pub fn inputs(g: &mut Graph, group: Group, len: usize) -> Vec<NodeId> {
+    (0..len).map(|i| g.input(InputKey::State(group, i as u8))).collect()
+}
+
+fn v3(v: &[NodeId]) -> V3 {
+    [v[0], v[1], v[2]]
+}
+
+impl Kinematics {
+    /// The kinematics of `spec`'s chain on `base`, parameters entering as `params`.
+    pub fn build(g: &mut Graph, spec: &Spec, params: ParamMode, base: Base) -> Kinematics {
+        let q = |g: &mut Graph, x: &Quantity| quantity(g, spec, params, x);
+        let q3 = |g: &mut Graph, v: &[Quantity; 3]| v.map(|x| quantity(g, spec, params, &x));
+        let (gravity, g_world) = match &spec.body.gravity {
+            Gravity::Down(k) => {
+                let k = q(g, k);
+                let zero = g.constant(0.0);
+                (k, [zero, zero, k])
+            }
+            Gravity::Vector(v) => {
+                let v = q3(g, v);
+                let mut al = Algebra { g };
+                let n2 = al.dot(v, v);
+                (g.sqrt(n2), v)
+            }
+        };
+        let shoulder = q3(g, &spec.body.shoulder);
+        let a01 = match base {
+            Base::Fixed => {
+                let mut al = Algebra { g };
+                Some(al.constants(&[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]))
+            }
+            Base::Moving(Attitude::Euler321) => {
+                // Eq 11: A01 = Rx(φ) Ry(θ) Rz(ψ), passive.
+                let mut al = Algebra { g };
+                let mut acc: Option<M3> = None;
+                for (k, axis) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]].into_iter().enumerate() {
+                    let angle = al.g.input(InputKey::State(Group::Attitude, k as u8));
+                    let r = al.passive_rotation(axis, angle);
+                    acc = Some(match acc {
+                        None => r,
+                        Some(prev) => al.matmul(&prev, &r),
+                    });
+                }
+                acc
+            }
+            Base::Moving(Attitude::Quaternion) => {
+                let [w, x, y, z] = [0, 1, 2, 3].map(|i| g.input(InputKey::State(Group::Attitude, i)));
+                Some(transposed(quaternion_matrix(g, [w, x, y, z])))
+            }
+            Base::Moving(Attitude::RotationMatrix) => {
+                let r = inputs(g, Group::Attitude, 9);
+                Some(transposed(std::array::from_fn(|i| r[i])))
+            }
+            Base::Moving(Attitude::Down) => None,
+        };
+        let e3 = a01.map(|a| [a[2], a[5], a[8]]);
+        let g_body = match (a01, base) {
+            (Some(a), _) => Algebra { g }.mul(&a, g_world),
+            (None, _) => {
+                let down = inputs(g, Group::Attitude, 3);
+                Algebra { g }.scale(gravity, v3(&down))
+            }
+        };
+        let body = Body { a01, e3, gravity, g_body, shoulder };
+
+        // Eqs 13 and 15: A_{i,i-1}(q) = R_passive(axis_i, q_i) · A_{i,i-1}(0); A_{i,0} chains them.
+        let mut links: Vec<Link> = Vec::with_capacity(spec.dof());
+        for (idx, link) in spec.links.iter().enumerate() {
+            let angle = g.input(InputKey::State(Group::Q, idx as u8));
+            let mut al = Algebra { g };
+            let turn = al.passive_rotation(link.axis, angle);
+            let fixed = al.constants(&link.rotation);
+            let rotation = al.matmul(&turn, &fixed);
+            let to_link = match links.last() {
+                None => rotation,
+                Some(prev) => al.matmul(&rotation, &prev.to_link),
+            };
+            let to_body = transposed(to_link);
+            let tip = q3(g, &link.tip);
+            let com = q3(g, &link.com);
+            let axis = link.axis.map(|v| g.constant(v));
+            let mut al = Algebra { g };
+            let x = al.mul(&to_body, tip);
+            let xc = al.mul(&to_body, com);
+            let z = al.mul(&to_body, axis);
+            let rate = al.g.input(InputKey::State(Group::Qd, idx as u8));
+            let omega = al.scale(rate, z);
+            let inertia: M3 = std::array::from_fn(|i| q(g, &link.inertia[i / 3][i % 3]));
+            let mass = q(g, &link.mass);
+            let spring =
+                link.spring.as_ref().map(|s| [s.stiffness, s.rest_angle, s.damping].map(|x| q(g, &x)));
+            links.push(Link { rotation, to_link, axis, tip, com, mass, inertia, x, xc, z, omega, spring });
+        }
+        Kinematics { body, links }
+    }
+
+    /// The chain for the Newton–Euler recursion: each joint placed where the previous link's tip
+    /// (or, for the first, the shoulder) is.
+    pub fn chain(&self) -> rnea::Chain {
+        let links = self
+            .links
+            .iter()
+            .enumerate()
+            .map(|(i, l)| rnea::Link {
+                rotation: l.rotation,
+                axis: l.axis,
+                origin: if i == 0 { self.body.shoulder } else { self.links[i - 1].tip },
+                com: l.com,
+                mass: l.mass,
+                inertia: l.inertia,
+            })
+            .collect();
+        rnea::Chain { links, tip: self.links.last().map_or(self.body.shoulder, |l| l.tip) }
+    }
+
+    /// A_{n,0}: body components → the foot (last link) frame's.
+    pub fn foot_rotation(&self) -> M3 {
+        self.links.last().map(|l| l.to_link).expect("a spec has at least one link")
+    }
+}
+
+/// The rotation matrix of a unit quaternion (w, x, y, z): body → world components.
+fn quaternion_matrix(g: &mut Graph, [w, x, y, z]: [NodeId; 4]) -> M3 {
+    let two = g.constant(2.0);
+    let one = g.constant(1.0);
+    let mut p = |a: NodeId, b: NodeId| {
+        let ab = g.mul(a, b);
+        g.mul(two, ab)
+    };
+    let (xx, yy, zz) = (p(x, x), p(y, y), p(z, z));
+    let (xy, xz, yz) = (p(x, y), p(x, z), p(y, z));
+    let (wx, wy, wz) = (p(w, x), p(w, y), p(w, z));
+    let diag = |g: &mut Graph, a: NodeId, b: NodeId| {
+        let s = g.add(a, b);
+        g.sub(one, s)
+    };
+    let (r00, r11, r22) = (diag(g, yy, zz), diag(g, xx, zz), diag(g, xx, yy));
+    [r00, g.sub(xy, wz), g.add(xz, wy), g.add(xy, wz), r11, g.sub(yz, wx), g.sub(xz, wy), g.add(yz, wx), r22]
+}
+
+fn transposed(m: M3) -> M3 {
+    [m[0], m[3], m[6], m[1], m[4], m[7], m[2], m[5], m[8]]
+}

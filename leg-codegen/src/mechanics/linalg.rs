@@ -1,0 +1,186 @@
+//! Linear algebra on graph nodes: 3-vectors and 3×3 matrices for the mechanics, dense
+//! row-major products for the formula language, and the unrolled LDLᵀ factorisation.
+
+use crate::ir::{Graph, NodeId};
+
+/// A 3-vector of nodes.
+pub type V3 = [NodeId; 3];
+/// A 3×3 matrix of nodes, row-major.
+pub type M3 = [NodeId; 9];
+
+/// Vector algebra on graph nodes.
+pub struct Algebra<'g> {
+    /// The graph the nodes live in.
+    pub g: &'g mut Graph,
+}
+
+impl Algebra<'_> {
+    /// The zero vector.
+    pub fn zero(&mut self) -> V3 {
+        let z = self.g.constant(0.0);
+        [z, z, z]
+    }
+
+    /// a + b
+    pub fn add(&mut self, a: V3, b: V3) -> V3 {
+        [0, 1, 2].map(|i| self.g.add(a[i], b[i]))
+    }
+
+    /// a − b
+    pub fn sub(&mut self, a: V3, b: V3) -> V3 {
+        [0, 1, 2].map(|i| self.g.sub(a[i], b[i]))
+    }
+
+    /// k a
+    pub fn scale(&mut self, k: NodeId, a: V3) -> V3 {
+        [0, 1, 2].map(|i| self.g.mul(k, a[i]))
+    }
+
+    /// −a
+    pub fn neg(&mut self, a: V3) -> V3 {
+        [0, 1, 2].map(|i| self.g.neg(a[i]))
+    }
+
+    /// a × b
+    pub fn cross(&mut self, a: V3, b: V3) -> V3 {
+        [0, 1, 2].map(|i| {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            let p = self.g.mul(a[j], b[k]);
+            let q = self.g.mul(a[k], b[j]);
+            self.g.sub(p, q)
+        })
+    }
+
+    /// The acceleration of a point at `r` on a body whose reference point accelerates at `a`,
+    /// turning at `w` with angular acceleration `wd`: a + ẇ × r + w × (w × r).
+    pub fn carried(&mut self, a: V3, w: V3, wd: V3, r: V3) -> V3 {
+        let wr = self.cross(w, r);
+        let t = self.cross(wd, r);
+        let t2 = self.cross(w, wr);
+        let s = self.add(a, t);
+        self.add(s, t2)
+    }
+
+    /// a · b
+    pub fn dot(&mut self, a: V3, b: V3) -> NodeId {
+        let mut acc = self.g.constant(0.0);
+        for i in 0..3 {
+            let p = self.g.mul(a[i], b[i]);
+            acc = self.g.add(acc, p);
+        }
+        acc
+    }
+
+    /// M v
+    pub fn mul(&mut self, m: &M3, v: V3) -> V3 {
+        [0, 1, 2].map(|r| self.dot([m[3 * r], m[3 * r + 1], m[3 * r + 2]], v))
+    }
+
+    /// Mᵀ v
+    pub fn mul_t(&mut self, m: &M3, v: V3) -> V3 {
+        [0, 1, 2].map(|c| self.dot([m[c], m[3 + c], m[6 + c]], v))
+    }
+
+    /// A B
+    pub fn matmul(&mut self, a: &M3, b: &M3) -> M3 {
+        let p = matmul(self.g, a, (3, 3), b, 3);
+        std::array::from_fn(|i| p[i])
+    }
+
+    /// Constant nodes of a numeric matrix.
+    pub fn constants(&mut self, m: &[[f64; 3]; 3]) -> M3 {
+        std::array::from_fn(|i| self.g.constant(m[i / 3][i % 3]))
+    }
+
+    /// The passive rotation about unit axis u by `angle`: cos·I − sin·[u]× + (1 − cos)·u uᵀ
+    /// (maps components in the old frame to the turned frame).
+    pub fn passive_rotation(&mut self, u: [f64; 3], angle: NodeId) -> M3 {
+        let g = &mut *self.g;
+        let (s, c) = (g.sin(angle), g.cos(angle));
+        let one = g.constant(1.0);
+        let omc = g.sub(one, c);
+        let skew = [[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]];
+        std::array::from_fn(|k| {
+            let (i, j) = (k / 3, k % 3);
+            let diag = if i == j { c } else { g.constant(0.0) };
+            let ks = g.constant(skew[i][j]);
+            let sk = g.mul(ks, s);
+            let kc = g.constant(u[i] * u[j]);
+            let uu = g.mul(kc, omc);
+            let t = g.sub(diag, sk);
+            g.add(t, uu)
+        })
+    }
+}
+
+/// The row-major product of an r×k matrix and a k×c matrix.
+pub fn matmul(g: &mut Graph, a: &[NodeId], (r, k): (usize, usize), b: &[NodeId], c: usize) -> Vec<NodeId> {
+    let mut out = Vec::with_capacity(r * c);
+    for i in 0..r {
+        for j in 0..c {
+            let mut acc = g.constant(0.0);
+            for t in 0..k {
+                let p = g.mul(a[i * k + t], b[t * c + j]);
+                acc = g.add(acc, p);
+            }
+            out.push(acc);
+        }
+    }
+    out
+}
+
+/// The transpose of a row-major r×c matrix.
+pub fn transpose(m: &[NodeId], r: usize, c: usize) -> Vec<NodeId> {
+    (0..c).flat_map(|j| (0..r).map(move |i| m[i * c + j])).collect()
+}
+
+/// The unrolled LDLᵀ factorisation of symmetric M (lower triangle read): the unit lower
+/// factor L (row-major), the pivots' reciprocals and the pivots D.
+pub fn ldl(g: &mut Graph, m: &[NodeId], n: usize) -> (Vec<NodeId>, Vec<NodeId>, Vec<NodeId>) {
+    let mut l = vec![g.constant(0.0); n * n];
+    let mut dinv = Vec::with_capacity(n);
+    let mut d = Vec::with_capacity(n);
+    let one = g.constant(1.0);
+    for j in 0..n {
+        let mut djj = m[j * n + j];
+        for k in 0..j {
+            let t = g.mul(l[j * n + k], l[j * n + k]);
+            let t = g.mul(t, d[k]);
+            djj = g.sub(djj, t);
+        }
+        d.push(djj);
+        dinv.push(g.div(one, djj));
+        for i in j + 1..n {
+            let mut s = m[i * n + j];
+            for k in 0..j {
+                let t = g.mul(l[i * n + k], l[j * n + k]);
+                let t = g.mul(t, d[k]);
+                s = g.sub(s, t);
+            }
+            l[i * n + j] = g.mul(s, dinv[j]);
+        }
+    }
+    (l, dinv, d)
+}
+
+/// Solves M x = b for symmetric positive definite M by an unrolled LDLᵀ factorisation, reading
+/// M's lower triangle. Entries that are constant zero fold away, so block structure in M gives a
+/// block solve without being special-cased.
+pub fn solve_symmetric(g: &mut Graph, m: &[NodeId], b: &[NodeId], n: usize) -> Vec<NodeId> {
+    let (l, dinv, _) = ldl(g, m, n);
+    let mut y = b.to_vec();
+    for i in 0..n {
+        for k in 0..i {
+            let t = g.mul(l[i * n + k], y[k]);
+            y[i] = g.sub(y[i], t);
+        }
+    }
+    let mut x: Vec<NodeId> = (0..n).map(|i| g.mul(y[i], dinv[i])).collect();
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            let t = g.mul(l[k * n + i], x[k]);
+            x[i] = g.sub(x[i], t);
+        }
+    }
+    x
+}

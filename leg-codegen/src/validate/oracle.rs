@@ -1,0 +1,162 @@
+//! The reference value of every standard output, computed by the numeric reference from the
+//! state alone, with the sign conventions of docs/spec.md ("Standard outputs").
+
+use super::reference::Chain;
+use super::sample::{State, body_rotation};
+use crate::interface::{Id, Standard};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
+/// The ten products of joint rates of B's velocity vector for a 4-joint leg, and in general
+/// all q̇_a q̇_b with a ≤ b in row-major order: (q̇1², q̇1q̇2, …, q̇1q̇n, q̇2², …, q̇n²).
+pub fn velocity_products(qd: &[f64]) -> Vec<f64> {
+    let n = qd.len();
+    (0..n).flat_map(|a| (a..n).map(move |b| qd[a] * qd[b])).collect()
+}
+
+/// ω0 from Euler angles and rates, by differentiating A01 numerically: Ȧ01 = −[ω0]× A01.
+fn omega_numeric(euler: [f64; 3], rates: [f64; 3], h: f64) -> Vector3<f64> {
+    let at = |t: f64| body_rotation([0, 1, 2].map(|k| euler[k] + rates[k] * t));
+    let adot = (at(h) - at(-h)) / (2.0 * h);
+    let w = -adot * at(0.0).transpose();
+    Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)])
+}
+
+fn flat(m: &DMatrix<f64>) -> Vec<f64> {
+    (0..m.nrows()).flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)])).collect()
+}
+
+fn flat3(m: &Matrix3<f64>) -> Vec<f64> {
+    (0..3).flat_map(|r| (0..3).map(move |c| m[(r, c)])).collect()
+}
+
+fn neg(v: Vec<f64>) -> Vec<f64> {
+    v.into_iter().map(|a| -a).collect()
+}
+
+/// The reference value of standard output `s` at `x`, flattened row-major; `None` where the
+/// state does not determine it (Euler outputs without Euler angles, a singular H).
+pub fn value(chain: &Chain, s: &Standard, x: &State) -> Option<Vec<f64>> {
+    let n = chain.dof();
+    let kin = chain.kinematics(&x.q);
+    let foot = kin.frames.last().copied().unwrap_or_else(Matrix3::identity);
+    let euler = x.attitude.euler();
+    Some(match s.id {
+        Id::MassMatrix => flat(&chain.mass_matrix(&x.q)),
+        Id::VelocityTerms => chain.velocity_terms(&x.q, &x.qd),
+        Id::VelocityProducts => velocity_products(&x.qd),
+        Id::VelocityMatrix => {
+            // Polarisation of the quadratic velocity terms V(q̇): the coefficient of q̇a² is
+            // V(e_a), that of q̇a q̇b (a < b) is V(e_a + e_b) − V(e_a) − V(e_b).
+            let terms = |a: usize, b: Option<usize>| {
+                let mut v = vec![0.0; n];
+                v[a] = 1.0;
+                if let Some(b) = b {
+                    v[b] = 1.0;
+                }
+                chain.velocity_terms(&x.q, &v)
+            };
+            let single: Vec<Vec<f64>> = (0..n).map(|a| terms(a, None)).collect();
+            let mut m = DMatrix::zeros(n, n * (n + 1) / 2);
+            let mut col = 0;
+            for a in 0..n {
+                for b in a..n {
+                    let c: Vec<f64> = if a == b {
+                        single[a].clone()
+                    } else {
+                        let both = terms(a, Some(b));
+                        (0..n).map(|i| both[i] - single[a][i] - single[b][i]).collect()
+                    };
+                    m.set_column(col, &DVector::from(c));
+                    col += 1;
+                }
+            }
+            flat(&m)
+        }
+        Id::GravityTerms => chain.gravity_terms(&x.q, chain.g_body(x)),
+        Id::GravityDirection => {
+            let e3: Vector3<f64> = x.attitude.rotation()?.column(2).into();
+            let f1 = kin.frames[0];
+            vec![e3.dot(&f1.column(2)), e3.dot(&f1.column(0)), e3.dot(&f1.column(1))]
+        }
+        Id::GravityMatrix => {
+            let f1 = kin.frames[0];
+            let mut m = DMatrix::zeros(n, 3);
+            for (k, col) in [2, 0, 1].into_iter().enumerate() {
+                m.set_column(k, &DVector::from(chain.gravity_terms(&x.q, f1.column(col).into())));
+            }
+            flat(&m)
+        }
+        Id::GroundForceMap => {
+            let mut m = DMatrix::zeros(n, 3);
+            for k in 0..3 {
+                let f = foot * Vector3::ith(k, 1.0);
+                m.set_column(k, &DVector::from(neg(chain.ground_torques(&x.q, f))));
+            }
+            flat(&m)
+        }
+        Id::GroundTorques => neg(chain.ground_torques(&x.q, foot * Vector3::from(x.fg_foot))),
+        Id::GroundTorquesBody => neg(chain.ground_torques(&x.q, x.fg.into())),
+        Id::BodyMotionTerms => neg(chain.body_motion_torques(x)),
+        Id::InverseDynamics => chain.rnea(x).tau,
+        Id::ForwardDynamics => {
+            // Solve H q̈ = τ − (the torques at q̈ = 0) with the state's τ, whatever its rounding.
+            let bias = chain.rnea(&State { qdd: vec![0.0; n], ..x.clone() }).tau;
+            let rhs = DVector::from_iterator(n, x.tau.iter().zip(&bias).map(|(t, b)| t - b));
+            chain.mass_matrix(&x.q).cholesky()?.solve(&rhs).as_slice().to_vec()
+        }
+        Id::MassMatrixPivots => {
+            // D of H = L D Lᵀ, numerically.
+            let h = chain.mass_matrix(&x.q);
+            let mut l = DMatrix::<f64>::identity(n, n);
+            let mut d = vec![0.0; n];
+            for j in 0..n {
+                d[j] = h[(j, j)] - (0..j).map(|k| l[(j, k)] * l[(j, k)] * d[k]).sum::<f64>();
+                for i in j + 1..n {
+                    l[(i, j)] =
+                        (h[(i, j)] - (0..j).map(|k| l[(i, k)] * l[(j, k)] * d[k]).sum::<f64>()) / d[j];
+                }
+            }
+            d
+        }
+        Id::ShoulderForce => chain.rnea(x).shoulder_force.as_slice().to_vec(),
+        Id::ShoulderTorque => chain.rnea(x).shoulder_torque.as_slice().to_vec(),
+        Id::SpringTorque => chain
+            .links
+            .iter()
+            .enumerate()
+            .map(|(i, l)| match l.spring {
+                Some([k, rest, c]) => -k * (x.q[i] - rest) - c * x.qd[i],
+                None => 0.0,
+            })
+            .collect(),
+        Id::FootPosition => (kin.tip - chain.shoulder).as_slice().to_vec(),
+        Id::FootFrame => flat3(&foot),
+        Id::FootJacobian => flat(&chain.jacobian(&x.q)),
+        Id::FootJacobianDotQd => {
+            let fixed =
+                State { qdd: vec![0.0; n], omega0: [0.0; 3], alpha0: [0.0; 3], r0dd: [0.0; 3], ..x.clone() };
+            chain.foot_acceleration(&fixed).as_slice().to_vec()
+        }
+        Id::BodyRotation => flat3(&x.attitude.rotation()?),
+        Id::Omega0FromEulerRates => omega_numeric(euler?, x.euler_d, 1e-6).as_slice().to_vec(),
+        Id::EulerRatesFromOmega0 => {
+            // The Euler rates whose ω0 is the state's: ω0 is linear in the rates, so solve
+            // with the numeric map's columns.
+            let e = euler?;
+            let cols: Vec<Vector3<f64>> = (0..3)
+                .map(|k| omega_numeric(e, [0, 1, 2].map(|j| if j == k { 1.0 } else { 0.0 }), 1e-6))
+                .collect();
+            let m = Matrix3::from_columns(&cols);
+            m.lu().solve(&Vector3::from(x.omega0))?.as_slice().to_vec()
+        }
+        Id::Alpha0FromEuler => {
+            let (e, h) = (euler?, 1e-4);
+            let at = |t: f64| {
+                let angles = [0, 1, 2].map(|k| e[k] + x.euler_d[k] * t + 0.5 * x.euler_dd[k] * t * t);
+                let rates = [0, 1, 2].map(|k| x.euler_d[k] + x.euler_dd[k] * t);
+                omega_numeric(angles, rates, 1e-6)
+            };
+            ((at(h) - at(-h)) / (2.0 * h)).as_slice().to_vec()
+        }
+    })
+}

@@ -1,0 +1,265 @@
+//! The one state type every evaluator reads (the reference, the interpreter, `check`, `eval`,
+//! the tests and the benchmarks), the ranges random states are drawn from, and the draw.
+
+use super::reference::Chain;
+use crate::interface::Group;
+use crate::ir::InputKey;
+use crate::rng::Rng;
+use crate::spec::{Attitude, Base};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+
+/// The body's attitude, in the form a kernel takes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AttitudeValue {
+    /// Euler 3-2-1 angles [φ, θ, ψ] (eq 11).
+    Euler([f64; 3]),
+    /// A unit quaternion [w, x, y, z], body → world.
+    Quaternion([f64; 4]),
+    /// A rotation matrix, body → world components (rows).
+    Matrix([[f64; 3]; 3]),
+    /// Gravity's direction, a unit vector in body components.
+    Down([f64; 3]),
+    /// A fixed base: the base frame is the world.
+    Fixed,
+}
+
+impl AttitudeValue {
+    /// The attitude of Euler angles `euler` in the form of `base` (`down` from gravity's
+    /// direction `g_world`).
+    pub fn from_euler(euler: [f64; 3], base: Base, g_world: Vector3<f64>) -> AttitudeValue {
+        let [phi, theta, psi] = euler;
+        // A01 = Rx(φ)ᵀ Ry(θ)ᵀ Rz(ψ)ᵀ (passive, eq 11), so body → world is Rz(ψ) Ry(θ) Rx(φ).
+        let body_to_world = Rotation3::from_euler_angles(phi, theta, psi);
+        match base {
+            Base::Fixed => AttitudeValue::Fixed,
+            Base::Moving(Attitude::Euler321) => AttitudeValue::Euler(euler),
+            Base::Moving(Attitude::Quaternion) => {
+                let q = UnitQuaternion::from_rotation_matrix(&body_to_world);
+                AttitudeValue::Quaternion([q.w, q.i, q.j, q.k])
+            }
+            Base::Moving(Attitude::RotationMatrix) => {
+                let m = body_to_world.matrix();
+                AttitudeValue::Matrix(std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)])))
+            }
+            Base::Moving(Attitude::Down) => {
+                let dir = if g_world.norm() > 0.0 { g_world.normalize() } else { Vector3::z() };
+                AttitudeValue::Down((body_to_world.inverse() * dir).into())
+            }
+        }
+    }
+
+    /// A01 (world → body components), where the form gives it.
+    pub fn rotation(&self) -> Option<Matrix3<f64>> {
+        match *self {
+            AttitudeValue::Euler(e) => Some(body_rotation(e)),
+            AttitudeValue::Quaternion([w, x, y, z]) => {
+                let q = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(w, x, y, z));
+                Some(q.to_rotation_matrix().matrix().transpose())
+            }
+            AttitudeValue::Matrix(m) => Some(Matrix3::from_fn(|r, c| m[c][r])),
+            AttitudeValue::Down(_) => None,
+            AttitudeValue::Fixed => Some(Matrix3::identity()),
+        }
+    }
+
+    /// Gravity in body components, for gravity `g_world` in world components.
+    pub fn g_body(&self, g_world: Vector3<f64>) -> Vector3<f64> {
+        match (self, self.rotation()) {
+            (AttitudeValue::Down(d), _) => g_world.norm() * Vector3::from(*d),
+            (_, Some(a01)) => a01 * g_world,
+            (_, None) => Vector3::zeros(),
+        }
+    }
+
+    /// The Euler angles, for the Euler form.
+    pub fn euler(&self) -> Option<[f64; 3]> {
+        match *self {
+            AttitudeValue::Euler(e) => Some(e),
+            _ => None,
+        }
+    }
+
+    /// The entries a kernel's attitude input holds, in the order of its entry names.
+    pub fn entries(&self) -> Vec<f64> {
+        match *self {
+            AttitudeValue::Euler(e) | AttitudeValue::Down(e) => e.to_vec(),
+            AttitudeValue::Quaternion(q) => q.to_vec(),
+            AttitudeValue::Matrix(m) => m.iter().flatten().copied().collect(),
+            AttitudeValue::Fixed => Vec::new(),
+        }
+    }
+}
+
+/// A01 of eq 11 from Euler angles: maps world components to body components.
+pub fn body_rotation(euler: [f64; 3]) -> Matrix3<f64> {
+    Rotation3::from_euler_angles(euler[0], euler[1], euler[2]).matrix().transpose()
+}
+
+/// Everything a kernel function can take, for one evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Joint angles, rad.
+    pub q: Vec<f64>,
+    /// Joint rates, rad/s.
+    pub qd: Vec<f64>,
+    /// Joint accelerations, rad/s².
+    pub qdd: Vec<f64>,
+    /// Joint torques, N·m (the input of forward dynamics).
+    pub tau: Vec<f64>,
+    /// The body's attitude.
+    pub attitude: AttitudeValue,
+    /// Euler-angle rates, rad/s (Euler form).
+    pub euler_d: [f64; 3],
+    /// Euler-angle accelerations, rad/s² (Euler form).
+    pub euler_dd: [f64; 3],
+    /// Body angular velocity ω0, body components, rad/s.
+    pub omega0: [f64; 3],
+    /// Body angular acceleration α0, body components, rad/s².
+    pub alpha0: [f64; 3],
+    /// Inertial acceleration of the body frame's origin R̈0, body components, m/s².
+    pub r0dd: [f64; 3],
+    /// Ground force on the foot tip, body components, N.
+    pub fg: [f64; 3],
+    /// The same force in foot-frame components, N.
+    pub fg_foot: [f64; 3],
+    /// The spec's declared inputs, in declaration order.
+    pub declared: Vec<Vec<f64>>,
+}
+
+impl State {
+    /// All zero: the joints at q = 0, at rest, the body level and unaccelerated, on `base`.
+    pub fn zero(n: usize, base: Base) -> Self {
+        State {
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+            tau: vec![0.0; n],
+            attitude: AttitudeValue::from_euler([0.0; 3], base, Vector3::z()),
+            euler_d: [0.0; 3],
+            euler_dd: [0.0; 3],
+            omega0: [0.0; 3],
+            alpha0: [0.0; 3],
+            r0dd: [0.0; 3],
+            fg: [0.0; 3],
+            fg_foot: [0.0; 3],
+            declared: Vec::new(),
+        }
+    }
+
+    /// The value of one kernel input; `None` where the state has none (a declared input not
+    /// given, an attitude entry of another form).
+    pub fn input(&self, key: InputKey) -> Option<f64> {
+        let InputKey::State(group, i) = key else {
+            return None;
+        };
+        let i = i as usize;
+        match group {
+            Group::Q => self.q.get(i).copied(),
+            Group::Qd => self.qd.get(i).copied(),
+            Group::Qdd => self.qdd.get(i).copied(),
+            Group::Tau => self.tau.get(i).copied(),
+            Group::Attitude => self.attitude.entries().get(i).copied(),
+            Group::EulerD => Some(self.euler_d[i]),
+            Group::EulerDd => Some(self.euler_dd[i]),
+            Group::Omega0 => Some(self.omega0[i]),
+            Group::Alpha0 => Some(self.alpha0[i]),
+            Group::R0dd => Some(self.r0dd[i]),
+            Group::Fg => Some(self.fg[i]),
+            Group::FgFoot => Some(self.fg_foot[i]),
+            Group::Declared(d) => self.declared.get(d as usize).and_then(|v| v.get(i)).copied(),
+        }
+    }
+
+    /// The state with τ from the reference (so that forward dynamics must give back `qdd`) and
+    /// the ground force in foot-frame components from `fg`.
+    pub fn completed(mut self, chain: &Chain) -> State {
+        self.tau = chain.rnea(&self).tau;
+        let foot = chain.kinematics(&self.q).frames.last().copied().unwrap_or_else(Matrix3::identity);
+        self.fg_foot = (foot.transpose() * Vector3::from(self.fg)).into();
+        self
+    }
+}
+
+/// The ranges of random states, scaled to the leg.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ranges {
+    /// |q̇_i| ≤, rad/s.
+    pub joint_rate: f64,
+    /// |q̈_i| ≤, rad/s².
+    pub joint_acceleration: f64,
+    /// |ω0_k| ≤, rad/s.
+    pub body_rate: f64,
+    /// |α0_k| ≤, rad/s².
+    pub body_angular_acceleration: f64,
+    /// |R̈0_k| ≤, m/s².
+    pub body_acceleration: f64,
+    /// |F_k| ≤, N.
+    pub ground_force: f64,
+}
+
+impl Ranges {
+    /// Ranges for `chain`: body accelerations up to 5 g, ground forces up to 10 times the leg's
+    /// weight (what a leg carrying a body several times its mass meets at touchdown), the
+    /// joints and the body's rotation as fast as a running robot's (20 rad/s, 100 rad/s²;
+    /// 5 rad/s, 100 rad/s²). Scaling to the leg keeps every term of τ comparable whatever the
+    /// leg weighs: a fixed 500 N on a leg of 1 g bodies buries H q̈ under rounding.
+    pub fn for_leg(chain: &Chain) -> Ranges {
+        // A weightless spec (g = 0) is still a leg on Earth for the sizes of its loads.
+        let g = if chain.gravity.norm() > 0.0 { chain.gravity.norm() } else { 9.80665 };
+        let mass: f64 = chain.links.iter().map(|l| l.mass).sum();
+        Ranges {
+            joint_rate: 20.0,
+            joint_acceleration: 100.0,
+            body_rate: 5.0,
+            body_angular_acceleration: 100.0,
+            body_acceleration: 5.0 * g,
+            ground_force: 10.0 * mass * g,
+        }
+    }
+}
+
+impl std::fmt::Display for Ranges {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "|q̇| ≤ {} rad/s, |q̈| ≤ {} rad/s², |ω0| ≤ {} rad/s, |α0| ≤ {} rad/s², |R̈0| ≤ {:.3} m/s², |F| ≤ {:.4} N per component; angles over the whole circle, pitch within ±1.4 rad",
+            self.joint_rate,
+            self.joint_acceleration,
+            self.body_rate,
+            self.body_angular_acceleration,
+            self.body_acceleration,
+            self.ground_force
+        )
+    }
+}
+
+/// A random state for `chain` on `base` within `ranges`: joint angles over the whole circle,
+/// the body's pitch within ±1.4 rad (away from the Euler singularity), τ from the reference.
+pub fn random_state(chain: &Chain, base: Base, ranges: &Ranges, rng: &mut Rng) -> State {
+    let n = chain.dof();
+    let pi = std::f64::consts::PI;
+    let mut s = State::zero(n, base);
+    s.q = (0..n).map(|_| rng.sym(pi)).collect();
+    s.qd = (0..n).map(|_| rng.sym(ranges.joint_rate)).collect();
+    s.qdd = (0..n).map(|_| rng.sym(ranges.joint_acceleration)).collect();
+    let euler = [rng.sym(pi), rng.sym(1.4), rng.sym(pi)];
+    s.attitude = AttitudeValue::from_euler(euler, base, chain.gravity);
+    let omega0 = rng.sym3(ranges.body_rate);
+    let alpha0 = rng.sym3(ranges.body_angular_acceleration);
+    let r0dd = rng.sym3(ranges.body_acceleration);
+    if let Base::Moving(_) = base {
+        (s.omega0, s.alpha0, s.r0dd) = (omega0, alpha0, r0dd);
+    }
+    s.fg = rng.sym3(ranges.ground_force);
+    let (euler_d, euler_dd) = (rng.sym3(5.0), rng.sym3(100.0));
+    if base == Base::Moving(Attitude::Euler321) {
+        (s.euler_d, s.euler_dd) = (euler_d, euler_dd);
+    }
+    s.completed(chain)
+}
+
+/// `count` seeded random states.
+pub fn random_states(chain: &Chain, base: Base, ranges: &Ranges, count: usize, seed: u64) -> Vec<State> {
+    let mut rng = Rng::new(seed);
+    (0..count).map(|_| random_state(chain, base, ranges, &mut rng)).collect()
+}
