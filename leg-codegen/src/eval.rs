@@ -94,7 +94,21 @@ impl Evaluator {
         let groups = self.groups();
         let fields: Vec<String> = groups.iter().map(|&g| self.field(g)).collect();
         if let Some(k) = obj.keys().find(|k| !fields.contains(k)) {
-            return Err(format!("unknown field `{k}`{}", suggestion(k, fields.iter().map(String::as_str))));
+            let forms = crate::Attitude::ALL
+                .map(|a| group_name(Group::Attitude, Base::Moving(a)).unwrap_or_default());
+            return Err(match self.base() {
+                Base::Moving(_) if forms.contains(&k.as_str()) => format!(
+                    "field `{k}` is another attitude form: this kernel takes `{}`",
+                    self.field(Group::Attitude)
+                ),
+                Base::Fixed
+                    if forms.contains(&k.as_str())
+                        || ["omega0", "alpha0", "r0dd", "euler_d", "euler_dd"].contains(&k.as_str()) =>
+                {
+                    format!("field `{k}`: a fixed-base kernel takes no body attitude or motion")
+                }
+                _ => format!("unknown field `{k}`{}", suggestion(k, fields.iter().map(String::as_str))),
+            });
         }
         let n = self.model.kernel.dof;
         let mut s = State::zero(n, self.base());

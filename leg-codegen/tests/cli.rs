@@ -11,6 +11,39 @@ fn spec() -> String {
     format!("{}/../specs/wright1999.yaml", env!("CARGO_MANIFEST_DIR"))
 }
 
+fn spec_named(path: &str) -> String {
+    format!("{}/../{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A copy of the paper's spec with `from` replaced by `to`, in a fresh temporary directory.
+fn edited(tag: &str, from: &str, to: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("leg-codegen-cli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let text = std::fs::read_to_string(spec()).expect("spec");
+    assert!(text.contains(from), "the spec has `{from}`");
+    let path = dir.join("edited.yaml");
+    std::fs::write(&path, text.replace(from, to)).expect("writes");
+    path.to_string_lossy().into_owned()
+}
+
+/// Runs `args` with `input` on standard input: (success, stdout lines as JSON, stderr).
+fn eval(args: &[&str], input: &str) -> (bool, Vec<serde_json::Value>, String) {
+    let mut child = bin()
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("runs");
+    child.stdin.take().expect("stdin").write_all(input.as_bytes()).expect("writes");
+    let out = child.wait_with_output().expect("finishes");
+    let lines = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("json"))
+        .collect();
+    (out.status.success(), lines, String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
 #[test]
 fn check_passes_on_the_paper_and_prints_op_counts() {
     let out = bin().args(["check", &spec(), "--samples", "100"]).output().expect("runs");
@@ -22,14 +55,12 @@ fn check_passes_on_the_paper_and_prints_op_counts() {
 
 #[test]
 fn check_fails_on_a_wrong_formula_and_names_it() {
-    let dir = std::env::temp_dir().join(format!("leg-codegen-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let wrong = std::fs::read_to_string(spec())
-        .expect("spec")
-        .replace("a_1: { value: beta_11 + beta_12 + beta_13", "a_1: { value: -beta_11 - beta_12 - beta_13");
-    let path = dir.join("wrong.yaml");
-    std::fs::write(&path, wrong).expect("writes");
-    let out = bin().args(["check", path.to_str().expect("utf-8"), "--samples", "50"]).output().expect("runs");
+    let path = edited(
+        "wrong",
+        "a_1: { value: beta_11 + beta_12 + beta_13",
+        "a_1: { value: -beta_11 - beta_12 - beta_13",
+    );
+    let out = bin().args(["check", &path, "--samples", "50"]).output().expect("runs");
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(!out.status.success());
     assert!(text.contains("ground_force_map") && text.contains("MISMATCH"), "{text}");
@@ -68,22 +99,10 @@ fn generate_prints_formatted_code_with_the_header() {
 
 #[test]
 fn eval_answers_each_line_and_reports_bad_ones() {
-    let mut child = bin()
-        .args(["eval", &spec()])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("runs");
     let good = r#"{"q":[0,0,0,0],"qd":[0,0,0,0],"qdd":[0,0,0,0],"euler":[0,0,0],"omega0":[0,0,0],"alpha0":[0,0,0],"r0dd":[0,0,0],"fg":[0,0,0]}"#;
     let input = format!("{good}\n{{\"q\": [0, 0]}}\n{}\n", good.replace("\"fg\"", "\"fgg\""));
-    child.stdin.take().expect("stdin").write_all(input.as_bytes()).expect("writes");
-    let out = child.wait_with_output().expect("finishes");
-    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).expect("json"))
-        .collect();
-    assert!(!out.status.success(), "bad lines make the exit status non-zero");
+    let (ok, lines, _) = eval(&["eval", &spec()], &input);
+    assert!(!ok, "bad lines make the exit status non-zero");
     assert_eq!(lines.len(), 3);
     // Hanging straight down at rest, level body: the leg's foot is L1 + L2 + L3 + L4 below.
     let foot = lines[0]["foot"].as_array().expect("foot");
@@ -93,4 +112,101 @@ fn eval_answers_each_line_and_reports_bad_ones() {
     assert_eq!(lines[1]["error"], "field `q` must have 4 numbers, found 2");
     assert_eq!(lines[2]["line"], 3);
     assert_eq!(lines[2]["error"], "unknown field `fgg` (did you mean `fg`?)");
+}
+
+#[test]
+fn check_scales_its_states_to_the_leg_and_prints_them() {
+    // Joint bodies of 1 g each, as in a URDF before its fixed links are merged.
+    let light = spec_named("tests/specs/light_links.yaml");
+    let out = bin().args(["check", &light]).output().expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains("|F| ≤ 0.2943 N per component") && text.contains("|R̈0| ≤ 49.050 m/s²"), "{text}");
+    // With the fixed 500 N and 50 m/s² that check used before, the ground force's torques bury
+    // H q̈ under rounding and forward dynamics misses the tolerance.
+    let out = bin()
+        .args(["check", &light, "--ground-force", "500", "--body-acceleration", "50"])
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(!out.status.success());
+    assert!(text.lines().any(|l| l.starts_with("forward_dynamics") && l.ends_with("MISMATCH")), "{text}");
+}
+
+#[test]
+fn an_output_without_a_reference_fails_check_with_a_suggestion() {
+    // A misspelt standard name is an output like any other, but nothing checks it.
+    let path =
+        edited("misspelt", "  inverse_dynamics:\n    eq: \"18\"", "  inverse_dynamic:\n    eq: \"18\"");
+    let out = bin().args(["check", &path, "--samples", "20"]).output().expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(!out.status.success(), "{text}");
+    let line = text.lines().find(|l| l.starts_with("inverse_dynamic ")).expect("reported");
+    assert!(line.contains("UNCHECKED") && line.contains("did you mean `inverse_dynamics`?"), "{line}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("inverse_dynamic"));
+    // Allowed explicitly, it passes.
+    let out =
+        bin().args(["check", &path, "--samples", "20", "--allow-unchecked", "inverse_dynamic"]).output();
+    assert!(out.expect("runs").status.success());
+}
+
+#[test]
+fn eval_serves_the_derived_form_with_the_usual_fields() {
+    let quadruped = spec_named("specs/quadruped.yaml");
+    let line = r#"{"q":[0.1,0.5,-1.2],"qd":[0.3,-0.2,1.0],"qdd":[1,2,3],"euler":[0.1,-0.2,0.3],"omega0":[0.1,0.2,0.3],"alpha0":[1,0,0],"r0dd":[0,0,1],"fg":[5,-3,40]}"#;
+    let (ok, derived, _) = eval(&["eval", "--derived", &quadruped], line);
+    assert!(ok);
+    for name in ["inverse_dynamics", "mass_matrix", "gravity_terms", "foot_position", "tau", "H", "foot"] {
+        assert!(derived[0].get(name).is_some(), "{name} in {}", derived[0]);
+    }
+    assert_eq!(derived[0]["mass_matrix"].as_array().map(|r| r.len()), Some(3));
+    // Without --derived a spec without formula outputs is evaluated in its derived form too,
+    // and says so.
+    let (ok, plain, stderr) = eval(&["eval", &quadruped], line);
+    assert!(ok && stderr.contains("evaluating its derived form"), "{stderr}");
+    assert_eq!(plain, derived);
+}
+
+#[test]
+fn eval_outputs_need_only_the_fields_they_read() {
+    let quadruped = spec_named("specs/quadruped.yaml");
+    let (ok, lines, _) =
+        eval(&["eval", "--outputs", "mass_matrix,foot_position", &quadruped], r#"{"q":[0.1,0.5,-1.2]}"#);
+    assert!(ok);
+    let keys: Vec<&String> = lines[0].as_object().expect("object").keys().collect();
+    assert_eq!(keys, ["H", "foot", "foot_position", "mass_matrix"]);
+    // Inverse dynamics reads the whole state: a line with `q` alone names what is missing.
+    let (ok, lines, _) =
+        eval(&["eval", "--outputs", "inverse_dynamics", &quadruped], r#"{"q":[0.1,0.5,-1.2]}"#);
+    assert!(!ok);
+    assert_eq!(lines[0]["error"], "field `qd` is missing");
+    // An output the kernel does not have is an error with a suggestion.
+    let (ok, _, stderr) = eval(&["eval", "--outputs", "mass_matrx", &quadruped], "");
+    assert!(!ok && stderr.contains("no output `mass_matrx` (did you mean `mass_matrix`?)"), "{stderr}");
+}
+
+#[test]
+fn eval_takes_the_attitude_in_the_kernels_form() {
+    // The same state with the attitude as Euler angles and as the matching quaternion: the
+    // same torques. Roll 0.3 alone: q = (cos 0.15, sin 0.15, 0, 0).
+    let quadruped = spec_named("specs/quadruped.yaml");
+    let state = r#""q":[0.1,0.5,-1.2],"qd":[0.3,-0.2,1.0],"qdd":[1,2,3],"omega0":[0.1,0.2,0.3],"alpha0":[1,0,0],"r0dd":[0,0,1],"fg":[5,-3,40]"#;
+    let euler = format!(r#"{{{state},"euler":[0.3,0,0]}}"#);
+    let (c, s) = (0.15f64.cos(), 0.15f64.sin());
+    let quaternion = format!(r#"{{{state},"quaternion":[{c},{s},0,0]}}"#);
+    let (_, a, _) = eval(&["eval", "--outputs", "inverse_dynamics", &quadruped], &euler);
+    let (ok, b, _) =
+        eval(&["eval", "--outputs", "inverse_dynamics", "--attitude", "quaternion", &quadruped], &quaternion);
+    assert!(ok, "{b:?}");
+    let (ta, tb) = (a[0]["tau"].as_array().expect("tau"), b[0]["tau"].as_array().expect("tau"));
+    for (x, y) in ta.iter().zip(tb) {
+        let (x, y) = (x.as_f64().expect("number"), y.as_f64().expect("number"));
+        assert!((x - y).abs() <= 1e-13 * x.abs().max(1.0), "{x} {y}");
+    }
+    // An Euler field on a quaternion kernel names the field it takes; a fixed base takes none.
+    let (ok, lines, _) = eval(&["eval", "--attitude", "quaternion", &quadruped], &euler);
+    assert!(!ok);
+    assert_eq!(lines[0]["error"], "field `euler` is another attitude form: this kernel takes `quaternion`");
+    let (_, lines, _) = eval(&["eval", "--fixed-base", &quadruped], &euler);
+    assert_eq!(lines[0]["error"], "field `alpha0`: a fixed-base kernel takes no body attitude or motion");
 }

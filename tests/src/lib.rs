@@ -73,6 +73,13 @@ impl<T: Scalar> AttitudeInput<T> for Down<T> {
     }
 }
 
+/// A fixed base takes no attitude.
+impl<T> AttitudeInput<T> for () {
+    fn from_value(v: &AttitudeValue) -> Option<Self> {
+        matches!(v, AttitudeValue::Fixed).then_some(())
+    }
+}
+
 /// A state as a kernel takes it: every typed argument a standard output can have.
 #[derive(Debug, Clone, Copy)]
 pub struct Typed<T, const N: usize, A> {

@@ -26,6 +26,9 @@ pub(crate) struct Lowerer<'s> {
     done: HashMap<String, Option<Value>>,
     stack: Vec<String>,
     groups: HashMap<String, BTreeSet<Group>>,
+    /// Uses of names this kernel lacks, by the definition or output whose formula has them:
+    /// errors only where a kept output needs that definition (see [`super::lower`]).
+    pub unavailable_uses: Vec<(String, Diagnostic)>,
 }
 
 impl<'s> Lowerer<'s> {
@@ -47,6 +50,7 @@ impl<'s> Lowerer<'s> {
             done: HashMap::new(),
             stack: Vec::new(),
             groups: HashMap::new(),
+            unavailable_uses: Vec::new(),
         }
     }
 
@@ -94,17 +98,21 @@ impl<'s> Lowerer<'s> {
                     return Some(b.value.clone());
                 }
                 let Some(&d) = self.defs.get(name.as_str()) else {
-                    let e = match self.unavailable.get(name) {
-                        Some(reason) => {
-                            FormulaError::Unavailable { name: name.clone(), reason: reason.clone() }
-                        }
-                        None => {
-                            let names = self.env.keys().map(String::as_str).chain(self.defs.keys().copied());
-                            let suggestion = nearest(name, names).map(String::from);
-                            FormulaError::UnknownName { name: name.clone(), suggestion }
-                        }
-                    };
-                    return Self::fail(cx, f, ast, e);
+                    if let Some(reason) = self.unavailable.get(name) {
+                        let e = FormulaError::Unavailable { name: name.clone(), reason: reason.clone() };
+                        let owner = self.stack.last().cloned().unwrap_or_default();
+                        self.unavailable_uses
+                            .push((owner, Diagnostic::formula(f.loc_of(ast.span), e, &f.text)));
+                        return None;
+                    }
+                    let names = self.env.keys().map(String::as_str).chain(self.defs.keys().copied());
+                    let suggestion = nearest(name, names).map(String::from);
+                    return Self::fail(
+                        cx,
+                        f,
+                        ast,
+                        FormulaError::UnknownName { name: name.clone(), suggestion },
+                    );
                 };
                 if let Some(pos) = self.stack.iter().position(|n| n == name) {
                     let mut cycle = self.stack[pos..].to_vec();
@@ -215,6 +223,20 @@ impl<'s> Lowerer<'s> {
         }
     }
 
+    /// The definitions and outputs `name`'s formula refers to, directly or through others,
+    /// `name` included.
+    pub fn needs(&self, name: &str, out: &mut BTreeSet<String>) {
+        let Some(&d) = self.defs.get(name) else { return };
+        if !out.insert(name.to_string()) {
+            return;
+        }
+        let mut names = Vec::new();
+        names_in(&d.value, &mut names);
+        for n in names {
+            self.needs(&n, out);
+        }
+    }
+
     /// The input groups a definition's formula mentions, through the names it uses: what its
     /// value can depend on whatever the simplifier later cancels (parameters' values included).
     pub fn groups(&mut self, name: &str) -> BTreeSet<Group> {
@@ -300,5 +322,25 @@ fn stack_values(vals: Vec<Value>) -> Result<Value, FormulaError> {
             Ok(Value::matrix(rows, n, vals.into_iter().flat_map(|v| v.nodes).collect()))
         }
         Shape::Matrix(..) => Err(FormulaError::List(ListError::OfMatrices)),
+    }
+}
+
+/// Every name a formula value mentions.
+fn names_in(fv: &FormulaValue, out: &mut Vec<String>) {
+    fn walk(a: &Ast, out: &mut Vec<String>) {
+        match &a.kind {
+            AstKind::Num(_) => {}
+            AstKind::Var(n) => out.push(n.clone()),
+            AstKind::Neg(x) => walk(x, out),
+            AstKind::Bin(_, x, y) => {
+                walk(x, out);
+                walk(y, out);
+            }
+            AstKind::Call(_, items) | AstKind::List(items) => items.iter().for_each(|i| walk(i, out)),
+        }
+    }
+    match fv {
+        FormulaValue::Expr(f) => walk(&f.ast, out),
+        FormulaValue::List(items, _) => items.iter().for_each(|i| names_in(i, out)),
     }
 }

@@ -231,7 +231,12 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
     for d in &spec.definitions {
         low.definition(&mut cx, d);
     }
+    // On the spec's own base it is strict: an output or name that base cannot have is an error.
+    // On another base the options ask for, outputs that base cannot have are left out, and a
+    // name it lacks is an error only where a kept output needs it.
+    let strict = base == spec.body.declared;
     let mut outputs = Vec::new();
+    let mut needed = BTreeSet::new();
     for d in &spec.outputs {
         let value = low.definition(&mut cx, d);
         let groups = low.groups(&d.name);
@@ -239,14 +244,16 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
         let args = match standard {
             Some(s) => {
                 if !s.available(base) {
-                    cx.error(
-                        d.loc,
-                        format!(
-                            "`{}` is a standard output this kernel does not have: {}",
-                            d.name,
-                            s.unavailable_because()
-                        ),
-                    );
+                    if strict {
+                        cx.error(
+                            d.loc,
+                            format!(
+                                "`{}` is a standard output this kernel does not have: {}",
+                                d.name,
+                                s.unavailable_because()
+                            ),
+                        );
+                    }
                     continue;
                 }
                 let args = s.args(base);
@@ -280,6 +287,10 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
             }
             None => Arg::covering(&groups.into_iter().collect::<Vec<_>>()),
         };
+        // In the derived form the derivation replaces a derivable output's formula.
+        if !(form == Form::Derived && standard.is_some_and(|s| s.derived)) {
+            low.needs(&d.name, &mut needed);
+        }
         if let Some(value) = value {
             outputs.push(Output {
                 name: d.name.clone(),
@@ -291,6 +302,11 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
                 origin: Origin::Formula,
                 value,
             });
+        }
+    }
+    for (owner, diagnostic) in std::mem::take(&mut low.unavailable_uses) {
+        if strict || needed.contains(&owner) {
+            cx.push(diagnostic);
         }
     }
     cx.finish(&spec.path)?;

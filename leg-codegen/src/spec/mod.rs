@@ -137,8 +137,11 @@ pub struct Body {
     pub gravity: Gravity,
     /// X0: the shoulder joint relative to the body frame's origin, body components.
     pub shoulder: [Quantity; 3],
-    /// A moving body (with its attitude form) or a fixed base.
+    /// The base kernels are generated for: the spec's own, or another the generator options
+    /// ask for ([`Spec::with_base`]).
     pub base: Base,
+    /// The base the spec declares.
+    pub declared: Base,
 }
 
 /// One link with the revolute joint at its proximal end.
@@ -311,7 +314,9 @@ impl Spec {
     }
 
     /// A copy on another base (a fixed rig, or another attitude form), as the generator options
-    /// can ask for.
+    /// can ask for. Its kernels leave out what that base cannot have (the Euler-rate outputs
+    /// of a quaternion kernel, the body terms of a fixed base) where the spec's own base is
+    /// strict about them.
     pub fn with_base(&self, base: Base) -> Spec {
         let mut s = self.clone();
         s.body.base = base;

@@ -266,6 +266,7 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Sp
                 gravity: Gravity::Down(Quantity::Number(0.0)),
                 shoulder: [Quantity::Number(0.0); 3],
                 base: Base::default(),
+                declared: Base::default(),
             }
         }
     };
@@ -510,7 +511,7 @@ fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
         }
         _ => Base::Moving(attitude.and_then(|(w, _)| Attitude::from_name(&w)).unwrap_or_default()),
     };
-    Body { gravity, shoulder, base }
+    Body { gravity, shoulder, base, declared: base }
 }
 
 fn read_formulas(cx: &mut Ctxt, node: &Node, what: &str, lines: &[Vec<char>]) -> Vec<Definition> {
