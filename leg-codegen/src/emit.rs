@@ -187,37 +187,27 @@ fn params_struct(k: &Kernel, opts: &EmitOptions) -> TokenStream {
     }
 }
 
-/// An argument's Rust type, its doc, and for each of its groups the place its entries are read
-/// from (`state.q`, `body.attitude`, …).
+/// An argument's name, Rust type, doc, and for each of its groups the place its entries are
+/// read from (`state.q`, `body.attitude`, …).
 fn arg_parts(k: &Kernel, arg: Arg) -> (String, TokenStream, String, Vec<(Group, String)>) {
-    let n = usize_lit(k.dof);
-    let p = arg.param();
     let doc = |g: Group| group_doc(g, k.base);
+    let ty = |arg: Arg| -> TokenStream { arg.rust_type(&k.dof.to_string()).parse().expect("a Rust type") };
+    let one = |g: Group, place: &str| vec![(g, place.to_string())];
+    let p = arg.param().to_string();
     match arg {
-        Arg::Positions => {
-            ("q".into(), quote! { &[T; #n] }, doc(Group::Q).into(), vec![(Group::Q, "*q".into())])
-        }
+        Arg::Positions => (p, ty(arg), doc(Group::Q).into(), one(Group::Q, "*q")),
         Arg::State => (
-            p.into(),
-            quote! { &JointState<T> },
+            p,
+            ty(arg),
             format!("the joint state: {}, and {}", doc(Group::Q), doc(Group::Qd)),
             vec![(Group::Q, "state.q".into()), (Group::Qd, "state.qd".into())],
         ),
-        Arg::Accelerations => {
-            (p.into(), quote! { &[T; #n] }, doc(Group::Qdd).into(), vec![(Group::Qdd, "*qdd".into())])
-        }
-        Arg::Torques => {
-            (p.into(), quote! { &[T; #n] }, doc(Group::Tau).into(), vec![(Group::Tau, "*tau".into())])
-        }
-        Arg::Attitude => (
-            p.into(),
-            quote! { &Attitude<T> },
-            doc(Group::Attitude).into(),
-            vec![(Group::Attitude, "attitude".into())],
-        ),
+        Arg::Accelerations => (p, ty(arg), doc(Group::Qdd).into(), one(Group::Qdd, "*qdd")),
+        Arg::Torques => (p, ty(arg), doc(Group::Tau).into(), one(Group::Tau, "*tau")),
+        Arg::Attitude => (p, ty(arg), doc(Group::Attitude).into(), one(Group::Attitude, "attitude")),
         Arg::Body => (
-            p.into(),
-            quote! { &Body<T> },
+            p,
+            ty(arg),
             format!(
                 "the body: `attitude`, {}; `omega0`, {}; `alpha0`, {}; `r0dd`, {}",
                 doc(Group::Attitude),
@@ -232,37 +222,17 @@ fn arg_parts(k: &Kernel, arg: Arg) -> (String, TokenStream, String, Vec<(Group, 
                 (Group::R0dd, "body.r0dd".into()),
             ],
         ),
-        Arg::GroundForce => {
-            (p.into(), quote! { &GroundForce<T> }, doc(Group::Fg).into(), vec![(Group::Fg, "force.0".into())])
+        Arg::GroundForce => (p, ty(arg), doc(Group::Fg).into(), one(Group::Fg, "force.0")),
+        Arg::GroundForceFoot => (p, ty(arg), doc(Group::FgFoot).into(), one(Group::FgFoot, "force.0")),
+        Arg::EulerRates => (p, ty(arg), doc(Group::EulerD).into(), one(Group::EulerD, "rates.0")),
+        Arg::EulerAccelerations => {
+            (p, ty(arg), doc(Group::EulerDd).into(), one(Group::EulerDd, "accelerations.0"))
         }
-        Arg::GroundForceFoot => (
-            p.into(),
-            quote! { &GroundForceFoot<T> },
-            doc(Group::FgFoot).into(),
-            vec![(Group::FgFoot, "force.0".into())],
-        ),
-        Arg::EulerRates => (
-            p.into(),
-            quote! { &EulerRates<T> },
-            doc(Group::EulerD).into(),
-            vec![(Group::EulerD, "rates.0".into())],
-        ),
-        Arg::EulerAccelerations => (
-            p.into(),
-            quote! { &EulerAccelerations<T> },
-            doc(Group::EulerDd).into(),
-            vec![(Group::EulerDd, "accelerations.0".into())],
-        ),
         Arg::Declared(i) => {
             let d = &k.inputs[i as usize];
             let ty = ident(&camel_case(&d.name));
             let place = format!("{}.0", d.name);
-            (
-                d.name.clone(),
-                quote! { &#ty<T> },
-                d.doc.clone().unwrap_or_default(),
-                vec![(Group::Declared(i), place)],
-            )
+            (d.name.clone(), quote! { &#ty<T> }, d.doc.clone().unwrap_or_default(), one(Group::Declared(i), &place))
         }
     }
 }

@@ -259,6 +259,22 @@ impl Arg {
         }
     }
 
+    /// The argument's Rust type, with `joints` for the joint count (a declared input's type is
+    /// its own newtype, named after the input).
+    pub fn rust_type(self, joints: &str) -> String {
+        match self {
+            Arg::Positions | Arg::Accelerations | Arg::Torques => format!("&[T; {joints}]"),
+            Arg::State => "&JointState<T>".into(),
+            Arg::Attitude => "&Attitude<T>".into(),
+            Arg::Body => "&Body<T>".into(),
+            Arg::GroundForce => "&GroundForce<T>".into(),
+            Arg::GroundForceFoot => "&GroundForceFoot<T>".into(),
+            Arg::EulerRates => "&EulerRates<T>".into(),
+            Arg::EulerAccelerations => "&EulerAccelerations<T>".into(),
+            Arg::Declared(_) => "&Input<T>".into(),
+        }
+    }
+
     /// The arguments a function reading `groups` takes, in argument order: the smallest typed
     /// values that carry them (q alone, or the joint state when rates are read; the attitude
     /// alone, or the whole body motion when ω0, α0 or R̈0 are read). Used for spec outputs
@@ -325,6 +341,20 @@ pub enum ShapeRule {
 }
 
 impl ShapeRule {
+    /// The Rust type of the result, with `n` for the joint count and `p` for n(n + 1)/2.
+    pub fn rust_type(self) -> &'static str {
+        match self {
+            ShapeRule::Joints => "[T; N]",
+            ShapeRule::Three => "[T; 3]",
+            ShapeRule::JointsByJoints => "[[T; N]; N]",
+            ShapeRule::JointsByThree => "[[T; 3]; N]",
+            ShapeRule::ThreeByJoints => "[[T; N]; 3]",
+            ShapeRule::ThreeByThree => "[[T; 3]; 3]",
+            ShapeRule::Products => "[T; N(N+1)/2]",
+            ShapeRule::JointsByProducts => "[[T; N(N+1)/2]; N]",
+        }
+    }
+
     /// The shape for n joints.
     pub fn shape(self, n: usize) -> Shape {
         let p = n * (n + 1) / 2;

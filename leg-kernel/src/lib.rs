@@ -62,6 +62,11 @@ pub use input::{
 };
 pub use scalar::Scalar;
 
+// The README's examples are doctests of this crate.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+mod readme {}
+
 leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml");
 leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml", params = runtime, module = wright1999_runtime);
 leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml", form = derived, module = wright1999_derived);
