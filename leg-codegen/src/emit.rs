@@ -232,7 +232,12 @@ fn arg_parts(k: &Kernel, arg: Arg) -> (String, TokenStream, String, Vec<(Group, 
             let d = &k.inputs[i as usize];
             let ty = ident(&camel_case(&d.name));
             let place = format!("{}.0", d.name);
-            (d.name.clone(), quote! { &#ty<T> }, d.doc.clone().unwrap_or_default(), one(Group::Declared(i), &place))
+            (
+                d.name.clone(),
+                quote! { &#ty<T> },
+                d.doc.clone().unwrap_or_default(),
+                one(Group::Declared(i), &place),
+            )
         }
     }
 }

@@ -296,9 +296,12 @@ fn physics_rules_name_the_parameter_its_value_the_rule_and_the_location() {
 /// The standard-output table of docs/spec.md, rendered from the interface.
 fn standard_table() -> String {
     use leg_codegen::interface::{Arg, Needs, STANDARD};
-    let mut t = String::from("| output | arguments | returns | derived | on | what it is |\n| --- | --- | --- | --- | --- | --- |\n");
+    let mut t = String::from(
+        "| output | arguments | returns | derived | on | what it is |\n| --- | --- | --- | --- | --- | --- |\n",
+    );
     for s in STANDARD {
-        let args: Vec<String> = s.args.iter().map(|a: &Arg| format!("`{}: {}`", a.param(), a.rust_type("N"))).collect();
+        let args: Vec<String> =
+            s.args.iter().map(|a: &Arg| format!("`{}: {}`", a.param(), a.rust_type("N"))).collect();
         let on = match s.needs {
             Needs::Any => "every kernel",
             Needs::Moving => "moving base",
@@ -322,13 +325,18 @@ fn standard_table() -> String {
 fn the_docs_list_the_interface_as_it_is() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../docs/spec.md");
     let text = std::fs::read_to_string(&path).expect("docs/spec.md");
-    let (start, end) =
-        ("<!-- standard outputs: rendered from the interface by tests/generator.rs -->\n", "<!-- end of standard outputs -->");
+    let (start, end) = (
+        "<!-- standard outputs: rendered from the interface by tests/generator.rs -->\n",
+        "<!-- end of standard outputs -->",
+    );
     let (a, b) = (text.find(start).expect("start marker") + start.len(), text.find(end).expect("end marker"));
     let want = standard_table();
     if std::env::var_os("LEG_CODEGEN_BLESS").is_some() {
         std::fs::write(&path, format!("{}{want}{}", &text[..a], &text[b..])).expect("writable");
         return;
     }
-    assert!(text[a..b] == want, "docs/spec.md's standard outputs differ from the interface; re-bless with LEG_CODEGEN_BLESS=1\n{want}");
+    assert!(
+        text[a..b] == want,
+        "docs/spec.md's standard outputs differ from the interface; re-bless with LEG_CODEGEN_BLESS=1\n{want}"
+    );
 }
