@@ -312,3 +312,59 @@ fn one_physical_state_gives_the_same_torques_in_every_attitude_form() {
     let standard = Standard::get("gravity_terms").expect("standard");
     assert_eq!(standard.args(Base::Fixed).len(), 1);
 }
+
+#[test]
+fn urdf_style_origins_and_a_z_up_world_give_the_same_kernel() {
+    // The same leg written two ways. Kernels taking the attitude as a rotation matrix: body →
+    // world is R in the z-down world and diag(1, −1, −1)·R in the z-up world (the same body,
+    // the world rolled by π). Every standard output but the attitude's own must agree, each to
+    // its declared tolerance: rpy = (0, −π/2, −π/2) gives 6.1e-17 where the matrix has exact
+    // zeros (cos(π/2) in f64), which forward dynamics amplifies by cond(H) (measured 2.2e-13;
+    // the other outputs within 6.4e-15).
+    let load = |p: &str| {
+        leg_codegen::load_spec(format!("{}/{p}", env!("CARGO_MANIFEST_DIR")).as_ref()).expect("loads")
+    };
+    let by_matrix = Base::Moving(Attitude::RotationMatrix);
+    let down = load("../specs/quadruped.yaml").with_base(by_matrix);
+    let up = load("specs/quadruped_urdf_style.yaml").with_base(by_matrix);
+    let chain = Chain::from_spec(&down);
+    let (a, b) = (
+        leg_codegen::compile(&down, ParamMode::Baked, Form::Derived).expect("compiles"),
+        leg_codegen::compile(&up, ParamMode::Baked, Form::Derived).expect("compiles"),
+    );
+    let names: Vec<&str> = a.outputs.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(names, b.outputs.iter().map(|o| o.name.as_str()).collect::<Vec<_>>());
+    let mut worst: Vec<Worst> = a
+        .outputs
+        .iter()
+        .map(|o| {
+            Worst::new(
+                format!("URDF-style vs today's form: {}", o.name),
+                o.standard.map_or(1e-10, |s| s.tolerance.0),
+            )
+        })
+        .collect();
+    for (k, x) in states(&chain, by_matrix, 2000, 17).iter().enumerate() {
+        let AttitudeValue::Matrix(r) = x.attitude else { panic!("matrix attitude") };
+        let flipped = State {
+            attitude: AttitudeValue::Matrix([r[0], r[1].map(|v| -v), r[2].map(|v| -v)]),
+            ..x.clone()
+        };
+        let (va, vb) = (
+            leg_codegen::validate::check::evaluate(&a, x),
+            leg_codegen::validate::check::evaluate(&b, &flipped),
+        );
+        for (j, (ya, yb)) in va.iter().zip(&vb).enumerate() {
+            if names[j] != "body_rotation" {
+                worst[j].see_all(yb, ya, ya.iter().fold(1e-3f64, |m, v| m.max(v.abs())), k);
+            }
+        }
+    }
+    let failed: Vec<&&str> = worst
+        .iter()
+        .zip(&names)
+        .filter(|(w, n)| **n != "body_rotation" && !w.report())
+        .map(|(_, n)| n)
+        .collect();
+    assert!(failed.is_empty(), "outputs that differ: {failed:?}");
+}

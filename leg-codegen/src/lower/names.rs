@@ -97,6 +97,7 @@ pub(crate) fn builtins(g: &mut Graph, kin: &Kinematics, base: Base) -> Builtins 
     }
     let attitude: &[Group] = if matches!(base, Base::Moving(_)) { &[Group::Attitude] } else { &[] };
     let body = &kin.body;
+    b.bind("pi", Value::scalar(g.constant(std::f64::consts::PI)), &[]);
     b.bind("gravity", Value::scalar(body.gravity), &[]);
     b.bind("g_body", Value::vector(body.g_body.to_vec()), attitude);
     b.bind("X0", Value::vector(body.shoulder.to_vec()), &[]);

@@ -8,7 +8,7 @@ use super::linalg::{Algebra, M3, V3};
 use super::rnea;
 use crate::interface::{Group, ParamMode};
 use crate::ir::{Graph, InputKey, NodeId};
-use crate::spec::{Attitude, Base, Gravity, Quantity, Spec};
+use crate::spec::{Attitude, Base, Gravity, Quantity, Rotation, Spec};
 
 /// The body: attitude, gravity and the shoulder.
 #[derive(Debug, Clone)]
@@ -64,14 +64,82 @@ pub struct Kinematics {
     pub links: Vec<Link>,
 }
 
-/// A spec quantity as a node: a constant when baked, a parameter input at run time.
+/// A spec quantity as a node: a constant when baked, a parameter input (or a formula of
+/// them) at run time.
 pub fn quantity(g: &mut Graph, spec: &Spec, params: ParamMode, q: &Quantity) -> NodeId {
     match (*q, params) {
         (Quantity::Number(v), _) => g.constant(v),
-        (Quantity::Param { .. }, ParamMode::Baked) => g.constant(spec.value(q)),
+        (Quantity::Param { .. } | Quantity::Expr(_), ParamMode::Baked) => g.constant(spec.value(q)),
         (Quantity::Param { index, negate }, ParamMode::Runtime) => {
             let p = g.input(InputKey::Param(index as u32));
             if negate { g.neg(p) } else { p }
+        }
+        (Quantity::Expr(i), ParamMode::Runtime) => expression(g, spec, &spec.expressions[i as usize]),
+    }
+}
+
+/// A formula of parameters as nodes (the reader accepted it: only parameters, numbers, `pi`,
+/// arithmetic and scalar functions), evaluated as `spec::constant` evaluates it.
+fn expression(g: &mut Graph, spec: &Spec, ast: &crate::formula::Ast) -> NodeId {
+    use crate::formula::{AstKind as K, BinOp};
+    match &ast.kind {
+        K::Num(v) => g.constant(*v),
+        K::Var(n) => match spec.parameters.iter().position(|p| &p.name == n) {
+            Some(i) => g.input(InputKey::Param(i as u32)),
+            None => g.constant(std::f64::consts::PI),
+        },
+        K::Neg(a) => {
+            let x = expression(g, spec, a);
+            g.neg(x)
+        }
+        K::Bin(op, a, b) => {
+            let (x, y) = (expression(g, spec, a), expression(g, spec, b));
+            match op {
+                BinOp::Add => g.add(x, y),
+                BinOp::Sub => g.sub(x, y),
+                BinOp::Mul => g.mul(x, y),
+                BinOp::Div => g.div(x, y),
+            }
+        }
+        K::Call(name, args) => {
+            let v: Vec<NodeId> = args.iter().map(|a| expression(g, spec, a)).collect();
+            match (name.as_str(), v.as_slice()) {
+                ("sin", [x]) => g.sin(*x),
+                ("cos", [x]) => g.cos(*x),
+                ("tan", [x]) => g.tan(*x),
+                ("asin", [x]) => g.asin(*x),
+                ("acos", [x]) => g.acos(*x),
+                ("sqrt", [x]) => g.sqrt(*x),
+                ("abs", [x]) => g.abs(*x),
+                ("atan2", [y, x]) => g.atan2(*y, *x),
+                // The reader evaluated it: no other call reaches here.
+                _ => g.constant(f64::NAN),
+            }
+        }
+        K::List(_) => g.constant(f64::NAN),
+    }
+}
+
+/// A_{i,i-1}(0) as nodes: constants for a matrix; for URDF's rpy, the transpose of
+/// Rz(yaw)·Ry(pitch)·Rx(roll), folded to constants when the angles are.
+fn fixed_rotation(g: &mut Graph, spec: &Spec, params: ParamMode, rotation: &Rotation) -> M3 {
+    match rotation {
+        Rotation::Matrix(m) => Algebra { g }.constants(m),
+        Rotation::Rpy(rpy) => {
+            let [r, p, y] = rpy.map(|a| quantity(g, spec, params, &a));
+            let (sr, cr, sp, cp, sy, cy) = (g.sin(r), g.cos(r), g.sin(p), g.cos(p), g.sin(y), g.cos(y));
+            let mut m = |a: NodeId, b: NodeId| g.mul(a, b);
+            let (cycp, sycp, cpsr, cpcr) = (m(cy, cp), m(sy, cp), m(cp, sr), m(cp, cr));
+            let (cysp, sysp) = (m(cy, sp), m(sy, sp));
+            let (cyspsr, syspsr, cyspcr, syspcr) = (m(cysp, sr), m(sysp, sr), m(cysp, cr), m(sysp, cr));
+            let (sycr, sysr, cycr, cysr) = (m(sy, cr), m(sy, sr), m(cy, cr), m(cy, sr));
+            let r01 = g.sub(cyspsr, sycr);
+            let r02 = g.add(cyspcr, sysr);
+            let r11 = g.add(syspsr, cycr);
+            let r12 = g.sub(syspcr, cysr);
+            let r20 = g.neg(sp);
+            // A = Rᵀ: row i of A is column i of R.
+            [cycp, sycp, r20, r01, r11, cpsr, r02, r12, cpcr]
         }
     }
 }
@@ -149,7 +217,8 @@ impl Kinematics {
             let angle = g.input(InputKey::State(Group::Q, idx as u8));
             let mut al = Algebra { g };
             let turn = al.passive_rotation(link.axis, angle);
-            let fixed = al.constants(&link.rotation);
+            let fixed = fixed_rotation(g, spec, params, &link.rotation);
+            let mut al = Algebra { g };
             let rotation = al.matmul(&turn, &fixed);
             let to_link = match links.last() {
                 None => rotation,

@@ -24,6 +24,9 @@ pub struct Spec {
     pub description: Option<String>,
     /// Named link parameters, in file order.
     pub parameters: Vec<Parameter>,
+    /// The formulas of parameters that kinematic quantities are written as (`pi / 2`,
+    /// `-0.5 * hip_angle`), by [`Quantity::Expr`] index.
+    pub expressions: Vec<Ast>,
     /// The body: its base kind and attitude form, gravity, and the shoulder's position.
     pub body: Body,
     /// The serial chain, from the shoulder to the foot.
@@ -51,7 +54,8 @@ pub struct Parameter {
     pub loc: Loc,
 }
 
-/// A number in the kinematic section: a literal or a (possibly negated) parameter.
+/// A number in the kinematic section: a literal, a (possibly negated) parameter, or a formula
+/// of parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Quantity {
     /// A literal value.
@@ -63,6 +67,19 @@ pub enum Quantity {
         /// Whether the value is negated (`-L1`).
         negate: bool,
     },
+    /// A formula of parameters and numbers (the formula language's arithmetic and functions,
+    /// and `pi`), by index into [`Spec::expressions`].
+    Expr(u32),
+}
+
+/// How a link is turned, relative to the previous link, at q_i = 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rotation {
+    /// A_{i,i-1}(0) itself: rows are this link's unit vectors in the previous frame (numbers).
+    Matrix([[f64; 3]; 3]),
+    /// URDF's `rpy` of the joint origin: this link's frame is the previous one turned by
+    /// Rz(yaw)·Ry(pitch)·Rx(roll) (fixed axes), so A_{i,i-1}(0) is that matrix's transpose.
+    Rpy([Quantity; 3]),
 }
 
 /// What the leg is mounted on: a declared option that shapes every kernel signature.
@@ -135,7 +152,8 @@ pub enum Gravity {
 pub struct Body {
     /// Gravity.
     pub gravity: Gravity,
-    /// X0: the shoulder joint relative to the body frame's origin, body components.
+    /// X0: the shoulder joint relative to the body frame's origin, body components (`shoulder`,
+    /// or the first link's `origin.xyz`).
     pub shoulder: [Quantity; 3],
     /// The base kernels are generated for: the spec's own, or another the generator options
     /// ask for ([`Spec::with_base`]).
@@ -149,11 +167,12 @@ pub struct Body {
 pub struct Link {
     /// A name for documentation (`hip`, `knee`).
     pub name: String,
-    /// A_{i,i-1} at q_i = 0: rows are this link's unit vectors in the previous frame.
-    pub rotation: [[f64; 3]; 3],
+    /// How the link is turned relative to the previous one at q_i = 0.
+    pub rotation: Rotation,
     /// The joint axis in this link's frame (unit length).
     pub axis: [f64; 3],
-    /// The next joint (or, for the last link, the foot tip), in this link's frame.
+    /// The next joint (or, for the last link, the foot tip), in this link's frame: the link's
+    /// `tip`, or the next link's `origin.xyz`.
     pub tip: [Quantity; 3],
     /// The centre of mass, from this link's joint, in this link's frame.
     pub com: [Quantity; 3],
@@ -251,22 +270,91 @@ impl Formula {
 }
 
 impl Quantity {
-    /// Its value, given the spec's parameters.
-    pub fn value(&self, parameters: &[Parameter]) -> f64 {
+    /// Its value, given the spec's parameters and expressions.
+    pub fn value(&self, parameters: &[Parameter], expressions: &[Ast]) -> f64 {
         match *self {
             Quantity::Number(v) => v,
             Quantity::Param { index, negate } => {
                 let v = parameters[index].value;
                 if negate { -v } else { v }
             }
+            Quantity::Expr(i) => constant(&expressions[i as usize], parameters).unwrap_or(f64::NAN),
         }
     }
+}
+
+/// The value of a formula of parameters and numbers (a kinematic quantity written as a
+/// formula), with `libm` as the kernels and the simplifier compute. The kernels build the same
+/// formula into their graph ([`crate::mechanics::kinematics::quantity`]): baked, it folds to
+/// this number.
+pub fn constant(ast: &Ast, parameters: &[Parameter]) -> Result<f64, FormulaError> {
+    use crate::formula::{AstKind as K, BinOp};
+    let f = |a: &Ast| constant(a, parameters);
+    Ok(match &ast.kind {
+        K::Num(v) => *v,
+        K::Var(n) if n == "pi" => std::f64::consts::PI,
+        K::Var(n) => match parameters.iter().find(|p| &p.name == n) {
+            Some(p) => p.value,
+            None => {
+                let names = parameters.iter().map(|p| p.name.as_str()).chain(["pi"]);
+                let suggestion = crate::error::nearest(n, names).map(String::from);
+                return Err(FormulaError::UnknownName { name: n.clone(), suggestion });
+            }
+        },
+        K::Neg(a) => -f(a)?,
+        K::Bin(op, a, b) => {
+            let (x, y) = (f(a)?, f(b)?);
+            match op {
+                BinOp::Add => x + y,
+                BinOp::Sub => x - y,
+                BinOp::Mul => x * y,
+                BinOp::Div => x / y,
+            }
+        }
+        K::Call(name, args) => {
+            let vals = args.iter().map(f).collect::<Result<Vec<f64>, _>>()?;
+            match (name.as_str(), vals.as_slice()) {
+                ("sin", [x]) => libm::sin(*x),
+                ("cos", [x]) => libm::cos(*x),
+                ("tan", [x]) => libm::tan(*x),
+                ("asin", [x]) => libm::asin(*x),
+                ("acos", [x]) => libm::acos(*x),
+                ("sqrt", [x]) => libm::sqrt(*x),
+                ("abs", [x]) => libm::fabs(*x),
+                ("atan2", [y, x]) => libm::atan2(*y, *x),
+                _ => return Err(FormulaError::Unsupported),
+            }
+        }
+        K::List(_) => return Err(FormulaError::Unsupported),
+    })
+}
+
+/// Rz(yaw)·Ry(pitch)·Rx(roll): the frame URDF's `rpy` turns to, its axes as columns.
+pub fn rpy_matrix([r, p, y]: [f64; 3]) -> [[f64; 3]; 3] {
+    let (sr, cr, sp, cp, sy, cy) =
+        (libm::sin(r), libm::cos(r), libm::sin(p), libm::cos(p), libm::sin(y), libm::cos(y));
+    [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ]
 }
 
 impl Spec {
     /// The numeric value of a kinematic quantity.
     pub fn value(&self, q: &Quantity) -> f64 {
-        q.value(&self.parameters)
+        q.value(&self.parameters, &self.expressions)
+    }
+
+    /// A_{i,i-1}(0) of a link, as numbers.
+    pub fn rotation(&self, link: &Link) -> [[f64; 3]; 3] {
+        match link.rotation {
+            Rotation::Matrix(m) => m,
+            Rotation::Rpy(rpy) => {
+                let r = rpy_matrix(rpy.map(|q| self.value(&q)));
+                std::array::from_fn(|i| std::array::from_fn(|j| r[j][i]))
+            }
+        }
     }
 
     /// The values of a 3-vector of quantities.

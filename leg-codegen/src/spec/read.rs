@@ -35,7 +35,9 @@ const TOP_KEYS: &[&str] =
 const INPUT_KEYS: &[&str] = &["size", "doc"];
 const PARAM_KEYS: &[&str] = &["value", "unit", "doc"];
 const BODY_KEYS: &[&str] = &["gravity", "shoulder", "base", "attitude"];
-const LINK_KEYS: &[&str] = &["name", "rotation", "axis", "tip", "com", "mass", "inertia", "spring", "limits"];
+const LINK_KEYS: &[&str] =
+    &["name", "origin", "rotation", "axis", "tip", "com", "mass", "inertia", "spring", "limits"];
+const ORIGIN_KEYS: &[&str] = &["xyz", "rpy"];
 const SPRING_KEYS: &[&str] = &["stiffness", "rest_angle", "damping"];
 const FORMULA_KEYS: &[&str] = &["value", "eq", "doc", "unchecked"];
 
@@ -142,6 +144,8 @@ const UNRESOLVED: Quantity = Quantity::Number(f64::NAN);
 
 struct Reader<'a> {
     params: &'a [Parameter],
+    /// The formulas quantities are written as, in the order read ([`Quantity::Expr`]).
+    exprs: std::cell::RefCell<Vec<crate::formula::Ast>>,
 }
 
 impl Reader<'_> {
@@ -149,7 +153,11 @@ impl Reader<'_> {
     fn describe(&self, node: &Node, q: &Quantity) -> String {
         let text = node.as_scalar().unwrap_or("").trim();
         let v = self.value(q);
-        if matches!(q, Quantity::Param { .. }) { format!("`{text}` = {v}") } else { format!("{v}") }
+        if matches!(q, Quantity::Param { .. } | Quantity::Expr(_)) {
+            format!("`{text}` = {v}")
+        } else {
+            format!("{v}")
+        }
     }
 
     fn positive(&self, cx: &mut Ctxt, node: &Node, q: &Quantity, what: &str, rule: &str) {
@@ -165,7 +173,7 @@ impl Reader<'_> {
     }
 
     fn value(&self, q: &Quantity) -> f64 {
-        q.value(self.params)
+        q.value(self.params, &self.exprs.borrow())
     }
 
     fn quantity(&self, cx: &mut Ctxt, node: &Node, what: &str) -> Quantity {
@@ -184,8 +192,27 @@ impl Reader<'_> {
             Some(rest) => (true, rest.trim()),
             None => (false, t),
         };
-        match self.params.iter().position(|p| p.name == name) {
-            Some(index) => Quantity::Param { index, negate },
+        if let Some(index) = self.params.iter().position(|p| p.name == name) {
+            return Quantity::Param { index, negate };
+        }
+        // A formula of parameters (`pi / 2`, `2 * L1`): a plain name that is not a parameter
+        // is a typo, and said so as before.
+        let simple_name = name.chars().all(|c| c.is_alphanumeric() || c == '_');
+        let formula = if simple_name { None } else { parse_formula(t).ok() };
+        match formula.map(|ast| (super::constant(&ast, self.params), ast)) {
+            Some((Ok(v), ast)) if v.is_finite() => {
+                let mut exprs = self.exprs.borrow_mut();
+                exprs.push(ast);
+                Quantity::Expr(exprs.len() as u32 - 1)
+            }
+            Some((Ok(v), _)) => {
+                cx.error(node.loc, format!("{what}: `{t}` is {v}, not a finite number"));
+                UNRESOLVED
+            }
+            Some((Err(e), _)) => {
+                cx.error(node.loc, format!("{what}: `{t}` is not a formula of parameters: {e}"));
+                UNRESOLVED
+            }
             None => {
                 let hint = suggestion(name, self.params.iter().map(|p| p.name.as_str()));
                 cx.error(node.loc, format!("{what}: `{t}` is neither a number nor a parameter{hint}"));
@@ -257,26 +284,28 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Sp
     };
     let description = top.get("description").and_then(|n| n.as_scalar()).map(str::to_string);
     let parameters = top.get("parameters").map(|n| read_parameters(cx, n)).unwrap_or_default();
-    let reader = Reader { params: &parameters };
-    let body = match top.get("body") {
-        Some(n) => read_body(cx, &reader, n),
+    let reader = Reader { params: &parameters, exprs: Default::default() };
+    let (mut body, body_loc) = match top.get("body") {
+        Some(n) => (read_body(cx, &reader, n), n.loc),
         None => {
             cx.error(root.loc, "the spec has no `body`");
-            Body {
-                gravity: Gravity::Down(Quantity::Number(0.0)),
-                shoulder: [Quantity::Number(0.0); 3],
-                base: Base::default(),
-                declared: Base::default(),
-            }
+            let base = Base::default();
+            let body =
+                Body { gravity: Gravity::Down(Quantity::Number(0.0)), shoulder: None, base, declared: base };
+            (body, root.loc)
         }
     };
-    let links = match top.get("links") {
-        Some(n) => read_links(cx, &reader, n),
+    let (links, shoulder) = match top.get("links") {
+        Some(n) => {
+            let written = read_links(cx, &reader, n);
+            place_joints(cx, written, body.shoulder.take(), body_loc)
+        }
         None => {
             cx.error(root.loc, "the spec has no `links`");
-            Vec::new()
+            (Vec::new(), [Quantity::Number(0.0); 3])
         }
     };
+    let body = super::Body { gravity: body.gravity, shoulder, base: body.base, declared: body.declared };
     let inputs = top.get("inputs").map(|n| read_inputs(cx, n)).unwrap_or_default();
     let definitions =
         top.get("definitions").map(|n| read_formulas(cx, n, "`definitions`", lines)).unwrap_or_default();
@@ -290,11 +319,13 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Sp
             cx.error(loc, format!("`{n}` is defined twice (first at line {})", at.line));
         }
     }
+    let expressions = reader.exprs.into_inner();
     Spec {
         path: path.to_path_buf(),
         name,
         description,
         parameters,
+        expressions,
         body,
         links,
         inputs,
@@ -354,7 +385,59 @@ fn read_inputs(cx: &mut Ctxt, node: &Node) -> Vec<InputDecl> {
     out
 }
 
-fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
+/// A link as written, with the two ways of placing joints still apart.
+struct Written {
+    link: Link,
+    /// `tip`, with where it is.
+    tip: Option<([Quantity; 3], Loc)>,
+    /// `origin.xyz`, with where it is.
+    origin: Option<([Quantity; 3], Loc)>,
+}
+
+/// Where each joint sits: the previous link's `tip` (or, for the first, `body.shoulder`), or the
+/// link's own `origin.xyz` (URDF's convention), never both; the last link's `tip` is the foot.
+fn place_joints(
+    cx: &mut Ctxt,
+    written: Vec<Written>,
+    shoulder: Option<([Quantity; 3], Loc)>,
+    body_loc: Loc,
+) -> (Vec<Link>, [Quantity; 3]) {
+    let zero = [Quantity::Number(0.0); 3];
+    let n = written.len();
+    let mut tips: Vec<Option<[Quantity; 3]>> = written.iter().map(|w| w.tip.map(|t| t.0)).collect();
+    let mut x0 = shoulder.map(|s| s.0);
+    for (i, w) in written.iter().enumerate() {
+        let (before, before_loc) = match i {
+            0 => (shoulder, "`body.shoulder`".to_string()),
+            _ => (written[i - 1].tip, format!("link {}'s `tip`", i)),
+        };
+        match (w.origin, before) {
+            (Some((xyz, _)), None) if i == 0 => x0 = Some(xyz),
+            (Some((xyz, _)), None) => tips[i - 1] = Some(xyz),
+            (Some((_, at)), Some(_)) => cx.error(
+                at,
+                format!("link {}'s `origin` places its joint, and so does {before_loc}: keep one", i + 1),
+            ),
+            (None, None) if i == 0 => cx.error(
+                body_loc,
+                "`body` has no `shoulder`, and link 1 has no `origin` to place the first joint",
+            ),
+            (None, None) => cx.error(
+                written[i - 1].link.loc,
+                format!("link {i} has no `tip`, and link {} has no `origin` to place its joint", i + 1),
+            ),
+            (None, Some(_)) => {}
+        }
+    }
+    if let Some(last) = written.last().filter(|w| w.tip.is_none()) {
+        cx.error(last.link.loc, format!("link {n} has no `tip`: the last link's tip is the foot point"));
+    }
+    let links =
+        written.into_iter().zip(tips).map(|(w, tip)| Link { tip: tip.unwrap_or(zero), ..w.link }).collect();
+    (links, x0.unwrap_or(zero))
+}
+
+fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
     let Kind::Seq(items) = &node.kind else {
         cx.error(node.loc, format!("`links` must be a list, found a {}", node.shape()));
         return Vec::new();
@@ -377,12 +460,29 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
             }
             n
         };
-        let (axis_n, tip_n, com_n, mass_n, inertia_n) =
-            (need("axis"), need("tip"), need("com"), need("mass"), need("inertia"));
+        let (axis_n, com_n, mass_n, inertia_n) = (need("axis"), need("com"), need("mass"), need("inertia"));
         let name = e.get("name").and_then(|n| n.as_scalar()).unwrap_or("").to_string();
-        let rotation = match e.get("rotation") {
-            Some(n) => read_rotation(cx, n, &format!("{what} `rotation`")),
-            None => [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        let origin = e.get("origin").map(|n| {
+            let what = format!("{what} `origin`");
+            let o = entries(cx, n, &what, ORIGIN_KEYS);
+            let v = |cx: &mut Ctxt, key: &str| {
+                o.get(key)
+                    .map(|n| reader.vector(cx, n, &format!("{what} `{key}`")))
+                    .unwrap_or([Quantity::Number(0.0); 3])
+            };
+            if !o.contains_key("xyz") {
+                cx.error(n.loc, format!("{what} has no `xyz`"));
+            }
+            (v(cx, "xyz"), v(cx, "rpy"), n.loc)
+        });
+        let rotation = match (e.get("rotation"), &origin) {
+            (Some(n), Some(_)) => {
+                cx.error(n.loc, format!("{what} has both `rotation` and `origin.rpy`: keep one"));
+                Rotation::Matrix([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+            }
+            (Some(n), None) => Rotation::Matrix(read_rotation(cx, n, &format!("{what} `rotation`"))),
+            (None, Some((_, rpy, _))) => Rotation::Rpy(*rpy),
+            (None, None) => Rotation::Matrix([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
         };
         let axis = axis_n.map(|n| read_axis(cx, n, &format!("{what} `axis`"))).unwrap_or([1.0, 0.0, 0.0]);
         let z = || Quantity::Number(0.0);
@@ -390,7 +490,7 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
             Some(n) => reader.vector(cx, n, &format!("{what} `{key}`")),
             None => [z(), z(), z()],
         };
-        let tip = v3(cx, tip_n, "tip");
+        let tip = e.get("tip").map(|n| (reader.vector(cx, n, &format!("{what} `tip`")), n.loc));
         let com = v3(cx, com_n, "com");
         let mass = mass_n.map(|n| reader.quantity(cx, n, &format!("{what} `mass`"))).unwrap_or(z());
         let inertia = match inertia_n {
@@ -441,7 +541,9 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Link> {
             }
             lim
         });
-        out.push(Link { name, rotation, axis, tip, com, mass, inertia, spring, limits, loc: item.loc });
+        let link =
+            Link { name, rotation, axis, tip: [z(); 3], com, mass, inertia, spring, limits, loc: item.loc };
+        out.push(Written { link, tip, origin: origin.map(|(xyz, _, at)| (xyz, at)) });
     }
     out
 }
@@ -467,6 +569,14 @@ fn read_axis(cx: &mut Ctxt, node: &Node, what: &str) -> [f64; 3] {
     a
 }
 
+/// The body as written: the shoulder may come from the first link's `origin` instead.
+struct Body {
+    gravity: Gravity,
+    shoulder: Option<([Quantity; 3], Loc)>,
+    base: Base,
+    declared: Base,
+}
+
 fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
     let b = entries(cx, n, "`body`", BODY_KEYS);
     let gravity = match b.get("gravity") {
@@ -482,13 +592,7 @@ fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
             Gravity::Down(Quantity::Number(0.0))
         }
     };
-    let shoulder = match b.get("shoulder") {
-        Some(s) => reader.vector(cx, s, "`body.shoulder`"),
-        None => {
-            cx.error(n.loc, "`body` has no `shoulder`");
-            [Quantity::Number(0.0); 3]
-        }
-    };
+    let shoulder = b.get("shoulder").map(|s| (reader.vector(cx, s, "`body.shoulder`"), s.loc));
     let word = |cx: &mut Ctxt, key: &str, known: &[&str]| {
         let node = b.get(key)?;
         let text = scalar_text(cx, node, &format!("`body.{key}`"))?;

@@ -90,7 +90,10 @@ impl Chain {
             .links
             .iter()
             .map(|l| ChainLink {
-                rotation: Matrix3::from_fn(|r, c| l.rotation[r][c]),
+                rotation: {
+                    let m = spec.rotation(l);
+                    Matrix3::from_fn(|r, c| m[r][c])
+                },
                 axis: Vector3::from(l.axis),
                 tip: v(&l.tip),
                 com: v(&l.com),
