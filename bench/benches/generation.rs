@@ -18,11 +18,12 @@ const KERNELS: [(ParamMode, Form); 3] =
 fn generation(c: &mut Criterion) {
     let mut g = c.benchmark_group("generation");
     g.sample_size(20);
+    let input = leg_codegen::Input::Spec(SPEC.into());
     g.bench_function("every kernel of the paper's spec (macro expansions)", |b| {
         b.iter(|| {
             for (params, form) in KERNELS {
                 let opts = Options { params, form, ..Options::default() };
-                black_box(leg_codegen::expand(Path::new(SPEC), None, &opts).expect("the spec generates"));
+                black_box(leg_codegen::expand(&input, None, &opts).expect("the spec generates"));
             }
         })
     });

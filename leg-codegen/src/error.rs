@@ -82,6 +82,14 @@ pub enum Error {
         /// Every problem found, in file order.
         diagnostics: Vec<Diagnostic>,
     },
+    /// The URDF has one or more problems, or the chain asked of it cannot be imported; all of
+    /// them are listed, in file order.
+    Urdf {
+        /// The URDF file.
+        path: PathBuf,
+        /// Every problem found, in file order.
+        diagnostics: Vec<Diagnostic>,
+    },
     /// Generated source could not be formatted (a generator bug, not a spec problem).
     Format {
         /// The parser's message.
@@ -100,7 +108,7 @@ impl Error {
     /// The spec diagnostics, if this is a spec error.
     pub fn diagnostics(&self) -> &[Diagnostic] {
         match self {
-            Error::Spec { diagnostics, .. } => diagnostics,
+            Error::Spec { diagnostics, .. } | Error::Urdf { diagnostics, .. } => diagnostics,
             _ => &[],
         }
     }
@@ -110,7 +118,7 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Io { path, source } => write!(f, "cannot read or write {}: {source}", path.display()),
-            Error::Spec { path, diagnostics } => {
+            Error::Spec { path, diagnostics } | Error::Urdf { path, diagnostics } => {
                 let n = diagnostics.len();
                 write!(f, "{n} error{} in {}", if n == 1 { "" } else { "s" }, path.display())?;
                 for d in diagnostics {
@@ -154,6 +162,11 @@ impl Ctxt {
     /// Records a prepared diagnostic.
     pub fn push(&mut self, d: Diagnostic) {
         self.diagnostics.push(d);
+    }
+
+    /// Whether nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.diagnostics.is_empty()
     }
 
     /// Ends collection: the diagnostics in file order, or `Ok(())`.

@@ -2,7 +2,8 @@
 //! allocation-free `no_std` dynamics kernels, and checks them against a numeric Newton–Euler
 //! reference.
 //!
-//! The pipeline, one module each: [`spec`] (YAML → typed spec, with the physics rules) →
+//! The pipeline, one module each: `urdf` (a robot's URDF → a spec, optional) → [`spec`]
+//! (YAML → typed spec, with the physics rules) →
 //! [`formula`] (the formula language) → [`interface`] (the declared standard outputs and their
 //! typed arguments) → [`ir`] (the expression graph) → [`mechanics`] (kinematics and the
 //! Newton–Euler derivation on the graph) → [`lower`] (spec → one graph of outputs) → emit
@@ -37,6 +38,8 @@ pub mod lower;
 pub mod mechanics;
 pub mod rng;
 pub mod spec;
+#[cfg(feature = "urdf")]
+pub mod urdf;
 #[cfg(feature = "reference")]
 pub mod validate;
 
@@ -105,11 +108,42 @@ pub fn generate_file(spec: &Spec, opts: &Options) -> Result<String, Error> {
     emit::file(&g.model.kernel, &g.source)
 }
 
+/// Where a kernel's spec comes from.
+#[derive(Debug, Clone)]
+pub enum Input {
+    /// A spec file.
+    Spec(PathBuf),
+    /// The chain of a URDF (its file, and what to import of it).
+    #[cfg(feature = "urdf")]
+    Urdf(PathBuf, urdf::ImportOptions),
+}
+
+impl Input {
+    /// The file to watch for changes.
+    pub fn path(&self) -> &Path {
+        match self {
+            Input::Spec(p) => p,
+            #[cfg(feature = "urdf")]
+            Input::Urdf(p, _) => p,
+        }
+    }
+
+    /// The spec: read, or imported.
+    pub fn load(&self) -> Result<Spec, Error> {
+        match self {
+            Input::Spec(p) => load_spec(p),
+            #[cfg(feature = "urdf")]
+            Input::Urdf(p, import) => Ok(urdf::import(p, import)?.spec),
+        }
+    }
+}
+
 /// The expansion of `leg_kernel!`, as source text for rustc to lex: a module named `module`
-/// (default: the spec's name) holding the kernel, which also includes the spec's bytes so that
-/// editing the spec rebuilds the crate.
-pub fn expand(spec_path: &Path, module: Option<&str>, opts: &Options) -> Result<String, Error> {
-    let spec = load_spec(spec_path)?;
+/// (default: the spec's name) holding the kernel, which also includes the input file's bytes so
+/// that editing the spec or the URDF rebuilds the crate.
+pub fn expand(input: &Input, module: Option<&str>, opts: &Options) -> Result<String, Error> {
+    let spec_path = input.path();
+    let spec = input.load()?;
     let g = generate(&spec, opts)?;
     let k = &g.model.kernel;
     let name = proc_macro2::Ident::new(module.unwrap_or(&k.name), proc_macro2::Span::call_site());
@@ -144,8 +178,8 @@ pub fn expand(spec_path: &Path, module: Option<&str>, opts: &Options) -> Result<
 /// Where a [`Builder`]'s spec comes from.
 #[derive(Debug, Clone)]
 enum Source {
-    /// A file, watched with `cargo:rerun-if-changed`.
-    File(PathBuf),
+    /// A file (a spec or a URDF), watched with `cargo:rerun-if-changed`.
+    File(Input),
     /// A spec built in memory (a design study, a spec with changed parameters).
     Spec(Box<Spec>),
 }
@@ -163,12 +197,18 @@ impl Builder {
     /// A builder for the spec at `spec` (relative paths are relative to the crate's root, where
     /// cargo runs build scripts).
     pub fn new(spec: impl Into<PathBuf>) -> Self {
-        Builder {
-            source: Source::File(spec.into()),
-            out_dir: None,
-            file_name: None,
-            opts: Options::default(),
-        }
+        let source = Source::File(Input::Spec(spec.into()));
+        Builder { source, out_dir: None, file_name: None, opts: Options::default() }
+    }
+
+    /// A builder for the chain of a URDF, so that the URDF stays the single source: its spec is
+    /// imported on every build (`leg-codegen import` shows it), in the derived form (a URDF
+    /// has kinematics only).
+    #[cfg(feature = "urdf")]
+    pub fn from_urdf(urdf: impl Into<PathBuf>, import: urdf::ImportOptions) -> Self {
+        let source = Source::File(Input::Urdf(urdf.into(), import));
+        let opts = Options { form: Form::Derived, ..Options::default() };
+        Builder { source, out_dir: None, file_name: None, opts }
     }
 
     /// A builder for a spec already in memory, such as a loaded spec with other parameters
@@ -223,9 +263,9 @@ impl Builder {
     pub fn generate(&self) -> Result<PathBuf, Error> {
         let loaded;
         let spec = match &self.source {
-            Source::File(path) => {
-                println!("cargo:rerun-if-changed={}", path.display());
-                loaded = load_spec(path)?;
+            Source::File(input) => {
+                println!("cargo:rerun-if-changed={}", input.path().display());
+                loaded = input.load()?;
                 &loaded
             }
             Source::Spec(spec) => spec.as_ref(),

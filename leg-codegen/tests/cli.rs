@@ -210,3 +210,184 @@ fn eval_takes_the_attitude_in_the_kernels_form() {
     let (_, lines, _) = eval(&["eval", "--fixed-base", &quadruped], &euler);
     assert_eq!(lines[0]["error"], "field `alpha0`: a fixed-base kernel takes no body attitude or motion");
 }
+
+/// A temporary file with `text`.
+fn temp_file(tag: &str, name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("leg-codegen-cli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("writes");
+    path.to_string_lossy().into_owned()
+}
+
+fn robot(name: &str) -> String {
+    spec_named(&format!("tests/urdf/{name}"))
+}
+
+#[test]
+fn import_and_check_pass_on_every_test_robot() {
+    for (urdf, base, foot, joints) in [
+        ("solo12.urdf", "base_link", "FL_FOOT", 3),
+        ("anymal_c.urdf", "base", "LF_FOOT", 3),
+        ("alexander_lower_body.urdf", "PELVIS_LINK", "LEFT_FOOT", 6),
+    ] {
+        let out =
+            bin().args(["import", &robot(urdf), "--base", base, "--foot", foot]).output().expect("runs");
+        let (yaml, notes) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        assert!(out.status.success(), "{notes}");
+        assert!(notes.contains(&format!("{joints} joints")) && notes.contains("moving mass"), "{notes}");
+        assert!(yaml.contains("gravity: [0.0, 0.0, -9.81]") && yaml.contains("origin: { xyz:"), "{yaml}");
+        let spec = temp_file("import", &format!("{foot}.yaml"), &yaml);
+        let out = bin().args(["check", &spec, "--samples", "300"]).output().expect("runs");
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{urdf}: {text}");
+        assert!(
+            !text.contains("MISMATCH") && text.contains(&format!("({joints} joints, moving base")),
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn import_merges_fixed_links_and_notes_what_it_ignores() {
+    // ANYmal C: 1 g after each revolute joint, the 2.04 kg housings on fixed joints.
+    let out = bin().args(["import", &robot("anymal_c.urdf"), "--base", "base", "--foot", "LF_FOOT"]).output();
+    let out = out.expect("runs");
+    let (yaml, notes) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(notes.contains("moving mass 6.440420 kg"), "{notes}");
+    assert!(
+        yaml.contains("# the body it moves: `LF_HIP` 0.001 kg, `LF_hip_fixed` 0.74 kg, `LF_HFE` 2.04 kg"),
+        "{yaml}"
+    );
+    assert!(yaml.contains("through fixed joint(s) `base_LF_HAA`"), "{yaml}");
+    // Alexander: <gazebo> elements are noted and skipped; a fixed base writes `base: fixed`.
+    let out = bin()
+        .args([
+            "import",
+            &robot("alexander_lower_body.urdf"),
+            "--base",
+            "PELVIS_LINK",
+            "--foot",
+            "LEFT_FOOT",
+            "--fixed-base",
+        ])
+        .output()
+        .expect("runs");
+    let (yaml, notes) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(notes.contains("<gazebo> element(s) ignored"), "{notes}");
+    assert!(yaml.contains("base: fixed"), "{yaml}");
+}
+
+#[test]
+fn imported_spec_evaluates_in_the_urdfs_frame() {
+    // Identity attitude and a body at rest: the fixed-base URDF model, gravity along −z. Solo's
+    // leg hanging straight (q = 0) under gravity: the hip flexion carries the lower leg's
+    // weight times its lever; every joint torque is finite and the foot is below the hip.
+    let out =
+        bin().args(["import", &robot("solo12.urdf"), "--base", "base_link", "--foot", "FL_FOOT"]).output();
+    let spec = temp_file("eval-import", "solo.yaml", &String::from_utf8_lossy(&out.expect("runs").stdout));
+    let line = r#"{"q":[0,0.5,-1.0],"qd":[0,0,0],"qdd":[0,0,0],"euler":[0,0,0],"omega0":[0,0,0],"alpha0":[0,0,0],"r0dd":[0,0,0],"fg":[0,0,0]}"#;
+    let (ok, lines, stderr) = eval(&["eval", "--derived", &spec], line);
+    assert!(ok, "{stderr}");
+    let foot = lines[0]["foot_position"].as_array().expect("foot");
+    assert!(foot[2].as_f64().expect("z") < -0.2, "the foot hangs below the shoulder (z up): {foot:?}");
+    let tau = lines[0]["tau"].as_array().expect("tau");
+    assert!(
+        tau.iter().all(|t| t.as_f64().is_some_and(f64::is_finite))
+            && tau[1].as_f64().unwrap_or(0.0).abs() > 0.05
+    );
+}
+
+#[test]
+fn every_import_error_says_what_and_where() {
+    let import = |urdf: &str, base: &str, foot: &str| {
+        let out = bin().args(["import", urdf, "--base", base, "--foot", foot]).output().expect("runs");
+        assert!(!out.status.success());
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let solo = robot("solo12.urdf");
+    let err = import(&solo, "base_link", "FL_FOT");
+    assert!(
+        err.contains("the foot link `FL_FOT` is not a link of the URDF (did you mean `FL_FOOT`?)"),
+        "{err}"
+    );
+    let err = import(&solo, "FR_FOOT", "FL_FOOT");
+    assert!(err.contains("no path from the base link `FR_FOOT` down to the foot link `FL_FOOT`"), "{err}");
+    let link = |name: &str, mass: &str| {
+        format!(
+            "<link name=\"{name}\">{mass}</link>\n",
+            mass = if mass.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "<inertial><mass value=\"{mass}\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial>"
+                )
+            }
+        )
+    };
+    let joint = |name: &str, kind: &str, parent: &str, child: &str| {
+        format!(
+            "<joint name=\"{name}\" type=\"{kind}\"><parent link=\"{parent}\"/><child link=\"{child}\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n"
+        )
+    };
+    let slider = format!(
+        "<robot name=\"r\">\n{}{}{}{}{}</robot>\n",
+        link("base", "1"),
+        link("a", "1"),
+        link("b", "1"),
+        joint("hip", "revolute", "base", "a"),
+        joint("slide", "prismatic", "a", "b")
+    );
+    let err = import(&temp_file("urdf-prismatic", "r.urdf", &slider), "base", "b");
+    assert!(err.contains("r.urdf:6:1: joint `slide` between `base` and `b` is prismatic"), "{err}");
+    let massless = format!(
+        "<robot name=\"r\">\n{}{}{}{}</robot>\n",
+        link("base", "1"),
+        link("a", ""),
+        link("b", ""),
+        joint("hip", "revolute", "base", "a") + &joint("knee", "continuous", "a", "b")
+    );
+    let err = import(&temp_file("urdf-massless", "r.urdf", &massless), "base", "b");
+    assert!(err.contains("the chain from `base` to `b` has no mass"), "{err}");
+    let err = import(
+        &temp_file("urdf-malformed", "r.urdf", "<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n"),
+        "a",
+        "a",
+    );
+    assert!(err.contains("r.urdf:3:1: malformed XML: expected 'link' tag, not 'robot'"), "{err}");
+}
+
+#[test]
+fn a_seven_joint_leg_checks_and_evaluates() {
+    let seven = spec_named("tests/specs/seven_joints.yaml");
+    let out = bin().args(["check", "--derived", &seven]).output().expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && text.contains("7 joints"), "{text}");
+    assert!(!text.contains("MISMATCH"), "{text}");
+    // At rest with no ground force the joint torques are the gravity terms, and H is a
+    // symmetric 7×7 matrix with a positive diagonal.
+    let line = r#"{"q":[0.1,-0.2,-0.4,0.8,-0.4,0.1,0.2],"qd":[0,0,0,0,0,0,0],"qdd":[0,0,0,0,0,0,0],"euler":[0,0,0],"omega0":[0,0,0],"alpha0":[0,0,0],"r0dd":[0,0,0],"fg":[0,0,0]}"#;
+    let (ok, lines, stderr) = eval(&["eval", "--derived", &seven], line);
+    assert!(ok, "{stderr}");
+    let vector = |name: &str| -> Vec<f64> {
+        lines[0][name].as_array().expect(name).iter().map(|v| v.as_f64().expect("number")).collect()
+    };
+    let (tau, g) = (vector("inverse_dynamics"), vector("gravity_terms"));
+    assert_eq!(tau.len(), 7);
+    for (t, g) in tau.iter().zip(&g) {
+        assert!((t - g).abs() <= 1e-12 * g.abs().max(1.0), "{tau:?} vs {g:?}");
+    }
+    let h: Vec<Vec<f64>> = lines[0]["mass_matrix"]
+        .as_array()
+        .expect("H")
+        .iter()
+        .map(|r| r.as_array().expect("row").iter().map(|v| v.as_f64().expect("number")).collect())
+        .collect();
+    assert_eq!(h.len(), 7);
+    for (i, row) in h.iter().enumerate() {
+        assert!(row.len() == 7 && row[i] > 0.0, "{row:?}");
+        for (j, hij) in row.iter().enumerate() {
+            assert!((hij - h[j][i]).abs() <= 1e-15, "H[{i}][{j}]");
+        }
+    }
+}

@@ -1,21 +1,29 @@
-//! `leg_kernel!`: expands a leg spec into a kernel module at compile time.
+//! `leg_kernel!`: expands a leg spec, or a URDF's chain, into a kernel module at compile time.
 //!
 //! A thin layer, as serde_derive is over its internals: it parses the macro's arguments, calls
-//! [`leg_codegen::expand`], and turns every spec error into a `compile_error!` that names the
-//! YAML file, line, column and formula (rendered by [`leg_codegen::Diagnostic::render`], as the
-//! command line and `build.rs` print them).
+//! [`leg_codegen::expand`], and turns every spec or URDF error into a `compile_error!` that
+//! names the file, line, column and formula (rendered by [`leg_codegen::Diagnostic::render`],
+//! as the command line and `build.rs` print them).
 //!
 //! ```ignore
 //! leg_derive::leg_kernel!(spec = "specs/wright1999.yaml");                        // baked
 //! leg_derive::leg_kernel!(spec = "specs/wright1999.yaml", params = runtime, module = wright1999_runtime);
 //! leg_derive::leg_kernel!(spec = "specs/wright1999.yaml", form = derived, attitude = rotation_matrix);
 //! ```
-//! Arguments: `spec` (path relative to the calling crate's `CARGO_MANIFEST_DIR`), `params`
-//! (`baked`, the default, or `runtime`), `form` (`paper`, the default: the spec's formulas, or
-//! `derived`: the dynamics derived from the kinematics), `base` (`fixed` to mount the leg on a
-//! rig whatever the spec says), `attitude` (another attitude form than the spec's: `euler_321`,
-//! `quaternion`, `rotation_matrix` or `down`), `module` (default: the spec's name) and
-//! `kernel_crate` (the path of the crate with `Scalar` and the input types, default
+//! A URDF's chain instead of a spec (the URDF stays the source; the spec is imported at every
+//! build, as `leg-codegen import` shows it):
+//! ```ignore
+//! leg_derive::leg_kernel!(urdf = "robot.urdf", base_link = "base", foot_link = "LF_FOOT", module = lf);
+//! ```
+//! with optional `foot_offset = [x, y, z]` (m, in the foot link's frame), `gravity = [x, y, z]`
+//! (m/s², default `[0, 0, -9.81]`) and `name`; its form is derived unless said otherwise.
+//!
+//! Arguments: `spec` (path relative to the calling crate's `CARGO_MANIFEST_DIR`) or `urdf`,
+//! `params` (`baked`, the default, or `runtime`), `form` (`paper`, the default for a spec: its
+//! formulas, or `derived`: the dynamics derived from the kinematics), `base` (`fixed` to mount
+//! the leg on a rig whatever the spec says), `attitude` (another attitude form than the
+//! spec's: `euler_321`, `quaternion`, `rotation_matrix` or `down`), `module` (default: the spec's
+//! name) and `kernel_crate` (the path of the crate with `Scalar` and the input types, default
 //! `::leg_kernel`).
 
 use proc_macro::TokenStream;
@@ -25,7 +33,10 @@ use syn::parse::{Parse, ParseStream};
 use syn::{Ident, LitStr, Path, Token};
 
 struct Args {
-    spec: LitStr,
+    /// The spec or URDF file, as written.
+    file: LitStr,
+    /// What to import, for a URDF.
+    import: Option<leg_codegen::urdf::ImportOptions>,
     opts: leg_codegen::Options,
     module: Option<Ident>,
 }
@@ -38,28 +49,52 @@ fn choice<T: Copy>(v: &Ident, what: &str, options: &[(&str, T)]) -> syn::Result<
     })
 }
 
+/// `[x, y, z]` of number literals.
+fn vector(input: ParseStream) -> syn::Result<[f64; 3]> {
+    let array: syn::ExprArray = input.parse()?;
+    let number = |e: &syn::Expr| -> syn::Result<f64> {
+        let (negate, lit) = match e {
+            syn::Expr::Unary(u) if matches!(u.op, syn::UnOp::Neg(_)) => (true, &*u.expr),
+            e => (false, e),
+        };
+        let v = match lit {
+            syn::Expr::Lit(syn::ExprLit { lit: syn::Lit::Float(f), .. }) => f.base10_parse::<f64>()?,
+            syn::Expr::Lit(syn::ExprLit { lit: syn::Lit::Int(i), .. }) => i.base10_parse::<f64>()?,
+            other => return Err(syn::Error::new_spanned(other, "a number")),
+        };
+        Ok(if negate { -v } else { v })
+    };
+    let values = array.elems.iter().map(number).collect::<syn::Result<Vec<f64>>>()?;
+    values.try_into().map_err(|_| syn::Error::new_spanned(&array, "three numbers, [x, y, z]"))
+}
+
 impl Parse for Args {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         use leg_codegen::{Attitude, Base, Form, ParamMode};
-        let mut spec = None;
+        let (mut spec, mut urdf) = (None, None);
+        let (mut base_link, mut foot_link, mut foot_offset, mut gravity, mut name) =
+            (None, None, None, None, None);
         let mut opts = leg_codegen::Options::default();
-        let (mut fixed, mut attitude) = (false, None);
+        let (mut fixed, mut attitude, mut form) = (false, None, None);
         let mut module = None;
         while !input.is_empty() {
             let key: Ident = input.parse()?;
             input.parse::<Token![=]>()?;
             match key.to_string().as_str() {
                 "spec" => spec = Some(input.parse::<LitStr>()?),
+                "urdf" => urdf = Some(input.parse::<LitStr>()?),
+                "base_link" => base_link = Some(input.parse::<LitStr>()?.value()),
+                "foot_link" => foot_link = Some(input.parse::<LitStr>()?.value()),
+                "foot_offset" => foot_offset = Some(vector(input)?),
+                "gravity" => gravity = Some(vector(input)?),
+                "name" => name = Some(input.parse::<LitStr>()?.value()),
                 "params" => {
                     let modes = [("baked", ParamMode::Baked), ("runtime", ParamMode::Runtime)];
                     opts.params = choice(&input.parse()?, "params", &modes)?;
                 }
                 "form" => {
-                    opts.form = choice(
-                        &input.parse()?,
-                        "form",
-                        &[("paper", Form::Paper), ("derived", Form::Derived)],
-                    )?
+                    let forms = [("paper", Form::Paper), ("derived", Form::Derived)];
+                    form = Some(choice(&input.parse()?, "form", &forms)?);
                 }
                 "base" => fixed = choice(&input.parse()?, "base", &[("fixed", true), ("moving", false)])?,
                 "attitude" => {
@@ -72,7 +107,7 @@ impl Parse for Args {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown argument `{other}`: expected `spec`, `params`, `form`, `base`, `attitude`, `module` or `kernel_crate`"
+                            "unknown argument `{other}`: expected `spec` or `urdf` (with `base_link`, `foot_link`, `foot_offset`, `gravity`, `name`), `params`, `form`, `base`, `attitude`, `module` or `kernel_crate`"
                         ),
                     ));
                 }
@@ -86,39 +121,65 @@ impl Parse for Args {
             (false, Some(a)) => Some(Base::Moving(a)),
             (false, None) => None,
         };
-        let spec =
-            spec.ok_or_else(|| syn::Error::new(Span::call_site(), "missing `spec = \"path/to/spec.yaml\"`"))?;
-        Ok(Args { spec, opts, module })
+        let (file, import) = match (spec, urdf) {
+            (Some(spec), None) => (spec, None),
+            (None, Some(urdf)) => {
+                let missing =
+                    |what: &str| syn::Error::new(urdf.span(), format!("a URDF needs `{what} = \"link\"`"));
+                let mut import = leg_codegen::urdf::ImportOptions::new(
+                    base_link.ok_or_else(|| missing("base_link"))?,
+                    foot_link.ok_or_else(|| missing("foot_link"))?,
+                );
+                import.foot_offset = foot_offset.unwrap_or(import.foot_offset);
+                import.gravity = gravity.unwrap_or(import.gravity);
+                import.name = name;
+                (urdf, Some(import))
+            }
+            (Some(s), Some(_)) => return Err(syn::Error::new(s.span(), "give `spec` or `urdf`, not both")),
+            (None, None) => {
+                let msg = "missing `spec = \"path/to/spec.yaml\"` or `urdf = \"robot.urdf\"`";
+                return Err(syn::Error::new(Span::call_site(), msg));
+            }
+        };
+        // A URDF has kinematics only: its standard outputs are derived unless said otherwise.
+        let default_form = if import.is_some() { Form::Derived } else { Form::Paper };
+        opts.form = form.unwrap_or(default_form);
+        Ok(Args { file, import, opts, module })
     }
 }
 
-/// Expands a leg spec into a `pub mod` holding its kernel functions.
+/// Expands a leg spec, or a URDF's chain, into a `pub mod` holding its kernel functions.
 #[proc_macro]
 pub fn leg_kernel(input: TokenStream) -> TokenStream {
     let args = syn::parse_macro_input!(input as Args);
     let root = std::env::var_os("CARGO_MANIFEST_DIR").map(std::path::PathBuf::from).unwrap_or_default();
     // Canonical, so that messages and the rebuild tracking name the real file.
-    let joined = root.join(args.spec.value());
+    let joined = root.join(args.file.value());
     let path = std::fs::canonicalize(&joined).unwrap_or(joined);
+    let source = match args.import {
+        Some(import) => leg_codegen::Input::Urdf(path, import),
+        None => leg_codegen::Input::Spec(path),
+    };
     let module = args.module.map(|m| m.to_string());
     // The generator works with proc-macro2's own tokens and hands rustc source text to lex in
     // one piece: built through the compiler's proc-macro bridge one token at a time, the three
     // kernels of the paper's spec took 85 ms longer to expand than to generate.
     proc_macro2::fallback::force();
-    let expanded = leg_codegen::expand(&path, module.as_deref(), &args.opts);
+    let expanded = leg_codegen::expand(&source, module.as_deref(), &args.opts);
     proc_macro2::fallback::unforce();
     match expanded {
         Ok(text) => text.parse().unwrap_or_else(|e| {
             let msg = format!("leg-codegen produced code rustc cannot lex (a generator bug): {e}");
-            quote_spanned! {args.spec.span()=> compile_error!(#msg); }.into()
+            quote_spanned! {args.file.span()=> compile_error!(#msg); }.into()
         }),
-        Err(e) => errors(&e, &args.spec).into(),
+        Err(e) => errors(&e, &args.file).into(),
     }
 }
 
-fn errors(e: &leg_codegen::Error, spec: &LitStr) -> proc_macro2::TokenStream {
-    let span = spec.span();
-    let leg_codegen::Error::Spec { path, diagnostics } = e else {
+fn errors(e: &leg_codegen::Error, file: &LitStr) -> proc_macro2::TokenStream {
+    let span = file.span();
+    let (leg_codegen::Error::Spec { path, diagnostics } | leg_codegen::Error::Urdf { path, diagnostics }) = e
+    else {
         let msg = e.to_string();
         return quote_spanned! {span=> compile_error!(#msg); };
     };

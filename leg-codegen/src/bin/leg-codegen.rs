@@ -37,6 +37,12 @@ struct Kernel {
     attitude: Option<Attitude>,
 }
 
+fn parse_vector(s: &str) -> Result<[f64; 3], String> {
+    let v: Vec<f64> =
+        s.split(',').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
+    v.try_into().map_err(|v: Vec<f64>| format!("three numbers X,Y,Z, found {}", v.len()))
+}
+
 fn parse_attitude(s: &str) -> Result<Attitude, String> {
     Attitude::from_name(s).ok_or_else(|| {
         let forms: Vec<&str> = Attitude::ALL.iter().map(|a| a.name()).collect();
@@ -104,6 +110,35 @@ enum Command {
         /// Largest joint acceleration, rad/s² (default 100).
         #[arg(long)]
         joint_acceleration: Option<f64>,
+    },
+    /// Import the chain from a base link to a foot link of a URDF as a spec.
+    Import {
+        /// The URDF file.
+        urdf: PathBuf,
+        /// The link whose frame is the body frame (where the leg is mounted).
+        #[arg(long)]
+        base: String,
+        /// The link at the end of the leg.
+        #[arg(long)]
+        foot: String,
+        /// The foot point from the foot link's origin, in its frame, m: X,Y,Z.
+        #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
+        foot_offset: Option<[f64; 3]>,
+        /// Gravity in the base frame at identity attitude, m/s²: X,Y,Z (default 0,0,-9.81).
+        #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
+        gravity: Option<[f64; 3]>,
+        /// Write a fixed-base spec (a rig) instead of a moving body.
+        #[arg(long)]
+        fixed_base: bool,
+        /// The attitude form of the moving body: euler_321, quaternion, rotation_matrix or down.
+        #[arg(long, value_parser = parse_attitude)]
+        attitude: Option<Attitude>,
+        /// The spec's name (default: the robot's and the foot link's).
+        #[arg(long)]
+        name: Option<String>,
+        /// Write the spec to this file instead of standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
     },
     /// Evaluate JSON lines of states from standard input with the interpreter.
     Eval {
@@ -226,6 +261,31 @@ fn run(cli: Cli) -> Result<bool, Error> {
                 eprintln!("error: outputs that fail the check: {}", failed.join(", "));
                 Ok(false)
             }
+        }
+        Command::Import { urdf, base, foot, foot_offset, gravity, fixed_base, attitude, name, output } => {
+            let mut opts = leg_codegen::urdf::ImportOptions::new(base, foot);
+            opts.foot_offset = foot_offset.unwrap_or(opts.foot_offset);
+            opts.gravity = gravity.unwrap_or(opts.gravity);
+            (opts.fixed_base, opts.attitude, opts.name) = (fixed_base, attitude, name);
+            let imported = leg_codegen::urdf::import(&urdf, &opts)?;
+            let spec = &imported.spec;
+            eprintln!(
+                "imported `{}`: {} joints ({}), moving mass {:.6} kg",
+                spec.name,
+                spec.dof(),
+                spec.links.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", "),
+                imported.moving_mass
+            );
+            for note in &imported.notes {
+                eprintln!("note: {note}");
+            }
+            match output {
+                Some(path) => {
+                    std::fs::write(&path, &imported.yaml).map_err(|source| Error::Io { path, source })?
+                }
+                None => print!("{}", imported.yaml),
+            }
+            Ok(true)
         }
         Command::Eval { kernel, outputs } => {
             let spec = kernel.load()?;
