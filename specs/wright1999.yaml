@@ -5,6 +5,8 @@
 # Frames (docs/spec.md, "Frames"): inertial E1 forward, E2 right, E3 down (gravity +g·E3); body
 # frame e0 at the body's centre of mass; link frames e1..e4 as in eqs 13 and 15. The printed
 # paper is damaged and partly wrong: every correction below is listed in docs/errata.md.
+# The paper gives no parameter values and no law for its spring foot: every value below and
+# the foot's spring and damper are this project's (errata E46).
 name: wright1999
 description: >-
   Four-link bottom-mounted leg (shoulder yaw, hip, knee, spring foot) on a moving body,
@@ -95,11 +97,14 @@ inputs:
   signed_reach: { doc: "The signed horizontal reach r of the target in the leg's plane, m" }
   wrist: { size: 2, doc: "[ρ1, ρ2]: the ankle (joint 4) in the leg's plane, down and out, m" }
   knee_solution: { size: 2, doc: "[cos q3, sin q3] of the chosen knee solution" }
+  foothold: { size: 3, doc: "R_d: the foothold, inertial components, m (eq 40)" }
+  body_position: { size: 3, doc: "R0: the body's centre of mass, inertial components, m (eq 40)" }
 
 # Named intermediate formulas (eqs 19, 20, 22-39). Rust expression syntax; the built-in names
 # (q1, qd2, e11, x2, Omega3, I4, A40, ...) are listed in docs/spec.md.
 definitions:
-  # Eq 19: sines and cosines of the joint angles and of their sums.
+  # Eq 19: sines and cosines of the joint angles and of their sums (errata E13-E15: S3, C3,
+  # S4, C4, S34, C34, α22, β13 and β23 are reconstructed, the text lacks or garbles them).
   S2: { value: sin(q2), eq: "19" }
   C2: { value: cos(q2), eq: "19" }
   S3: { value: sin(q3), eq: "19" }
@@ -108,7 +113,7 @@ definitions:
   C4: { value: cos(q4), eq: "19" }
   S23: { value: sin(q2 + q3), eq: "19" }
   C23: { value: cos(q2 + q3), eq: "19" }
-  S34: { value: sin(q3 + q4), eq: "19", doc: "Lost in the OCR; needed by gamma_12, gamma_22" }
+  S34: { value: sin(q3 + q4), eq: "19", doc: "Not in the text; needed by gamma_12, gamma_22" }
   C34: { value: cos(q3 + q4), eq: "19" }
   S234: { value: sin(q2 + q3 + q4), eq: "19" }
   C234: { value: cos(q2 + q3 + q4), eq: "19" }
@@ -124,7 +129,7 @@ definitions:
   beta_21: { value: L2 * C2, eq: "19" }
   beta_22: { value: L3 * C23, eq: "19" }
   beta_23: { value: L4 * C234, eq: "19" }
-  # The γ definitions are lost in the text; this reading reproduces H and A (errata E3).
+  # The γ definitions are lost in the text; this reading reproduces H and A (errata E16).
   gamma_11: { value: L3 * S4, eq: "19" }
   gamma_12: { value: L2 * S34, eq: "19" }
   gamma_13: { value: L2 * S3, eq: "19" }
@@ -139,14 +144,9 @@ definitions:
   K1: { value: 2 * (I2_11 - I2_22) * S2 * C2, eq: "20" }
   K2: { value: 2 * (I3_11 - I3_22) * S23 * C23, eq: "20" }
   K3: { value: 2 * (I4_11 - I4_22) * S234 * C234, eq: "20" }
-  # Lever sums that recur: the e12 distance of each centre of mass from the yaw axis, and
-  # their q2-derivatives.
-  r2_12: { value: alpha_11 }
-  r3_12: { value: beta_11 + alpha_12 }
-  r4_12: { value: beta_11 + beta_12 + alpha_13 }
-  mu3: { value: m3 * x_C3 + m4 * L3, doc: "First moment of links 3 and 4 about joint 3, along e31" }
 
-  # Eq 21, the mass matrix entries (errata E4: h11 carries each link's own inertias and masses).
+  # Eq 21, the mass matrix entries, grouped as printed (errata E17-E21: index shifts in h11,
+  # h22, h23 and h24; h34's I1 and h44's I4,23 are OCR of J1 and I4,33).
   h11:
     eq: "21"
     value: >-
@@ -155,44 +155,46 @@ definitions:
       + I4_11 * C234.powi(2) + I4_22 * S234.powi(2) + m4 * (beta_11 + beta_12 + alpha_13).powi(2)
   h22:
     eq: "21"
-    value: J3 + m3 * L2.powi(2) + m4 * (L2.powi(2) + L3.powi(2)) + 2 * mu3 * gamma_23 + 2 * m4 * x_C4 * (gamma_21 + gamma_22)
-  h23: { value: J2 + m4 * L3.powi(2) + mu3 * gamma_23 + m4 * x_C4 * (2 * gamma_21 + gamma_22), eq: "21" }
+    value: J3 + m3 * (L2.powi(2) + 2 * x_C3 * gamma_23) + m4 * (L2.powi(2) + L3.powi(2) + 2 * (L3 * gamma_23 + x_C4 * (gamma_22 + gamma_21)))
+  h23: { value: J2 + m4 * L3.powi(2) + (m3 * x_C3 + m4 * L3) * gamma_23 + m4 * x_C4 * (2 * gamma_21 + gamma_22), eq: "21" }
   h24: { value: J1 + m4 * x_C4 * (gamma_21 + gamma_22), eq: "21" }
   h33: { value: J2 + m4 * (L3.powi(2) + 2 * x_C4 * gamma_21), eq: "21" }
   h34: { value: J1 + m4 * x_C4 * gamma_21, eq: "21" }
   h44: { value: J1, eq: "21", doc: "Printed as I4,33 + m4 x_C4², which is J1" }
 
   # Eq 22, the velocity terms. Row 1 is dh11/dq_k, rows 2-4 the Christoffel symbols
-  # (errata E5-E8: K signs, the 1/2 factors, the m4 L3 part of mu3, the ankle-rate terms).
-  b12: { value: -(K1 + K2 + K3) + 2 * m2 * alpha_11 * alpha_21 + 2 * m3 * r3_12 * (beta_21 + alpha_22) + 2 * m4 * r4_12 * (beta_21 + beta_22 + alpha_23), eq: "22" }
-  b13: { value: -(K2 + K3) + 2 * m3 * r3_12 * alpha_22 + 2 * m4 * r4_12 * (beta_22 + alpha_23), eq: "22" }
-  b14: { value: -K3 + 2 * m4 * r4_12 * alpha_23, eq: "22" }
-  b21: { value: (K1 + K2 + K3) / 2 - m2 * alpha_11 * alpha_21 - m3 * r3_12 * (beta_21 + alpha_22) - m4 * r4_12 * (beta_21 + beta_22 + alpha_23), eq: "22" }
-  b26: { value: -2 * (mu3 * gamma_13 + m4 * x_C4 * gamma_12), eq: "22" }
-  b27: { value: -(mu3 * gamma_13 + m4 * x_C4 * gamma_12), eq: "22", doc: "Coefficient of qd3², as printed" }
+  # (errata E11, E22-E31: the K signs, ½ where the OCR shows ¼ and ⅕, the m4 L3 γ13 parts, the
+  # ankle-rate terms, b45-b47).
+  b12: { value: -(K1 + K2 + K3) + 2 * m2 * alpha_11 * alpha_21 + 2 * m3 * (beta_11 + alpha_12) * (beta_21 + alpha_22) + 2 * m4 * (beta_11 + beta_12 + alpha_13) * (beta_21 + beta_22 + alpha_23), eq: "22" }
+  b13: { value: -(K2 + K3) + 2 * m3 * (beta_11 + alpha_12) * alpha_22 + 2 * m4 * (beta_11 + beta_12 + alpha_13) * (beta_22 + alpha_23), eq: "22" }
+  b14: { value: -K3 + 2 * m4 * (beta_11 + beta_12 + alpha_13) * alpha_23, eq: "22" }
+  b21: { value: (K1 + K2 + K3) / 2 - m2 * alpha_11 * alpha_21 - m3 * (beta_11 + alpha_12) * (beta_21 + alpha_22) - m4 * (beta_11 + beta_12 + alpha_13) * (beta_21 + beta_22 + alpha_23), eq: "22" }
+  b26: { value: -2 * ((m3 * x_C3 + m4 * L3) * gamma_13 + m4 * x_C4 * gamma_12), eq: "22", doc: "Coefficient of qd2 qd3 (printed label b28)" }
+  b27: { value: -((m3 * x_C3 + m4 * L3) * gamma_13 + m4 * x_C4 * gamma_12), eq: "22", doc: "Coefficient of qd3²" }
   b2_24: { value: -2 * m4 * x_C4 * (gamma_11 + gamma_12), eq: "22", doc: "Missing in the paper" }
   b2_34: { value: -2 * m4 * x_C4 * (gamma_11 + gamma_12), eq: "22", doc: "Missing in the paper" }
   b2_44: { value: -m4 * x_C4 * (gamma_11 + gamma_12), eq: "22", doc: "Missing in the paper" }
-  b31: { value: (K2 + K3) / 2 - m3 * r3_12 * alpha_22 - m4 * r4_12 * (beta_22 + alpha_23), eq: "22" }
-  b35: { value: mu3 * gamma_13 + m4 * x_C4 * gamma_12, eq: "22" }
+  b31: { value: (K2 + K3) / 2 - m3 * (beta_11 + alpha_12) * alpha_22 - m4 * (beta_11 + beta_12 + alpha_13) * (beta_22 + alpha_23), eq: "22" }
+  b35: { value: (m3 * x_C3 + m4 * L3) * gamma_13 + m4 * x_C4 * gamma_12, eq: "22", doc: "Coefficient of qd2² (printed label b33)" }
   b3_24: { value: -2 * m4 * x_C4 * gamma_11, eq: "22", doc: "Missing in the paper" }
   b3_34: { value: -2 * m4 * x_C4 * gamma_11, eq: "22", doc: "Missing in the paper" }
   b3_44: { value: -m4 * x_C4 * gamma_11, eq: "22", doc: "Missing in the paper" }
-  b41: { value: K3 / 2 - m4 * r4_12 * alpha_23, eq: "22" }
-  b45: { value: m4 * x_C4 * (gamma_11 + gamma_12), eq: "22" }
+  b41: { value: K3 / 2 - m4 * (beta_11 + beta_12 + alpha_13) * alpha_23, eq: "22" }
+  b45: { value: m4 * x_C4 * (gamma_11 + gamma_12), eq: "22", doc: "Coefficient of qd2² (printed label b41)" }
   b46: { value: 2 * m4 * x_C4 * gamma_11, eq: "22" }
-  b47: { value: m4 * x_C4 * gamma_11, eq: "22" }
+  b47: { value: m4 * x_C4 * gamma_11, eq: "22", doc: "Coefficient of qd3² (printed label b41)" }
 
-  # Eq 24, the gravity matrix (errata E9: the sign of row 1, the duplicated name g1).
-  G11: { value: -(m2 * alpha_11 + m3 * r3_12 + m4 * r4_12), eq: "24" }
-  g1: { value: m2 * alpha_11 + m3 * r3_12 + m4 * r4_12, eq: "24" }
+  # Eq 24, the gravity matrix's entries (errata E34-E38: −g1 in row 1, g2 printed as a second
+  # g1, mass-index shifts in g1, g2, g4, g5).
+  g1: { value: m2 * alpha_11 + m3 * (beta_11 + alpha_12) + m4 * (beta_11 + beta_12 + alpha_13), eq: "24" }
   g2: { value: -(m2 * alpha_21 + m3 * (beta_21 + alpha_22) + m4 * (beta_21 + beta_22 + alpha_23)), eq: "24" }
   g3: { value: m3 * alpha_12 + m4 * (beta_12 + alpha_13), eq: "24" }
   g4: { value: -(m3 * alpha_22 + m4 * (beta_22 + alpha_23)), eq: "24" }
   g5: { value: m4 * alpha_13, eq: "24" }
   g6: { value: -m4 * alpha_23, eq: "24" }
 
-  # Eq 23, the ground-force map entries (errata E10: the sign of a_1).
+  # Eq 23, the ground-force map entries (errata E32: the sign of a_1). The paper uses the name
+  # a1 here and for the shoulder's acceleration of eq 26; the spec writes a_1 and a1 (E33).
   a_1: { value: beta_11 + beta_12 + beta_13, eq: "23" }
   a_2: { value: gamma_11 + gamma_12, eq: "23" }
   a_3: { value: gamma_21 + gamma_22 + gamma_14, eq: "23" }
@@ -227,13 +229,14 @@ definitions:
   W2: { value: W1 + Omega2 }
   W3: { value: W2 + Omega3 }
   W4: { value: W3 + Omega4 }
-  # Eqs 31-34 as printed (errata E11: ω0 where the OCR shows α0 or φ, I4 in eq 34): the
+  # Eqs 31-34 (errata E39, E40: α0 in the first slot and ω0 in the others, where the text shows
+  # one symbol throughout each equation; I4 in eq 34): the
   # brackets (ω×I − I×ω)·v are the rates of a body-fixed tensor, written ω×(I v) − I (ω×v).
   Q1: { value: "I1b * (alpha0 + cross(omega0, W1)) + cross(omega0, I1b * (omega0 + W1)) - I1b * cross(omega0, omega0 + W1) + cross(W1, I1b * omega0) - I1b * cross(W1, omega0)", eq: "31" }
   Q2: { value: "I2b * (alpha0 + cross(omega0, W2)) + cross(omega0, I2b * (omega0 + W2)) - I2b * cross(omega0, omega0 + W2) + cross(W2, I2b * omega0) - I2b * cross(W2, omega0)", eq: "32" }
   Q3: { value: "I3b * (alpha0 + cross(omega0, W3)) + cross(omega0, I3b * (omega0 + W3)) - I3b * cross(omega0, omega0 + W3) + cross(W3, I3b * omega0) - I3b * cross(W3, omega0)", eq: "33" }
   Q4: { value: "I4b * (alpha0 + cross(omega0, W4)) + cross(omega0, I4b * (omega0 + W4)) - I4b * cross(omega0, omega0 + W4) + cross(W4, I4b * omega0) - I4b * cross(W4, omega0)", eq: "34" }
-  # Eqs 35-38: the body-motion moments about joints 1-4 (errata E12: p3 in eq 35).
+  # Eqs 35-38: the body-motion moments about joints 1-4 (errata E41: p3 in eq 35).
   d1: { value: "-Q1 - Q2 - Q3 - Q4 - m1 * cross(r1, p1) - m2 * cross(r2, p2) - m3 * cross(r3, p3) - m4 * cross(r4, p4)", eq: "35" }
   d2: { value: "-Q2 - Q3 - Q4 - m2 * cross(xc2, p2) - m3 * cross(x2 + xc3, p3) - m4 * cross(x2 + x3 + xc4, p4)", eq: "36" }
   d3: { value: "-Q3 - Q4 - m3 * cross(xc3, p3) - m4 * cross(x3 + xc4, p4)", eq: "37" }
@@ -250,7 +253,7 @@ definitions:
   F_G: { value: A40 * fg, doc: "The ground force in foot-frame components" }
 
   # Absolute angular velocities and accelerations, and centre-of-mass accelerations (eq 9
-  # differentiated twice), for the shoulder reaction (eqs 1-4 summed over the leg).
+  # differentiated twice), for the joint wrenches (eqs 1-8).
   w1: { value: omega0 + Omega1 }
   w2: { value: w1 + Omega2 }
   w3: { value: w2 + Omega3 }
@@ -268,12 +271,37 @@ definitions:
   ac4: { value: "aj4 + cross(wd4, xc4) + cross(w4, cross(w4, xc4))" }
   gvec: { value: g * E3, doc: "Gravity, body components" }
   foot_tip: { value: x1 + x2 + x3 + x4 }
-  # Eq 43, with atan2 for the bare tan⁻¹ of the paper (errata E18).
+  # Eqs 1 and 3: F_i, the force link i−1 (the body for i = 1) applies to link i, from
+  # F_i − F_{i+1} + G_i = m_i dv_i/dt with G_i = m_i g E3 and, for the foot, F_G in place of −F5.
+  F4: { value: "m4 * (ac4 - gvec) - fg", eq: "1" }
+  F3: { value: "m3 * (ac3 - gvec) + F4", eq: "3" }
+  F2: { value: "m2 * (ac2 - gvec) + F3", eq: "3" }
+  F1: { value: "m1 * (ac1 - gvec) + F2", eq: "3" }
+  # d(I_i·ω_i)/dt of eqs 2 and 4, in body components: I_i turns with ω_i.
+  Ldot1: { value: "I1b * wd1 + cross(w1, I1b * w1)", eq: "4" }
+  Ldot2: { value: "I2b * wd2 + cross(w2, I2b * w2)", eq: "4" }
+  Ldot3: { value: "I3b * wd3 + cross(w3, I3b * w3)", eq: "4" }
+  Ldot4: { value: "I4b * wd4 + cross(w4, I4b * w4)", eq: "2" }
+  # Eqs 5-8: τ_i, the moment about joint i that link i−1 applies to link i (eqs 2 and 4 with
+  # the constraint forces eliminated). Eq 7 as corrected (errata E4: m4, G4 and x_C4 in its
+  # third bracket, −F_G).
+  tau_4: { value: "Ldot4 + cross(xc4, m4 * (ac4 - gvec)) - cross(x4, fg)", eq: "5" }
+  tau_3: { value: "Ldot3 + Ldot4 + cross(xc3, m3 * (ac3 - gvec)) + cross(x3 + xc4, m4 * (ac4 - gvec)) - cross(x3 + x4, fg)", eq: "6" }
+  tau_2:
+    eq: "7"
+    value: >-
+      Ldot2 + Ldot3 + Ldot4 + cross(xc2, m2 * (ac2 - gvec)) + cross(x2 + xc3, m3 * (ac3 - gvec))
+      + cross(x2 + x3 + xc4, m4 * (ac4 - gvec)) - cross(x2 + x3 + x4, fg)
+  tau_1:
+    eq: "8"
+    value: >-
+      Ldot1 + Ldot2 + Ldot3 + Ldot4 + cross(xc1, m1 * (ac1 - gvec)) + cross(x1 + xc2, m2 * (ac2 - gvec))
+      + cross(x1 + x2 + xc3, m3 * (ac3 - gvec)) + cross(x1 + x2 + x3 + xc4, m4 * (ac4 - gvec))
+      - cross(x1 + x2 + x3 + x4, fg)
+  # Eq 43, evaluated with atan2 (errata E43).
   rho_1: { value: target_3 - L1 - L4 * cos(target_foot_angle), eq: "43" }
   rho_2: { value: signed_reach - L4 * sin(target_foot_angle), eq: "43" }
   ankle_d2: { value: rho_1.powi(2) + rho_2.powi(2), doc: "Squared distance of the ankle from the hip" }
-  # sin² q3 in product form, not 1 − cos² q3: near the stretched or folded knee 1 − cos² loses
-  # all its digits and the folded ankle (at the hip when L2 = L3) would be placed ~L²ε/d off.
   psi_rate: { value: (omega0_2 * sin(phi) + omega0_3 * cos(phi)) / cos(theta), eq: "12", doc: "ψ̇ from ω0" }
 
 outputs:
@@ -303,13 +331,13 @@ outputs:
     value: B * v
   gravity_direction:
     eq: "18"
-    doc: "n: the components of E3 (down) along e13, e11, e12."
+    doc: "n: the components of E3 (down) along e13, e11, e12 (eq 18 prints them expanded for Euler angles; errata E12)."
     value: "[dot(E3, e13), dot(E3, e11), dot(E3, e12)]"
   gravity_matrix:
     eq: "24"
     doc: "The gravity matrix G (4×3), acting on n."
     value:
-      - [G11, 0, 0]
+      - [-g1, 0, 0]
       - [0, g1, g2]
       - [0, g3, g4]
       - [0, g5, g6]
@@ -350,24 +378,27 @@ outputs:
     value: ldl_pivots(H)
   shoulder_force:
     eq: "3"
-    doc: "The force the leg applies to the body at the shoulder, body components."
-    value: fg + mass1 * (gvec - ac1) + mass2 * (gvec - ac2) + mass3 * (gvec - ac3) + mass4 * (gvec - ac4)
+    doc: "The force the leg applies to the body at the shoulder, body components: −F1 of eq 3."
+    value: -F1
   shoulder_torque:
-    eq: "4"
-    doc: "The torque the leg applies to the body about the shoulder point, body components (joint 1's motor reaction included)."
-    value: >-
-      cross(foot_tip, fg)
-      - (I1b * wd1 + cross(w1, I1b * w1) + m1 * cross(r1, ac1 - gvec))
-      - (I2b * wd2 + cross(w2, I2b * w2) + m2 * cross(r2, ac2 - gvec))
-      - (I3b * wd3 + cross(w3, I3b * w3) + m3 * cross(r3, ac3 - gvec))
-      - (I4b * wd4 + cross(w4, I4b * w4) + m4 * cross(r4, ac4 - gvec))
+    eq: "8"
+    doc: "The torque the leg applies to the body about the shoulder point, body components (joint 1's motor reaction included): −τ1 of eq 8."
+    value: -tau_1
+  joint_wrenches:
+    eq: "1-8"
+    doc: "Row i: the force F_i (eqs 1, 3) and the moment τ_i about joint i (eqs 5-8) that link i−1 applies to link i, in link i's frame."
+    value:
+      - "concat(A10 * F1, A10 * tau_1)"
+      - "concat(A20 * F2, A20 * tau_2)"
+      - "concat(A30 * F3, A30 * tau_3)"
+      - "concat(A40 * F4, A40 * tau_4)"
   spring_torque:
     doc: "The torque of the foot spring and damper in each joint (only the ankle has one)."
     value: [0, 0, 0, -k_foot * (q4 - q4_rest) - c_foot * qd4]
   foot_position:
     eq: "42"
-    doc: "The foot tip relative to the shoulder, body components."
-    value: foot_tip
+    doc: "The foot tip relative to the shoulder, body components: eq 42's left side (errata E42: the printed product of A matrices is garbled)."
+    value: "transpose(A10) * ([L1, 0, 0] + transpose(A21) * ([L2, 0, 0] + transpose(A32) * ([L3, 0, 0] + transpose(A43) * [L4, 0, 0])))"
   foot_frame:
     eq: "15"
     doc: "The foot frame: columns e41, e42, e43 in body components."
@@ -402,11 +433,19 @@ outputs:
   foot_jacobian_dot_qd:
     doc: "J̇ q̇: the foot tip's acceleration at q̈ = 0 on a fixed body, body components (operational-space control)."
     value: ddt(foot_jacobian) * qd
+  ik_target:
+    unchecked: "a piece of the inverse kinematics (eq 40); tests/kinematics.rs checks it by round trips from footholds through the body pose"
+    eq: "40"
+    doc: "X_d = A01 (R_d − R0) − X0: the foothold from the shoulder, body components, for a body at R0 in its attitude."
+    value: A01 * (foothold - body_position) - X0
   ik_azimuth:
     unchecked: "a piece of the inverse kinematics (eq 43); tests/kinematics.rs checks the whole by round trips through the forward kinematics"
     eq: "43"
     doc: "[r_xy, q1 (forward reach), q1 (reversed reach)]: the target's horizontal distance from the yaw axis and the two azimuths."
     value: "[sqrt(target_1.powi(2) + target_2.powi(2)), atan2(-target_1, target_2), atan2(target_1, -target_2)]"
+  # sin² q3 in product form, not 1 − cos² q3 (errata E44): near the stretched or folded knee
+  # 1 − cos² loses all its digits and the folded ankle (at the hip when L2 = L3) would be placed
+  # ~L²ε/d off.
   ik_wrist:
     unchecked: "a piece of the inverse kinematics (eq 43); tests/kinematics.rs checks the whole by round trips through the forward kinematics"
     eq: "43"

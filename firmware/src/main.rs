@@ -6,7 +6,7 @@
 #![no_main]
 
 use core::hint::black_box;
-use leg_kernel::ik::{self, Baked, Branch, FootOrientation};
+use leg_kernel::ik::{self, Allowed, Baked, FootOrientation};
 use leg_kernel::{wright1999 as paper, wright1999_derived as derived};
 
 type V3 = [f32; 3];
@@ -37,13 +37,13 @@ pub struct Inputs {
     pub target_foot_angle: f32,
 }
 
-/// The inverse kinematics of one target (default branch, q1 hint from `q`); `false` when the
-/// target cannot be reached.
+/// The inverse kinematics of one target on any branch that reaches it (the default, else the
+/// nearest to the current `q`); `false` when none does.
 #[unsafe(no_mangle)]
 #[inline(never)]
 pub extern "C" fn inverse_kinematics(i: &Inputs, out: &mut V4) -> bool {
     let foot = FootOrientation::Angle(i.target_foot_angle);
-    match ik::solve(&Baked, &i.target, foot, Branch::default(), i.state.q[0]) {
+    match ik::solve_reachable(&Baked, &i.target, foot, Allowed::ANY, &i.state.q) {
         Ok(s) => {
             *out = s.q;
             true
@@ -107,6 +107,7 @@ export! {
     paper::mass_matrix_pivots(state.q) -> V4;
     derived::shoulder_force(state, qdd, body, force) -> V3;
     derived::shoulder_torque(state, qdd, body, force) -> V3;
+    derived::joint_wrenches(state, qdd, body, force) -> [[f32; 6]; 4];
     paper::spring_torque(state) -> V4;
     paper::foot_position(state.q) -> V3;
     paper::foot_frame(state.q) -> [V3; 3];

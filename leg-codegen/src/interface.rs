@@ -330,6 +330,8 @@ pub enum ShapeRule {
     JointsByJoints,
     /// n × 3.
     JointsByThree,
+    /// n × 6: one row of [force, moment] per joint.
+    JointsBySix,
     /// 3 × n.
     ThreeByJoints,
     /// 3 × 3.
@@ -348,6 +350,7 @@ impl ShapeRule {
             ShapeRule::Three => "[T; 3]",
             ShapeRule::JointsByJoints => "[[T; N]; N]",
             ShapeRule::JointsByThree => "[[T; 3]; N]",
+            ShapeRule::JointsBySix => "[[T; 6]; N]",
             ShapeRule::ThreeByJoints => "[[T; N]; 3]",
             ShapeRule::ThreeByThree => "[[T; 3]; 3]",
             ShapeRule::Products => "[T; N(N+1)/2]",
@@ -363,6 +366,7 @@ impl ShapeRule {
             ShapeRule::Three => Shape::Vector(3),
             ShapeRule::JointsByJoints => Shape::Matrix(n, n),
             ShapeRule::JointsByThree => Shape::Matrix(n, 3),
+            ShapeRule::JointsBySix => Shape::Matrix(n, 6),
             ShapeRule::ThreeByJoints => Shape::Matrix(3, n),
             ShapeRule::ThreeByThree => Shape::Matrix(3, 3),
             ShapeRule::Products => Shape::Vector(p),
@@ -402,6 +406,7 @@ pub enum Id {
     MassMatrixPivots,
     ShoulderForce,
     ShoulderTorque,
+    JointWrenches,
     SpringTorque,
     FootPosition,
     FootFrame,
@@ -480,9 +485,11 @@ pub const STANDARD: &[Standard] = &[
     standard!(MassMatrixPivots "mass_matrix_pivots", Joints, [Positions], Any, true,
         "The pivots D of H = L D Lᵀ (the factorisation forward_dynamics uses): all positive exactly when H is positive definite."),
     standard!(ShoulderForce "shoulder_force", Three, [State, Accelerations, Body, GroundForce], Any, true,
-        "The force the leg applies to the body at the shoulder (eqs 1 and 3 summed over the leg), body components."),
+        "The force the leg applies to the body at the shoulder, −F1 of eqs 1 and 3, body components."),
     standard!(ShoulderTorque "shoulder_torque", Three, [State, Accelerations, Body, GroundForce], Any, true,
-        "The torque the leg applies to the body about the shoulder point (eqs 2 and 4 summed over the leg; joint 1's motor reaction included), body components."),
+        "The torque the leg applies to the body about the shoulder point, −τ1 of eq 8 (joint 1's motor reaction included), body components."),
+    standard!(JointWrenches "joint_wrenches", JointsBySix, [State, Accelerations, Body, GroundForce], Any, true,
+        "The wrench in every joint (eqs 1–8): row i is the force and the moment, about joint i's origin, that link i−1 (the body for i = 1) exerts on link i, both in link i's frame, [f1, f2, f3, m1, m2, m3]. The moment along the joint axis is τ_i of inverse_dynamics; the rest are the constraint forces and torques the joint's bearings and structure carry."),
     standard!(SpringTorque "spring_torque", Joints, [State], Any, true,
         "The torque of each joint's spring and damper, −k (q − q_rest) − c q̇ (zero where a joint has none)."),
     standard!(FootPosition "foot_position", Three, [Positions], Any, true,

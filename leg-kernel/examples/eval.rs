@@ -5,15 +5,20 @@
 //! evaluation"). Lines are read by the generator's parser for this kernel, so both tools read
 //! them alike.
 //!
-//! A line with `target` is an inverse-kinematics request instead: `target` (the foot tip from
-//! the shoulder, body components, m), `foot_angle` (q2 + q3 + q4, rad), optional `branch`
-//! (`{"knee": "positive" | "negative", "reach": "forward" | "reversed"}`, default positive and
-//! forward) and `q1_hint` (used on the yaw axis, default 0). It is answered with `q` and
-//! `azimuth`, or with an `error` object (`kind` and the amount).
+//! A line with `target` or `foothold` is an inverse-kinematics request instead: `target` (the
+//! foot tip from the shoulder, body components, m), or `foothold` (R_d, inertial components, m)
+//! with `body_position` (R0, inertial, m) and `euler` (the body's [φ, θ, ψ], rad) of eq 40;
+//! `foot_angle` (q2 + q3 + q4 relative to the body, rad); optional `branch`
+//! (`{"knee": "positive" | "negative", "reach": "forward" | "reversed"}`: the parts given are
+//! forced, the rest free), `q_prev` (the previous joint angles: of the free branches that reach,
+//! the default one, else the nearest to these; default zeros) and `q1_hint` (q1 on the yaw
+//! axis, default `q_prev`'s). It is answered with `q`, `azimuth` and `branch`, or, when no
+//! allowed branch reaches, with an `error` object: the nearest miss (`kind` and the amount) and
+//! `branches`, each allowed branch's miss.
 
 use leg_codegen::eval::{Evaluator, add_aliases};
 use leg_codegen::validate::sample::State;
-use leg_kernel::ik::{self, Azimuth, Baked, Branch, FootOrientation, IkError, Knee, Reach};
+use leg_kernel::ik::{self, Allowed, Azimuth, Baked, Branch, FootOrientation, IkError, Knee, Reach};
 use leg_kernel::wright1999 as k;
 use serde_json::{Map, Value, json};
 use std::io::{BufRead, Write};
@@ -53,6 +58,7 @@ fn evaluate(s: &State) -> Map<String, Value> {
     put("mass_matrix_pivots", json!(k::mass_matrix_pivots(&q)));
     put("shoulder_force", json!(k::shoulder_force(&x, &qdd, &body, &f)));
     put("shoulder_torque", json!(k::shoulder_torque(&x, &qdd, &body, &f)));
+    put("joint_wrenches", rows(k::joint_wrenches(&x, &qdd, &body, &f)));
     put("spring_torque", json!(k::spring_torque(&x)));
     put("foot_position", json!(k::foot_position(&q)));
     put("foot_frame", rows(k::foot_frame(&q)));
@@ -68,34 +74,67 @@ fn evaluate(s: &State) -> Map<String, Value> {
     o
 }
 
-/// Answers an inverse-kinematics line.
+/// The fields of a JSON error object for one branch's miss.
+fn miss(e: &IkError<f64>) -> Map<String, Value> {
+    let v = match *e {
+        IkError::BeyondReach { excess } => json!({ "kind": "beyond_reach", "excess": excess }),
+        IkError::InsideMinimumReach { deficit } => {
+            json!({ "kind": "inside_minimum_reach", "deficit": deficit })
+        }
+        IkError::UnreachableOrientation { n_d3 } => {
+            json!({ "kind": "unreachable_orientation", "n_d3": n_d3 })
+        }
+        IkError::NotFinite => json!({ "kind": "not_finite" }),
+    };
+    let Value::Object(m) = v else { unreachable!("a JSON object literal") };
+    m
+}
+
+fn branch_json(b: Branch) -> Value {
+    let knee = if b.knee == Knee::Positive { "positive" } else { "negative" };
+    let reach = if b.reach == Reach::Forward { "forward" } else { "reversed" };
+    json!({ "knee": knee, "reach": reach })
+}
+
+/// `n` numbers of field `name`.
+fn numbers_of(obj: &Map<String, Value>, name: &str, n: usize) -> Result<Vec<f64>, String> {
+    obj.get(name)
+        .and_then(Value::as_array)
+        .filter(|a| a.len() == n)
+        .and_then(|a| a.iter().map(Value::as_f64).collect())
+        .ok_or_else(|| format!("field `{name}` must have {n} numbers"))
+}
+
+/// Answers an inverse-kinematics line: a `target` (from the shoulder, body components) or a
+/// `foothold` with the body's `body_position` and `euler` angles (eq 40).
 fn inverse_kinematics(line: &str) -> Result<Value, String> {
+    const FIELDS: [&str; 8] =
+        ["target", "foothold", "body_position", "euler", "foot_angle", "branch", "q_prev", "q1_hint"];
     let v: Value = serde_json::from_str(line).map_err(|e| format!("not JSON: {e}"))?;
     let obj = v.as_object().ok_or("a line must be a JSON object")?;
-    if let Some(key) =
-        obj.keys().find(|k| !["target", "foot_angle", "branch", "q1_hint"].contains(&k.as_str()))
-    {
+    if let Some(key) = obj.keys().find(|k| !FIELDS.contains(&k.as_str())) {
         return Err(format!("unknown field `{key}` in an inverse-kinematics request"));
     }
-    let target: Vec<f64> = obj["target"]
-        .as_array()
-        .filter(|a| a.len() == 3)
-        .and_then(|a| a.iter().map(Value::as_f64).collect())
-        .ok_or("field `target` must have 3 numbers")?;
     let angle = obj.get("foot_angle").and_then(Value::as_f64).ok_or("field `foot_angle` must be a number")?;
-    let hint = match obj.get("q1_hint") {
-        None => 0.0,
-        Some(h) => h.as_f64().ok_or("field `q1_hint` must be a number")?,
+    let mut q_prev = match obj.get("q_prev") {
+        None => [0.0; 4],
+        Some(_) => {
+            let q = numbers_of(obj, "q_prev", 4)?;
+            [q[0], q[1], q[2], q[3]]
+        }
     };
-    let mut branch = Branch::default();
+    if let Some(h) = obj.get("q1_hint") {
+        q_prev[0] = h.as_f64().ok_or("field `q1_hint` must be a number")?;
+    }
+    let mut allowed = Allowed::ANY;
     if let Some(b) = obj.get("branch") {
         let b = b.as_object().ok_or("field `branch` must be an object with `knee` and/or `reach`")?;
         for (key, val) in b {
             match (key.as_str(), val.as_str()) {
-                ("knee", Some("positive")) => branch.knee = Knee::Positive,
-                ("knee", Some("negative")) => branch.knee = Knee::Negative,
-                ("reach", Some("forward")) => branch.reach = Reach::Forward,
-                ("reach", Some("reversed")) => branch.reach = Reach::Reversed,
+                ("knee", Some("positive")) => allowed.knee = Some(Knee::Positive),
+                ("knee", Some("negative")) => allowed.knee = Some(Knee::Negative),
+                ("reach", Some("forward")) => allowed.reach = Some(Reach::Forward),
+                ("reach", Some("reversed")) => allowed.reach = Some(Reach::Reversed),
                 _ => {
                     return Err(format!(
                         "field `branch`: `{key}: {val}` is not one of knee: positive|negative, reach: forward|reversed"
@@ -104,25 +143,55 @@ fn inverse_kinematics(line: &str) -> Result<Value, String> {
             }
         }
     }
-    let target = [target[0], target[1], target[2]];
-    Ok(match ik::solve(&Baked, &target, FootOrientation::Angle(angle), branch, hint) {
+    let foot = FootOrientation::Angle(angle);
+    let answer = match (obj.contains_key("target"), obj.contains_key("foothold")) {
+        (true, false) => {
+            let t = numbers_of(obj, "target", 3)?;
+            ik::solve_reachable(&Baked, &[t[0], t[1], t[2]], foot, allowed, &q_prev)
+        }
+        (false, true) => {
+            let (f, r, e) = (
+                numbers_of(obj, "foothold", 3)?,
+                numbers_of(obj, "body_position", 3)?,
+                numbers_of(obj, "euler", 3)?,
+            );
+            let attitude = k::Euler321([e[0], e[1], e[2]]);
+            ik::solve_foothold(
+                &Baked,
+                &[f[0], f[1], f[2]],
+                &[r[0], r[1], r[2]],
+                &attitude,
+                foot,
+                allowed,
+                &q_prev,
+            )
+        }
+        _ => return Err("give `target`, or `foothold` with `body_position` and `euler`, not both".into()),
+    };
+    Ok(match answer {
         Ok(s) => {
             let azimuth = match s.azimuth {
                 Azimuth::FromTarget => "from_target",
                 Azimuth::FromHint => "from_hint",
             };
-            json!({ "q": s.q, "azimuth": azimuth })
+            json!({ "q": s.q, "azimuth": azimuth, "branch": branch_json(s.branch) })
         }
-        Err(IkError::BeyondReach { excess }) => {
-            json!({ "error": { "kind": "beyond_reach", "excess": excess } })
+        Err(u) => {
+            // The nearest miss says what is wrong; `branches` lists every allowed branch's.
+            let mut error = u.nearest().map(|(_, e)| miss(&e)).unwrap_or_default();
+            let branches: Vec<Value> = u
+                .tried
+                .iter()
+                .flatten()
+                .map(|(b, e)| {
+                    let mut m = miss(e);
+                    m.insert("branch".into(), branch_json(*b));
+                    Value::Object(m)
+                })
+                .collect();
+            error.insert("branches".into(), json!(branches));
+            json!({ "error": error })
         }
-        Err(IkError::InsideMinimumReach { deficit }) => {
-            json!({ "error": { "kind": "inside_minimum_reach", "deficit": deficit } })
-        }
-        Err(IkError::UnreachableOrientation { n_d3 }) => {
-            json!({ "error": { "kind": "unreachable_orientation", "n_d3": n_d3 } })
-        }
-        Err(IkError::NotFinite) => json!({ "error": { "kind": "not_finite" } }),
     })
 }
 
@@ -144,7 +213,7 @@ fn main() -> std::io::Result<()> {
         if line.trim().is_empty() {
             continue;
         }
-        let answer = if line.contains("\"target\"") {
+        let answer = if line.contains("\"target\"") || line.contains("\"foothold\"") {
             inverse_kinematics(&line)
         } else {
             parser.parse(&line).map(|s| Value::Object(evaluate(&s)))
@@ -202,6 +271,10 @@ mod tests {
         .expect("answered");
         assert_eq!(far["error"]["kind"], "beyond_reach");
         assert!(far["error"]["excess"].as_f64().expect("number") > 0.0);
+        // The knee was forced, the reach left free: both reaches tried, each miss listed.
+        let branches = far["error"]["branches"].as_array().expect("branches");
+        assert_eq!(branches.len(), 2);
+        assert!(branches.iter().all(|b| b["branch"]["knee"] == "negative" && b["kind"] == "beyond_reach"));
         assert!(
             inverse_kinematics(r#"{"target": [0, 1], "foot_angle": 0}"#).unwrap_err().contains("`target`")
         );
@@ -209,6 +282,40 @@ mod tests {
             inverse_kinematics(r#"{"target": [0, 0, 0.5], "foot_angle": 0, "branch": {"knee": "up"}}"#)
                 .unwrap_err()
                 .contains("`branch`")
+        );
+    }
+
+    #[test]
+    fn foothold_lines_are_answered_through_the_body_pose() {
+        // Forward: the foot of q, from a body at R0 in attitude (φ, θ, ψ), in the world.
+        let (q, euler, r0) = ([0.4, 0.9, -1.3, 0.2], [0.1, -0.2, 0.7], [1.0, -2.0, -0.5]);
+        let a01 = k::body_rotation(&k::Euler321(euler));
+        let shoulder = Chain::from_spec(
+            &leg_codegen::load_spec(
+                concat!(env!("CARGO_MANIFEST_DIR"), "/../specs/wright1999.yaml").as_ref(),
+            )
+            .expect("spec loads"),
+        )
+        .shoulder;
+        let world = |q: &[f64; 4]| {
+            let b = k::foot_position(q);
+            let body = [shoulder.x + b[0], shoulder.y + b[1], shoulder.z + b[2]];
+            [0, 1, 2].map(|i| r0[i] + (0..3).map(|r| a01[r][i] * body[r]).sum::<f64>())
+        };
+        let rd = world(&q);
+        let line = json!({
+            "foothold": rd, "body_position": r0, "euler": euler, "foot_angle": k::foot_angle(&q), "q_prev": q,
+        });
+        let ok = inverse_kinematics(&line.to_string()).expect("answered");
+        let got: Vec<f64> =
+            ok["q"].as_array().expect("q").iter().map(|v| v.as_f64().expect("number")).collect();
+        let back = world(&[got[0], got[1], got[2], got[3]]);
+        assert!((0..3).all(|i| (back[i] - rd[i]).abs() < 1e-12), "{back:?} vs {rd:?}");
+        assert!(ok["branch"]["knee"].is_string());
+        assert!(
+            inverse_kinematics(r#"{"foothold": [0, 0, 0], "foot_angle": 0}"#)
+                .unwrap_err()
+                .contains("body_position")
         );
     }
 

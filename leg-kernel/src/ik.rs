@@ -19,7 +19,7 @@
 //! [`Knee::Negative`].
 
 use crate::scalar::finite;
-use crate::{Scalar, wright1999, wright1999_runtime};
+use crate::{Euler321, Scalar, wright1999, wright1999_runtime};
 
 /// The generated formulas the inverse kinematics needs, from a baked or a runtime kernel.
 pub trait Formulas<T: Scalar> {
@@ -31,6 +31,8 @@ pub trait Formulas<T: Scalar> {
     fn wrist(&self, target: &[T; 3], foot_angle: T, reach: T) -> [T; 4];
     /// q2 (`ik_hip`).
     fn hip(&self, wrist: &[T; 2], knee: &[T; 2]) -> T;
+    /// X_d from an inertial foothold and the body's pose (`ik_target`, eq 40).
+    fn target(&self, foothold: &[T; 3], body_position: &[T; 3], attitude: &Euler321<T>) -> [T; 3];
 }
 
 /// The baked kernel [`wright1999`].
@@ -53,6 +55,10 @@ impl<T: Scalar> Formulas<T> for Baked {
         use wright1999 as k;
         k::ik_hip(&k::Wrist(*wrist), &k::KneeSolution(*knee))
     }
+    fn target(&self, foothold: &[T; 3], body_position: &[T; 3], attitude: &Euler321<T>) -> [T; 3] {
+        use wright1999 as k;
+        k::ik_target(attitude, &k::Foothold(*foothold), &k::BodyPosition(*body_position))
+    }
 }
 
 /// The runtime kernel [`wright1999_runtime`], with these link parameters.
@@ -71,6 +77,10 @@ impl<T: Scalar> Formulas<T> for wright1999_runtime::Params<T> {
     fn hip(&self, wrist: &[T; 2], knee: &[T; 2]) -> T {
         use wright1999_runtime as k;
         k::ik_hip(self, &k::Wrist(*wrist), &k::KneeSolution(*knee))
+    }
+    fn target(&self, foothold: &[T; 3], body_position: &[T; 3], attitude: &Euler321<T>) -> [T; 3] {
+        use wright1999_runtime as k;
+        k::ik_target(self, attitude, &k::Foothold(*foothold), &k::BodyPosition(*body_position))
     }
 }
 
@@ -258,6 +268,113 @@ pub fn solve<T: Scalar + PartialOrd>(
         return Err(IkError::NotFinite);
     }
     Ok(Solution { q: [q1, q2, q3, q4], azimuth, branch })
+}
+
+/// The branches a request allows: a knee or a reach the caller fixes, or any (`None`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Allowed {
+    /// The knee solution, if the caller needs one.
+    pub knee: Option<Knee>,
+    /// The azimuth solution, if the caller needs one.
+    pub reach: Option<Reach>,
+}
+
+impl Allowed {
+    /// Any branch.
+    pub const ANY: Allowed = Allowed { knee: None, reach: None };
+
+    /// Exactly `branch`.
+    pub fn only(branch: Branch) -> Allowed {
+        Allowed { knee: Some(branch.knee), reach: Some(branch.reach) }
+    }
+
+    /// Whether `branch` is allowed.
+    pub fn allows(self, branch: Branch) -> bool {
+        self.knee.is_none_or(|k| k == branch.knee) && self.reach.is_none_or(|r| r == branch.reach)
+    }
+}
+
+/// No allowed branch reaches the target: each branch tried, with why it missed (a branch the
+/// request did not allow is `None`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unreachable<T> {
+    /// In the order of [`Branch::ALL`].
+    pub tried: [Option<(Branch, IkError<T>)>; 4],
+}
+
+impl<T: Scalar + PartialOrd> Unreachable<T> {
+    /// The nearest miss: the allowed branch whose error is smallest in metres (an orientation or
+    /// non-finite error is the same for every branch).
+    pub fn nearest(&self) -> Option<(Branch, IkError<T>)> {
+        let miss = |e: &IkError<T>| match *e {
+            IkError::BeyondReach { excess } => excess,
+            IkError::InsideMinimumReach { deficit } => deficit,
+            IkError::UnreachableOrientation { .. } | IkError::NotFinite => T::from_f64(f64::INFINITY),
+        };
+        self.tried.iter().flatten().copied().fold(None, |best, (b, e)| match best {
+            Some((_, be)) if miss(&be) <= miss(&e) => best,
+            _ => Some((b, e)),
+        })
+    }
+}
+
+/// A solution on any allowed branch, so that a reachable target is never reported
+/// unreachable: the default branch ([`Branch::default`]) if it is allowed and reaches, else of
+/// the allowed branches that reach the one nearest `q_prev` (the previous joint angles, each
+/// difference wrapped into (−π, π]). `q_prev[0]` is also the hint for a target on the yaw
+/// axis. Fails only when no allowed branch reaches, listing each.
+pub fn solve_reachable<T: Scalar + PartialOrd>(
+    k: &impl Formulas<T>,
+    target: &[T; 3],
+    foot: FootOrientation<T>,
+    allowed: Allowed,
+    q_prev: &[T; 4],
+) -> Result<Solution<T>, Unreachable<T>> {
+    let mut tried = [None; 4];
+    let mut best: Option<(T, Solution<T>)> = None;
+    for (slot, &branch) in tried.iter_mut().zip(&Branch::ALL) {
+        if !allowed.allows(branch) {
+            continue;
+        }
+        match solve(k, target, foot, branch, q_prev[0]) {
+            Ok(s) if branch == Branch::default() => return Ok(s),
+            Ok(s) => {
+                let d = distance(&s.q, q_prev);
+                if best.as_ref().is_none_or(|(bd, _)| d < *bd) {
+                    best = Some((d, s));
+                }
+            }
+            Err(e) => *slot = Some((branch, e)),
+        }
+    }
+    match best {
+        Some((_, s)) => Ok(s),
+        None => Err(Unreachable { tried }),
+    }
+}
+
+/// Inverse kinematics from a foothold in the world (eqs 40–43): the foot tip at `foothold`
+/// (R_d, inertial components, m) with the body's centre of mass at `body_position` (R0,
+/// inertial, m) and attitude `attitude`; X_d = A01 (R_d − R0) − X0 is the target in body
+/// components, then [`solve_reachable`].
+pub fn solve_foothold<T: Scalar + PartialOrd>(
+    k: &impl Formulas<T>,
+    foothold: &[T; 3],
+    body_position: &[T; 3],
+    attitude: &Euler321<T>,
+    foot: FootOrientation<T>,
+    allowed: Allowed,
+    q_prev: &[T; 4],
+) -> Result<Solution<T>, Unreachable<T>> {
+    solve_reachable(k, &k.target(foothold, body_position, attitude), foot, allowed, q_prev)
+}
+
+/// The joint-space distance² of two sets of angles, each difference wrapped into (−π, π].
+fn distance<T: Scalar>(a: &[T; 4], b: &[T; 4]) -> T {
+    a.iter().zip(b).fold(T::from_f64(0.0), |acc, (&x, &y)| {
+        let d = wrap(x - y);
+        acc + d * d
+    })
 }
 
 /// All four branches at once, for planners; an entry is the branch's error when it has none.

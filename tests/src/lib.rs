@@ -279,7 +279,8 @@ pub fn edge_samples(chain: &Chain) -> Vec<State> {
 
 /// Values for the spec's declared inputs (the inverse-kinematics pieces), derived from a
 /// state so that compiled code and interpreter see the same numbers: `target`,
-/// `target_foot_angle`, `signed_reach`, `wrist`, `knee_solution`, in the spec's order.
+/// `target_foot_angle`, `signed_reach`, `wrist`, `knee_solution`, `foothold`, `body_position`,
+/// in the spec's order.
 pub fn declared_inputs(x: &State) -> Vec<Vec<f64>> {
     vec![
         x.fg.iter().map(|f| f / 1000.0).collect(),
@@ -287,6 +288,8 @@ pub fn declared_inputs(x: &State) -> Vec<Vec<f64>> {
         vec![0.1 * x.q[1]],
         vec![0.1 * x.q[2], 0.1 * x.q[3]],
         vec![x.q[2].cos(), x.q[2].sin()],
+        x.r0dd.iter().map(|a| a / 10.0).collect(),
+        x.omega0.to_vec(),
     ]
 }
 

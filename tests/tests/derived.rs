@@ -33,6 +33,7 @@ macro_rules! call_derived {
             ("mass_matrix_pivots", vec_of(k::mass_matrix_pivots(&a.q))),
             ("shoulder_force", vec_of(k::shoulder_force(&a.state, &a.qdd, &a.body, &a.force))),
             ("shoulder_torque", vec_of(k::shoulder_torque(&a.state, &a.qdd, &a.body, &a.force))),
+            ("joint_wrenches", flat(k::joint_wrenches(&a.state, &a.qdd, &a.body, &a.force))),
             ("spring_torque", vec_of(k::spring_torque(&a.state))),
             ("foot_position", vec_of(k::foot_position(&a.q))),
             ("foot_frame", flat(k::foot_frame(&a.q))),

@@ -202,6 +202,7 @@ macro_rules! call_moving {
             ("forward_dynamics", vec_of(k::forward_dynamics(&a.state, &a.tau, &a.body, &a.force))),
             ("shoulder_force", vec_of(k::shoulder_force(&a.state, &a.qdd, &a.body, &a.force))),
             ("shoulder_torque", vec_of(k::shoulder_torque(&a.state, &a.qdd, &a.body, &a.force))),
+            ("joint_wrenches", flat(k::joint_wrenches(&a.state, &a.qdd, &a.body, &a.force))),
         ];
         call_moving!(@extra k, a, out, $($extra)*);
         out
@@ -240,6 +241,7 @@ fn every_attitude_form_and_the_fixed_base_match_the_reference() {
             ("inverse_dynamics", vec_of(k::inverse_dynamics(&a.state, &a.qdd, &a.force))),
             ("forward_dynamics", vec_of(k::forward_dynamics(&a.state, &a.tau, &a.force))),
             ("shoulder_force", vec_of(k::shoulder_force(&a.state, &a.qdd, &a.force))),
+            ("joint_wrenches", flat(k::joint_wrenches(&a.state, &a.qdd, &a.force))),
         ]
     });
     // And `check`, every standard output, every leg, every base.

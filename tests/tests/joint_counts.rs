@@ -34,6 +34,7 @@ fn outputs(x: &leg_codegen::validate::sample::State) -> Outputs {
         ("forward_dynamics", vec_of(k::forward_dynamics(&a.state, &a.tau, &a.body, &a.force))),
         ("shoulder_force", vec_of(k::shoulder_force(&a.state, &a.qdd, &a.body, &a.force))),
         ("shoulder_torque", vec_of(k::shoulder_torque(&a.state, &a.qdd, &a.body, &a.force))),
+        ("joint_wrenches", flat(k::joint_wrenches(&a.state, &a.qdd, &a.body, &a.force))),
         ("foot_position", vec_of(k::foot_position(&a.q))),
         ("foot_jacobian", flat(k::foot_jacobian(&a.q))),
         ("foot_jacobian_dot_qd", vec_of(k::foot_jacobian_dot_qd(&a.state))),

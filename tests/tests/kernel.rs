@@ -41,6 +41,8 @@ macro_rules! call_all {
         let target = k::Target([c(d[0][0]), c(d[0][1]), c(d[0][2])]);
         let (angle, reach) = (k::TargetFootAngle(c(d[1][0])), k::SignedReach(c(d[2][0])));
         let (wrist, knee) = (k::Wrist([c(d[3][0]), c(d[3][1])]), k::KneeSolution([c(d[4][0]), c(d[4][1])]));
+        let foothold = k::Foothold([c(d[5][0]), c(d[5][1]), c(d[5][2])]);
+        let body_position = k::BodyPosition([c(d[6][0]), c(d[6][1]), c(d[6][2])]);
         let out: Outputs = vec![
             ("mass_matrix", flat(k::mass_matrix($($p,)? &a.q))),
             ("velocity_products", vec_of(k::velocity_products($($p,)? &a.state))),
@@ -58,6 +60,7 @@ macro_rules! call_all {
             ("mass_matrix_pivots", vec_of(k::mass_matrix_pivots($($p,)? &a.q))),
             ("shoulder_force", vec_of(k::shoulder_force($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
             ("shoulder_torque", vec_of(k::shoulder_torque($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
+            ("joint_wrenches", flat(k::joint_wrenches($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
             ("spring_torque", vec_of(k::spring_torque($($p,)? &a.state))),
             ("foot_position", vec_of(k::foot_position($($p,)? &a.q))),
             ("foot_frame", flat(k::foot_frame($($p,)? &a.q))),
@@ -68,6 +71,7 @@ macro_rules! call_all {
             ("euler_rates_from_omega0", vec_of(k::euler_rates_from_omega0($($p,)? &a.body))),
             ("foot_angle", vec![k::foot_angle($($p,)? &a.q).into()]),
             ("foot_jacobian_dot_qd", vec_of(k::foot_jacobian_dot_qd($($p,)? &a.state))),
+            ("ik_target", vec_of(k::ik_target($($p,)? &a.attitude, &foothold, &body_position))),
             ("ik_azimuth", vec_of(k::ik_azimuth($($p,)? &target))),
             ("ik_wrist", vec_of(k::ik_wrist($($p,)? &target, &angle, &reach))),
             ("ik_hip", vec![k::ik_hip($($p,)? &wrist, &knee).into()]),
@@ -117,6 +121,36 @@ fn compiled_code_matches_the_interpreter() {
         }
     }
     w.assert();
+}
+
+#[test]
+fn joint_wrench_moments_about_the_axes_are_the_joint_torques() {
+    // The moment of row i along joint i's axis (link i's frame) is τ_i: the paper's form (eqs
+    // 5-8 rotated into link i) and the derived form, against inverse dynamics at the same state.
+    // 1e-13 of the largest torque: the paper form reaches τ by other sums than eq 18's (measured
+    // 3.9e-15); the derived form's on-axis moment is the very node inverse dynamics returns.
+    let chain = Chain::from_spec(&wright());
+    let mut paper = Worst::new("paper form: joint_wrenches · axis − inverse_dynamics, of max |τ|", 1e-13);
+    let mut derived = Worst::new("derived form: joint_wrenches · axis − inverse_dynamics, of max |τ|", 1e-13);
+    for (k, x) in samples(&chain, STATES, 15).iter().enumerate() {
+        let a = typed::<f64, 4, Euler321<f64>>(x);
+        let along = |w: [[f64; 6]; 4]| -> Vec<f64> {
+            w.iter().zip(&chain.links).map(|(row, l)| (0..3).map(|j| row[3 + j] * l.axis[j]).sum()).collect()
+        };
+        let tau = wright1999::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force);
+        let scale = tau.iter().fold(1.0f64, |m, t| m.max(t.abs()));
+        paper.see_all(
+            &along(wright1999::joint_wrenches(&a.state, &a.qdd, &a.body, &a.force)),
+            &tau,
+            scale,
+            k,
+        );
+        use leg_kernel::wright1999_derived as d;
+        let tau = d::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force);
+        derived.see_all(&along(d::joint_wrenches(&a.state, &a.qdd, &a.body, &a.force)), &tau, scale, k);
+    }
+    paper.assert();
+    derived.assert();
 }
 
 #[test]

@@ -7,7 +7,10 @@
 //! rounding, and the angles pass through acos, atan2 and the forward kinematics.
 
 use leg_codegen::rng::Rng;
-use leg_kernel::ik::{self, Azimuth, Baked, Branch, FootOrientation, IkError, Knee, Reach, solve, solve_all};
+use leg_kernel::ik::{
+    self, Allowed, Azimuth, Baked, Branch, FootOrientation, IkError, Knee, Reach, solve, solve_all,
+    solve_reachable,
+};
 use leg_kernel::{wright1999 as k, wright1999_runtime as kr};
 use leg_tests::Worst;
 use std::f64::consts::PI;
@@ -62,6 +65,109 @@ fn f64_round_trip_over_reachable_targets() {
     assert_eq!(own, TARGETS);
     pos.assert();
     ori.assert();
+}
+
+#[test]
+fn no_reachable_target_is_called_unreachable() {
+    // Targets made by forward kinematics are all reachable: with no branch forced, every one
+    // gets a solution (the default branch when it reaches, else the one nearest q_prev), and
+    // the solution reaches the target.
+    let mut rng = Rng::new(2026);
+    let mut pos = Worst::new("f64 |fk(solve_reachable(x)) − x| (m)", 1e-12);
+    let (mut default, mut other, mut nearest_ok) = (0usize, 0usize, 0usize);
+    for n in 0..TARGETS {
+        let q = random_q(&mut rng);
+        let (x, phi) = (k::foot_position(&q), k::foot_angle(&q));
+        let q_prev = [0, 1, 2, 3].map(|i| q[i] + rng.sym(0.05));
+        let foot = FootOrientation::Angle(phi);
+        let s = solve_reachable(&Baked, &x, foot, Allowed::ANY, &q_prev)
+            .unwrap_or_else(|u| panic!("target {n} ({x:?}, φ = {phi}) reported unreachable: {u:?}"));
+        pos.see(dist(k::foot_position(&s.q), x), n);
+        if s.branch == Branch::default() {
+            default += 1;
+        } else {
+            other += 1;
+            // The default branch missed; of the others that reach, this is the nearest q_prev.
+            assert!(solve(&Baked, &x, foot, Branch::default(), q_prev[0]).is_err());
+            let d = |a: &[f64; 4]| (0..4).map(|i| angle_diff(a[i], q_prev[i]).powi(2)).sum::<f64>();
+            let best = solve_all(&Baked, &x, foot, q_prev[0])
+                .iter()
+                .flatten()
+                .map(|t| d(&t.q))
+                .fold(f64::INFINITY, f64::min);
+            if d(&s.q) <= best * (1.0 + 1e-12) {
+                nearest_ok += 1;
+            }
+        }
+    }
+    eprintln!(
+        "{TARGETS} reachable targets, no branch forced: {default} on the default branch, {other} on another ({nearest_ok} of them the nearest to q_prev)"
+    );
+    assert_eq!(default + other, TARGETS);
+    assert_eq!(nearest_ok, other);
+    pos.assert();
+}
+
+#[test]
+fn an_unreachable_target_lists_every_branch() {
+    let miss =
+        solve_reachable(&Baked, &[0.0, 0.9, 0.3], FootOrientation::Angle(0.0), Allowed::ANY, &[0.0; 4])
+            .expect_err("0.95 m from the shoulder, beyond the leg's 0.78 m");
+    assert!(miss.tried.iter().all(Option::is_some), "{miss:?}");
+    let Some((_, IkError::BeyondReach { excess })) = miss.nearest() else { panic!("{miss:?}") };
+    for (_, e) in miss.tried.iter().flatten() {
+        let IkError::BeyondReach { excess: e } = *e else { panic!("{miss:?}") };
+        assert!(e >= excess && excess > 0.0);
+    }
+    // A forced part narrows the branches tried.
+    let knee = Allowed { knee: Some(Knee::Negative), reach: None };
+    let miss = solve_reachable(&Baked, &[0.0, 0.9, 0.3], FootOrientation::Angle(0.0), knee, &[0.0; 4])
+        .expect_err("still beyond reach");
+    let tried: Vec<Branch> = miss.tried.iter().flatten().map(|(b, _)| *b).collect();
+    assert!(tried.len() == 2 && tried.iter().all(|b| b.knee == Knee::Negative), "{tried:?}");
+    // Forcing the branch gives that branch's answer, as `solve` does.
+    let x = k::foot_position(&[0.3, 0.6, 1.0, -0.5]);
+    let b = Branch { knee: Knee::Negative, reach: Reach::Reversed };
+    let foot = FootOrientation::Angle(1.1);
+    assert_eq!(
+        solve_reachable(&Baked, &x, foot, Allowed::only(b), &[0.0; 4]).map(|s| s.q).ok(),
+        solve(&Baked, &x, foot, b, 0.0).map(|s| s.q).ok()
+    );
+}
+
+#[test]
+fn footholds_round_trip_through_the_body_pose() {
+    // Eq 40: a foothold R_d in the world, the body's centre of mass at R0 with attitude
+    // (φ, θ, ψ). Forward: R_d = R0 + A01ᵀ (X0 + foot(q)). Inverse: solve_foothold. The answer's
+    // foot, carried through the same pose, must land on R_d.
+    let mut rng = Rng::new(40);
+    let mut pos = Worst::new("f64 foothold round trip |R(ik) − R_d| (m)", 1e-12);
+    let shoulder = leg_codegen::validate::reference::Chain::from_spec(&leg_tests::wright()).shoulder;
+    let x0 = [shoulder.x, shoulder.y, shoulder.z];
+    for n in 0..10_000 {
+        let q = random_q(&mut rng);
+        let euler = [rng.sym(PI), rng.sym(1.4), rng.sym(PI)];
+        let r0 = [rng.sym(5.0), rng.sym(5.0), rng.sym(1.0)];
+        let a01 = k::body_rotation(&leg_kernel::Euler321(euler));
+        let world = |q: &[f64; 4]| {
+            let b = k::foot_position(q);
+            let body = [0, 1, 2].map(|i| x0[i] + b[i]);
+            [0, 1, 2].map(|i| r0[i] + (0..3).map(|r| a01[r][i] * body[r]).sum::<f64>())
+        };
+        let rd = world(&q);
+        let s = ik::solve_foothold(
+            &Baked,
+            &rd,
+            &r0,
+            &leg_kernel::Euler321(euler),
+            FootOrientation::Angle(k::foot_angle(&q)),
+            Allowed::ANY,
+            &q,
+        )
+        .unwrap_or_else(|u| panic!("foothold {n} reported unreachable: {u:?}"));
+        pos.see(dist(world(&s.q), rd), n);
+    }
+    pos.assert();
 }
 
 #[test]

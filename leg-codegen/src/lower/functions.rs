@@ -60,6 +60,7 @@ pub(crate) const FUNCTIONS: &[Function] = &[
     Function { name: "powi", arity: 2, usage: Some("base, integer exponent"), lowering: Lowering::Powi },
     Function { name: "cross", arity: 2, usage: None, lowering: Lowering::Values(cross) },
     Function { name: "dot", arity: 2, usage: None, lowering: Lowering::Values(dot) },
+    Function { name: "concat", arity: 2, usage: Some("two vectors"), lowering: Lowering::Values(concat) },
     Function { name: "transpose", arity: 1, usage: None, lowering: Lowering::Values(transpose_fn) },
     Function { name: "solve", arity: 2, usage: Some("M, b"), lowering: Lowering::Values(solve) },
     Function { name: "ldl_pivots", arity: 1, usage: None, lowering: Lowering::Values(ldl_pivots) },
@@ -105,6 +106,18 @@ fn dot(g: &mut Graph, _: Base, a: &[Value]) -> Result<Value, FormulaError> {
         acc = g.add(acc, p);
     }
     Ok(Value::scalar(acc))
+}
+
+/// `concat(a, b)`: the vector of a's entries then b's (a wrench from a force and a moment).
+fn concat(_: &mut Graph, _: Base, a: &[Value]) -> Result<Value, FormulaError> {
+    match (a[0].shape, a[1].shape) {
+        (Shape::Vector(_), Shape::Vector(_)) => {
+            Ok(Value::vector(a[0].nodes.iter().chain(&a[1].nodes).copied().collect()))
+        }
+        (x, y) => {
+            Err(FormulaError::Argument { function: "concat", expected: "two vectors", found: vec![x, y] })
+        }
+    }
 }
 
 fn transpose_fn(_: &mut Graph, _: Base, a: &[Value]) -> Result<Value, FormulaError> {

@@ -232,8 +232,8 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
         low.definition(&mut cx, d);
     }
     // On the spec's own base it is strict: an output or name that base cannot have is an error.
-    // On another base the options ask for, outputs that base cannot have are left out, and a
-    // name it lacks is an error only where a kept output needs it.
+    // On another base the options ask for, outputs that base cannot have (standard ones, and
+    // the spec's own whose formulas need what it lacks) are left out.
     let strict = base == spec.body.declared;
     let mut outputs = Vec::new();
     let mut needed = BTreeSet::new();
@@ -285,7 +285,16 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
                 }
                 args
             }
-            None => Arg::covering(&groups.into_iter().collect::<Vec<_>>()),
+            None => {
+                // Another base than the spec's: an output of the spec's own that needs what this
+                // base lacks is left out, as a standard output would be.
+                let mut deps = BTreeSet::new();
+                low.needs(&d.name, &mut deps);
+                if !strict && low.unavailable_uses.iter().any(|(owner, _)| deps.contains(owner)) {
+                    continue;
+                }
+                Arg::covering(&groups.into_iter().collect::<Vec<_>>())
+            }
         };
         // In the derived form the derivation replaces a derivable output's formula.
         if !(form == Form::Derived && standard.is_some_and(|s| s.derived)) {

@@ -97,6 +97,9 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base) -> Vec<(&'static Stan
                 Id::MassMatrixPivots => pivots.clone(),
                 Id::ShoulderForce => shoulder_force.to_vec(),
                 Id::ShoulderTorque => shoulder_torque.to_vec(),
+                Id::JointWrenches => {
+                    full.wrenches.iter().flat_map(|(f, m)| f.iter().chain(m)).copied().collect()
+                }
                 Id::SpringTorque => k.springs.clone(),
                 Id::FootPosition => k.foot_position.clone(),
                 Id::FootFrame => k.foot_frame.clone(),

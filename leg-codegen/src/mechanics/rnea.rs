@@ -58,6 +58,9 @@ pub struct Pass {
     pub tau: Vec<NodeId>,
     /// The force and moment (about joint 1) that the body applies to link 1, body components.
     pub root: (V3, V3),
+    /// For each joint i, the force and moment (about joint i) that link i−1 applies to link i,
+    /// in link i's frame.
+    pub wrenches: Vec<(V3, V3)>,
 }
 
 impl Chain {
@@ -100,6 +103,7 @@ impl Chain {
         let mut n_next = al.zero();
         let mut next_origin = self.tip;
         let mut tau = vec![al.g.constant(0.0); n];
+        let mut wrenches = vec![(al.zero(), al.zero()); n];
         for i in (0..n).rev() {
             let link = &self.links[i];
             let (force, moment) = forward[i];
@@ -110,11 +114,12 @@ impl Chain {
             let nn = al.add(nn, cf);
             let nn = al.add(nn, rf);
             tau[i] = al.dot(link.axis, nn);
+            wrenches[i] = (f, nn);
             // Into the previous frame for the next step.
             f_next = al.mul_t(&link.rotation, f);
             n_next = al.mul_t(&link.rotation, nn);
             next_origin = link.origin;
         }
-        Pass { tau, root: (f_next, n_next) }
+        Pass { tau, root: (f_next, n_next), wrenches }
     }
 }

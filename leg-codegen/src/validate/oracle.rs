@@ -120,6 +120,9 @@ pub fn value(chain: &Chain, s: &Standard, x: &State) -> Option<Vec<f64>> {
         }
         Id::ShoulderForce => chain.rnea(x).shoulder_force.as_slice().to_vec(),
         Id::ShoulderTorque => chain.rnea(x).shoulder_torque.as_slice().to_vec(),
+        Id::JointWrenches => {
+            chain.rnea(x).wrenches.iter().flat_map(|(f, m)| f.iter().chain(m.iter()).copied()).collect()
+        }
         Id::SpringTorque => chain
             .links
             .iter()

@@ -71,6 +71,9 @@ pub struct Rnea {
     /// The torque the leg applies to the body, about the shoulder point, body components
     /// (the reaction of joint 1's motor torque included).
     pub shoulder_torque: Vector3<f64>,
+    /// For each joint i, the force and the moment about its origin that link i−1 (the body for
+    /// i = 1) applies to link i, in link i's frame.
+    pub wrenches: Vec<(Vector3<f64>, Vector3<f64>)>,
 }
 
 /// A link's angular velocity, angular acceleration and centre-of-mass acceleration (inertial,
@@ -195,6 +198,7 @@ impl Chain {
         let mut f_next = -Vector3::from(s.fg);
         let mut m_next = Vector3::zeros();
         let mut tau = vec![0.0; n];
+        let mut wrenches = vec![(Vector3::zeros(), Vector3::zeros()); n];
         for i in (0..n).rev() {
             let link = &self.links[i];
             let (w, wd, ac) = fwd[i];
@@ -205,10 +209,11 @@ impl Chain {
             let f = inertial + f_next;
             let m = inertia * wd + w.cross(&(inertia * w)) + cc.cross(&inertial) + m_next + d.cross(&f_next);
             tau[i] = m.dot(&k.axes[i]);
+            wrenches[i] = (k.frames[i].transpose() * f, k.frames[i].transpose() * m);
             f_next = f;
             m_next = m;
         }
-        Rnea { tau, shoulder_force: -f_next, shoulder_torque: -m_next }
+        Rnea { tau, shoulder_force: -f_next, shoulder_torque: -m_next, wrenches }
     }
 
     /// A state of this chain with only the joint angles (and then what `with` sets) on.
