@@ -106,6 +106,26 @@ pub fn items(model: &Model, opts: &EmitOptions) -> String {
         #[allow(unused_imports)]
         pub use #kc::{GroundForce, GroundForceFoot};
     });
+    if let (Some(b), Some(_)) = (&k.base_parameters, model.output("base_regressor")) {
+        let count = usize_lit(b.count());
+        let head = format!(
+            " The number of base parameters of the `{}` leg on this kernel's base: the combinations β = P π of the {} inertial parameters (m, m·c, I about the joint per link) that its torques determine, the columns of `base_regressor`. The chain's structure fixes them, not the parameters' values{}:",
+            k.name,
+            b.full,
+            if k.params == ParamMode::Runtime {
+                " (the coefficients below are at the spec's values)"
+            } else {
+                ""
+            }
+        );
+        let lines = b.describe().into_iter().map(|l| format!(" - {l}"));
+        let docs: Vec<String> =
+            std::iter::once(head).chain(std::iter::once(String::new())).chain(lines).collect();
+        out.extend(quote! {
+            #(#[doc = #docs])*
+            pub const BASE_PARAMETERS: usize = #count;
+        });
+    }
     if let Base::Moving(a) = k.base {
         let ty = ident(attitude_type(a));
         let doc =
@@ -375,7 +395,12 @@ fn function(model: &Model, output: &Output, opts: &EmitOptions) -> String {
                 let items = row.iter().map(leaf);
                 quote! { [#(#items),*] }
             });
-            (quote! { [[T; #cl]; #r] }, quote! { [#(#rows),*] })
+            // The base regressor's width is named: the number the kernel documents.
+            let width = match output.standard.map(|s| s.id) {
+                Some(crate::interface::Id::BaseRegressor) => quote! { BASE_PARAMETERS },
+                _ => quote! { #cl },
+            };
+            (quote! { [[T; #width]; #r] }, quote! { [#(#rows),*] })
         }
     };
 

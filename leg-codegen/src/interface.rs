@@ -332,6 +332,13 @@ pub enum ShapeRule {
     JointsByThree,
     /// n × 6: one row of [force, moment] per joint.
     JointsBySix,
+    /// n × 12: a derivative by the body's motion and the ground force, three columns each.
+    JointsByTwelve,
+    /// n × 10n: the inertial-parameter regressor, ten columns per link.
+    JointsByParameters,
+    /// n × b: the base regressor, b the kernel's `BASE_PARAMETERS` (the chain's structure
+    /// fixes it, not the parameters' values).
+    JointsByBaseParameters,
     /// 3 × n.
     ThreeByJoints,
     /// 3 × 3.
@@ -351,6 +358,9 @@ impl ShapeRule {
             ShapeRule::JointsByJoints => "[[T; N]; N]",
             ShapeRule::JointsByThree => "[[T; 3]; N]",
             ShapeRule::JointsBySix => "[[T; 6]; N]",
+            ShapeRule::JointsByTwelve => "[[T; 12]; N]",
+            ShapeRule::JointsByParameters => "[[T; 10N]; N]",
+            ShapeRule::JointsByBaseParameters => "[[T; BASE_PARAMETERS]; N]",
             ShapeRule::ThreeByJoints => "[[T; N]; 3]",
             ShapeRule::ThreeByThree => "[[T; 3]; 3]",
             ShapeRule::Products => "[T; N(N+1)/2]",
@@ -358,20 +368,23 @@ impl ShapeRule {
         }
     }
 
-    /// The shape for n joints.
-    pub fn shape(self, n: usize) -> Shape {
+    /// The shape for n joints; `None` for the base regressor, whose width the derivation finds.
+    pub fn shape(self, n: usize) -> Option<Shape> {
         let p = n * (n + 1) / 2;
-        match self {
+        Some(match self {
             ShapeRule::Joints => Shape::Vector(n),
             ShapeRule::Three => Shape::Vector(3),
             ShapeRule::JointsByJoints => Shape::Matrix(n, n),
             ShapeRule::JointsByThree => Shape::Matrix(n, 3),
             ShapeRule::JointsBySix => Shape::Matrix(n, 6),
+            ShapeRule::JointsByTwelve => Shape::Matrix(n, 12),
+            ShapeRule::JointsByParameters => Shape::Matrix(n, 10 * n),
+            ShapeRule::JointsByBaseParameters => return None,
             ShapeRule::ThreeByJoints => Shape::Matrix(3, n),
             ShapeRule::ThreeByThree => Shape::Matrix(3, 3),
             ShapeRule::Products => Shape::Vector(p),
             ShapeRule::JointsByProducts => Shape::Matrix(n, p),
-        }
+        })
     }
 }
 
@@ -407,6 +420,15 @@ pub enum Id {
     ShoulderForce,
     ShoulderTorque,
     JointWrenches,
+    InverseDynamicsDq,
+    InverseDynamicsDqd,
+    InverseDynamicsDbody,
+    ForwardDynamicsDq,
+    ForwardDynamicsDqd,
+    ForwardDynamicsDtau,
+    Regressor,
+    KnownTorques,
+    BaseRegressor,
     SpringTorque,
     FootPosition,
     FootFrame,
@@ -444,6 +466,9 @@ pub struct Standard {
 }
 
 const EXACT: (f64, &str) = (1e-10, "both sides are exact to a few hundred ulps of the output's scale (f64)");
+
+const DIFFERENCED: (f64, &str) =
+    (1e-7, "the reference differentiates by five-point central differences (h = 1e-3): error ~h⁴ + ε/h");
 
 macro_rules! standard {
     ($id:ident $name:literal, $shape:ident, [$($arg:ident),*], $needs:ident, $derived:literal, $doc:literal $(, $tol:expr)?) => {
@@ -490,6 +515,30 @@ pub const STANDARD: &[Standard] = &[
         "The torque the leg applies to the body about the shoulder point, −τ1 of eq 8 (joint 1's motor reaction included), body components."),
     standard!(JointWrenches "joint_wrenches", JointsBySix, [State, Accelerations, Body, GroundForce], Any, true,
         "The wrench in every joint (eqs 1–8): row i is the force and the moment, about joint i's origin, that link i−1 (the body for i = 1) exerts on link i, both in link i's frame, [f1, f2, f3, m1, m2, m3]. The moment along the joint axis is τ_i of inverse_dynamics; the rest are the constraint forces and torques the joint's bearings and structure carry."),
+    standard!(InverseDynamicsDq "inverse_dynamics_dq", JointsByJoints, [State, Accelerations, Body, GroundForce], Any, true,
+        "∂τ/∂q of inverse_dynamics (row i, column j: ∂τ_i/∂q_j), every other argument held as given (the ground force in body components, the attitude, ω0, α0, R̈0).",
+        DIFFERENCED),
+    standard!(InverseDynamicsDqd "inverse_dynamics_dqd", JointsByJoints, [State, Accelerations, Body, GroundForce], Any, true,
+        "∂τ/∂q̇ of inverse_dynamics (row i, column j: ∂τ_i/∂q̇_j), every other argument held as given.",
+        DIFFERENCED),
+    standard!(InverseDynamicsDbody "inverse_dynamics_dbody", JointsByTwelve, [State, Accelerations, Body, GroundForce], Moving, true,
+        "∂τ/∂(ω0, α0, R̈0, F) of inverse_dynamics: columns 1–3 by ω0, 4–6 by α0, 7–9 by R̈0, 10–12 by the ground force (body components), every other argument held as given.",
+        DIFFERENCED),
+    standard!(ForwardDynamicsDq "forward_dynamics_dq", JointsByJoints, [State, Torques, Body, GroundForce], Any, true,
+        "∂q̈/∂q of forward_dynamics (row i, column j: ∂q̈_i/∂q_j) = −H⁻¹ ∂τ/∂q at q̈ = forward_dynamics, every other argument held as given.",
+        DIFFERENCED),
+    standard!(ForwardDynamicsDqd "forward_dynamics_dqd", JointsByJoints, [State, Torques, Body, GroundForce], Any, true,
+        "∂q̈/∂q̇ of forward_dynamics = −H⁻¹ ∂τ/∂q̇ at q̈ = forward_dynamics, every other argument held as given.",
+        DIFFERENCED),
+    standard!(ForwardDynamicsDtau "forward_dynamics_dtau", JointsByJoints, [State, Torques, Body, GroundForce], Any, true,
+        "∂q̈/∂τ of forward_dynamics: H⁻¹ (the arguments are forward_dynamics' so that a linearisation calls all three alike).",
+        DIFFERENCED),
+    standard!(Regressor "regressor", JointsByParameters, [State, Accelerations, Body], Any, true,
+        "The inertial-parameter regressor Y: inverse_dynamics = Y π + known_torques. Column block k (links 1..n) holds link k's parameters m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz: the centre of mass c and the inertia I about the link's joint (I = I_C + m S(c)ᵀS(c)), in the link's frame."),
+    standard!(KnownTorques "known_torques", Joints, [Positions, GroundForce], Any, true,
+        "The torques no inertial parameter scales, inverse_dynamics − Y π: the ground force's −Jᵀ F (body components)."),
+    standard!(BaseRegressor "base_regressor", JointsByBaseParameters, [State, Accelerations, Body], Any, true,
+        "The base regressor Y_b: the columns of regressor that the torques determine independently, inverse_dynamics = Y_b β + known_torques with the base parameters β = P π that the kernel's `BASE_PARAMETERS` lists."),
     standard!(SpringTorque "spring_torque", Joints, [State], Any, true,
         "The torque of each joint's spring and damper, −k (q − q_rest) − c q̇ (zero where a joint has none)."),
     standard!(FootPosition "foot_position", Three, [Positions], Any, true,

@@ -17,12 +17,20 @@ fn spec_named(path: &str) -> String {
 
 /// A copy of the paper's spec with `from` replaced by `to`, in a fresh temporary directory.
 fn edited(tag: &str, from: &str, to: &str) -> String {
+    edited_all(tag, &[(from, to)])
+}
+
+/// A copy of the paper's spec with each `from` replaced by its `to`.
+fn edited_all(tag: &str, changes: &[(&str, &str)]) -> String {
     let dir = std::env::temp_dir().join(format!("leg-codegen-cli-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    let text = std::fs::read_to_string(spec()).expect("spec");
-    assert!(text.contains(from), "the spec has `{from}`");
+    let mut text = std::fs::read_to_string(spec()).expect("spec");
+    for (from, to) in changes {
+        assert!(text.contains(from), "the spec has `{from}`");
+        text = text.replace(from, to);
+    }
     let path = dir.join("edited.yaml");
-    std::fs::write(&path, text.replace(from, to)).expect("writes");
+    std::fs::write(&path, text).expect("writes");
     path.to_string_lossy().into_owned()
 }
 
@@ -136,8 +144,13 @@ fn check_scales_its_states_to_the_leg_and_prints_them() {
 #[test]
 fn an_output_without_a_reference_fails_check_with_a_suggestion() {
     // A misspelt standard name is an output like any other, but nothing checks it.
-    let path =
-        edited("misspelt", "  inverse_dynamics:\n    eq: \"18\"", "  inverse_dynamic:\n    eq: \"18\"");
+    let path = edited_all(
+        "misspelt",
+        &[
+            ("  inverse_dynamics:\n    eq: \"18\"", "  inverse_dynamic:\n    eq: \"18\""),
+            ("jacobian(inverse_dynamics,", "jacobian(inverse_dynamic,"),
+        ],
+    );
     let out = bin().args(["check", &path, "--samples", "20"]).output().expect("runs");
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(!out.status.success(), "{text}");

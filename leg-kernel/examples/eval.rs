@@ -59,6 +59,12 @@ fn evaluate(s: &State) -> Map<String, Value> {
     put("shoulder_force", json!(k::shoulder_force(&x, &qdd, &body, &f)));
     put("shoulder_torque", json!(k::shoulder_torque(&x, &qdd, &body, &f)));
     put("joint_wrenches", rows(k::joint_wrenches(&x, &qdd, &body, &f)));
+    put("inverse_dynamics_dq", rows(k::inverse_dynamics_dq(&x, &qdd, &body, &f)));
+    put("inverse_dynamics_dqd", rows(k::inverse_dynamics_dqd(&x, &qdd, &body, &f)));
+    put("inverse_dynamics_dbody", rows(k::inverse_dynamics_dbody(&x, &qdd, &body, &f)));
+    put("forward_dynamics_dq", rows(k::forward_dynamics_dq(&x, &tau, &body, &f)));
+    put("forward_dynamics_dqd", rows(k::forward_dynamics_dqd(&x, &tau, &body, &f)));
+    put("forward_dynamics_dtau", rows(k::forward_dynamics_dtau(&x, &tau, &body, &f)));
     put("spring_torque", json!(k::spring_torque(&x)));
     put("foot_position", json!(k::foot_position(&q)));
     put("foot_frame", rows(k::foot_frame(&q)));

@@ -46,7 +46,8 @@ fn signatures(spec: &Spec, opts: &Options) -> BTreeMap<String, String> {
 /// A 4-joint signature with the joint count `n` in place of 4 (`[T ; 4]`; the 3-vectors and the
 /// joint state's alias have none to change).
 fn with_joints(sig: &str, n: usize) -> String {
-    sig.replace("; 4]", &format!("; {n}]"))
+    // The regressor is 10 columns per joint.
+    sig.replace("; 40]", &format!("; {}]", 10 * n)).replace("; 4]", &format!("; {n}]"))
 }
 
 #[test]
@@ -88,6 +89,10 @@ fn signatures_depend_on_the_output_the_joint_count_and_the_base_only() {
     for (label, spec, opts) in &legs {
         let sigs = signatures(spec, opts);
         for s in STANDARD.iter().filter(|s| s.derived) {
+            // The paper form has what the spec writes (no regressor: the paper has none).
+            if opts.form == Form::Paper && !sigs.contains_key(s.name) {
+                continue;
+            }
             let (Some(want), Some(got)) = (reference.get(s.name), sigs.get(s.name)) else {
                 panic!("{label}: `{}` missing", s.name);
             };

@@ -1,6 +1,8 @@
-//! Symbolic time derivatives by the chain rule (the `ddt` formula function).
+//! Symbolic derivatives by the chain rule, forward mode: time derivatives (the `ddt` formula
+//! function), partial derivatives (the `jacobian` function and the derivative outputs), and the
+//! substitution of inputs by expressions.
 //!
-//! The rates of the inputs are inputs themselves: q → q̇ → q̈, Euler angles → their rates →
+//! For time derivatives the rates of the inputs are inputs themselves: q → q̇ → q̈, Euler angles → their rates →
 //! their accelerations, ω0 → α0; parameters are constant. An expression that depends on any
 //! other input (R̈0, the ground force, τ, a quaternion or matrix attitude, a declared input) has
 //! no derivative here.
@@ -22,9 +24,30 @@ impl Graph {
     /// d/dt of `root`, for a kernel on `base` (which says whether the attitude has rates).
     /// On failure, the input whose rate is unknown.
     pub fn time_derivative(&mut self, root: NodeId, base: Base) -> Result<NodeId, InputKey> {
-        let live = self.reachable(&[root]);
-        let mut d: Vec<Option<NodeId>> = vec![None; root.index() + 1];
-        for i in 0..=root.index() {
+        let d = self.tangent(&[root], &mut |g, key| match rate(key, base)? {
+            Some(r) => Ok(g.input(r)),
+            None => Ok(g.constant(0.0)),
+        })?;
+        Ok(d[0])
+    }
+
+    /// ∂(roots)/∂(input `wrt`), every other input held fixed.
+    pub fn partial(&mut self, roots: &[NodeId], wrt: InputKey) -> Vec<NodeId> {
+        self.tangent(roots, &mut |g, key| Ok(g.constant(if key == wrt { 1.0 } else { 0.0 })))
+            .expect("every input has a seed")
+    }
+
+    /// The directional derivative of `roots` (forward mode, one sweep for all of them), each
+    /// input's own derivative given by `seed`; an error from `seed` ends the sweep.
+    pub fn tangent(
+        &mut self,
+        roots: &[NodeId],
+        seed: &mut dyn FnMut(&mut Graph, InputKey) -> Result<NodeId, InputKey>,
+    ) -> Result<Vec<NodeId>, InputKey> {
+        let Some(last) = roots.iter().map(|r| r.index()).max() else { return Ok(Vec::new()) };
+        let live = self.reachable(roots);
+        let mut d: Vec<Option<NodeId>> = vec![None; last + 1];
+        for i in 0..=last {
             if !live[i] {
                 continue;
             }
@@ -32,10 +55,7 @@ impl Graph {
             let dd = |n: NodeId| d[n.index()].expect("children are differentiated first");
             let out = match self.node(id) {
                 Node::Const(_) => self.constant(0.0),
-                Node::Input(k) => match rate(self.inputs()[k as usize], base)? {
-                    Some(r) => self.input(r),
-                    None => self.constant(0.0),
-                },
+                Node::Input(k) => seed(self, self.inputs()[k as usize])?,
                 Node::Add(a, b) => self.add(dd(a), dd(b)),
                 Node::Sub(a, b) => self.sub(dd(a), dd(b)),
                 Node::Mul(a, b) => {
@@ -92,7 +112,41 @@ impl Graph {
             };
             d[i] = Some(out);
         }
-        Ok(d[root.index()].expect("the root is live"))
+        Ok(roots.iter().map(|r| d[r.index()].expect("roots are live")).collect())
+    }
+
+    /// `roots` with some inputs replaced by other nodes (`with` gives the replacement, `None`
+    /// keeps the input), rebuilt through the simplifying constructors.
+    pub fn substitute(&mut self, roots: &[NodeId], with: &dyn Fn(InputKey) -> Option<NodeId>) -> Vec<NodeId> {
+        let Some(last) = roots.iter().map(|r| r.index()).max() else { return Vec::new() };
+        let live = self.reachable(roots);
+        let mut map: Vec<Option<NodeId>> = vec![None; last + 1];
+        for i in 0..=last {
+            if !live[i] {
+                continue;
+            }
+            let id = NodeId(i as u32);
+            let m = |n: NodeId| map[n.index()].expect("children are rebuilt first");
+            let out = match self.node(id) {
+                Node::Const(_) => id,
+                Node::Input(k) => with(self.inputs()[k as usize]).unwrap_or(id),
+                Node::Add(a, b) => self.add(m(a), m(b)),
+                Node::Sub(a, b) => self.sub(m(a), m(b)),
+                Node::Mul(a, b) => self.mul(m(a), m(b)),
+                Node::Div(a, b) => self.div(m(a), m(b)),
+                Node::Neg(a) => self.neg(m(a)),
+                Node::Sin(a) => self.sin(m(a)),
+                Node::Cos(a) => self.cos(m(a)),
+                Node::Tan(a) => self.tan(m(a)),
+                Node::Asin(a) => self.asin(m(a)),
+                Node::Acos(a) => self.acos(m(a)),
+                Node::Atan2(a, b) => self.atan2(m(a), m(b)),
+                Node::Sqrt(a) => self.sqrt(m(a)),
+                Node::Abs(a) => self.abs(m(a)),
+            };
+            map[i] = Some(out);
+        }
+        roots.iter().map(|r| map[r.index()].expect("roots are live")).collect()
     }
 }
 
@@ -115,6 +169,29 @@ mod tests {
             _ => 0.0,
         });
         assert!((v[0] - (qv.cos() * qv + qv.sin()) * qdv).abs() < 1e-15);
+    }
+
+    #[test]
+    fn partials_and_substitution() {
+        let mut g = Graph::new();
+        let (x, y) = (g.input(InputKey::State(Group::Q, 0)), g.input(InputKey::State(Group::Q, 1)));
+        let xy = g.mul(x, y);
+        let f = g.sin(xy); // sin(x y)
+        let d = g.partial(&[f, y], InputKey::State(Group::Q, 0));
+        let at = |g: &Graph, roots: &[crate::ir::NodeId]| {
+            g.eval(roots, &|k| match k {
+                InputKey::State(Group::Q, 0) => 0.4,
+                InputKey::State(Group::Q, 1) => -1.7,
+                _ => 0.0,
+            })
+        };
+        let v = at(&g, &d);
+        assert!((v[0] - (0.4f64 * -1.7).cos() * -1.7).abs() < 1e-15);
+        assert_eq!(g.as_const(d[1]), Some(0.0));
+        // y → x²: sin(x³).
+        let x2 = g.mul(x, x);
+        let s = g.substitute(&[f], &|k| (k == InputKey::State(Group::Q, 1)).then_some(x2));
+        assert!((at(&g, &s)[0] - 0.4f64.powi(3).sin()).abs() < 1e-15);
     }
 
     #[test]

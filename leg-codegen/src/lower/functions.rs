@@ -65,6 +65,12 @@ pub(crate) const FUNCTIONS: &[Function] = &[
     Function { name: "solve", arity: 2, usage: Some("M, b"), lowering: Lowering::Values(solve) },
     Function { name: "ldl_pivots", arity: 1, usage: None, lowering: Lowering::Values(ldl_pivots) },
     Function { name: "ddt", arity: 1, usage: None, lowering: Lowering::Values(ddt) },
+    Function {
+        name: "jacobian",
+        arity: 2,
+        usage: Some("f, a vector of inputs such as q"),
+        lowering: Lowering::Values(jacobian),
+    },
 ];
 
 /// The function called `name`.
@@ -150,6 +156,31 @@ fn ldl_pivots(g: &mut Graph, _: Base, a: &[Value]) -> Result<Value, FormulaError
             found: vec![s],
         }),
     }
+}
+
+/// `jacobian(f, x)`: ∂f/∂x, every other input held; row i, column j is ∂f_i/∂x_j (a gradient
+/// for a scalar f). Each entry of x must be an input (`q`, `concat(omega0, alpha0)`, …).
+fn jacobian(g: &mut Graph, _: Base, a: &[Value]) -> Result<Value, FormulaError> {
+    let bad = || FormulaError::Argument {
+        function: "jacobian",
+        expected: "a scalar or vector and a vector of inputs",
+        found: vec![a[0].shape, a[1].shape],
+    };
+    let (Shape::Vector(m), Shape::Scalar | Shape::Vector(_)) = (a[1].shape, a[0].shape) else {
+        return Err(bad());
+    };
+    let mut keys = Vec::with_capacity(m);
+    for &x in &a[1].nodes {
+        let crate::ir::Node::Input(k) = g.node(x) else { return Err(bad()) };
+        keys.push(g.inputs()[k as usize]);
+    }
+    let cols: Vec<Vec<crate::ir::NodeId>> = keys.iter().map(|&k| g.partial(&a[0].nodes, k)).collect();
+    let rows = a[0].nodes.len();
+    let nodes = (0..rows).flat_map(|i| cols.iter().map(move |c| c[i])).collect();
+    Ok(match a[0].shape {
+        Shape::Scalar => Value::vector(nodes),
+        _ => Value::matrix(rows, m, nodes),
+    })
 }
 
 fn ddt(g: &mut Graph, base: Base, a: &[Value]) -> Result<Value, FormulaError> {

@@ -17,7 +17,7 @@ use crate::error::{Ctxt, Diagnostic, Error};
 use crate::formula::FormulaError;
 use crate::interface::{Arg, Group, Standard, group_name};
 use crate::ir::{Graph, InputKey, NodeId};
-use crate::mechanics::{derived, kinematics::Kinematics};
+use crate::mechanics::{derived, kinematics::Kinematics, regressor::BaseParameters};
 use crate::spec::{Base, InputDecl, Parameter, Spec};
 use names::Binding;
 use std::collections::BTreeSet;
@@ -97,6 +97,8 @@ pub struct Kernel {
     pub inputs: Vec<InputDecl>,
     /// Each joint's range of motion, rad (`None`: unbounded).
     pub joint_limits: Vec<Option<[f64; 2]>>,
+    /// The chain's base parameters on this kernel's base (derived form).
+    pub base_parameters: Option<BaseParameters>,
 }
 
 /// All outputs of a kernel in one graph, so that work is shared across them.
@@ -271,8 +273,7 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
                         formula: None,
                     });
                 }
-                if let Some(v) = &value {
-                    let expected = s.shape.shape(n);
+                if let (Some(v), Some(expected)) = (&value, s.shape.shape(n)) {
                     if v.shape != expected {
                         let e =
                             FormulaError::OutputShape { output: d.name.clone(), expected, found: v.shape };
@@ -320,10 +321,14 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
     }
     cx.finish(&spec.path)?;
     let mut g = low.g;
+    let mut base_parameters = None;
     if form == Form::Derived {
-        let mut all: Vec<Output> = derived::derive(&mut g, &kin, base)
+        let values: Vec<f64> = spec.parameters.iter().map(|p| p.value).collect();
+        let derived = derived::derive(&mut g, &kin, base, &values);
+        let mut all: Vec<Output> = derived
+            .outputs
             .into_iter()
-            .map(|(s, nodes)| Output {
+            .map(|(s, shape, nodes)| Output {
                 name: s.name.to_string(),
                 standard: Some(s),
                 args: s.args(base),
@@ -331,9 +336,10 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
                 doc: None,
                 unchecked: None,
                 origin: Origin::Derived,
-                value: Value { shape: s.shape.shape(n), nodes },
+                value: Value { shape, nodes },
             })
             .collect();
+        base_parameters = Some(derived.base_parameters);
         let derived: Vec<String> = all.iter().map(|o| o.name.clone()).collect();
         all.extend(outputs.into_iter().filter(|o| !derived.contains(&o.name)));
         outputs = all;
@@ -354,6 +360,7 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
             .iter()
             .map(|l| l.limits.map(|[lo, hi]| [spec.value(&lo), spec.value(&hi)]))
             .collect(),
+        base_parameters,
     };
     Ok(Model { graph: g, outputs, kernel })
 }

@@ -7,14 +7,30 @@
 
 use super::kinematics::{Kinematics, inputs};
 use super::linalg::{Algebra, M3, V3, ldl, solve_symmetric, transpose};
+use super::regressor::{BaseParameters, base_parameters};
 use super::rnea::Motion;
+use crate::formula::Shape;
 use crate::interface::{Group, Id, Standard, derived_outputs};
 use crate::ir::{Graph, InputKey, NodeId};
 use crate::spec::Base;
 
-/// The derived standard outputs of a kernel on `base`, in table order, each as its entries
-/// (row-major).
-pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base) -> Vec<(&'static Standard, Vec<NodeId>)> {
+/// The derived standard outputs of a kernel, and what the derivation found of the chain.
+#[derive(Debug, Clone)]
+pub struct Derived {
+    /// The outputs in table order: each with its shape and its entries, row-major.
+    pub outputs: Vec<(&'static Standard, Shape, Vec<NodeId>)>,
+    /// The chain's base parameters (those of the kernel's base: a fixed base shows fewer).
+    pub base_parameters: BaseParameters,
+}
+
+/// Row-major n × k entries from k columns of n.
+fn from_columns(cols: &[Vec<NodeId>], n: usize) -> Vec<NodeId> {
+    (0..n).flat_map(|i| cols.iter().map(move |c| c[i])).collect()
+}
+
+/// The derived standard outputs of a kernel on `base`; `params` are the spec's parameter
+/// values (a runtime kernel's base parameters are found at them).
+pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> Derived {
     let n = kin.links.len();
     let zero = g.constant(0.0);
     let one = g.constant(1.0);
@@ -81,8 +97,49 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base) -> Vec<(&'static Stan
     let mut al = Algebra { g };
     let shoulder_force = al.neg(full.root.0);
     let shoulder_torque = al.neg(full.root.1);
+    // Derivatives: forward mode through the torques, every other input held.
+    let key = |grp: Group, i: usize| InputKey::State(grp, i as u8);
+    let by = |g: &mut Graph, roots: &[NodeId], keys: &[InputKey]| -> Vec<Vec<NodeId>> {
+        keys.iter().map(|&k| g.partial(roots, k)).collect()
+    };
+    let q_keys: Vec<InputKey> = (0..n).map(|i| key(Group::Q, i)).collect();
+    let qd_keys: Vec<InputKey> = (0..n).map(|i| key(Group::Qd, i)).collect();
+    let id_dq = by(g, &full.tau, &q_keys);
+    let id_dqd = by(g, &full.tau, &qd_keys);
+    let body_keys: Vec<InputKey> = [Group::Omega0, Group::Alpha0, Group::R0dd, Group::Fg]
+        .into_iter()
+        .filter(|grp| grp.exists(base))
+        .flat_map(|grp| (0..3).map(move |i| key(grp, i)))
+        .collect();
+    let id_dbody = by(g, &full.tau, &body_keys);
+    // q̈ = H⁻¹ (τ − bias): ∂q̈/∂x = −H⁻¹ ∂(inverse dynamics)/∂x at q̈ = forward dynamics.
+    let at_fd = |g: &mut Graph, cols: &[Vec<NodeId>]| -> Vec<Vec<NodeId>> {
+        cols.iter()
+            .map(|c| {
+                let d = g.substitute(c, &|k| match k {
+                    InputKey::State(Group::Qdd, i) => Some(qdd_fd[i as usize]),
+                    _ => None,
+                });
+                let minus: Vec<NodeId> = d.iter().map(|&x| g.neg(x)).collect();
+                solve_symmetric(g, &h, &minus, n)
+            })
+            .collect()
+    };
+    let fd_dq = at_fd(g, &id_dq);
+    let fd_dqd = at_fd(g, &id_dqd);
+    let fd_dtau: Vec<Vec<NodeId>> = (0..n)
+        .map(|j| {
+            let e: Vec<NodeId> = (0..n).map(|i| g.constant(if i == j { 1.0 } else { 0.0 })).collect();
+            solve_symmetric(g, &h, &e, n)
+        })
+        .collect();
+    // The regressor: the same motion, each inertial parameter alone.
+    let regressor = chain.regressor(g, &motion(&qd, &qdd, omega0, alpha0, base_acc, z3));
+    let known: Vec<NodeId> = ground_body.iter().map(|&t| g.neg(t)).collect();
+    let base_params = base_parameters(g, &regressor, base, params);
+    let base_columns: Vec<Vec<NodeId>> = base_params.columns.iter().map(|&c| regressor[c].clone()).collect();
     let k = kinematic(g, kin, &qd, base);
-    derived_outputs(base)
+    let outputs = derived_outputs(base)
         .filter_map(|s| {
             let value = match s.id {
                 Id::MassMatrix => h.clone(),
@@ -100,6 +157,15 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base) -> Vec<(&'static Stan
                 Id::JointWrenches => {
                     full.wrenches.iter().flat_map(|(f, m)| f.iter().chain(m)).copied().collect()
                 }
+                Id::InverseDynamicsDq => from_columns(&id_dq, n),
+                Id::InverseDynamicsDqd => from_columns(&id_dqd, n),
+                Id::InverseDynamicsDbody => from_columns(&id_dbody, n),
+                Id::ForwardDynamicsDq => from_columns(&fd_dq, n),
+                Id::ForwardDynamicsDqd => from_columns(&fd_dqd, n),
+                Id::ForwardDynamicsDtau => from_columns(&fd_dtau, n),
+                Id::Regressor => from_columns(&regressor, n),
+                Id::KnownTorques => known.clone(),
+                Id::BaseRegressor => from_columns(&base_columns, n),
                 Id::SpringTorque => k.springs.clone(),
                 Id::FootPosition => k.foot_position.clone(),
                 Id::FootFrame => k.foot_frame.clone(),
@@ -116,9 +182,11 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base) -> Vec<(&'static Stan
                 | Id::GravityMatrix
                 | Id::EulerRatesFromOmega0 => return None,
             };
-            Some((s, value))
+            let shape = s.shape.shape(n).unwrap_or(Shape::Matrix(n, base_params.count()));
+            Some((s, shape, value))
         })
-        .collect()
+        .collect();
+    Derived { outputs, base_parameters: base_params }
 }
 
 /// The kinematic outputs of the derivation.

@@ -63,16 +63,33 @@ pub struct Pass {
     pub wrenches: Vec<(V3, V3)>,
 }
 
+/// One link's motion from the forward pass, in its own frame.
+#[derive(Debug, Clone, Copy)]
+pub struct LinkMotion {
+    /// Angular velocity.
+    pub w: V3,
+    /// Angular acceleration.
+    pub wd: V3,
+    /// Acceleration of the joint's origin, less gravity.
+    pub a: V3,
+}
+
+/// The ten inertial parameters of a link, in the order of the regressor's columns: m, the
+/// first moments m·c, and the inertia about the joint's origin (Ixx, Ixy, Iyy, Ixz, Iyz, Izz).
+pub const INERTIAL_PARAMETERS: usize = 10;
+
+/// The (row, column) of each inertia parameter's entries, Ixx … Izz.
+const INERTIA_ENTRIES: [(usize, usize); 6] = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
+
 impl Chain {
-    /// One Newton–Euler pass.
-    pub fn rnea(&self, g: &mut Graph, m: &Motion) -> Pass {
-        let n = self.links.len();
+    /// The forward pass: each link's motion, from the body out.
+    pub fn forward(&self, g: &mut Graph, m: &Motion) -> Vec<LinkMotion> {
         let mut al = Algebra { g };
         // Frame 0 is the body: its angular velocity and acceleration, and the acceleration
         // (minus gravity) of the point where the next joint sits, all before rotating.
         let (mut w, mut wd) = (m.omega0, m.alpha0);
         let mut acc = m.base;
-        let mut forward = Vec::with_capacity(n);
+        let mut out = Vec::with_capacity(self.links.len());
         for (i, link) in self.links.iter().enumerate() {
             // The previous link's motion carried to this joint's origin.
             let a_prev = al.carried(acc, w, wd, link.origin);
@@ -86,17 +103,32 @@ impl Chain {
             let coriolis = al.cross(w_in, spin);
             let wd_i = al.add(wd_in, spin_up);
             let wd_i = al.add(wd_i, coriolis);
-            let ac = al.carried(a_here, w_i, wd_i, link.com);
-            let force = al.scale(link.mass, ac);
-            let iw = al.mul(&link.inertia, w_i);
-            let iwd = al.mul(&link.inertia, wd_i);
-            let gyro = al.cross(w_i, iw);
-            let moment = al.add(iwd, gyro);
-            forward.push((force, moment));
+            out.push(LinkMotion { w: w_i, wd: wd_i, a: a_here });
             w = w_i;
             wd = wd_i;
             acc = a_here;
         }
+        out
+    }
+
+    /// One Newton–Euler pass.
+    pub fn rnea(&self, g: &mut Graph, m: &Motion) -> Pass {
+        let n = self.links.len();
+        let motion = self.forward(g, m);
+        let mut al = Algebra { g };
+        let forward: Vec<(V3, V3)> = self
+            .links
+            .iter()
+            .zip(&motion)
+            .map(|(link, lm)| {
+                let ac = al.carried(lm.a, lm.w, lm.wd, link.com);
+                let force = al.scale(link.mass, ac);
+                let iw = al.mul(&link.inertia, lm.w);
+                let iwd = al.mul(&link.inertia, lm.wd);
+                let gyro = al.cross(lm.w, iw);
+                (force, al.add(iwd, gyro))
+            })
+            .collect();
         // Backward: f and n are what link i-1 applies to link i (n about joint i). The ground
         // pushes on the tip: the "next link" applies −F there.
         let mut f_next = al.neg(m.tip_force);
@@ -121,5 +153,58 @@ impl Chain {
             next_origin = link.origin;
         }
         Pass { tau, root: (f_next, n_next), wrenches }
+    }
+
+    /// The inertial-parameter regressor: for link k and parameter p
+    /// ([`INERTIAL_PARAMETERS`] per link, in link k's frame), the joint torques of the motion
+    /// `m` with that parameter 1 and every other 0, column k·10 + p. In the (m, m·c, I about
+    /// the joint) parameters the link's wrench about its joint is linear: f = m a + ω̇ × h +
+    /// ω × (ω × h), n = I ω̇ + ω × I ω + h × a. The ground force is not in it (it scales with
+    /// no inertial parameter).
+    pub fn regressor(&self, g: &mut Graph, m: &Motion) -> Vec<Vec<NodeId>> {
+        let n = self.links.len();
+        let motion = self.forward(g, m);
+        let mut al = Algebra { g };
+        let mut columns = Vec::with_capacity(n * INERTIAL_PARAMETERS);
+        for (k, lm) in motion.iter().enumerate() {
+            let zero = al.zero();
+            let unit = |al: &mut Algebra, j: usize| {
+                let (z, o) = (al.g.constant(0.0), al.g.constant(1.0));
+                let mut e = [z; 3];
+                e[j] = o;
+                e
+            };
+            let mut local: Vec<(V3, V3)> = vec![(lm.a, zero)];
+            for j in 0..3 {
+                let e = unit(&mut al, j);
+                let f = al.carried(zero, lm.w, lm.wd, e);
+                local.push((f, al.cross(e, lm.a)));
+            }
+            for (r, c) in INERTIA_ENTRIES {
+                // E: the symmetric matrix with ones at (r, c) and (c, r).
+                let (z, o) = (al.g.constant(0.0), al.g.constant(1.0));
+                let mut e = [z; 9];
+                e[3 * r + c] = o;
+                e[3 * c + r] = o;
+                let ew = al.mul(&e, lm.w);
+                let ewd = al.mul(&e, lm.wd);
+                let gyro = al.cross(lm.w, ew);
+                local.push((zero, al.add(ewd, gyro)));
+            }
+            for (mut f, mut nn) in local {
+                let mut tau = vec![al.g.constant(0.0); n];
+                tau[k] = al.dot(self.links[k].axis, nn);
+                for i in (0..k).rev() {
+                    let next = &self.links[i + 1];
+                    f = al.mul_t(&next.rotation, f);
+                    let turned = al.mul_t(&next.rotation, nn);
+                    let rf = al.cross(next.origin, f);
+                    nn = al.add(turned, rf);
+                    tau[i] = al.dot(self.links[i].axis, nn);
+                }
+                columns.push(tau);
+            }
+        }
+        columns
     }
 }

@@ -8,7 +8,7 @@
 use super::oracle;
 use super::reference::Chain;
 use super::sample::{Ranges, State, random_states};
-use crate::interface::{Form, ParamMode, STANDARD};
+use crate::interface::{Form, Id, ParamMode, STANDARD};
 use crate::lower::Model;
 use crate::{Error, OpCounts, Spec, nearest};
 
@@ -136,7 +136,14 @@ pub fn check(spec: &Spec, form: Form, settings: &Settings) -> Result<Report, Err
     for (k, x) in states.iter().enumerate() {
         let vals = evaluate(&model, x);
         for (j, o) in model.outputs.iter().enumerate() {
-            let Some(want) = o.standard.and_then(|s| oracle::value(&chain, s, x)) else {
+            let want = match (o.standard, &model.kernel.base_parameters) {
+                (Some(s), Some(b)) if s.id == Id::BaseRegressor => {
+                    Some(oracle::base_regressor(&chain, x, &b.columns))
+                }
+                (Some(s), _) => oracle::value(&chain, s, x),
+                (None, _) => None,
+            };
+            let Some(want) = want else {
                 continue;
             };
             let mut see = |d: f64, e: usize| {

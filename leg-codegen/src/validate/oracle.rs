@@ -33,6 +33,115 @@ fn neg(v: Vec<f64>) -> Vec<f64> {
     v.into_iter().map(|a| -a).collect()
 }
 
+/// Forward dynamics: H q̈ = τ − (the torques at q̈ = 0) with the state's τ, whatever its
+/// rounding; `None` for a singular H.
+fn forward_dynamics(chain: &Chain, x: &State) -> Option<Vec<f64>> {
+    let n = chain.dof();
+    let bias = chain.rnea(&State { qdd: vec![0.0; n], ..x.clone() }).tau;
+    let rhs = DVector::from_iterator(n, x.tau.iter().zip(&bias).map(|(t, b)| t - b));
+    Some(chain.mass_matrix(&x.q).cholesky()?.solve(&rhs).as_slice().to_vec())
+}
+
+/// The inputs a derivative is taken by.
+#[derive(Clone, Copy)]
+enum Input {
+    Q,
+    Qd,
+    Tau,
+    /// ω0, α0, R̈0 and the ground force (body components), three each.
+    Body,
+}
+
+impl Input {
+    /// Entry `j` of these inputs in `s`.
+    fn entry(self, s: &mut State, j: usize) -> &mut f64 {
+        match self {
+            Input::Q => &mut s.q[j],
+            Input::Qd => &mut s.qd[j],
+            Input::Tau => &mut s.tau[j],
+            Input::Body => match j / 3 {
+                0 => &mut s.omega0[j % 3],
+                1 => &mut s.alpha0[j % 3],
+                2 => &mut s.r0dd[j % 3],
+                _ => &mut s.fg[j % 3],
+            },
+        }
+    }
+}
+
+/// The Jacobian of `f` by `count` entries of `by` at `x`, row-major (row i, column j:
+/// ∂f_i/∂x_j), by the five-point central difference with steps of 1e-3 relative to each entry
+/// (at least 1e-3 absolute): error about h⁴ f⁽⁵⁾/30 + ε f / h.
+fn differenced(
+    x: &State,
+    count: usize,
+    f: &dyn Fn(&State) -> Option<Vec<f64>>,
+    by: Input,
+) -> Option<Vec<f64>> {
+    let mut cols = Vec::with_capacity(count);
+    for j in 0..count {
+        let mut s = x.clone();
+        let v = *by.entry(&mut s, j);
+        let h = 1e-3 * v.abs().max(1.0);
+        let mut at = |k: f64| {
+            *by.entry(&mut s, j) = v + k * h;
+            f(&s)
+        };
+        let (p1, m1, p2, m2) = (at(1.0)?, at(-1.0)?, at(2.0)?, at(-2.0)?);
+        let d = (0..p1.len()).map(|i| (8.0 * (p1[i] - m1[i]) - (p2[i] - m2[i])) / (12.0 * h)).collect();
+        cols.push(d);
+    }
+    let rows = cols.first().map_or(0, Vec::len);
+    Some((0..rows).flat_map(|i| cols.iter().map(move |c| c[i])).collect())
+}
+
+/// ∂q̈/∂x of forward dynamics as −H⁻¹ ∂τ/∂x at q̈ = forward dynamics, the torques'
+/// derivative differenced: near a singular H, q̈'s own higher derivatives are too large for
+/// differences of forward dynamics itself to be accurate.
+fn forward_dynamics_by(chain: &Chain, x: &State, by: Input) -> Option<Vec<f64>> {
+    let n = chain.dof();
+    let at = State { qdd: forward_dynamics(chain, x)?, ..x.clone() };
+    let d = DMatrix::from_row_slice(n, n, &differenced(&at, n, &|s| Some(chain.rnea(s).tau), by)?);
+    let solved = chain.mass_matrix(&x.q).cholesky()?.solve(&(-d));
+    Some(flat(&solved))
+}
+
+/// The inertial-parameter regressor, n × 10n: column (k, p) is the change of the torques when
+/// link k's parameter p (mass, first moments, inertia about the joint) grows by one, which is
+/// exact as the torques are affine in the parameters.
+fn regressor(chain: &Chain, x: &State) -> Vec<f64> {
+    use crate::mechanics::regressor::{PER_LINK, inertial_parameters, link_inertials};
+    let n = chain.dof();
+    let still = State { fg: [0.0; 3], ..x.clone() };
+    let base = chain.rnea(&still).tau;
+    let mut cols = Vec::with_capacity(n * PER_LINK);
+    for k in 0..n {
+        let l = &chain.links[k];
+        let ic = std::array::from_fn(|r| std::array::from_fn(|c| l.inertia[(r, c)]));
+        let pi = inertial_parameters(l.mass, l.com.into(), ic);
+        for p in 0..PER_LINK {
+            let mut more = pi;
+            more[p] += 1.0;
+            let (m, c, i) = link_inertials(&more);
+            let mut changed = chain.clone();
+            let link = &mut changed.links[k];
+            (link.mass, link.com) = (m, Vector3::from(c));
+            link.inertia = Matrix3::from_fn(|r, k| i[r][k]);
+            let tau = changed.rnea(&still).tau;
+            cols.push(tau.iter().zip(&base).map(|(a, b)| a - b).collect::<Vec<f64>>());
+        }
+    }
+    (0..n).flat_map(|i| cols.iter().map(move |c| c[i])).collect()
+}
+
+/// The base regressor: the reference regressor's `columns` (a kernel's base parameters).
+pub fn base_regressor(chain: &Chain, x: &State, columns: &[usize]) -> Vec<f64> {
+    let full = regressor(chain, x);
+    let width = full.len() / chain.dof().max(1);
+    let full = &full;
+    (0..chain.dof()).flat_map(|i| columns.iter().map(move |&c| full[i * width + c])).collect()
+}
+
 /// The reference value of standard output `s` at `x`, flattened row-major; `None` where the
 /// state does not determine it (Euler outputs without Euler angles, a singular H).
 pub fn value(chain: &Chain, s: &Standard, x: &State) -> Option<Vec<f64>> {
@@ -98,12 +207,7 @@ pub fn value(chain: &Chain, s: &Standard, x: &State) -> Option<Vec<f64>> {
         Id::GroundTorquesBody => neg(chain.ground_torques(&x.q, x.fg.into())),
         Id::BodyMotionTerms => neg(chain.body_motion_torques(x)),
         Id::InverseDynamics => chain.rnea(x).tau,
-        Id::ForwardDynamics => {
-            // Solve H q̈ = τ − (the torques at q̈ = 0) with the state's τ, whatever its rounding.
-            let bias = chain.rnea(&State { qdd: vec![0.0; n], ..x.clone() }).tau;
-            let rhs = DVector::from_iterator(n, x.tau.iter().zip(&bias).map(|(t, b)| t - b));
-            chain.mass_matrix(&x.q).cholesky()?.solve(&rhs).as_slice().to_vec()
-        }
+        Id::ForwardDynamics => forward_dynamics(chain, x)?,
         Id::MassMatrixPivots => {
             // D of H = L D Lᵀ, numerically.
             let h = chain.mass_matrix(&x.q);
@@ -123,6 +227,16 @@ pub fn value(chain: &Chain, s: &Standard, x: &State) -> Option<Vec<f64>> {
         Id::JointWrenches => {
             chain.rnea(x).wrenches.iter().flat_map(|(f, m)| f.iter().chain(m.iter()).copied()).collect()
         }
+        Id::InverseDynamicsDq => differenced(x, n, &|s| Some(chain.rnea(s).tau), Input::Q)?,
+        Id::InverseDynamicsDqd => differenced(x, n, &|s| Some(chain.rnea(s).tau), Input::Qd)?,
+        Id::InverseDynamicsDbody => differenced(x, 12, &|s| Some(chain.rnea(s).tau), Input::Body)?,
+        Id::ForwardDynamicsDq => forward_dynamics_by(chain, x, Input::Q)?,
+        Id::ForwardDynamicsDqd => forward_dynamics_by(chain, x, Input::Qd)?,
+        Id::ForwardDynamicsDtau => differenced(x, n, &|s| forward_dynamics(chain, s), Input::Tau)?,
+        Id::Regressor => regressor(chain, x),
+        Id::KnownTorques => chain.ground_torques(&x.q, x.fg.into()),
+        // Its columns depend on the kernel's base parameters: `base_regressor` answers it.
+        Id::BaseRegressor => return None,
         Id::SpringTorque => chain
             .links
             .iter()
