@@ -95,6 +95,17 @@ pub enum Error {
         /// The parser's message.
         message: String,
     },
+    /// Lines of logged data that cannot be read; each is listed with its line number.
+    Data {
+        /// `line N: what is wrong`, for every bad line.
+        problems: Vec<String>,
+    },
+    /// The data cannot identify the leg (too few samples, too little excitation, no consistent
+    /// parameter set), with what to do.
+    Identification {
+        /// What is wrong and what to do.
+        message: String,
+    },
     /// An output was asked for by a name the kernel does not have.
     UnknownOutput {
         /// The name asked for.
@@ -127,6 +138,19 @@ impl fmt::Display for Error {
                 Ok(())
             }
             Error::Format { message } => write!(f, "generated code does not parse: {message}"),
+            Error::Data { problems } => {
+                write!(
+                    f,
+                    "{} bad line{} of data",
+                    problems.len(),
+                    if problems.len() == 1 { "" } else { "s" }
+                )?;
+                for p in problems {
+                    write!(f, "\n{p}")?;
+                }
+                Ok(())
+            }
+            Error::Identification { message } => write!(f, "cannot identify: {message}"),
             Error::UnknownOutput { name, available } => {
                 write!(f, "the kernel has no output `{name}`")?;
                 match nearest(name, available.iter().map(String::as_str)) {

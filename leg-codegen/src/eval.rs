@@ -93,7 +93,8 @@ impl Evaluator {
         let obj = v.as_object().ok_or("a line must be a JSON object")?;
         let groups = self.groups();
         let fields: Vec<String> = groups.iter().map(|&g| self.field(g)).collect();
-        if let Some(k) = obj.keys().find(|k| !fields.contains(k)) {
+        // `t`, a log's time stamp, is not an input of any kernel.
+        if let Some(k) = obj.keys().find(|k| !fields.contains(k) && k.as_str() != "t") {
             let forms = crate::Attitude::ALL
                 .map(|a| group_name(Group::Attitude, Base::Moving(a)).unwrap_or_default());
             return Err(match self.base() {

@@ -14,7 +14,10 @@
 //! - [`generate`] is the pure core: spec in, kernel source out;
 //! - [`Builder`] is for `build.rs`: it writes into `OUT_DIR` only when the content changed;
 //! - [`expand`] serves the `leg_kernel!` macro of `leg-derive`;
-//! - the `leg-codegen` binary (`generate`, `check`, `eval`) is a thin layer over this library.
+//! - [`identify`] fits a leg's inertial parameters to logged motion and designs exciting
+//!   trajectories (feature `identify`);
+//! - the `leg-codegen` binary (`generate`, `check`, `eval`, `import`, `identify`, `excite`) is a
+//!   thin layer over this library.
 //!
 //! ```no_run
 //! // In the build.rs of a firmware crate (`examples/build-rs` is a complete one):
@@ -43,8 +46,10 @@ pub mod urdf;
 #[cfg(feature = "reference")]
 pub mod validate;
 
-#[cfg(feature = "cli")]
+#[cfg(any(feature = "cli", feature = "identify"))]
 pub mod eval;
+#[cfg(feature = "identify")]
+pub mod identify;
 
 pub use emit::EmitOptions;
 pub use error::{Ctxt, Diagnostic, Error, Loc, Problem, nearest, suggestion};

@@ -404,3 +404,95 @@ fn a_seven_joint_leg_checks_and_evaluates() {
         }
     }
 }
+
+#[test]
+fn excite_then_identify_on_a_rig_from_the_command_line() {
+    // The workflow of docs/identification.md: design a trajectory, let a "robot" (the paper's
+    // leg with heavier links, its torques from its own kernel) run it, identify from the log.
+    let traj = temp_file("excite", "trajectory.jsonl", "");
+    let out = bin()
+        .args(["excite", &spec(), "-o", &traj, "--period", "6", "--rate", "25", "--iterations", "60"])
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("condition number"));
+    let trajectory = std::fs::read_to_string(&traj).expect("written");
+    assert_eq!(trajectory.lines().count(), 150);
+    let robot = edited_all(
+        "robot",
+        &[
+            ("m2: { value: 1.5,", "m2: { value: 1.8,"),
+            ("m3: { value: 0.9,", "m3: { value: 1.05,"),
+            ("x_C3: { value: 0.14,", "x_C3: { value: 0.16,"),
+        ],
+    );
+    // The foot is in the air on the rig: no ground force.
+    let in_air = trajectory.replace('}', ",\"fg\":[0,0,0]}");
+    let (ok, torques, stderr) =
+        eval(&["eval", "--derived", "--fixed-base", "--outputs", "inverse_dynamics", &robot], &in_air);
+    assert!(ok, "{stderr}");
+    let log: String = trajectory
+        .lines()
+        .zip(&torques)
+        .map(|(line, t)| {
+            let mut v: serde_json::Value = serde_json::from_str(line).expect("json");
+            v["tau"] = t["inverse_dynamics"].clone();
+            format!("{v}\n")
+        })
+        .collect();
+    let log_path = temp_file("identify", "log.jsonl", &log);
+    let identified = temp_file("identify", "identified.yaml", "");
+    let plot = temp_file("identify", "fit.svg", "");
+    let out = bin()
+        .args(["identify", &spec(), &log_path, "--fixed-base", "-o", &identified, "--plot", &plot])
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("base parameters") && text.contains("its structure holds"), "{text}");
+    let written = std::fs::read_to_string(&identified).expect("written");
+    assert!(written.starts_with("# Identified by `leg-codegen identify`"), "{written}");
+    // Masses alone are not identifiable (only the base parameters are), so the values need not
+    // be the robot's; the torques must be.
+    let (ok, predicted, stderr) =
+        eval(&["eval", "--derived", "--fixed-base", "--outputs", "inverse_dynamics", &identified], &in_air);
+    assert!(ok, "{stderr}");
+    let mut worst = 0.0f64;
+    for (p, t) in predicted.iter().zip(&torques) {
+        let (p, t) =
+            (p["inverse_dynamics"].as_array().expect("τ"), t["inverse_dynamics"].as_array().expect("τ"));
+        let scale = t.iter().fold(1.0f64, |m, v| m.max(v.as_f64().unwrap_or(0.0).abs()));
+        for (a, b) in p.iter().zip(t) {
+            worst = worst.max((a.as_f64().unwrap_or(f64::NAN) - b.as_f64().unwrap_or(0.0)).abs() / scale);
+        }
+    }
+    assert!(worst < 1e-9, "identified torques off the robot's by {worst:e}");
+    assert!(std::fs::read_to_string(&plot).expect("plotted").contains("<svg"));
+    // The written spec checks like any spec.
+    let out = bin().args(["check", &identified, "--samples", "50"]).output().expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
+}
+
+#[test]
+fn identify_reports_bad_data_by_line() {
+    let log = temp_file(
+        "bad-data",
+        "log.jsonl",
+        "{\"q\":[0,0,0,0],\"qd\":[0,0,0,0],\"qdd\":[0,0,0,0]}\nnot json\n",
+    );
+    let out =
+        bin().args(["identify", &spec(), &log, "--fixed-base", "-o", "/dev/null"]).output().expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("line 1: no `tau`") && err.contains("line 2: not JSON"), "{err}");
+    // Too little data for the base parameters.
+    let few = temp_file(
+        "few",
+        "log.jsonl",
+        "{\"q\":[0,0,0,0],\"qd\":[0,0,0,0],\"qdd\":[0,0,0,0],\"tau\":[0,0,0,0]}\n",
+    );
+    let out =
+        bin().args(["identify", &spec(), &few, "--fixed-base", "-o", "/dev/null"]).output().expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("log at least"), "{err}");
+}

@@ -13,7 +13,7 @@ use std::time::Instant;
 #[command(
     name = "leg-codegen",
     version,
-    about = "Generate and validate leg dynamics kernels from a YAML spec"
+    about = "Generate, validate and identify leg dynamics kernels from a YAML spec or a URDF"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -139,6 +139,46 @@ enum Command {
         /// Write the spec to this file instead of standard output.
         #[arg(short, long)]
         output: Option<PathBuf>,
+    },
+    /// Identify the leg's inertial parameters from logged torques and write a spec with them.
+    Identify {
+        /// The spec (its kinematics are trusted; its inertials are the starting point).
+        spec: PathBuf,
+        /// JSON lines of samples: `tau` (the total joint torques) and the state fields `eval` takes.
+        data: PathBuf,
+        /// The spec to write.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// A picture of measured against predicted torques (SVG).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// The data come from a rig (the body at rest, level): identify the fixed-base leg's
+        /// base parameters, and let lines leave the body out.
+        #[arg(long)]
+        fixed_base: bool,
+    },
+    /// Design an exciting trajectory for identification on a rig and write it as JSON lines.
+    Excite {
+        /// The spec.
+        spec: PathBuf,
+        /// The file to write (`t`, `q`, `qd`, `qdd` per line).
+        #[arg(short, long)]
+        output: PathBuf,
+        /// The trajectory's period, s.
+        #[arg(long, default_value_t = 10.0)]
+        period: f64,
+        /// Fourier harmonics per joint.
+        #[arg(long, default_value_t = 5)]
+        harmonics: usize,
+        /// Samples per second.
+        #[arg(long, default_value_t = 100.0)]
+        rate: f64,
+        /// Candidates the search tries.
+        #[arg(long, default_value_t = 400)]
+        iterations: usize,
+        /// The search's seed.
+        #[arg(long, default_value_t = 1997)]
+        seed: u64,
     },
     /// Evaluate JSON lines of states from standard input with the interpreter.
     Eval {
@@ -285,6 +325,80 @@ fn run(cli: Cli) -> Result<bool, Error> {
                 }
                 None => print!("{}", imported.yaml),
             }
+            Ok(true)
+        }
+        Command::Identify { spec: path, data, output, plot, fixed_base } => {
+            let read = |p: &PathBuf| {
+                std::fs::read_to_string(p).map_err(|source| Error::Io { path: p.clone(), source })
+            };
+            let (source, text) = (read(&path)?, read(&data)?);
+            let spec = leg_codegen::parse_spec(&source, &path)?;
+            let base = if fixed_base { Base::Fixed } else { spec.body.base };
+            let samples = leg_codegen::identify::read_samples(&spec, base, &text)?;
+            let name = data.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+            let found = leg_codegen::identify::identify(&spec, base, &samples, &source, &name)?;
+            let fit = &found.fit;
+            println!(
+                "{} samples, {} base parameters, condition number {:.1} (column-scaled, weighted)",
+                samples.len(),
+                fit.beta.len(),
+                fit.condition
+            );
+            println!("per joint: torque residual RMS / RMS measured");
+            for (i, (r, m)) in fit.rms.iter().zip(&fit.rms_measured).enumerate() {
+                println!("  q{}: {r:.4e} / {m:.4e} N·m", i + 1);
+            }
+            println!("base parameters (β = P π): estimate ± standard error");
+            let problem = leg_codegen::identify::Problem::new(&spec, base)?;
+            for (line, (b, se)) in
+                problem.base_parameters.describe().iter().zip(fit.beta.iter().zip(&fit.std_error))
+            {
+                println!("  {line}: {b:.6e} ± {se:.2e}");
+            }
+            println!(
+                "full set: physically consistent, nearest the spec's values among the best consistent fits (χ² {:.3e} for {} base parameters)",
+                found.full.chi2,
+                fit.beta.len()
+            );
+            if found.spec.kept_formulas {
+                println!(
+                    "wrote {}: the spec with new parameter values (its structure holds)",
+                    output.display()
+                );
+            } else {
+                println!("wrote {} in the derived form, because:", output.display());
+                for r in &found.spec.reasons {
+                    println!("  - {r}");
+                }
+            }
+            std::fs::write(&output, &found.spec.text)
+                .map_err(|source| Error::Io { path: output.clone(), source })?;
+            if let Some(p) = plot {
+                let svg = leg_codegen::identify::plot::svg(
+                    fit,
+                    &format!("{}: measured and predicted torques", spec.name),
+                )?;
+                std::fs::write(&p, svg).map_err(|source| Error::Io { path: p.clone(), source })?;
+                println!("plotted {}", p.display());
+            }
+            Ok(true)
+        }
+        Command::Excite { spec, output, period, harmonics, rate, iterations, seed } => {
+            let spec = leg_codegen::load_spec(&spec)?;
+            let settings =
+                leg_codegen::identify::excite::Settings { period, harmonics, rate, iterations, seed };
+            let t = leg_codegen::identify::excite::design(&spec, &settings)?;
+            std::fs::write(&output, t.json_lines(rate))
+                .map_err(|source| Error::Io { path: output.clone(), source })?;
+            println!(
+                "wrote {}: {} samples of one {period} s period, {harmonics} harmonics per joint, within the joint limits; base-regressor condition number {:.1} (column-scaled, on a rig)",
+                output.display(),
+                (period * rate).round(),
+                t.condition
+            );
+            println!(
+                "run it on the rig, log `tau`, then: leg-codegen identify SPEC LOG --fixed-base -o IDENTIFIED.yaml"
+            );
             Ok(true)
         }
         Command::Eval { kernel, outputs } => {

@@ -211,17 +211,21 @@ pub fn base_parameters(g: &Graph, columns: &[Vec<NodeId>], base: Base, params: &
 
 /// Householder QR of the matrix `rows` (m × n) taking the columns in their order and keeping
 /// each one that is independent of those kept before it (its part outside their span above
-/// 1e-9 of its norm): the kept columns, then the others, the number kept, and R (those rows,
+/// 1e-9 of the largest column's norm): the kept columns, then the others, the number kept, and R (those rows,
 /// columns in that order). Taking columns in order makes the choice a property of the chain's
 /// structure, not of the sampled numbers.
 fn greedy_qr(mut a: Vec<Vec<f64>>, n: usize) -> (Vec<usize>, usize, Vec<Vec<f64>>) {
     let m = a.len();
     let (mut kept, mut dropped) = (Vec::new(), Vec::new());
+    // Independence is judged against the largest column: a column that cancels symbolically
+    // but not numerically is rounding (1e-16 of the others), whatever its own size.
+    let norm =
+        |a: &[Vec<f64>], j: usize, from: usize| (from..m).map(|i| a[i][j] * a[i][j]).sum::<f64>().sqrt();
+    let largest = (0..n).map(|j| norm(&a, j, 0)).fold(0.0f64, f64::max);
     for j in 0..n {
         let k = kept.len();
-        let total: f64 = (0..m).map(|i| a[i][j] * a[i][j]).sum::<f64>().sqrt();
-        let outside: f64 = (k..m).map(|i| a[i][j] * a[i][j]).sum::<f64>().sqrt();
-        if k == m || outside <= 1e-9 * total || total == 0.0 {
+        let outside = norm(&a, j, k);
+        if k == m || outside <= 1e-9 * largest {
             dropped.push(j);
             continue;
         }

@@ -1,0 +1,395 @@
+//! The spec that carries an identified parameter set.
+//!
+//! When the identified set keeps the spec's structure — every inertial quantity the spec writes
+//! as a number keeps that number (the paper's centres of mass on the link axes, its diagonal
+//! inertias), every parameter gets one value, and the kinematics are untouched — the spec is
+//! written again with new parameter values only, its formulas intact. The structure is judged
+//! on the data: the identified set with those numbers put back must still reproduce the base
+//! parameters within their standard errors (χ² test). Otherwise the spec is written in the
+//! derived form: its kinematics as they are, its inertials as numbers, and no formulas, which
+//! assumed the structure; the header says why.
+
+use super::consistent::{self, Consistent};
+use super::fit::Fit;
+use super::{Problem, link};
+use crate::formula::{Ast, AstKind};
+use crate::mechanics::regressor::{PER_LINK, inertial_parameters, link_inertials};
+use crate::spec::{Base, Gravity, Quantity, Rotation, Spec};
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// The spec written.
+#[derive(Debug, Clone)]
+pub struct Written {
+    /// Its text.
+    pub text: String,
+    /// Whether it keeps the spec's formulas (the structure held) or is in the derived form.
+    pub kept_formulas: bool,
+    /// Why the structure did not hold, when it did not.
+    pub reasons: Vec<String>,
+}
+
+/// A number as the shortest text that reads back as the same f64.
+fn num(v: f64) -> String {
+    let v = if v == 0.0 { 0.0 } else { v };
+    format!("{v:?}")
+}
+
+/// A quantity as spec text.
+fn quantity(spec: &Spec, q: &Quantity) -> String {
+    match q {
+        Quantity::Number(v) => num(*v),
+        Quantity::Param { index, negate } => {
+            format!("{}{}", if *negate { "-" } else { "" }, spec.parameters[*index].name)
+        }
+        Quantity::Expr(i) => format!("\"{}\"", spec.expressions[*i as usize]),
+    }
+}
+
+fn triple(spec: &Spec, v: &[Quantity; 3]) -> String {
+    format!("[{}, {}, {}]", quantity(spec, &v[0]), quantity(spec, &v[1]), quantity(spec, &v[2]))
+}
+
+/// The names an expression mentions.
+fn names(ast: &Ast, out: &mut Vec<String>) {
+    match &ast.kind {
+        AstKind::Var(n) => out.push(n.clone()),
+        AstKind::Num(_) => {}
+        AstKind::Neg(a) => names(a, out),
+        AstKind::Bin(_, a, b) => {
+            names(a, out);
+            names(b, out);
+        }
+        AstKind::Call(_, args) | AstKind::List(args) => args.iter().for_each(|a| names(a, out)),
+    }
+}
+
+/// The parameters a quantity reads.
+fn reads(spec: &Spec, q: &Quantity, out: &mut Vec<usize>) {
+    match q {
+        Quantity::Number(_) => {}
+        Quantity::Param { index, .. } => out.push(*index),
+        Quantity::Expr(i) => {
+            let mut n = Vec::new();
+            names(&spec.expressions[*i as usize], &mut n);
+            out.extend(n.iter().filter_map(|n| spec.parameters.iter().position(|p| &p.name == n)));
+        }
+    }
+}
+
+/// Every kinematic (non-inertial) quantity of the spec.
+fn kinematic_quantities(spec: &Spec) -> Vec<Quantity> {
+    let mut q: Vec<Quantity> = spec.body.shoulder.to_vec();
+    match &spec.body.gravity {
+        Gravity::Down(g) => q.push(*g),
+        Gravity::Vector(v) => q.extend(v),
+    }
+    for l in &spec.links {
+        q.extend(l.tip);
+        if let Rotation::Rpy(r) = &l.rotation {
+            q.extend(r);
+        }
+        if let Some(s) = &l.spring {
+            q.extend([s.stiffness, s.rest_angle, s.damping]);
+        }
+        if let Some(lim) = &l.limits {
+            q.extend(lim);
+        }
+    }
+    q
+}
+
+/// The entries of a symmetric 3 × 3 matrix on and above the diagonal, row by row.
+const UPPER: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)];
+
+/// The inertial quantities of link k with what the identification gives them: (what, the
+/// spec's quantity, the identified value).
+fn slots(spec: &Spec, k: usize, m: f64, c: [f64; 3], ic: [[f64; 3]; 3]) -> Vec<(String, Quantity, f64)> {
+    let l = &spec.links[k];
+    let mut out = vec![(format!("link {}'s mass", k + 1), l.mass, m)];
+    for (j, axis) in ["x", "y", "z"].iter().enumerate() {
+        out.push((format!("link {}'s centre of mass {axis}", k + 1), l.com[j], c[j]));
+    }
+    for (r, col) in UPPER {
+        out.push((format!("link {}'s inertia I{}{}", k + 1, r + 1, col + 1), l.inertia[r][col], ic[r][col]));
+    }
+    out
+}
+
+/// The spec of `full`, from `spec` (its text `source`), identified from `data`.
+pub fn spec(
+    spec: &Spec,
+    source: &str,
+    data: &str,
+    problem: &Problem,
+    fit: &Fit,
+    full: &Consistent,
+) -> Written {
+    let n = spec.links.len();
+    let mut reasons = Vec::new();
+    // The identified inertials, and the same with the spec's numbers put back ("snapped").
+    let mut snapped_pi = Vec::with_capacity(n * PER_LINK);
+    let mut assigned: BTreeMap<usize, Vec<(String, f64)>> = BTreeMap::new();
+    let link_scales = consistent::link_scales(spec, &super::spec_parameters(spec));
+    for (k, &(mass, size)) in link_scales.iter().enumerate() {
+        let (m, c, ic) = link_inertials(&link(&full.pi, k));
+        let mut kept = Vec::new();
+        for (slot, (what, q, v)) in slots(spec, k, m, c, ic).into_iter().enumerate() {
+            // A slot's own scale: the link's mass, size, or mass × size².
+            let scale = [mass, size, mass * size * size][match slot {
+                0 => 0,
+                1..=3 => 1,
+                _ => 2,
+            }];
+            kept.push(match q {
+                Quantity::Number(x) => {
+                    if (v - x).abs() > 1e-6 * scale {
+                        reasons.push(format!(
+                            "{what} is identified as {} where the spec writes {}",
+                            short(v),
+                            num(x)
+                        ));
+                    }
+                    x
+                }
+                Quantity::Param { index, negate } => {
+                    assigned.entry(index).or_default().push((what, if negate { -v } else { v }));
+                    v
+                }
+                Quantity::Expr(_) => {
+                    let x = spec.value(&q);
+                    if (x - v).abs() > 1e-6 * scale {
+                        reasons.push(format!(
+                            "{what} is written as a formula ({}) of value {}, identified {}",
+                            quantity(spec, &q),
+                            num(x),
+                            short(v)
+                        ));
+                    }
+                    x
+                }
+            });
+        }
+        let mut is = [[0.0; 3]; 3];
+        for (&(r, col), &v) in UPPER.iter().zip(&kept[4..]) {
+            (is[r][col], is[col][r]) = (v, v);
+        }
+        snapped_pi.extend(inertial_parameters(kept[0], [kept[1], kept[2], kept[3]], is));
+    }
+    // The structure holds when the snapped set is consistent and still fits the data.
+    let chi2 = {
+        let scales = consistent::beta_scales(&problem.base_parameters, spec, &super::spec_parameters(spec));
+        let weight = consistent::chi2_weights(fit, &scales);
+        let b = problem.base_parameters.of(&snapped_pi);
+        b.iter().zip(&fit.beta).zip(&weight).map(|((b, t), w)| ((b - t) / w).powi(2)).sum::<f64>()
+    };
+    // Keeping the numbers may cost what noise explains: a χ² of about the count more.
+    let count = problem.base_parameters.count() as f64;
+    let limit = full.chi2 + count + 3.0 * (2.0 * count).sqrt();
+    let consistent_links = (0..n).all(|k| consistent::is_consistent(&link(&snapped_pi, k), 1e-9));
+    let structure_fits = chi2 <= limit && consistent_links;
+    if structure_fits {
+        reasons.clear();
+    } else if reasons.is_empty() {
+        reasons.push(format!(
+            "with the spec's numbers kept the set no longer fits the data (χ² {chi2:.3e} against {:.3e} without them, {count} base parameters)",
+            full.chi2
+        ));
+    }
+    // Each parameter gets one value, and the kinematics keep theirs.
+    let mut kin = Vec::new();
+    for q in kinematic_quantities(spec) {
+        reads(spec, &q, &mut kin);
+    }
+    let mut new_values: BTreeMap<usize, f64> = BTreeMap::new();
+    for (index, uses) in &assigned {
+        let v = uses[0].1;
+        let name = &spec.parameters[*index].name;
+        if let Some((what, w)) =
+            uses.iter().find(|(_, w)| (w - v).abs() > 1e-9 * v.abs().max(w.abs()).max(1e-12))
+        {
+            reasons.push(format!(
+                "parameter `{name}` would be {} for {} and {} for {what}",
+                short(v),
+                uses[0].0,
+                short(*w)
+            ));
+        }
+        let old = spec.parameters[*index].value;
+        if kin.contains(index) && (v - old).abs() > 1e-9 * old.abs().max(1e-12) {
+            reasons.push(format!(
+                "parameter `{name}` is also a kinematic quantity (it would change from {} to {})",
+                num(old),
+                short(v)
+            ));
+        }
+        new_values.insert(*index, v);
+    }
+    let header = header(spec, data, problem, fit, full);
+    if reasons.is_empty() {
+        let text = with_values(source, spec, &new_values);
+        let note = "# The identified values keep the spec's structure: only parameter values changed, formulas kept.\n";
+        Written { text: format!("{header}{note}{text}"), kept_formulas: true, reasons }
+    } else {
+        let why: String = reasons.iter().map(|r| format!("#   - {r}\n")).collect();
+        let note = format!(
+            "# Derived form: the identified values leave the spec's structure, which its formulas assume:\n{why}# so this spec keeps the kinematics and the identified inertials, without formulas.\n"
+        );
+        let text = derived_spec(spec, &full.pi);
+        Written { text: format!("{header}{note}{text}"), kept_formulas: false, reasons }
+    }
+}
+
+/// Six significant digits.
+fn short(v: f64) -> String {
+    format!("{v:.6e}")
+}
+
+fn header(spec: &Spec, data: &str, problem: &Problem, fit: &Fit, full: &Consistent) -> String {
+    let mut h = String::new();
+    let base = match problem.base() {
+        Base::Fixed => "a fixed base (a rig)",
+        Base::Moving(_) => "the moving base",
+    };
+    let _ = writeln!(
+        h,
+        "# Identified by `leg-codegen identify` from {data} ({} samples) on {base}, starting from `{}`.",
+        fit.torques.len(),
+        spec.name
+    );
+    let _ = writeln!(
+        h,
+        "# Base parameters β = P π, estimate ± standard error (regressor condition number {:.1}):",
+        fit.condition
+    );
+    for (line, (b, se)) in problem.base_parameters.describe().iter().zip(fit.beta.iter().zip(&fit.std_error))
+    {
+        let _ = writeln!(h, "#   {line}: {} ± {:.2e}", short(*b), se);
+    }
+    let rms: Vec<String> = fit
+        .rms
+        .iter()
+        .zip(&fit.rms_measured)
+        .enumerate()
+        .map(|(i, (r, m))| format!("q{} {r:.3e} of {m:.3e}", i + 1))
+        .collect();
+    let _ = writeln!(h, "# Torque residual RMS per joint, N·m (of the RMS measured): {}.", rms.join(", "));
+    let _ = writeln!(
+        h,
+        "# The full set is physically consistent (log-Cholesky pseudo-inertia), the nearest to the spec's among the best consistent fits (χ² {:.3e} for {} base parameters).",
+        full.chi2,
+        problem.base_parameters.count()
+    );
+    h
+}
+
+/// `source` with the values of parameters `values` replaced, on their own lines.
+fn with_values(source: &str, spec: &Spec, values: &BTreeMap<usize, f64>) -> String {
+    let mut lines: Vec<String> = source.lines().map(String::from).collect();
+    for (&index, &v) in values {
+        let p = &spec.parameters[index];
+        let Some(line) = lines.get_mut(p.loc.line as usize - 1) else { continue };
+        let start = (p.loc.col as usize).saturating_sub(1).min(line.len());
+        let rest = &line[start..];
+        // `name: { value: X, …` or `name: X`.
+        let at = match rest.find("value:") {
+            Some(i) => start + i + "value:".len(),
+            None => match rest.find(':') {
+                Some(i) => start + i + 1,
+                None => continue,
+            },
+        };
+        let tail = &line[at..];
+        let lead = tail.len() - tail.trim_start().len();
+        let from = at + lead;
+        let len = line[from..].find([',', '}', ' ', '#']).unwrap_or(line.len() - from);
+        line.replace_range(from..from + len, &num(v));
+    }
+    let mut text = lines.join("\n");
+    text.push('\n');
+    text
+}
+
+/// A derived-form spec: `spec`'s kinematics, the inertials of `pi` as numbers, no formulas.
+fn derived_spec(spec: &Spec, pi: &[f64]) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "name: {}", spec.name);
+    if let Some(d) = &spec.description {
+        let _ = writeln!(o, "description: \"{} (identified, derived form)\"", d.replace('"', "'"));
+    }
+    // The parameters the kinematics still read.
+    let mut used = Vec::new();
+    for q in kinematic_quantities(spec) {
+        reads(spec, &q, &mut used);
+    }
+    used.sort_unstable();
+    used.dedup();
+    if !used.is_empty() {
+        let _ = writeln!(o, "\nparameters:");
+        for i in used {
+            let p = &spec.parameters[i];
+            let unit = p.unit.as_ref().map(|u| format!(", unit: \"{u}\"")).unwrap_or_default();
+            let _ = writeln!(o, "  {}: {{ value: {}{unit} }}", p.name, num(p.value));
+        }
+    }
+    let _ = writeln!(o, "\nbody:");
+    match &spec.body.gravity {
+        Gravity::Down(g) => {
+            let _ = writeln!(o, "  gravity: {}", quantity(spec, g));
+        }
+        Gravity::Vector(v) => {
+            let _ = writeln!(o, "  gravity: {}", triple(spec, v));
+        }
+    }
+    let by_origin: Vec<bool> = spec.links.iter().map(|l| matches!(l.rotation, Rotation::Rpy(_))).collect();
+    if !by_origin[0] {
+        let _ = writeln!(o, "  shoulder: {}", triple(spec, &spec.body.shoulder));
+    }
+    match spec.body.declared {
+        Base::Fixed => {
+            let _ = writeln!(o, "  base: fixed");
+        }
+        Base::Moving(a) => {
+            let _ = writeln!(o, "  attitude: {}", a.name());
+        }
+    }
+    let _ = writeln!(o, "\nlinks:");
+    for (k, l) in spec.links.iter().enumerate() {
+        let (m, c, ic) = link_inertials(&link(pi, k));
+        let _ = writeln!(o, "  - name: \"{}\"", l.name);
+        match &l.rotation {
+            Rotation::Rpy(r) => {
+                let xyz = if k == 0 { &spec.body.shoulder } else { &spec.links[k - 1].tip };
+                let _ = writeln!(o, "    origin: {{ xyz: {}, rpy: {} }}", triple(spec, xyz), triple(spec, r));
+            }
+            Rotation::Matrix(a) => {
+                let rows: Vec<String> =
+                    a.iter().map(|r| format!("[{}, {}, {}]", num(r[0]), num(r[1]), num(r[2]))).collect();
+                let _ = writeln!(o, "    rotation: [{}]", rows.join(", "));
+            }
+        }
+        let _ = writeln!(o, "    axis: [{}, {}, {}]", num(l.axis[0]), num(l.axis[1]), num(l.axis[2]));
+        if k + 1 == spec.links.len() || !by_origin[k + 1] {
+            let _ = writeln!(o, "    tip: {}", triple(spec, &l.tip));
+        }
+        let _ = writeln!(o, "    mass: {}", num(m));
+        let _ = writeln!(o, "    com: [{}, {}, {}]", num(c[0]), num(c[1]), num(c[2]));
+        let _ = writeln!(o, "    inertia:");
+        for r in ic {
+            let _ = writeln!(o, "      - [{}, {}, {}]", num(r[0]), num(r[1]), num(r[2]));
+        }
+        if let Some(s) = &l.spring {
+            let _ = writeln!(
+                o,
+                "    spring: {{ stiffness: {}, rest_angle: {}, damping: {} }}",
+                quantity(spec, &s.stiffness),
+                quantity(spec, &s.rest_angle),
+                quantity(spec, &s.damping)
+            );
+        }
+        if let Some([lo, hi]) = &l.limits {
+            let _ = writeln!(o, "    limits: [{}, {}]", quantity(spec, lo), quantity(spec, hi));
+        }
+    }
+    o
+}
