@@ -47,7 +47,8 @@ macro_rules! impl_scalar {
             fn cos(self) -> Self {
                 $cos(self)
             }
-            #[inline]
+            // Always: a call would make the kernel save every live register around it.
+            #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
                 $sincos(self)
             }
@@ -81,9 +82,9 @@ macro_rules! impl_scalar {
 
 impl_scalar!(
     f64,
-    libm::sin,
-    libm::cos,
-    libm::sincos,
+    sin64,
+    cos64,
+    leg_math::sincos64,
     libm::tan,
     libm::asin,
     libm::acos,
@@ -95,12 +96,12 @@ impl_scalar!(
     f32,
     sin32,
     cos32,
-    sincos32,
+    leg_math::sincos32,
     libm::tanf,
     libm::asinf,
     libm::acosf,
     libm::atan2f,
-    libm::sqrtf,
+    leg_math::sqrt32,
     libm::fabsf
 );
 
@@ -166,64 +167,18 @@ pub(crate) fn finite<T: Scalar + PartialOrd>(x: T) -> bool {
     x.abs() < T::from_f64(f64::INFINITY)
 }
 
+fn sin64(x: f64) -> f64 {
+    leg_math::sincos64(x).0
+}
+
+fn cos64(x: f64) -> f64 {
+    leg_math::sincos64(x).1
+}
+
 fn sin32(x: f32) -> f32 {
-    sincos32(x).0
+    leg_math::sincos32(x).0
 }
 
 fn cos32(x: f32) -> f32 {
-    sincos32(x).1
-}
-
-/// Sine and cosine in single precision only.
-///
-/// `libm`'s `sinf`/`cosf` evaluate in f64, which a Cortex-M4F (single-precision FPU) runs in
-/// software; this is Cephes' `sinf`/`cosf` algorithm, all in f32: reduction by π/4 with
-/// π/4 split in three parts (Cody–Waite), then minimax polynomials on [−π/4, π/4]. Accurate to
-/// a few ulps for |x| ≤ 8192 rad (tested against f64 in `tests`); beyond, the reduction loses
-/// bits gradually, as the f32 input itself has no more than ~1e-3 rad of resolution there.
-fn sincos32(x: f32) -> (f32, f32) {
-    const FOUR_OVER_PI: f32 = 1.273_239_5;
-    const DP1: f32 = 0.785_156_25;
-    const DP2: f32 = 2.418_756_5e-4;
-    const DP3: f32 = 3.774_895e-8;
-    let ax = libm::fabsf(x);
-    // The octant, made even so that the remainder lies in [−π/4, π/4].
-    let mut j = (ax * FOUR_OVER_PI) as u32;
-    j += j & 1;
-    let y = j as f32;
-    let r = ((ax - y * DP1) - y * DP2) - y * DP3;
-    let z = r * r;
-    let s = ((-1.951_529_6e-4 * z + 8.332_161e-3) * z - 1.666_665_5e-1) * z * r + r;
-    let c = ((2.443_315_7e-5 * z - 1.388_731_6e-3) * z + 4.166_664_6e-2) * z * z - 0.5 * z + 1.0;
-    let (sin, cos) = match (j >> 1) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    };
-    (if x < 0.0 { -sin } else { sin }, cos)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::sincos32;
-
-    #[test]
-    fn single_precision_sin_cos_is_accurate() {
-        // Against f64 sin/cos at the f32 input, on a dense grid over |x| ≤ 8192 and near 0.
-        let mut worst = 0.0f64;
-        let mut x = -8192.0f64;
-        while x <= 8192.0 {
-            for v in [x, x * 1e-4] {
-                let xf = v as f32;
-                let (s, c) = sincos32(xf);
-                let xd = f64::from(xf);
-                worst =
-                    worst.max((f64::from(s) - libm::sin(xd)).abs()).max((f64::from(c) - libm::cos(xd)).abs());
-            }
-            x += 0.0137;
-        }
-        // 2.4e-7 is 4 ulps of 1.0 in f32.
-        assert!(worst < 2.4e-7, "largest error {worst:e}");
-    }
+    leg_math::sincos32(x).1
 }

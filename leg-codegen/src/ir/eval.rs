@@ -1,5 +1,5 @@
-//! The interpreter: evaluates a graph in f64 with `libm`, as the generated kernels do, so both
-//! round alike.
+//! The interpreter: evaluates a graph in f64 with the kernels' own sine and cosine
+//! (`leg-math`) and `libm` for the rest, as the generated kernels do, so both round alike.
 
 use super::{Graph, InputKey, Node, NodeId};
 
@@ -18,8 +18,8 @@ impl Graph {
                 Node::Mul(a, b) => at(a) * at(b),
                 Node::Div(a, b) => at(a) / at(b),
                 Node::Neg(a) => -at(a),
-                Node::Sin(a) => libm::sin(at(a)),
-                Node::Cos(a) => libm::cos(at(a)),
+                Node::Sin(a) => leg_math::sincos64(at(a)).0,
+                Node::Cos(a) => leg_math::sincos64(at(a)).1,
                 Node::Tan(a) => libm::tan(at(a)),
                 Node::Asin(a) => libm::asin(at(a)),
                 Node::Acos(a) => libm::acos(at(a)),

@@ -1,0 +1,181 @@
+//! The floating-point functions of the kernels that `libm` does not give them as they need:
+//! sine and cosine for f64 cheap enough to inline (no call, around which a kernel must save
+//! every live register) and for f32 in single precision only (a Cortex-M4F has no
+//! double-precision FPU), and an f32 square root by the M4F's VSQRT instruction.
+//!
+//! One crate for the generated kernels (`leg-kernel`) and the generator's interpreter
+//! (`leg-codegen`), so that both compute the same bits. Accuracy is tested in
+//! `tests/tests/trig.rs` against references more precise than the results.
+#![no_std]
+#![deny(unsafe_code)]
+#![deny(missing_docs)]
+
+// fdlibm's constants, bit for bit (Sun Microsystems, 1993; "Permission to use, copy, modify,
+// and distribute this software is freely granted, provided that this notice is preserved"), as
+// the `libm` crate has them: π/2 in 33-bit pieces, so that k × piece is exact for |k| < 2^20,
+// and the minimax polynomials of sin and cos on [−π/4, π/4].
+const INV_PIO2: f64 = core::f64::consts::FRAC_2_PI;
+const PIO2_1: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
+const PIO2_1T: f64 = f64::from_bits(0x3DD0_B461_1A62_6331);
+const PIO2_2: f64 = f64::from_bits(0x3DD0_B461_1A60_0000);
+const PIO2_2T: f64 = f64::from_bits(0x3BA3_198A_2E03_7073);
+const PIO2_3: f64 = f64::from_bits(0x3BA3_198A_2E00_0000);
+const PIO2_3T: f64 = f64::from_bits(0x397B_839A_2520_49C1);
+const S1: f64 = f64::from_bits(0xBFC5_5555_5555_5549);
+const S2: f64 = f64::from_bits(0x3F81_1111_1110_F8A6);
+const S3: f64 = f64::from_bits(0xBF2A_01A0_19C1_61D5);
+const S4: f64 = f64::from_bits(0x3EC7_1DE3_57B1_FE7D);
+const S5: f64 = f64::from_bits(0xBE5A_E5E6_8A2B_9CEB);
+const S6: f64 = f64::from_bits(0x3DE5_D93A_5ACF_D57C);
+const C1: f64 = f64::from_bits(0x3FA5_5555_5555_554C);
+const C2: f64 = f64::from_bits(0xBF56_C16C_16C1_5177);
+const C3: f64 = f64::from_bits(0x3EFA_01A0_19CB_1590);
+const C4: f64 = f64::from_bits(0xBE92_7E4F_809C_52AD);
+const C5: f64 = f64::from_bits(0x3E21_EE9E_BDB4_B1C4);
+const C6: f64 = f64::from_bits(0xBDA8_FAE9_BE88_38D4);
+
+/// Sine and cosine in double precision, inlined into the kernels.
+///
+/// `libm::sincos` is a call of ~95 instructions that first classifies the argument by its size,
+/// and around which the caller must save every live floating-point register. Here, for
+/// |x| ≤ 1e5 rad: k = the integer nearest x/(π/2); one round of fdlibm's "medium" reduction,
+/// y0 + y1 = x − k (P1 + P1T) with x − k P1 exact (Sterbenz), good to 85 bits; where that
+/// cancelled more than 16 bits (x within 2^-16 |x| of a multiple of π/2, rare) the two finer
+/// rounds of fdlibm ([`near_a_multiple_of_half_pi`]); then fdlibm's kernels on y0 + y1: ≤ 2 ulp,
+/// as tested against a double-double reference (`tests/tests/trig.rs`: 0.77 ulp found, libm's
+/// own worst there too). Beyond 1e5 rad, and for NaN and ±∞, it is `libm::sincos`.
+#[inline(always)]
+pub fn sincos64(x: f64) -> (f64, f64) {
+    if x.is_nan() || x.abs() > 1e5 {
+        return libm::sincos(x);
+    }
+    // Adding and subtracting 1.5 × 2^52 rounds to the nearest integer.
+    const TO_INT: f64 = 6_755_399_441_055_744.0;
+    let k = (x * INV_PIO2 + TO_INT) - TO_INT;
+    let n = k as i32;
+    let r = x - k * PIO2_1;
+    let y = r - k * PIO2_1T;
+    // The remainder to within half an ulp: one round, or where it cancelled more than 16 bits
+    // fdlibm's finer rounds.
+    let y = if y.abs() >= x.abs() * (1.0 / 65536.0) { y } else { near_a_multiple_of_half_pi(x, k) };
+    // fdlibm's minimax polynomials of sin and cos on [−π/4, π/4], by Estrin's scheme.
+    let z = y * y;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let ps = (S1 + z * S2) + z2 * (S3 + z * S4) + z4 * (S5 + z * S6);
+    let s = y + (y * z) * ps;
+    let pc = (C1 + z * C2) + z2 * (C3 + z * C4) + z4 * (C5 + z * C6);
+    let c = (1.0 - 0.5 * z) + z2 * pc;
+    match n & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+/// x − k π/2 for x near a multiple of π/2, as fdlibm's second and third rounds with the finer
+/// pieces P2 + P2T and P3 + P3T (good to 151 bits), rounded to one double.
+#[cold]
+#[inline(never)]
+fn near_a_multiple_of_half_pi(x: f64, k: f64) -> f64 {
+    let t = x - k * PIO2_1;
+    let w = k * PIO2_2;
+    let r = t - w;
+    let w = k * PIO2_2T - ((t - r) - w);
+    let y0 = r - w;
+    let exponent = |v: f64| ((v.to_bits() >> 52) & 0x7ff) as i32;
+    if exponent(x) - exponent(y0) <= 49 {
+        return y0;
+    }
+    let t = r;
+    let w = k * PIO2_3;
+    let r = t - w;
+    let w = k * PIO2_3T - ((t - r) - w);
+    r - w
+}
+
+/// Sine and cosine in single precision only.
+///
+/// `libm`'s `sinf`/`cosf` evaluate in f64, which a Cortex-M4F (single-precision FPU) runs in
+/// software; this is Cephes' `sinf`/`cosf` algorithm, all in f32: reduction by π/4 with
+/// π/4 split in three parts (Cody–Waite), then minimax polynomials on [−π/4, π/4]. Accurate to
+/// a few ulps for |x| ≤ 8192 rad (tested against f64 in `tests`); beyond, the reduction loses
+/// bits gradually, as the f32 input itself has no more than ~1e-3 rad of resolution there.
+pub fn sincos32(x: f32) -> (f32, f32) {
+    const FOUR_OVER_PI: f32 = 1.273_239_5;
+    const DP1: f32 = 0.785_156_25;
+    const DP2: f32 = 2.418_756_5e-4;
+    const DP3: f32 = 3.774_895e-8;
+    let ax = libm::fabsf(x);
+    // The octant, made even so that the remainder lies in [−π/4, π/4].
+    let mut j = (ax * FOUR_OVER_PI) as u32;
+    j += j & 1;
+    let y = j as f32;
+    let r = ((ax - y * DP1) - y * DP2) - y * DP3;
+    let z = r * r;
+    let s = ((-1.951_529_6e-4 * z + 8.332_161e-3) * z - 1.666_665_5e-1) * z * r + r;
+    let c = ((2.443_315_7e-5 * z - 1.388_731_6e-3) * z + 4.166_664_6e-2) * z * z - 0.5 * z + 1.0;
+    let (sin, cos) = match (j >> 1) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    };
+    (if x < 0.0 { -sin } else { sin }, cos)
+}
+
+/// √x in single precision: the Cortex-M4F's VSQRT (14 cycles, no call) on a hard-float ARM
+/// target, `libm::sqrtf` elsewhere. (Stable Rust does not yet let inline assembly name a
+/// single-precision register class on this target, so the value passes through a core
+/// register and s15, which the block declares clobbered: two VMOVs more than ideal.)
+#[inline(always)]
+pub fn sqrt32(x: f32) -> f32 {
+    #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
+    {
+        let bits: u32;
+        // SAFETY: the block moves a value through s15 (declared clobbered) and a core register
+        // and executes VSQRT.F32, touching no memory.
+        #[allow(unsafe_code)]
+        unsafe {
+            core::arch::asm!(
+                "vmov s15, {x}",
+                "vsqrt.f32 s15, s15",
+                "vmov {r}, s15",
+                x = in(reg) x.to_bits(),
+                r = lateout(reg) bits,
+                out("s15") _,
+                options(pure, nomem, nostack),
+            );
+        }
+        f32::from_bits(bits)
+    }
+    #[cfg(not(all(target_arch = "arm", target_abi = "eabihf")))]
+    {
+        libm::sqrtf(x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sincos32;
+
+    #[test]
+    fn single_precision_sin_cos_is_accurate() {
+        // Against f64 sin/cos at the f32 input, on a dense grid over |x| ≤ 8192 and near 0.
+        let mut worst = 0.0f64;
+        let mut x = -8192.0f64;
+        while x <= 8192.0 {
+            for v in [x, x * 1e-4] {
+                let xf = v as f32;
+                let (s, c) = sincos32(xf);
+                let xd = f64::from(xf);
+                worst =
+                    worst.max((f64::from(s) - libm::sin(xd)).abs()).max((f64::from(c) - libm::cos(xd)).abs());
+            }
+            x += 0.0137;
+        }
+        // 2.4e-7 is 4 ulps of 1.0 in f32.
+        assert!(worst < 2.4e-7, "largest error {worst:e}");
+    }
+}
