@@ -108,6 +108,8 @@ export! {
     derived::shoulder_force(state, qdd, body, force) -> V3;
     derived::shoulder_torque(state, qdd, body, force) -> V3;
     derived::joint_wrenches(state, qdd, body, force) -> [[f32; 6]; 4];
+    derived::inverse_dynamics_wrench(state, qdd, body, force) -> derived::InverseDynamicsWrench<f32>;
+    derived::control_step(state, qdd, body, force) -> derived::ControlStep<f32>;
     paper::spring_torque(state) -> V4;
     paper::foot_position(state.q) -> V3;
     paper::foot_frame(state.q) -> [V3; 3];

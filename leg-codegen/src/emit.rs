@@ -106,6 +106,13 @@ pub fn items(model: &Model, opts: &EmitOptions) -> String {
         #[allow(unused_imports)]
         pub use #kc::{GroundForce, GroundForceFoot};
     });
+    for grp in model.outputs.iter().filter_map(|o| o.group) {
+        let (ty, doc) = (ident(grp.kernel_type), format!(" What `{}` returns, for this leg.", grp.name));
+        out.extend(quote! {
+            #[doc = #doc]
+            pub type #ty<T> = #kc::#ty<T, #dof>;
+        });
+    }
     if let (Some(b), Some(_)) = (&k.base_parameters, model.output("base_regressor")) {
         let count = usize_lit(b.count());
         let head = format!(
@@ -382,26 +389,60 @@ fn function(model: &Model, output: &Output, opts: &EmitOptions) -> String {
         let id = ident(name);
         quote! { #id }
     };
-    let (ret_ty, ret) = match output.value.shape {
-        Shape::Scalar => (quote! { T }, leaf(&roots[0])),
-        Shape::Vector(n) => {
-            let n = usize_lit(n);
-            let items = roots.iter().map(leaf);
-            (quote! { [T; #n] }, quote! { [#(#items),*] })
-        }
-        Shape::Matrix(r, c) => {
-            let (r, cl) = (usize_lit(r), usize_lit(c));
-            let rows = roots.chunks(c).map(|row| {
-                let items = row.iter().map(leaf);
-                quote! { [#(#items),*] }
+    let (ret_ty, ret) = match (output.group, output.value.shape) {
+        (Some(grp), _) => {
+            // The group's struct, each field from its member's run of entries.
+            let ty = ident(grp.kernel_type);
+            let mut at = 0;
+            let fields = grp.standards().zip(grp.fields).map(|(s, f)| {
+                let shape = s.shape.shape(k.dof).unwrap_or(Shape::Vector(0));
+                let len = match shape {
+                    Shape::Scalar => 1,
+                    Shape::Vector(n) => n,
+                    Shape::Matrix(r, c) => r * c,
+                };
+                let part = &roots[at..at + len];
+                at += len;
+                let value = match shape {
+                    Shape::Scalar => leaf(&part[0]),
+                    Shape::Vector(_) => {
+                        let items = part.iter().map(leaf);
+                        quote! { [#(#items),*] }
+                    }
+                    Shape::Matrix(_, c) => {
+                        let rows = part.chunks(c).map(|row| {
+                            let items = row.iter().map(leaf);
+                            quote! { [#(#items),*] }
+                        });
+                        quote! { [#(#rows),*] }
+                    }
+                };
+                let f = ident(f);
+                quote! { #f: #value }
             });
-            // The base regressor's width is named: the number the kernel documents.
-            let width = match output.standard.map(|s| s.id) {
-                Some(crate::interface::Id::BaseRegressor) => quote! { BASE_PARAMETERS },
-                _ => quote! { #cl },
-            };
-            (quote! { [[T; #width]; #r] }, quote! { [#(#rows),*] })
+            (quote! { #ty<T> }, quote! { #ty { #(#fields),* } })
         }
+        (None, shape) => match shape {
+            Shape::Scalar => (quote! { T }, leaf(&roots[0])),
+            Shape::Vector(n) => {
+                let n = usize_lit(n);
+                let items = roots.iter().map(leaf);
+                (quote! { [T; #n] }, quote! { [#(#items),*] })
+            }
+            Shape::Matrix(r, c) => {
+                let (r, cl) = (usize_lit(r), usize_lit(c));
+                let rows = roots.chunks(c).map(|row| {
+                    let items = row.iter().map(leaf);
+                    quote! { [#(#items),*] }
+                });
+                // The base regressor's width is named: the number the kernel documents.
+                let width = match output.standard.map(|s| s.id) {
+                    Some(crate::interface::Id::BaseRegressor) => quote! { BASE_PARAMETERS },
+                    _ => quote! { #cl },
+                };
+                (quote! { [[T; #width]; #r] }, quote! { [#(#rows),*] })
+            }
+        },
     };
 
     // Temporaries are declared 64 at a time and assigned once each. One `let` per temporary
@@ -436,6 +477,9 @@ fn function(model: &Model, output: &Output, opts: &EmitOptions) -> String {
     let counts = g.op_counts(roots);
     let mut doc = Vec::new();
     match (output.standard, &output.doc) {
+        (_, _) if output.group.is_some() => {
+            doc.push(output.group.map(|g| g.doc).unwrap_or_default().to_string())
+        }
         (Some(s), _) => doc.push(s.doc.to_string()),
         (None, Some(d)) => doc.push(d.clone()),
         (None, None) => doc.push(format!("The `{}` output of the spec.", output.name)),

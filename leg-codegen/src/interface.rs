@@ -611,6 +611,59 @@ impl Standard {
     }
 }
 
+/// Several standard outputs computed by one generated function from their shared work (one
+/// recursion instead of one per output), returned as a struct of the kernel crate.
+#[derive(Debug, Clone, Copy)]
+pub struct OutputGroup {
+    /// The function's name.
+    pub name: &'static str,
+    /// What it is for (the generated function's doc).
+    pub doc: &'static str,
+    /// Its members, in the struct's field order.
+    pub members: &'static [Id],
+    /// The struct's name in the kernel crate (generic over the scalar and the joint count).
+    pub kernel_type: &'static str,
+    /// The struct's fields, one per member.
+    pub fields: &'static [&'static str],
+}
+
+/// The output groups, in the order kernels list them (after the single outputs).
+pub const GROUPS: &[OutputGroup] = &[
+    OutputGroup {
+        name: "inverse_dynamics_wrench",
+        doc: "Inverse dynamics and the wrench the leg applies to the body, from one Newton–Euler pass: a free-floating RNEA's whole answer (inverse_dynamics, shoulder_force, shoulder_torque).",
+        members: &[Id::InverseDynamics, Id::ShoulderForce, Id::ShoulderTorque],
+        kernel_type: "InverseDynamicsWrench",
+        fields: &["tau", "shoulder_force", "shoulder_torque"],
+    },
+    OutputGroup {
+        name: "control_step",
+        doc: "One controller step's worth of the leg from shared work: the joint torques of the desired motion, and the foot's position, Jacobian and J̇ q̇ (inverse_dynamics, foot_position, foot_jacobian, foot_jacobian_dot_qd).",
+        members: &[Id::InverseDynamics, Id::FootPosition, Id::FootJacobian, Id::FootJacobianDotQd],
+        kernel_type: "ControlStep",
+        fields: &["tau", "foot_position", "foot_jacobian", "foot_jacobian_dot_qd"],
+    },
+];
+
+impl OutputGroup {
+    /// The members' table entries.
+    pub fn standards(&self) -> impl Iterator<Item = &'static Standard> + '_ {
+        self.members.iter().filter_map(|id| STANDARD.iter().find(|s| s.id == *id))
+    }
+
+    /// Its arguments on `base`: those of its members, in argument order, each once.
+    pub fn args(&self, base: Base) -> Vec<Arg> {
+        let groups: Vec<Group> =
+            self.standards().flat_map(|s| s.args(base)).flat_map(|a| a.groups()).collect();
+        Arg::covering(&groups)
+    }
+
+    /// The group called `name`.
+    pub fn get(name: &str) -> Option<&'static OutputGroup> {
+        GROUPS.iter().find(|g| g.name == name)
+    }
+}
+
 /// The standard outputs of `base` that the derived form provides, in table order.
 pub fn derived_outputs(base: Base) -> impl Iterator<Item = &'static Standard> {
     STANDARD.iter().filter(move |s| s.derived && s.available(base))

@@ -202,6 +202,55 @@ mod inputs {
         }
     }
 
+    impl<const W: usize, T: Lanes<W>, const N: usize> Lanes<W> for crate::InverseDynamicsWrench<T, N>
+    where
+        [T; N]: Lanes<W, Wide = [T::Wide; N]>,
+    {
+        type Wide = crate::InverseDynamicsWrench<T::Wide, N>;
+        #[inline]
+        fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+            crate::InverseDynamicsWrench {
+                tau: <[T; N]>::gather(|j| item(j).tau),
+                shoulder_force: <[T; 3]>::gather(|j| item(j).shoulder_force),
+                shoulder_torque: <[T; 3]>::gather(|j| item(j).shoulder_torque),
+            }
+        }
+        #[inline]
+        fn lane(wide: &Self::Wide, j: usize) -> Self {
+            crate::InverseDynamicsWrench {
+                tau: <[T; N]>::lane(&wide.tau, j),
+                shoulder_force: <[T; 3]>::lane(&wide.shoulder_force, j),
+                shoulder_torque: <[T; 3]>::lane(&wide.shoulder_torque, j),
+            }
+        }
+    }
+
+    impl<const W: usize, T: Lanes<W>, const N: usize> Lanes<W> for crate::ControlStep<T, N>
+    where
+        [T; N]: Lanes<W, Wide = [T::Wide; N]>,
+        [[T; N]; 3]: Lanes<W, Wide = [[T::Wide; N]; 3]>,
+    {
+        type Wide = crate::ControlStep<T::Wide, N>;
+        #[inline]
+        fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+            crate::ControlStep {
+                tau: <[T; N]>::gather(|j| item(j).tau),
+                foot_position: <[T; 3]>::gather(|j| item(j).foot_position),
+                foot_jacobian: <[[T; N]; 3]>::gather(|j| item(j).foot_jacobian),
+                foot_jacobian_dot_qd: <[T; 3]>::gather(|j| item(j).foot_jacobian_dot_qd),
+            }
+        }
+        #[inline]
+        fn lane(wide: &Self::Wide, j: usize) -> Self {
+            crate::ControlStep {
+                tau: <[T; N]>::lane(&wide.tau, j),
+                foot_position: <[T; 3]>::lane(&wide.foot_position, j),
+                foot_jacobian: <[[T; N]; 3]>::lane(&wide.foot_jacobian, j),
+                foot_jacobian_dot_qd: <[T; 3]>::lane(&wide.foot_jacobian_dot_qd, j),
+            }
+        }
+    }
+
     impl<const W: usize, T: Lanes<W>, A: Lanes<W>> Lanes<W> for BodyMotion<T, A>
     where
         [T; 3]: Lanes<W, Wide = [T::Wide; 3]>,

@@ -55,11 +55,13 @@ pub mod batch;
 pub mod checked;
 pub mod ik;
 pub mod input;
+pub mod output;
 mod scalar;
 pub use input::{
     BodyMotion, Down, Euler321, EulerAccelerations, EulerRates, GroundForce, GroundForceFoot, JointState,
     Quaternion, RotationMatrix,
 };
+pub use output::{ControlStep, InverseDynamicsWrench};
 pub use scalar::Scalar;
 
 // The README's examples are doctests of this crate.

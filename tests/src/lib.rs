@@ -301,6 +301,18 @@ pub fn flat<T: Copy + Into<f64>, const R: usize, const C: usize>(m: [[T; C]; R])
     m.iter().flatten().map(|&v| v.into()).collect()
 }
 
+/// An `inverse_dynamics_wrench` result's entries, in its members' order.
+pub fn wrench_entries<T: Copy + Into<f64>, const N: usize>(
+    w: &leg_kernel::InverseDynamicsWrench<T, N>,
+) -> Vec<f64> {
+    [vec_of(w.tau), vec_of(w.shoulder_force), vec_of(w.shoulder_torque)].concat()
+}
+
+/// A `control_step` result's entries, in its members' order.
+pub fn control_entries<T: Copy + Into<f64>, const N: usize>(c: &leg_kernel::ControlStep<T, N>) -> Vec<f64> {
+    [vec_of(c.tau), vec_of(c.foot_position), flat(c.foot_jacobian), vec_of(c.foot_jacobian_dot_qd)].concat()
+}
+
 /// A vector's entries as f64.
 pub fn vec_of<T: Copy + Into<f64>, const N: usize>(v: [T; N]) -> Vec<f64> {
     v.iter().map(|&a| a.into()).collect()

@@ -293,6 +293,29 @@ fn physics_rules_name_the_parameter_its_value_the_rule_and_the_location() {
     assert_eq!(case("inertia: [0.001, 0.01, 0.01]", "inertia: [0, 0.01, 0.01]"), Vec::<String>::new());
 }
 
+#[test]
+fn jacobian_differentiates_a_formula_by_inputs() {
+    // The foot Jacobian written as jacobian(foot_position, q) is the derived foot_jacobian, and
+    // a derivative by a vector that is not inputs is an error that says so.
+    // (In place of an unchecked output of the paper's spec.)
+    let spec = wright().with_formula("foot_angle", "jacobian(foot_tip, q)").expect("a formula");
+    let model = leg_codegen::compile(&spec, ParamMode::Baked, leg_codegen::Form::Paper).expect("compiles");
+    let (by_q, jac) =
+        (model.output("foot_angle").expect("output"), model.output("foot_jacobian").expect("J"));
+    assert_eq!(by_q.value.shape, jac.value.shape);
+    let x = leg_tests::samples(&leg_codegen::validate::reference::Chain::from_spec(&spec), 1, 9).remove(0);
+    let (a, b) = (
+        model.graph.eval(&by_q.value.nodes, &|k| x.input(k).unwrap_or(0.0)),
+        model.graph.eval(&jac.value.nodes, &|k| x.input(k).unwrap_or(0.0)),
+    );
+    assert!(a.iter().zip(&b).all(|(p, q)| (p - q).abs() < 1e-15), "{a:?} vs {b:?}");
+    let err = wright().with_formula("foot_angle", "jacobian(foot_tip, 2 * q)").expect("parses");
+    let msg = leg_codegen::compile(&err, ParamMode::Baked, leg_codegen::Form::Paper)
+        .expect_err("rejected")
+        .to_string();
+    assert!(msg.contains("`jacobian` takes a scalar or vector and a vector of inputs"), "{msg}");
+}
+
 /// The standard-output table of docs/spec.md, rendered from the interface.
 fn standard_table() -> String {
     use leg_codegen::interface::{Arg, Needs, STANDARD};
@@ -316,6 +339,21 @@ fn standard_table() -> String {
             args.join(", "),
             s.shape.rust_type(),
             s.doc.replace('|', "\\|")
+        ));
+    }
+    // The output groups: one function, the members' values in one struct of the kernel crate.
+    for g in leg_codegen::interface::GROUPS {
+        let args: Vec<String> = g
+            .args(leg_codegen::Base::default())
+            .iter()
+            .map(|a: &Arg| format!("`{}: {}`", a.param(), a.rust_type("N")))
+            .collect();
+        t.push_str(&format!(
+            "| `{}` (group) | {} | `{}<T>` | yes | every kernel | {} |\n",
+            g.name,
+            args.join(", "),
+            g.kernel_type,
+            g.doc.replace('|', "\\|")
         ));
     }
     t

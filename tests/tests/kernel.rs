@@ -17,7 +17,8 @@ use leg_codegen::validate::reference::Chain;
 use leg_codegen::validate::sample::State;
 use leg_kernel::{Euler321, wright1999, wright1999_runtime};
 use leg_tests::{
-    Outputs, Worst, against_reference, edge_samples, flat, rounded_to_f32, samples, typed, vec_of, wright,
+    Outputs, Worst, against_reference, control_entries, edge_samples, flat, rounded_to_f32, samples, typed,
+    vec_of, wrench_entries, wright,
 };
 
 const STATES: usize = 10_000;
@@ -61,12 +62,6 @@ macro_rules! call_all {
             ("shoulder_force", vec_of(k::shoulder_force($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
             ("shoulder_torque", vec_of(k::shoulder_torque($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
             ("joint_wrenches", flat(k::joint_wrenches($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
-            ("inverse_dynamics_dq", flat(k::inverse_dynamics_dq($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
-            ("inverse_dynamics_dqd", flat(k::inverse_dynamics_dqd($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
-            ("inverse_dynamics_dbody", flat(k::inverse_dynamics_dbody($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
-            ("forward_dynamics_dq", flat(k::forward_dynamics_dq($($p,)? &a.state, &a.tau, &a.body, &a.force))),
-            ("forward_dynamics_dqd", flat(k::forward_dynamics_dqd($($p,)? &a.state, &a.tau, &a.body, &a.force))),
-            ("forward_dynamics_dtau", flat(k::forward_dynamics_dtau($($p,)? &a.state, &a.tau, &a.body, &a.force))),
             ("spring_torque", vec_of(k::spring_torque($($p,)? &a.state))),
             ("foot_position", vec_of(k::foot_position($($p,)? &a.q))),
             ("foot_frame", flat(k::foot_frame($($p,)? &a.q))),
@@ -82,6 +77,8 @@ macro_rules! call_all {
             ("ik_wrist", vec_of(k::ik_wrist($($p,)? &target, &angle, &reach))),
             ("ik_hip", vec![k::ik_hip($($p,)? &wrist, &knee).into()]),
             ("ik_reach", vec_of(k::ik_reach::<$t>($($p)?))),
+            ("inverse_dynamics_wrench", wrench_entries(&k::inverse_dynamics_wrench($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
+            ("control_step", control_entries(&k::control_step($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
         ];
         out
     }};

@@ -15,7 +15,7 @@ pub use crate::interface::{Form, ParamMode};
 
 use crate::error::{Ctxt, Diagnostic, Error};
 use crate::formula::FormulaError;
-use crate::interface::{Arg, Group, Standard, group_name};
+use crate::interface::{Arg, GROUPS, Group, OutputGroup, Standard, group_name};
 use crate::ir::{Graph, InputKey, NodeId};
 use crate::mechanics::{derived, kinematics::Kinematics, regressor::BaseParameters};
 use crate::spec::{Base, InputDecl, Parameter, Spec};
@@ -70,8 +70,10 @@ pub struct Output {
     pub unchecked: Option<String>,
     /// Where the value comes from.
     pub origin: Origin,
-    /// The value.
+    /// The value (a group's: its members' entries one after the other).
     pub value: Value,
+    /// The output group this function computes, for a group's function.
+    pub group: Option<&'static OutputGroup>,
 }
 
 /// What a kernel is, beyond its outputs: everything the emitter needs of the spec.
@@ -311,6 +313,7 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
                 unchecked: d.unchecked.clone(),
                 origin: Origin::Formula,
                 value,
+                group: None,
             });
         }
     }
@@ -337,12 +340,38 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
                 unchecked: None,
                 origin: Origin::Derived,
                 value: Value { shape, nodes },
+                group: None,
             })
             .collect();
         base_parameters = Some(derived.base_parameters);
         let derived: Vec<String> = all.iter().map(|o| o.name.clone()).collect();
         all.extend(outputs.into_iter().filter(|o| !derived.contains(&o.name)));
         outputs = all;
+    }
+    // Each output group whose members the kernel has: one more function from their nodes.
+    for grp in GROUPS {
+        let members: Option<Vec<&Output>> = grp
+            .standards()
+            .map(|s| outputs.iter().find(|o| o.standard.is_some_and(|m| m.id == s.id)))
+            .collect();
+        let Some(members) = members else { continue };
+        let nodes: Vec<NodeId> = members.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
+        let origin = if members.iter().all(|o| o.origin == Origin::Derived) {
+            Origin::Derived
+        } else {
+            Origin::Formula
+        };
+        outputs.push(Output {
+            name: grp.name.to_string(),
+            standard: None,
+            args: grp.args(base),
+            eq: None,
+            doc: None,
+            unchecked: None,
+            origin,
+            value: Value { shape: crate::formula::Shape::Vector(nodes.len()), nodes },
+            group: Some(grp),
+        });
     }
     let file = spec.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
     let kernel = Kernel {

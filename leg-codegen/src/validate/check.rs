@@ -136,12 +136,18 @@ pub fn check(spec: &Spec, form: Form, settings: &Settings) -> Result<Report, Err
     for (k, x) in states.iter().enumerate() {
         let vals = evaluate(&model, x);
         for (j, o) in model.outputs.iter().enumerate() {
-            let want = match (o.standard, &model.kernel.base_parameters) {
-                (Some(s), Some(b)) if s.id == Id::BaseRegressor => {
+            let want = match (o.standard, &model.kernel.base_parameters, o.group) {
+                (Some(s), Some(b), _) if s.id == Id::BaseRegressor => {
                     Some(oracle::base_regressor(&chain, x, &b.columns))
                 }
-                (Some(s), _) => oracle::value(&chain, s, x),
-                (None, _) => None,
+                (Some(s), _, _) => oracle::value(&chain, s, x),
+                // A group is its members one after the other.
+                (None, _, Some(grp)) => grp
+                    .standards()
+                    .map(|s| oracle::value(&chain, s, x))
+                    .collect::<Option<Vec<_>>>()
+                    .map(|parts| parts.concat()),
+                (None, _, None) => None,
             };
             let Some(want) = want else {
                 continue;
@@ -167,14 +173,18 @@ pub fn check(spec: &Spec, form: Form, settings: &Settings) -> Result<Report, Err
         .zip(worst)
         .zip(scale)
         .map(|((o, w), scale)| {
-            let verdict = match (o.standard, w) {
-                (Some(s), Some((d, e, k))) => {
-                    Verdict::Checked { error: d / scale, scale, worst: (e, k), tolerance: s.tolerance }
+            // A group is held to its members' largest tolerance.
+            let tolerance = o.standard.map(|s| s.tolerance).or_else(|| {
+                o.group.and_then(|g| g.standards().map(|s| s.tolerance).max_by(|a, b| a.0.total_cmp(&b.0)))
+            });
+            let verdict = match (tolerance, w) {
+                (Some(tolerance), Some((d, e, k))) => {
+                    Verdict::Checked { error: d / scale, scale, worst: (e, k), tolerance }
                 }
                 // A standard output the reference never answered (no states, or H singular
                 // at every one): an infinite error, not a pass.
-                (Some(s), None) => {
-                    Verdict::Checked { error: f64::INFINITY, scale, worst: (0, 0), tolerance: s.tolerance }
+                (Some(tolerance), None) => {
+                    Verdict::Checked { error: f64::INFINITY, scale, worst: (0, 0), tolerance }
                 }
                 (None, _) => Verdict::Unchecked {
                     reason: o.unchecked.clone(),
