@@ -392,25 +392,6 @@ outputs:
       - "concat(A20 * F2, A20 * tau_2)"
       - "concat(A30 * F3, A30 * tau_3)"
       - "concat(A40 * F4, A40 * tau_4)"
-  # Linearisation: the paper's own dynamics differentiated symbolically, every other input held.
-  inverse_dynamics_dq:
-    eq: "18"
-    value: jacobian(inverse_dynamics, q)
-  inverse_dynamics_dqd:
-    eq: "18"
-    value: jacobian(inverse_dynamics, qd)
-  inverse_dynamics_dbody:
-    eq: "18"
-    value: "jacobian(inverse_dynamics, concat(concat(omega0, alpha0), concat(r0dd, fg)))"
-  forward_dynamics_dq:
-    eq: "18"
-    value: jacobian(forward_dynamics, q)
-  forward_dynamics_dqd:
-    eq: "18"
-    value: jacobian(forward_dynamics, qd)
-  forward_dynamics_dtau:
-    eq: "18"
-    value: jacobian(forward_dynamics, tau)
   spring_torque:
     doc: "The torque of the foot spring and damper in each joint (only the ankle has one)."
     value: [0, 0, 0, -k_foot * (q4 - q4_rest) - c_foot * qd4]

@@ -26,6 +26,9 @@ use std::io::{BufRead, Write};
 #[derive(Debug, Clone)]
 pub struct Evaluator {
     model: Model,
+    /// In the paper form, the derived kernel for the standard outputs the spec does not write
+    /// (the derivatives, the regressor), with its selected outputs.
+    derived: Option<(Model, Vec<usize>)>,
     chain: Chain,
     /// Indices of the selected outputs.
     selected: Vec<usize>,
@@ -38,34 +41,71 @@ fn defaulted(g: Group) -> bool {
     matches!(g, Group::Tau | Group::EulerD | Group::EulerDd | Group::FgFoot)
 }
 
+/// Whether `eval` answers `o` unasked: not a group (it repeats its members), not an output
+/// that needs a declared input.
+fn answered_by_default(o: &crate::lower::Output) -> bool {
+    o.group.is_none() && !o.args.iter().any(|a| matches!(a, crate::interface::Arg::Declared(_)))
+}
+
 impl Evaluator {
     /// The interpreter of `spec`'s kernel in `form`, answering `outputs` (all outputs that need
-    /// no declared input when `None`).
+    /// no declared input when `None`). In the paper form, the standard outputs the spec does not
+    /// write come from the derived form.
     pub fn new(spec: &Spec, form: Form, outputs: Option<&[String]>) -> Result<Evaluator, Error> {
         let model = crate::compile(spec, ParamMode::Baked, form)?;
-        let selected: Vec<usize> = match outputs {
-            Some(names) => names
-                .iter()
-                .map(|n| {
-                    model.outputs.iter().position(|o| &o.name == n).ok_or_else(|| Error::UnknownOutput {
-                        name: n.clone(),
-                        available: model.outputs.iter().map(|o| o.name.clone()).collect(),
-                    })
-                })
-                .collect::<Result<_, _>>()?,
-            None => (0..model.outputs.len())
-                .filter(|&i| {
-                    !model.outputs[i].args.iter().any(|a| matches!(a, crate::interface::Arg::Declared(_)))
-                })
-                .collect(),
+        let derived = match form {
+            Form::Paper => Some(crate::compile(spec, ParamMode::Baked, Form::Derived)?),
+            Form::Derived => None,
+        };
+        // The derived kernel's standard outputs the paper form lacks.
+        let extra = |d: &Model| -> Vec<usize> {
+            (0..d.outputs.len())
+                .filter(|&i| d.outputs[i].standard.is_some() && model.output(&d.outputs[i].name).is_none())
+                .collect()
+        };
+        let (selected, derived): (Vec<usize>, Option<(Model, Vec<usize>)>) = match outputs {
+            Some(names) => {
+                let mut own = Vec::new();
+                let mut more = Vec::new();
+                for n in names {
+                    if let Some(i) = model.outputs.iter().position(|o| &o.name == n) {
+                        own.push(i);
+                    } else if let Some(j) =
+                        derived.as_ref().and_then(|d| extra(d).into_iter().find(|&j| &d.outputs[j].name == n))
+                    {
+                        more.push(j);
+                    } else {
+                        let mut available: Vec<String> =
+                            model.outputs.iter().map(|o| o.name.clone()).collect();
+                        if let Some(d) = &derived {
+                            available.extend(extra(d).into_iter().map(|j| d.outputs[j].name.clone()));
+                        }
+                        return Err(Error::UnknownOutput { name: n.clone(), available });
+                    }
+                }
+                (own, derived.map(|d| (d, more)))
+            }
+            None => {
+                let own =
+                    (0..model.outputs.len()).filter(|&i| answered_by_default(&model.outputs[i])).collect();
+                let derived = derived.map(|d| {
+                    let more =
+                        extra(&d).into_iter().filter(|&j| answered_by_default(&d.outputs[j])).collect();
+                    (d, more)
+                });
+                (own, derived)
+            }
         };
         let mut required: BTreeSet<Group> =
             selected.iter().flat_map(|&i| model.outputs[i].args.iter().flat_map(|a| a.groups())).collect();
+        if let Some((d, more)) = &derived {
+            required.extend(more.iter().flat_map(|&j| d.outputs[j].args.iter().flat_map(|a| a.groups())));
+        }
         if required.contains(&Group::FgFoot) {
             // The default F_G turns `fg` into foot components at `q`.
             required.insert(Group::Q);
         }
-        Ok(Evaluator { chain: Chain::from_spec(spec), model, selected, required })
+        Ok(Evaluator { chain: Chain::from_spec(spec), model, derived, selected, required })
     }
 
     /// The kernel's base.
@@ -177,6 +217,13 @@ impl Evaluator {
         for &i in &self.selected {
             let o = &self.model.outputs[i];
             out.insert(o.name.clone(), shaped(o.value.shape, &vals[i]));
+        }
+        if let Some((d, more)) = self.derived.as_ref().filter(|(_, more)| !more.is_empty()) {
+            let vals = evaluate(d, s);
+            for &j in more {
+                let o = &d.outputs[j];
+                out.insert(o.name.clone(), shaped(o.value.shape, &vals[j]));
+            }
         }
         add_aliases(&mut out);
         out

@@ -144,13 +144,8 @@ fn check_scales_its_states_to_the_leg_and_prints_them() {
 #[test]
 fn an_output_without_a_reference_fails_check_with_a_suggestion() {
     // A misspelt standard name is an output like any other, but nothing checks it.
-    let path = edited_all(
-        "misspelt",
-        &[
-            ("  inverse_dynamics:\n    eq: \"18\"", "  inverse_dynamic:\n    eq: \"18\""),
-            ("jacobian(inverse_dynamics,", "jacobian(inverse_dynamic,"),
-        ],
-    );
+    let path =
+        edited("misspelt", "  inverse_dynamics:\n    eq: \"18\"", "  inverse_dynamic:\n    eq: \"18\"");
     let out = bin().args(["check", &path, "--samples", "20"]).output().expect("runs");
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(!out.status.success(), "{text}");

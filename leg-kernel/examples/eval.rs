@@ -2,7 +2,8 @@
 //!
 //! `cargo run -p leg-kernel --example eval < states.jsonl`: one state per line in, one object
 //! of outputs per line out, the same fields as `leg-codegen eval SPEC` (README, "JSON-lines
-//! evaluation"). Lines are read by the generator's parser for this kernel, so both tools read
+//! evaluation"): the paper form's outputs, and from the derived form the standard outputs the
+//! paper's spec does not write (the derivatives and the regressor). Lines are read by the generator's parser for this kernel, so both tools read
 //! them alike.
 //!
 //! A line with `target` or `foothold` is an inverse-kinematics request instead: `target` (the
@@ -59,12 +60,19 @@ fn evaluate(s: &State) -> Map<String, Value> {
     put("shoulder_force", json!(k::shoulder_force(&x, &qdd, &body, &f)));
     put("shoulder_torque", json!(k::shoulder_torque(&x, &qdd, &body, &f)));
     put("joint_wrenches", rows(k::joint_wrenches(&x, &qdd, &body, &f)));
-    put("inverse_dynamics_dq", rows(k::inverse_dynamics_dq(&x, &qdd, &body, &f)));
-    put("inverse_dynamics_dqd", rows(k::inverse_dynamics_dqd(&x, &qdd, &body, &f)));
-    put("inverse_dynamics_dbody", rows(k::inverse_dynamics_dbody(&x, &qdd, &body, &f)));
-    put("forward_dynamics_dq", rows(k::forward_dynamics_dq(&x, &tau, &body, &f)));
-    put("forward_dynamics_dqd", rows(k::forward_dynamics_dqd(&x, &tau, &body, &f)));
-    put("forward_dynamics_dtau", rows(k::forward_dynamics_dtau(&x, &tau, &body, &f)));
+    // What the paper's spec does not write comes from the derived form, as in `leg-codegen eval`.
+    {
+        use leg_kernel::wright1999_derived as d;
+        put("inverse_dynamics_dq", rows(d::inverse_dynamics_dq(&x, &qdd, &body, &f)));
+        put("inverse_dynamics_dqd", rows(d::inverse_dynamics_dqd(&x, &qdd, &body, &f)));
+        put("inverse_dynamics_dbody", rows(d::inverse_dynamics_dbody(&x, &qdd, &body, &f)));
+        put("forward_dynamics_dq", rows(d::forward_dynamics_dq(&x, &tau, &body, &f)));
+        put("forward_dynamics_dqd", rows(d::forward_dynamics_dqd(&x, &tau, &body, &f)));
+        put("forward_dynamics_dtau", rows(d::forward_dynamics_dtau(&x, &tau, &body, &f)));
+        put("regressor", rows(d::regressor(&x, &qdd, &body)));
+        put("known_torques", json!(d::known_torques(&q, &f)));
+        put("base_regressor", rows(d::base_regressor(&x, &qdd, &body)));
+    }
     put("spring_torque", json!(k::spring_torque(&x)));
     put("foot_position", json!(k::foot_position(&q)));
     put("foot_frame", rows(k::foot_frame(&q)));
