@@ -38,7 +38,41 @@ fn benches(c: &mut Criterion) {
     let mut out4 = vec![0.0; 4];
     let mut out16 = vec![0.0; 16];
 
+    let bodies: Vec<_> = a64.iter().map(leg_bench::matrix_body).collect();
     let mut g = c.benchmark_group("inverse_dynamics");
+    g.bench_function("derived f64, attitude as a rotation matrix", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            let (a, body) = (black_box(&a64[i]), black_box(&bodies[i]));
+            black_box(leg_bench::derived_matrix::inverse_dynamics(&a.state, &a.qdd, body, &a.force));
+            i = (i + 1) % a64.len();
+        })
+    });
+    g.bench_function("derived f64 with the shoulder wrench (group)", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(derived::inverse_dynamics_wrench(&a.state, &a.qdd, &a.body, &a.force));
+        }))
+    });
+    g.bench_function("derived f64 with the shoulder wrench (three functions)", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(derived::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
+            black_box(derived::shoulder_force(&a.state, &a.qdd, &a.body, &a.force));
+            black_box(derived::shoulder_torque(&a.state, &a.qdd, &a.body, &a.force));
+        }))
+    });
+    g.bench_function("control step derived f64 (group)", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(derived::control_step(&a.state, &a.qdd, &a.body, &a.force));
+        }))
+    });
+    g.bench_function("control step derived f64 (four functions)", |b| {
+        b.iter(cycle(&a64, |a| {
+            black_box(derived::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
+            black_box(derived::foot_position(&a.q));
+            black_box(derived::foot_jacobian(&a.q));
+            black_box(derived::foot_jacobian_dot_qd(&a.state));
+        }))
+    });
     g.bench_function("paper f64", |b| {
         b.iter(cycle(&a64, |a| {
             black_box(paper::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));

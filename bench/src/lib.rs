@@ -9,6 +9,26 @@ use leg_kernel::ik::{self, Baked, Branch, FootOrientation};
 use leg_kernel::{Euler321, wright1999 as paper};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
+// The paper's leg in the derived form, its attitude a rotation matrix (no Euler trigonometry).
+leg_derive::leg_kernel!(
+    spec = "../specs/wright1999.yaml",
+    form = derived,
+    attitude = rotation_matrix,
+    module = derived_matrix
+);
+
+/// `a`'s body with its attitude as a rotation matrix (body → world, rows): A01ᵀ.
+pub fn matrix_body(a: &Args<f64>) -> derived_matrix::Body<f64> {
+    let a01 = paper::body_rotation(&a.attitude);
+    let m = std::array::from_fn(|r| std::array::from_fn(|c| a01[c][r]));
+    derived_matrix::Body {
+        attitude: leg_kernel::RotationMatrix(m),
+        omega0: a.body.omega0,
+        alpha0: a.body.alpha0,
+        r0dd: a.body.r0dd,
+    }
+}
+
 /// A state as the paper's kernels take it.
 pub type Args<T> = leg_tests::Typed<T, 4, Euler321<T>>;
 

@@ -11,6 +11,11 @@ use std::hint::black_box;
 /// The kernels this binary can run, by the names `callgrind.py` reports.
 const KERNELS: &[&str] = &[
     "inverse_dynamics_derived",
+    "inverse_dynamics_derived_matrix",
+    "inverse_dynamics_wrench_derived",
+    "inverse_dynamics_and_wrench_singles",
+    "control_step_derived",
+    "control_step_singles",
     "inverse_dynamics_paper",
     "forward_dynamics_derived",
     "forward_dynamics_paper",
@@ -50,6 +55,34 @@ fn main() {
         "inverse_dynamics_derived" => repeat(calls, |i| {
             let a = arg(i);
             black_box(derived::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
+        }),
+        "inverse_dynamics_derived_matrix" => {
+            let bodies: Vec<_> = args.iter().map(leg_bench::matrix_body).collect();
+            repeat(calls, |i| {
+                let (a, body) = (arg(i), black_box(&bodies[i % bodies.len()]));
+                black_box(leg_bench::derived_matrix::inverse_dynamics(&a.state, &a.qdd, body, &a.force));
+            })
+        }
+        "inverse_dynamics_wrench_derived" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(derived::inverse_dynamics_wrench(&a.state, &a.qdd, &a.body, &a.force));
+        }),
+        "inverse_dynamics_and_wrench_singles" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(derived::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
+            black_box(derived::shoulder_force(&a.state, &a.qdd, &a.body, &a.force));
+            black_box(derived::shoulder_torque(&a.state, &a.qdd, &a.body, &a.force));
+        }),
+        "control_step_derived" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(derived::control_step(&a.state, &a.qdd, &a.body, &a.force));
+        }),
+        "control_step_singles" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(derived::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
+            black_box(derived::foot_position(&a.q));
+            black_box(derived::foot_jacobian(&a.q));
+            black_box(derived::foot_jacobian_dot_qd(&a.state));
         }),
         "inverse_dynamics_paper" => repeat(calls, |i| {
             let a = arg(i);
