@@ -12,6 +12,7 @@ use crate::lower::{Kernel, Model, Origin, Output, ParamMode, Shape, camel_case};
 use crate::spec::{Attitude, Base};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
+use std::fmt::Write as _;
 
 /// Options of emission.
 #[derive(Debug, Clone)]
@@ -296,6 +297,42 @@ fn bind(k: &Kernel, group: Group, place: &str, used: &[InputKey]) -> String {
     }
 }
 
+/// What holds a node's value in a generated function.
+#[derive(Clone, Copy)]
+enum Name {
+    /// The temporary `t<id>`.
+    Temp(NodeId),
+    /// An input's binding, by index into the graph's input table.
+    Input(u32),
+}
+
+/// One assignment of a generated function.
+enum Statement {
+    /// `t<id> = …;`
+    One(NodeId),
+    /// `(t<sin>, t<cos>) = angle.sin_cos();`
+    SinCos(NodeId, NodeId, NodeId),
+}
+
+/// Consecutive runs of statements that define at most 64 temporaries together.
+fn chunks(statements: &[Statement]) -> impl Iterator<Item = &[Statement]> {
+    let width = |s: &Statement| if matches!(s, Statement::SinCos(..)) { 2 } else { 1 };
+    let mut rest = statements;
+    std::iter::from_fn(move || {
+        if rest.is_empty() {
+            return None;
+        }
+        let (mut n, mut used) = (0, 0);
+        while n < rest.len() && used + width(&rest[n]) <= 64 {
+            used += width(&rest[n]);
+            n += 1;
+        }
+        let (head, tail) = rest.split_at(n);
+        rest = tail;
+        Some(head)
+    })
+}
+
 fn function(model: &Model, output: &Output, opts: &EmitOptions) -> String {
     let k = &model.kernel;
     let g: &Graph = &model.graph;
@@ -340,53 +377,87 @@ fn function(model: &Model, output: &Output, opts: &EmitOptions) -> String {
 
     // The statements are written as text, which rustc (or syn, for the formatted file) lexes
     // once: building them token by token, cloning each operand's tokens into every use, was
-    // most of the generator's time.
-    // `names[i]`: the Rust name holding node i's value.
-    let mut names: Vec<Option<String>> = vec![None; g.nodes().len()];
-    // (how many temporaries an assignment defines and their names, the assignment)
-    let mut lets: Vec<(usize, String, String)> = Vec::new();
+    // most of the generator's time; writing each straight into one buffer avoids a string per
+    // node as well.
+    let input_names: Vec<String> = g.inputs().iter().map(|&key| input_name(k, key)).collect();
+    // `names[i]`: what holds node i's value.
+    let mut names: Vec<Option<Name>> = vec![None; g.nodes().len()];
+    let mut statements = Vec::new();
     for (i, node) in g.nodes().iter().enumerate() {
         if !live[i] {
             continue;
         }
-        let r = |c: NodeId| names[c.index()].as_deref().expect("children are named before parents");
-        let expr = match *node {
-            Node::Input(key) => {
-                names[i] = Some(input_name(k, g.inputs()[key as usize]));
-                continue;
-            }
-            Node::Const(bits) => format!("T::from_f64({})", lit_text(f64::from_bits(bits))),
-            Node::Add(a, b) => format!("{} + {}", r(a), r(b)),
-            Node::Sub(a, b) => format!("{} - {}", r(a), r(b)),
-            Node::Mul(a, b) => format!("{} * {}", r(a), r(b)),
-            Node::Div(a, b) => format!("{} / {}", r(a), r(b)),
-            Node::Neg(a) => format!("-{}", r(a)),
+        let id = NodeId(i as u32);
+        match *node {
+            Node::Input(key) => names[i] = Some(Name::Input(key)),
             Node::Sin(a) | Node::Cos(a) if pairs[&a].paired().is_some() => {
-                let (s, c) = pairs[&a].paired().map(|(s, c)| (s.index(), c.index())).expect("paired");
-                if i == s.min(c) {
-                    let assign = format!("(t{s}, t{c}) = {}.sin_cos();", r(a));
-                    lets.push((2, format!("t{s}, t{c},"), assign));
-                    names[s] = Some(format!("t{s}"));
-                    names[c] = Some(format!("t{c}"));
+                let (s, c) = pairs[&a].paired().expect("paired");
+                if id == s.min(c) {
+                    statements.push(Statement::SinCos(s, c, a));
+                    names[s.index()] = Some(Name::Temp(s));
+                    names[c.index()] = Some(Name::Temp(c));
                 }
-                continue;
             }
-            Node::Sin(a) => format!("{}.sin()", r(a)),
-            Node::Cos(a) => format!("{}.cos()", r(a)),
-            Node::Tan(a) => format!("{}.tan()", r(a)),
-            Node::Asin(a) => format!("{}.asin()", r(a)),
-            Node::Acos(a) => format!("{}.acos()", r(a)),
-            Node::Sqrt(a) => format!("{}.sqrt()", r(a)),
-            Node::Abs(a) => format!("{}.abs()", r(a)),
-            Node::Atan2(y, x) => format!("{}.atan2({})", r(y), r(x)),
-        };
-        lets.push((1, format!("t{i},"), format!("t{i} = {expr};")));
-        names[i] = Some(format!("t{i}"));
+            _ => {
+                statements.push(Statement::One(id));
+                names[i] = Some(Name::Temp(id));
+            }
+        }
     }
+    let write_name = |text: &mut String, id: NodeId| {
+        match names[id.index()].expect("children are named before parents") {
+            Name::Temp(t) => write!(text, "t{}", t.0),
+            Name::Input(key) => text.write_str(&input_names[key as usize]),
+        }
+        .expect("writes to a String")
+    };
+    let write_statement = |text: &mut String, statement: &Statement| {
+        let id = match *statement {
+            Statement::SinCos(s, c, a) => {
+                write!(text, "(t{}, t{}) = ", s.0, c.0).expect("writes to a String");
+                write_name(text, a);
+                text.push_str(".sin_cos();");
+                return;
+            }
+            Statement::One(id) => id,
+        };
+        write!(text, "t{} = ", id.0).expect("writes to a String");
+        let (a, b, sep, end) = match g.node(id) {
+            Node::Const(bits) => {
+                write!(text, "T::from_f64({});", lit_text(f64::from_bits(bits))).expect("writes to a String");
+                return;
+            }
+            Node::Neg(a) => {
+                text.push('-');
+                (a, None, "", ";")
+            }
+            Node::Add(a, b) => (a, Some(b), " + ", ";"),
+            Node::Sub(a, b) => (a, Some(b), " - ", ";"),
+            Node::Mul(a, b) => (a, Some(b), " * ", ";"),
+            Node::Div(a, b) => (a, Some(b), " / ", ";"),
+            Node::Atan2(y, x) => (y, Some(x), ".atan2(", ");"),
+            Node::Sin(a) => (a, None, "", ".sin();"),
+            Node::Cos(a) => (a, None, "", ".cos();"),
+            Node::Tan(a) => (a, None, "", ".tan();"),
+            Node::Asin(a) => (a, None, "", ".asin();"),
+            Node::Acos(a) => (a, None, "", ".acos();"),
+            Node::Sqrt(a) => (a, None, "", ".sqrt();"),
+            Node::Abs(a) => (a, None, "", ".abs();"),
+            Node::Input(_) => unreachable!("inputs are bound, not assigned"),
+        };
+        write_name(text, a);
+        text.push_str(sep);
+        if let Some(b) = b {
+            write_name(text, b);
+        }
+        text.push_str(end);
+    };
 
     let leaf = |n: &NodeId| {
-        let name = names[n.index()].as_deref().expect("outputs are named");
-        let id = ident(name);
+        let id = match names[n.index()].expect("outputs are named") {
+            Name::Temp(t) => Ident::new(&format!("t{}", t.0), Span::call_site()),
+            Name::Input(key) => ident(&input_names[key as usize]),
+        };
         quote! { #id }
     };
     let (ret_ty, ret) = match (output.group, output.value.shape) {
@@ -448,31 +519,23 @@ fn function(model: &Model, output: &Output, opts: &EmitOptions) -> String {
     // Temporaries are declared 64 at a time and assigned once each. One `let` per temporary
     // would nest one lexical scope per statement, and LLVM's debug-info emission recurses
     // through them: a few thousand crash rustc in debug builds (SIGSEGV). Release code is
-    // identical either way.
-    let mut text = String::new();
-    let mut chunk: Vec<&(usize, String, String)> = Vec::new();
-    let mut width = 0;
-    let flush = |chunk: &mut Vec<&(usize, String, String)>, text: &mut String| {
-        if chunk.is_empty() {
-            return;
+    // identical either way. An array pattern (`let [t1, t2]: [T; 2];`) declares them in fewer
+    // tokens than a tuple: 8% less time for rustc to expand the paper's three kernels.
+    let mut text = String::with_capacity(24 * statements.len());
+    for chunk in chunks(&statements) {
+        text.push_str("let [");
+        let mut count = 0;
+        for statement in chunk {
+            match *statement {
+                Statement::SinCos(s, c, _) => write!(text, "t{}, t{},", s.0, c.0),
+                Statement::One(id) => write!(text, "t{},", id.0),
+            }
+            .expect("writes to a String");
+            count += if matches!(statement, Statement::SinCos(..)) { 2 } else { 1 };
         }
-        let count: usize = chunk.iter().map(|(n, _, _)| n).sum();
-        text.push_str("let (");
-        chunk.iter().for_each(|(_, names, _)| text.push_str(names));
-        text.push_str("): (");
-        (0..count).for_each(|_| text.push_str("T,"));
-        text.push_str(");");
-        chunk.drain(..).for_each(|(_, _, assign)| text.push_str(assign));
-    };
-    for entry in &lets {
-        if width + entry.0 > 64 {
-            flush(&mut chunk, &mut text);
-            width = 0;
-        }
-        width += entry.0;
-        chunk.push(entry);
+        write!(text, "]: [T; {count}];").expect("writes to a String");
+        chunk.iter().for_each(|statement| write_statement(&mut text, statement));
     }
-    flush(&mut chunk, &mut text);
 
     let counts = g.op_counts(roots);
     let mut doc = Vec::new();

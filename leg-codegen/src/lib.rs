@@ -136,11 +136,33 @@ impl Input {
     /// The spec: read, or imported.
     pub fn load(&self) -> Result<Spec, Error> {
         match self {
-            Input::Spec(p) => load_spec(p),
+            Input::Spec(p) => load_spec_cached(p),
             #[cfg(feature = "urdf")]
             Input::Urdf(p, import) => Ok(urdf::import(p, import)?.spec),
         }
     }
+}
+
+thread_local! {
+    /// The last spec read by [`Input::load`], with its path and text.
+    static LAST_SPEC: std::cell::RefCell<Option<(PathBuf, String, Spec)>> = const { std::cell::RefCell::new(None) };
+}
+
+/// [`load_spec`], but a file read again with the same text is not parsed again: a crate that
+/// expands one spec into several kernels (paper, runtime parameters, derived) parses it once,
+/// which was a third of the generator's time for the paper's three.
+fn load_spec_cached(path: &Path) -> Result<Spec, Error> {
+    let Ok(text) = std::fs::read_to_string(path) else { return load_spec(path) };
+    let hit = LAST_SPEC.with_borrow(|last| match last {
+        Some((p, t, spec)) if p == path && *t == text => Some(spec.clone()),
+        _ => None,
+    });
+    if let Some(spec) = hit {
+        return Ok(spec);
+    }
+    let spec = parse_spec(&text, path)?;
+    LAST_SPEC.set(Some((path.to_path_buf(), text, spec.clone())));
+    Ok(spec)
 }
 
 /// The expansion of `leg_kernel!`, as source text for rustc to lex: a module named `module`

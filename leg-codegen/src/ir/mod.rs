@@ -8,6 +8,9 @@
 
 use std::collections::HashMap;
 
+/// A fixed-seed fast hash (the keys are the generator's own nodes, not adversarial input).
+type Map<K, V> = HashMap<K, V, foldhash::fast::FixedState>;
+
 pub use crate::interface::Group;
 pub use metrics::{OpCounts, SinCos};
 
@@ -96,9 +99,9 @@ pub enum InputKey {
 #[derive(Debug, Clone, Default)]
 pub struct Graph {
     nodes: Vec<Node>,
-    memo: HashMap<Node, NodeId>,
+    memo: Map<Node, NodeId>,
     inputs: Vec<InputKey>,
-    input_ids: HashMap<InputKey, u32>,
+    input_ids: Map<InputKey, u32>,
 }
 
 impl Graph {

@@ -36,7 +36,7 @@ pub use ::leg_kernel::{EulerAccelerations, EulerRates};
 #[must_use]
 pub fn mass_matrix<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [[T; 2]; 2] {
     let [_, q2] = *q;
-    let (t5, t10, t18, t21, t22, t23, t24, t25, t26): (T, T, T, T, T, T, T, T, T);
+    let [t5, t10, t18, t21, t22, t23, t24, t25, t26]: [T; 9];
     t5 = T::from_f64(0.5);
     t10 = q2.cos();
     t18 = T::from_f64(0.3);
@@ -69,24 +69,8 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 ) -> [T; 2] {
     let [q1, q2] = *q;
     let _ = attitude;
-    let (
-        t0,
-        t3,
-        t4,
-        t9,
-        t10,
-        t11,
-        t12,
-        t13,
-        t18,
-        t27,
-        t28,
-        t30,
-        t31,
-        t32,
-        t33,
-        t34,
-    ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+    let [t0, t3, t4, t9, t10, t11, t12, t13, t18, t27, t28, t30, t31, t32, t33, t34,
+    ]: [T; 16];
     t0 = T::from_f64(9.81);
     (t3, t4) = q1.sin_cos();
     (t9, t10) = q2.sin_cos();
@@ -118,27 +102,8 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 #[must_use]
 pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
     let [q1, q2] = *q;
-    let (
-        t1,
-        t3,
-        t4,
-        t5,
-        t6,
-        t7,
-        t9,
-        t10,
-        t11,
-        t12,
-        t13,
-        t14,
-        t15,
-        t16,
-        t17,
-        t19,
-        t20,
-        t35,
-        t36,
-    ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+    let [t1, t3, t4, t5, t6, t7, t9, t10, t11, t12, t13, t14, t15, t16, t17, t19, t20,
+    t35, t36]: [T; 19];
     t1 = T::from_f64(0.0);
     (t3, t4) = q1.sin_cos();
     t5 = T::from_f64(0.5);

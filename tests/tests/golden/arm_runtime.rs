@@ -82,31 +82,8 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [[T; 2
     let m1 = p.m1;
     let m2 = p.m2;
     let i2 = p.i2;
-    let (
-        t9,
-        t13,
-        t26,
-        t27,
-        t28,
-        t29,
-        t30,
-        t31,
-        t32,
-        t33,
-        t34,
-        t35,
-        t36,
-        t37,
-        t38,
-        t39,
-        t40,
-        t41,
-        t42,
-        t43,
-        t44,
-        t45,
-        t46,
-    ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+    let [t9, t13, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39,
+    t40, t41, t42, t43, t44, t45, t46]: [T; 23];
     t9 = T::from_f64(0.05);
     t13 = q2.cos();
     t26 = lc2 * lc2;
@@ -161,26 +138,8 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
     let m1 = p.m1;
     let m2 = p.m2;
     let g = p.g;
-    let (
-        t3,
-        t4,
-        t12,
-        t13,
-        t14,
-        t15,
-        t16,
-        t47,
-        t48,
-        t49,
-        t50,
-        t51,
-        t53,
-        t54,
-        t55,
-        t56,
-        t57,
-        t58,
-    ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+    let [t3, t4, t12, t13, t14, t15, t16, t47, t48, t49, t50, t51, t53, t54, t55, t56,
+    t57, t58]: [T; 18];
     (t3, t4) = q1.sin_cos();
     (t12, t13) = q2.sin_cos();
     t14 = t3 * t13;
@@ -216,26 +175,8 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 pub fn foot_position<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 3] {
     let [q1, q2] = *q;
     let l1 = p.l1;
-    let (
-        t1,
-        t3,
-        t4,
-        t7,
-        t8,
-        t12,
-        t13,
-        t14,
-        t15,
-        t16,
-        t17,
-        t18,
-        t19,
-        t20,
-        t22,
-        t23,
-        t59,
-        t60,
-    ): (T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T, T);
+    let [t1, t3, t4, t7, t8, t12, t13, t14, t15, t16, t17, t18, t19, t20, t22, t23, t59,
+    t60]: [T; 18];
     t1 = T::from_f64(0.0);
     (t3, t4) = q1.sin_cos();
     t7 = t3 * l1;
