@@ -89,7 +89,7 @@ macro_rules! export {
 // Each function in the form with fewer operations (`leg-codegen check specs/wright1999.yaml`
 // prints both); both forms are validated against the reference. The derived form wins where
 // the recursion shares work the paper's expanded entries repeat: inverse dynamics 404 against
-// 1,201 operations, forward dynamics 533 against 1,220, body-motion terms 541 against 950.
+// 1,208 operations, forward dynamics 533 against 1,227, body-motion terms 541 against 950.
 export! {
     paper::mass_matrix(state.q) -> [V4; 4];
     paper::velocity_products(state) -> [f32; 10];

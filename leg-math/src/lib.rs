@@ -41,9 +41,11 @@ const C6: f64 = f64::from_bits(0xBDA8_FAE9_BE88_38D4);
 /// |x| ≤ 1e5 rad: k = the integer nearest x/(π/2); one round of fdlibm's "medium" reduction,
 /// y0 + y1 = x − k (P1 + P1T) with x − k P1 exact (Sterbenz), good to 85 bits; where that
 /// cancelled more than 16 bits (x within 2^-16 |x| of a multiple of π/2, rare) the two finer
-/// rounds of fdlibm ([`near_a_multiple_of_half_pi`]); then fdlibm's kernels on y0 + y1: ≤ 2 ulp,
-/// as tested against a double-double reference (`tests/tests/trig.rs`: 0.77 ulp found, libm's
-/// own worst there too). Beyond 1e5 rad, and for NaN and ±∞, it is `libm::sincos`.
+/// rounds of fdlibm ([`near_a_multiple_of_half_pi`]); then fdlibm's minimax polynomials on the
+/// remainder rounded to one double (fdlibm also carries its tail y1 through the polynomials;
+/// dropping it costs up to half an ulp more): ≤ 2 ulp, as tested against a double-double
+/// reference (`tests/tests/trig.rs`: 1.54 ulp found, libm 0.77 on the same arguments). Beyond
+/// 1e5 rad, and for NaN and ±∞, it is `libm::sincos`.
 #[inline(always)]
 pub fn sincos64(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() > 1e5 {
