@@ -105,11 +105,12 @@ impl_scalar!(
     libm::fabsf
 );
 
-/// SIMD lanes: the same generated body evaluates 4 (f64) or 8 (f32) states at once. The
+/// SIMD lanes: the same generated body evaluates 4 (f64) or 8 (f32) states at once. Sine and
+/// cosine are `leg_math::lanes`' (each lane's bits what the scalar kernel computes); the other
 /// transcendental functions are `wide`'s (Cephes polynomials, lane-wise); `tan` is sin/cos.
 #[cfg(feature = "simd")]
 macro_rules! impl_scalar_lanes {
-    ($t:ty, $e:ty) => {
+    ($t:ty, $e:ty, $sincos:path) => {
         impl Scalar for $t {
             const EPSILON: f64 = <$e>::EPSILON as f64;
             #[inline]
@@ -118,19 +119,19 @@ macro_rules! impl_scalar_lanes {
             }
             #[inline]
             fn sin(self) -> Self {
-                <$t>::sin_cos(self).0
+                $sincos(self).0
             }
             #[inline]
             fn cos(self) -> Self {
-                <$t>::sin_cos(self).1
+                $sincos(self).1
             }
-            #[inline]
+            #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
-                <$t>::sin_cos(self)
+                $sincos(self)
             }
             #[inline]
             fn tan(self) -> Self {
-                let (s, c) = <$t>::sin_cos(self);
+                let (s, c) = $sincos(self);
                 s / c
             }
             #[inline]
@@ -158,9 +159,9 @@ macro_rules! impl_scalar_lanes {
 }
 
 #[cfg(feature = "simd")]
-impl_scalar_lanes!(wide::f64x4, f64);
+impl_scalar_lanes!(wide::f64x4, f64, leg_math::lanes::sincos_f64x4);
 #[cfg(feature = "simd")]
-impl_scalar_lanes!(wide::f32x8, f32);
+impl_scalar_lanes!(wide::f32x8, f32, leg_math::lanes::sincos_f32x8);
 
 /// Whether `x` is finite: false for NaN (every comparison is) and for ±∞.
 pub(crate) fn finite<T: Scalar + PartialOrd>(x: T) -> bool {

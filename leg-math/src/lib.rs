@@ -10,6 +10,8 @@
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+use core::ops::{Add, Mul, Sub};
+
 // fdlibm's constants, bit for bit (Sun Microsystems, 1993; "Permission to use, copy, modify,
 // and distribute this software is freely granted, provided that this notice is preserved"), as
 // the `libm` crate has them: π/2 in 33-bit pieces, so that k × piece is exact for |k| < 2^20,
@@ -51,29 +53,62 @@ pub fn sincos64(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() > 1e5 {
         return libm::sincos(x);
     }
-    // Adding and subtracting 1.5 × 2^52 rounds to the nearest integer.
-    const TO_INT: f64 = 6_755_399_441_055_744.0;
-    let k = (x * INV_PIO2 + TO_INT) - TO_INT;
-    let n = k as i32;
-    let r = x - k * PIO2_1;
-    let y = r - k * PIO2_1T;
+    let (k, y) = remainder64(x);
     // The remainder to within half an ulp: one round, or where it cancelled more than 16 bits
     // fdlibm's finer rounds.
     let y = if y.abs() >= x.abs() * (1.0 / 65536.0) { y } else { near_a_multiple_of_half_pi(x, k) };
-    // fdlibm's minimax polynomials of sin and cos on [−π/4, π/4], by Estrin's scheme.
-    let z = y * y;
-    let z2 = z * z;
-    let z4 = z2 * z2;
-    let ps = (S1 + z * S2) + z2 * (S3 + z * S4) + z4 * (S5 + z * S6);
-    let s = y + (y * z) * ps;
-    let pc = (C1 + z * C2) + z2 * (C3 + z * C4) + z4 * (C5 + z * C6);
-    let c = (1.0 - 0.5 * z) + z2 * pc;
-    match n & 3 {
+    let (s, c) = poly64(y);
+    match k as i32 & 3 {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+/// The arithmetic the reductions and polynomials need, so that one body serves a scalar and
+/// (feature `simd`) its lanes, which must give the same bits.
+trait Arith: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
+    /// The element type.
+    type E;
+    /// A constant.
+    fn c(v: Self::E) -> Self;
+}
+
+impl Arith for f64 {
+    type E = f64;
+    #[inline(always)]
+    fn c(v: f64) -> f64 {
+        v
+    }
+}
+
+impl Arith for f32 {
+    type E = f32;
+    #[inline(always)]
+    fn c(v: f32) -> f32 {
+        v
+    }
+}
+
+/// k = the integer nearest x/(π/2), and x − k (P1 + P1T) in one round.
+#[inline(always)]
+fn remainder64<T: Arith<E = f64>>(x: T) -> (T, T) {
+    let k = (x * T::c(INV_PIO2) + T::c(TO_INT)) - T::c(TO_INT);
+    let r = x - k * T::c(PIO2_1);
+    (k, r - k * T::c(PIO2_1T))
+}
+
+/// fdlibm's minimax polynomials of sin and cos on [−π/4, π/4], by Estrin's scheme.
+#[inline(always)]
+fn poly64<T: Arith<E = f64>>(y: T) -> (T, T) {
+    let c = T::c;
+    let z = y * y;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let ps = (c(S1) + z * c(S2)) + z2 * (c(S3) + z * c(S4)) + z4 * (c(S5) + z * c(S6));
+    let pc = (c(C1) + z * c(C2)) + z2 * (c(C3) + z * c(C4)) + z4 * (c(C5) + z * c(C6));
+    (y + (y * z) * ps, (c(1.0) - c(0.5) * z) + z2 * pc)
 }
 
 /// x − k π/2 for x near a multiple of π/2, as fdlibm's second and third rounds with the finer
@@ -97,6 +132,20 @@ fn near_a_multiple_of_half_pi(x: f64, k: f64) -> f64 {
     r - w
 }
 
+// Cephes' sinf/cosf: 4/π, π/4 in three parts, and the polynomials' coefficients.
+const FOUR_OVER_PI: f32 = 1.273_239_5;
+const DP1: f32 = 0.785_156_25;
+const DP2: f32 = 2.418_756_5e-4;
+const DP3: f32 = 3.774_895e-8;
+const SF1: f32 = -1.951_529_6e-4;
+const SF2: f32 = 8.332_161e-3;
+const SF3: f32 = 1.666_665_5e-1;
+const CF1: f32 = 2.443_315_7e-5;
+const CF2: f32 = 1.388_731_6e-3;
+const CF3: f32 = 4.166_664_6e-2;
+// Adding and subtracting 1.5 × 2^52 rounds an f64 to the nearest integer.
+const TO_INT: f64 = 6_755_399_441_055_744.0;
+
 /// Sine and cosine in single precision only.
 ///
 /// `libm`'s `sinf`/`cosf` evaluate in f64, which a Cortex-M4F (single-precision FPU) runs in
@@ -105,19 +154,13 @@ fn near_a_multiple_of_half_pi(x: f64, k: f64) -> f64 {
 /// a few ulps for |x| ≤ 8192 rad (tested against f64 in `tests`); beyond, the reduction loses
 /// bits gradually, as the f32 input itself has no more than ~1e-3 rad of resolution there.
 pub fn sincos32(x: f32) -> (f32, f32) {
-    const FOUR_OVER_PI: f32 = 1.273_239_5;
-    const DP1: f32 = 0.785_156_25;
-    const DP2: f32 = 2.418_756_5e-4;
-    const DP3: f32 = 3.774_895e-8;
     let ax = libm::fabsf(x);
     // The octant, made even so that the remainder lies in [−π/4, π/4].
+    // (The conversion saturates beyond 3.4e9 rad, where no f32 angle means anything: the
+    // result is meaningless there, but nothing overflows or panics.)
     let mut j = (ax * FOUR_OVER_PI) as u32;
-    j += j & 1;
-    let y = j as f32;
-    let r = ((ax - y * DP1) - y * DP2) - y * DP3;
-    let z = r * r;
-    let s = ((-1.951_529_6e-4 * z + 8.332_161e-3) * z - 1.666_665_5e-1) * z * r + r;
-    let c = ((2.443_315_7e-5 * z - 1.388_731_6e-3) * z + 4.166_664_6e-2) * z * z - 0.5 * z + 1.0;
+    j = j.wrapping_add(j & 1);
+    let (s, c) = poly32(ax, j as f32);
     let (sin, cos) = match (j >> 1) & 3 {
         0 => (s, c),
         1 => (c, -s),
@@ -125,6 +168,16 @@ pub fn sincos32(x: f32) -> (f32, f32) {
         _ => (-c, s),
     };
     (if x < 0.0 { -sin } else { sin }, cos)
+}
+
+/// Cephes' remainder ax − y π/4 for the even octant y, and its sin and cos polynomials.
+#[inline(always)]
+fn poly32<T: Arith<E = f32>>(ax: T, y: T) -> (T, T) {
+    let c = T::c;
+    let r = ((ax - y * c(DP1)) - y * c(DP2)) - y * c(DP3);
+    let z = r * r;
+    let s = ((c(SF1) * z + c(SF2)) * z - c(SF3)) * z * r + r;
+    (s, ((c(CF1) * z - c(CF2)) * z + c(CF3)) * z * z - c(0.5) * z + c(1.0))
 }
 
 /// √x in single precision: the Cortex-M4F's VSQRT (14 cycles, no call) on a hard-float ARM
@@ -157,6 +210,9 @@ pub fn sqrt32(x: f32) -> f32 {
         libm::sqrtf(x)
     }
 }
+
+#[cfg(feature = "simd")]
+pub mod lanes;
 
 #[cfg(test)]
 mod tests {

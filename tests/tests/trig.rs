@@ -9,6 +9,8 @@
 //!   the f32 argument's own rounding, up to 2^-19 rad at 64 rad, leaves no relative accuracy to
 //!   have); below 2^-12 sin x = x and cos x = 1 to the last bit, checked on a sample; to 8192 rad
 //!   sampled, within 2^-23 absolute.
+//! - Lanes (`wide`'s f64x4 and f32x8, as the batches use them): each lane's bits are the scalar
+//!   kernel's, NaN and ±∞ and arguments beyond the fast ranges mixed into the vectors.
 //!
 //! Measured on 2026-12-15: f64 1.541 ulp at worst over 777,330 arguments (libm 0.765 against the
 //! same reference); f32 1.527 ulp where |value| ≥ 1/8 and 1.08e-8 absolute near zeros over all
@@ -212,4 +214,45 @@ fn f32_small_and_large_arguments() {
     }
     eprintln!("f32 sin_cos to 8192 rad: {worst:.3e} absolute");
     assert!(worst <= 2f64.powi(-23), "{worst:e}");
+}
+
+/// Arguments for the lane tests: ordinary angles, the reduction's hard cases, and the ones the
+/// scalar functions send elsewhere (NaN, ±∞, beyond their fast range), shuffled so that every
+/// kind shares vectors with the others.
+fn lane_arguments(rng: &mut Rng, fast_range: f64) -> Vec<f64> {
+    let mut args: Vec<f64> = (0..40_000).map(|_| rng.sym(10.0)).collect();
+    args.extend((0..40_000).map(|_| rng.sym(fast_range)));
+    args.extend((1..2_000).map(|k| k as f64 * PIO2[0]));
+    args.extend([0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -3e5, 2.0 * fast_range]);
+    args.extend((0..200).map(|_| rng.sym(1e9)));
+    for i in (1..args.len()).rev() {
+        args.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
+    }
+    args
+}
+
+#[test]
+fn lanes_give_each_lane_the_scalar_bits() {
+    use wide::{f32x8, f64x4};
+    let mut rng = Rng::new(4);
+    let args = lane_arguments(&mut rng, 1e5);
+    for chunk in args.chunks_exact(4) {
+        let x: [f64; 4] = chunk.try_into().expect("four");
+        let (s, c) = Scalar::sin_cos(f64x4::new(x));
+        for (i, &xi) in x.iter().enumerate() {
+            let (ws, wc) = Scalar::sin_cos(xi);
+            let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+            assert!(same(s.to_array()[i], ws) && same(c.to_array()[i], wc), "f64x4 lane {i} at x = {xi:e}");
+        }
+    }
+    let args = lane_arguments(&mut rng, 8192.0);
+    for chunk in args.chunks_exact(8) {
+        let x: [f32; 8] = core::array::from_fn(|i| chunk[i] as f32);
+        let (s, c) = Scalar::sin_cos(f32x8::new(x));
+        for (i, &xi) in x.iter().enumerate() {
+            let (ws, wc) = Scalar::sin_cos(xi);
+            let same = |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+            assert!(same(s.to_array()[i], ws) && same(c.to_array()[i], wc), "f32x8 lane {i} at x = {xi:e}");
+        }
+    }
 }

@@ -4,6 +4,7 @@
 //! `instructions --list` prints the kernels' names.
 
 use leg_bench::{Args, KSolver, args, dynibo_robot, fixed_base_states, full_states, ik_targets, k_leg};
+use leg_kernel::batch;
 use leg_kernel::ik::{self, Baked, FootOrientation};
 use leg_kernel::{wright1999 as paper, wright1999_derived as derived};
 use std::hint::black_box;
@@ -29,6 +30,10 @@ const KERNELS: &[&str] = &[
     "dynibo_crba",
     "dynibo_aba",
     "k_inverse_kinematics",
+    "batch_64_states_f64",
+    "batch_64_states_f64x4",
+    "batch_64_states_f32",
+    "batch_64_states_f32x8",
 ];
 
 fn main() {
@@ -117,6 +122,39 @@ fn main() {
             let _ =
                 black_box(ik::solve(&Baked, &t.foot, FootOrientation::Angle(t.foot_angle), t.branch, t.q[0]));
         }),
+        // Inverse dynamics (derived) over the 64 states per call: scalar calls against lanes.
+        "batch_64_states_f64" => {
+            let x: Vec<_> = args.iter().map(|a| (a.state, a.qdd, a.body, a.force)).collect();
+            let mut y = vec![[0.0f64; 4]; x.len()];
+            repeat(calls, |_| batch::map(black_box(&x), &mut y, id).expect("as many outputs as inputs"))
+        }
+        "batch_64_states_f64x4" => {
+            let x: Vec<_> = args.iter().map(|a| (a.state, a.qdd, a.body, a.force)).collect();
+            let mut y = vec![[0.0f64; 4]; x.len()];
+            repeat(calls, |_| {
+                batch::map_lanes(black_box(&x), &mut y, |w| id(&w)).expect("as many outputs as inputs")
+            })
+        }
+        "batch_64_states_f32" => {
+            let x: Vec<_> = states
+                .iter()
+                .map(leg_bench::args::<f32>)
+                .map(|a| (a.state, a.qdd, a.body, a.force))
+                .collect();
+            let mut y = vec![[0.0f32; 4]; x.len()];
+            repeat(calls, |_| batch::map(black_box(&x), &mut y, id).expect("as many outputs as inputs"))
+        }
+        "batch_64_states_f32x8" => {
+            let x: Vec<_> = states
+                .iter()
+                .map(leg_bench::args::<f32>)
+                .map(|a| (a.state, a.qdd, a.body, a.force))
+                .collect();
+            let mut y = vec![[0.0f32; 4]; x.len()];
+            repeat(calls, |_| {
+                batch::map_lanes(black_box(&x), &mut y, |w| id(&w)).expect("as many outputs as inputs")
+            })
+        }
         "k_inverse_kinematics" => repeat(calls, |i| {
             black_box(k_solver.solve(&arm, black_box(&targets[i % targets.len()])));
         }),
@@ -143,6 +181,13 @@ fn main() {
             std::process::exit(2);
         }
     }
+}
+
+/// One state's arguments of inverse dynamics, as a tuple for `batch`.
+type IdInputs<T> = (derived::JointState<T>, [T; 4], derived::Body<T>, derived::GroundForce<T>);
+
+fn id<T: leg_kernel::Scalar>(x: &IdInputs<T>) -> [T; 4] {
+    derived::inverse_dynamics(&x.0, &x.1, &x.2, &x.3)
 }
 
 /// Calls `f(0)`, …, `f(calls − 1)`. Out of line, one instance per kernel, so each kernel is
