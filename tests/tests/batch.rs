@@ -2,15 +2,13 @@
 //! lanes (f64x4, f32x8), against the scalar kernel state by state. 1,001 states, so that the
 //! last group of lanes is partial.
 //!
-//! Tolerances, of each output's scale: the lanes run the same body and differ from the scalar
-//! kernel only in sin/cos (wide's Cephes polynomials against libm, a few ulps), whose rounding
-//! the kernel carries like any other. The scalar kernel's own error against the reference is
-//! 7.2e-16 (f64) and 4.9e-7 (f32) of scale over 10,000 states; two such evaluations may differ by
-//! a small multiple of it: 1e-14 for f64 lanes, 4e-6 for f32 lanes (measured 2.0e-15, 1.1e-6).
+//! Exact: the lanes run the same body with IEEE lane arithmetic and the kernels' own sin/cos,
+//! whose lanes give each lane the scalar function's bits (`tests/trig.rs`), so every state's
+//! result is the scalar kernel's to the last bit.
 
 use leg_kernel::batch::{self, LengthMismatch};
 use leg_kernel::{Euler321, wright1999_derived as k};
-use leg_tests::{Worst, flat, samples, scale, typed, vec_of, wright};
+use leg_tests::{samples, typed, wright};
 
 /// One state's arguments of inverse dynamics, as the kernel takes them.
 type Inputs<T> = (k::JointState<T>, [T; 4], k::Body<T>, k::GroundForce<T>);
@@ -30,18 +28,6 @@ fn id<T: leg_kernel::Scalar>(x: &Inputs<T>) -> [T; 4] {
     k::inverse_dynamics(&x.0, &x.1, &x.2, &x.3)
 }
 
-fn rows<T: Copy + Into<f64>>(v: &[[T; 4]]) -> Vec<Vec<f64>> {
-    v.iter().map(|r| vec_of(*r)).collect()
-}
-
-fn compare(name: &str, tol: f64, got: &[Vec<f64>], want: &[Vec<f64>]) {
-    let mut w = Worst::new(name, tol);
-    for (i, (g, e)) in got.iter().zip(want).enumerate() {
-        w.see_all(g, e, scale(e, 1.0), i);
-    }
-    w.assert();
-}
-
 #[test]
 fn slices_give_the_scalar_kernel_state_by_state() {
     let x = inputs::<f64>(1001);
@@ -57,16 +43,11 @@ fn f64_lanes_give_the_scalar_kernel() {
     let want: Vec<[f64; 4]> = x.iter().map(id).collect();
     let mut got = vec![[f64::NAN; 4]; x.len()];
     batch::map_lanes(&x, &mut got, |w| id(&w)).expect("equal lengths");
-    compare("inverse dynamics, f64x4 lanes vs scalar", 1e-14, &rows(&got), &rows(&want));
+    assert_eq!(got, want, "inverse dynamics, f64x4 lanes vs scalar");
     let mut h = vec![[[0.0; 4]; 4]; x.len()];
     batch::map_lanes(&x, &mut h, |w| k::mass_matrix(&w.0.q)).expect("equal lengths");
-    let want: Vec<Vec<f64>> = x.iter().map(|xi| flat(k::mass_matrix(&xi.0.q))).collect();
-    compare(
-        "mass matrix, f64x4 lanes vs scalar",
-        1e-14,
-        &h.iter().map(|m| flat(*m)).collect::<Vec<_>>(),
-        &want,
-    );
+    let want: Vec<[[f64; 4]; 4]> = x.iter().map(|xi| k::mass_matrix(&xi.0.q)).collect();
+    assert_eq!(h, want, "mass matrix, f64x4 lanes vs scalar");
 }
 
 #[test]
@@ -75,7 +56,7 @@ fn f32_lanes_give_the_scalar_kernel() {
     let want: Vec<[f32; 4]> = x.iter().map(id).collect();
     let mut got = vec![[f32::NAN; 4]; x.len()];
     batch::map_lanes(&x, &mut got, |w| id(&w)).expect("equal lengths");
-    compare("inverse dynamics, f32x8 lanes vs scalar", 4e-6, &rows(&got), &rows(&want));
+    assert_eq!(got, want, "inverse dynamics, f32x8 lanes vs scalar");
 }
 
 #[test]

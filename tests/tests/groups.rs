@@ -1,10 +1,10 @@
 //! Output groups: one function computing several outputs from shared work must give each member
 //! exactly what its own function gives (the same operations on the same inputs: bit for bit, in
 //! f64 and f32), on every kernel of the crate and on a fixed base; on SIMD lanes, the scalar
-//! group's values within the batch tolerances (tests/batch.rs: lanes differ in sin/cos only).
+//! group's values bit for bit (tests/batch.rs).
 
 use leg_kernel::{Euler321, batch, planar3, quadruped, wright1999, wright1999_derived};
-use leg_tests::{Worst, control_entries, samples, scale, typed, wrench_entries, wright};
+use leg_tests::{samples, typed, wright};
 
 leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml", form = derived, base = fixed, module = rig);
 
@@ -69,14 +69,9 @@ fn groups_run_on_lanes() {
     let mut wrench = vec![k::InverseDynamicsWrench::<f64>::default(); xs.len()];
     batch::map_lanes(&xs, &mut wrench, |w| k::inverse_dynamics_wrench(&w.0, &w.1, &w.2, &w.3))
         .expect("equal lengths");
-    let mut w1 = Worst::new("control_step, f64x4 lanes vs scalar", 1e-14);
-    let mut w2 = Worst::new("inverse_dynamics_wrench, f64x4 lanes vs scalar", 1e-14);
+    // Bit for bit: the lanes' sin/cos give each lane the scalar function's bits.
     for (i, x) in xs.iter().enumerate() {
-        let want = control_entries(&k::control_step(&x.0, &x.1, &x.2, &x.3));
-        w1.see_all(&control_entries(&lanes[i]), &want, scale(&want, 1.0), i);
-        let want = wrench_entries(&k::inverse_dynamics_wrench(&x.0, &x.1, &x.2, &x.3));
-        w2.see_all(&wrench_entries(&wrench[i]), &want, scale(&want, 1.0), i);
+        assert_eq!(lanes[i], k::control_step(&x.0, &x.1, &x.2, &x.3), "control_step lanes, state {i}");
+        assert_eq!(wrench[i], k::inverse_dynamics_wrench(&x.0, &x.1, &x.2, &x.3), "wrench lanes, state {i}");
     }
-    w1.assert();
-    w2.assert();
 }

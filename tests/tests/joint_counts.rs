@@ -12,7 +12,7 @@ use leg_codegen::validate::check::{Settings, check};
 use leg_codegen::validate::reference::Chain;
 use leg_codegen::{Base, Form, load_spec};
 use leg_kernel::{Euler321, batch};
-use leg_tests::{Outputs, Worst, against_reference, flat, samples, scale, typed, vec_of};
+use leg_tests::{Outputs, against_reference, flat, samples, typed, vec_of};
 
 leg_derive::leg_kernel!(spec = "specs/seven_joints.yaml", form = derived, module = seven);
 
@@ -65,12 +65,8 @@ fn a_seven_joint_leg_runs_on_lanes() {
     let mut got = vec![[f64::NAN; 7]; xs.len()];
     batch::map_lanes(&xs, &mut got, |w| seven::inverse_dynamics(&w.0, &w.1, &w.2, &w.3))
         .expect("equal lengths");
-    let mut w = Worst::new("7 joints, inverse dynamics, f64x4 lanes vs scalar", 1e-14);
-    for (i, (g, e)) in got.iter().zip(&want).enumerate() {
-        let e = vec_of(*e);
-        w.see_all(&vec_of(*g), &e, scale(&e, 1.0), i);
-    }
-    w.assert();
+    // Bit for bit: the lanes' sin/cos give each lane the scalar function's bits.
+    assert_eq!(got, want, "7 joints, inverse dynamics, f64x4 lanes vs scalar");
 }
 
 #[test]
