@@ -3,7 +3,7 @@
 //! masks. A vector with any lane the scalar functions treat apart (NaN, ±∞, |x| beyond their
 //! fast range, an f64 remainder that cancelled) goes lane by lane through the scalar function.
 
-use super::{Arith, poly32, poly64, remainder64, sincos32, sincos64};
+use super::{Arith, poly32, poly64, remainder32, remainder64, sincos32, sincos64};
 use wide::bytemuck::cast;
 use wide::{f32x8, f64x4, i32x8, u32x8, u64x4};
 
@@ -49,7 +49,7 @@ pub fn sincos_f32x8(x: f32x8) -> (f32x8, f32x8) {
     // The octant, made even.
     let j = (ax * c(super::FOUR_OVER_PI)).trunc_int();
     let j = j + (j & i32x8::splat(1));
-    let (s, co) = poly32(ax, f32x8::from_i32x8(j));
+    let (s, co) = poly32(remainder32(ax, f32x8::from_i32x8(j)));
     let n: u32x8 = cast(j >> 1);
     let (sin, cos) = quadrant_f32x8(n, cast(s), cast(co));
     // Odd in x (a comparison: −0.0 keeps sin = +0 as the scalar function has it).

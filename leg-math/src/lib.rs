@@ -149,19 +149,43 @@ const TO_INT: f64 = 6_755_399_441_055_744.0;
 /// Sine and cosine in single precision only.
 ///
 /// `libm`'s `sinf`/`cosf` evaluate in f64, which a Cortex-M4F (single-precision FPU) runs in
-/// software; this is Cephes' `sinf`/`cosf` algorithm, all in f32: reduction by π/4 with
-/// π/4 split in three parts (Cody–Waite), then minimax polynomials on [−π/4, π/4]. Accurate to
-/// a few ulps for |x| ≤ 8192 rad (tested against f64 in `tests`); beyond, the reduction loses
-/// bits gradually, as the f32 input itself has no more than ~1e-3 rad of resolution there.
+/// software; this is Cephes' `sinf`/`cosf` algorithm, all in f32: for |x| ≤ 8192 rad reduction
+/// by π/4 with π/4 split in three parts (Cody–Waite), then minimax polynomials on [−π/4, π/4]:
+/// ≤ 2 ulp, or ≤ 2^-26 absolute near a zero of sin or cos, tested on every f32 from 2^-12 to
+/// 8192 rad (`tests/tests/trig.rs`). Beyond, out of line, the exact remainder by integer
+/// arithmetic against 256 bits of 2/π ([`remainder_large32`]), so that the same holds for every
+/// finite f32; NaN and ±∞ give NaN.
 pub fn sincos32(x: f32) -> (f32, f32) {
     let ax = libm::fabsf(x);
+    // NaN too, in one comparison: hence the negation.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    if !(ax <= 8192.0) {
+        // A tail call: nothing of this frame stays live across it.
+        return sincos32_large(x);
+    }
     // The octant, made even so that the remainder lies in [−π/4, π/4].
-    // (The conversion saturates beyond 3.4e9 rad, where no f32 angle means anything: the
-    // result is meaningless there, but nothing overflows or panics.)
     let mut j = (ax * FOUR_OVER_PI) as u32;
-    j = j.wrapping_add(j & 1);
-    let (s, c) = poly32(ax, j as f32);
-    let (sin, cos) = match (j >> 1) & 3 {
+    j += j & 1;
+    quadrant32(x, remainder32(ax, j as f32), j >> 1)
+}
+
+/// [`sincos32`] beyond 8192 rad and for NaN and ±∞.
+#[cold]
+#[inline(never)]
+fn sincos32_large(x: f32) -> (f32, f32) {
+    let ax = libm::fabsf(x);
+    if !ax.is_finite() {
+        return (f32::NAN, f32::NAN);
+    }
+    let (r, quadrant) = remainder_large32(ax);
+    quadrant32(x, r, quadrant)
+}
+
+/// sin x and cos x from the remainder r of |x| and its quadrant.
+#[inline(always)]
+fn quadrant32(x: f32, r: f32, quadrant: u32) -> (f32, f32) {
+    let (s, c) = poly32(r);
+    let (sin, cos) = match quadrant & 3 {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
@@ -170,11 +194,56 @@ pub fn sincos32(x: f32) -> (f32, f32) {
     (if x < 0.0 { -sin } else { sin }, cos)
 }
 
-/// Cephes' remainder ax − y π/4 for the even octant y, and its sin and cos polynomials.
+/// 2/π to 256 bits, most significant word first: ⌊2^256 · 2/π⌋.
+const TWO_OVER_PI: [u32; 8] =
+    [0xA2F9836E, 0x4E441529, 0xFC2757D1, 0xF534DDC0, 0xDB629599, 0x3C439041, 0xFE5163AB, 0xDEBBC561];
+/// π/2 · 2^62, rounded.
+const PIO2_FIXED: u128 = 0x6487_ED51_10B4_611A;
+
+/// For finite ax > 8192: (ax − q π/2 in [−π/4, π/4], q mod 4), exact up to the final rounding
+/// (Payne–Hanek). ax = m 2^k with a 24-bit m; of m · (2/π) 2^k only the bits from 2^1 (the
+/// quadrant) down to 2^-96 matter, which are m times a 128-bit window of 2/π: what lies above
+/// is a multiple of 4, what lies below changes the fraction by less than 2^-72, while no f32
+/// comes nearer a multiple of π/2 than about 2^-30 of a quadrant.
 #[inline(always)]
-fn poly32<T: Arith<E = f32>>(ax: T, y: T) -> (T, T) {
+fn remainder_large32(ax: f32) -> (f32, u32) {
+    let bits = ax.to_bits();
+    let m = u128::from((bits & 0x7f_ffff) | 0x80_0000);
+    // ax = m 2^k, 8192 < ax < 2^128: −10 ≤ k ≤ 104. The product's binary point is at bit
+    // 256 − k of m ⌊2^256 · 2/π⌋; keep 96 bits below it.
+    let k = (bits >> 23) as i32 - 150;
+    let low = (256 - 96 - k) as u32;
+    // Bits `at`..`at` + 31 of ⌊2^256 · 2/π⌋ (zero above bit 255).
+    let word = |i: u32| u64::from(TWO_OVER_PI.get(7usize.wrapping_sub(i as usize)).copied().unwrap_or(0));
+    let window = |at: u32| u128::from((((word(at / 32 + 1) << 32) | word(at / 32)) >> (at % 32)) as u32);
+    let lo = window(low) | window(low + 32) << 32;
+    let hi = window(low + 64) | window(low + 96) << 32;
+    // m · (hi 2^64 + lo) mod 2^98: two quadrant bits over 96 fraction bits.
+    let product = ((m * hi) << 64).wrapping_add(m * lo);
+    let mut quadrant = (product >> 96) as u32 & 3;
+    let mut fraction = (product & ((1 << 96) - 1)) as i128;
+    if fraction >= 1 << 95 {
+        // Nearer the next quadrant.
+        fraction -= 1 << 96;
+        quadrant += 1;
+    }
+    // |fraction| 2^-96 quadrants in radians: the top 64 bits times π/2 · 2^62, one rounding to
+    // f32, then an exact scaling by 2^-126.
+    let magnitude = ((fraction.unsigned_abs() >> 32) * PIO2_FIXED) as f32 * f32::from_bits(0x0080_0000);
+    (if fraction < 0 { -magnitude } else { magnitude }, quadrant)
+}
+
+/// Cephes' remainder ax − y π/4 for the even octant y, with π/4 in three parts.
+#[inline(always)]
+fn remainder32<T: Arith<E = f32>>(ax: T, y: T) -> T {
     let c = T::c;
-    let r = ((ax - y * c(DP1)) - y * c(DP2)) - y * c(DP3);
+    ((ax - y * c(DP1)) - y * c(DP2)) - y * c(DP3)
+}
+
+/// Cephes' minimax polynomials of sin and cos on [−π/4, π/4].
+#[inline(always)]
+fn poly32<T: Arith<E = f32>>(r: T) -> (T, T) {
+    let c = T::c;
     let z = r * r;
     let s = ((c(SF1) * z + c(SF2)) * z - c(SF3)) * z * r + r;
     (s, ((c(CF1) * z - c(CF2)) * z + c(CF3)) * z * z - c(0.5) * z + c(1.0))

@@ -4,17 +4,18 @@
 //! - f64, |x| ≤ 1e5 rad: ≤ 2 ulp, against a double-double evaluation (reduction by π/2 in three
 //!   pieces, 161 bits, and the Taylor series to 1e-34), at uniform, small and near-multiple-of-π/2
 //!   arguments. Beyond 1e5 and for non-finite x the kernels use `libm::sincos`: checked equal.
-//! - f32: every f32 in 2^-12 ≤ |x| ≤ 64 rad (302 million arguments, both signs), against f64 libm
-//!   rounded: ≤ 2 ulp of the result, or ≤ 2^-26 absolute where sin or cos is near a zero (there
-//!   the f32 argument's own rounding, up to 2^-19 rad at 64 rad, leaves no relative accuracy to
-//!   have); below 2^-12 sin x = x and cos x = 1 to the last bit, checked on a sample; to 8192 rad
-//!   sampled, within 2^-23 absolute.
+//! - f32: every f32 in 2^-12 ≤ |x| ≤ 8192 rad (419 million arguments, both signs), against f64
+//!   libm rounded: ≤ 2 ulp of the result where |sin| or |cos| ≥ 1/8, else ≤ 2^-26 absolute (near
+//!   a zero the three-part Cody–Waite reduction's absolute error bounds the result, not its
+//!   size); below 2^-12 sin x = x and cos x = 1 to the last bit, checked on a sample; beyond 8192
+//!   rad (the exact integer reduction) the same bounds on 20,000 arguments in every binade to
+//!   f32::MAX; NaN and ±∞ give NaN.
 //! - Lanes (`wide`'s f64x4 and f32x8, as the batches use them): each lane's bits are the scalar
 //!   kernel's, NaN and ±∞ and arguments beyond the fast ranges mixed into the vectors.
 //!
 //! Measured on 2026-12-15: f64 1.541 ulp at worst over 777,330 arguments (libm 0.765 against the
-//! same reference); f32 1.527 ulp where |value| ≥ 1/8 and 1.08e-8 absolute near zeros over all
-//! 301,989,890 arguments; 7.7e-8 absolute to 8192 rad.
+//! same reference); f32 1.562 ulp and 1.118e-8 absolute over all 419,430,402 arguments to 8192
+//! rad, 1.532 ulp and 1.119e-8 beyond.
 
 use leg_codegen::rng::Rng;
 use leg_kernel::Scalar;
@@ -158,7 +159,7 @@ fn f32_error(got: f32, exact: f64) -> (f64, f64) {
 }
 
 #[test]
-fn f32_every_argument_to_64_rad() {
+fn f32_every_argument_to_8192_rad() {
     // Two threads, one per core, each taking every other exponent's binade.
     let worst = |bits: std::ops::Range<u32>| {
         let mut w = (0.0f64, 0.0f64, 0.0f32);
@@ -180,14 +181,14 @@ fn f32_every_argument_to_64_rad() {
         }
         w
     };
-    let (lo, hi) = ((2f32).powi(-12).to_bits(), 64f32.to_bits());
+    let (lo, hi) = ((2f32).powi(-12).to_bits(), 8192f32.to_bits());
     let mid = lo + (hi - lo) / 2;
     let other = std::thread::spawn(move || worst(mid..hi + 1));
     let (u1, a1, x1) = worst(lo..mid);
     let (u2, a2, x2) = other.join().expect("the thread finishes");
     let (u, a) = (u1.max(u2), a1.max(a2));
     eprintln!(
-        "f32 sin_cos over every f32 with 2^-12 ≤ |x| ≤ 64 ({} arguments): {u:.3} ulp where |value| ≥ 1/8 (near x = {}), {a:.3e} absolute near zeros",
+        "f32 sin_cos over every f32 with 2^-12 ≤ |x| ≤ 8192 ({} arguments): {u:.3} ulp where |value| ≥ 1/8 (near x = {}), {a:.3e} absolute near zeros",
         2 * (hi - lo + 1),
         if u1 >= u2 { x1 } else { x2 }
     );
@@ -204,16 +205,34 @@ fn f32_small_and_large_arguments() {
         let (s, c) = Scalar::sin_cos(x);
         assert!(s == x && c == 1.0, "{x:e}: {s:e}, {c}");
     }
-    // To 8192 rad: within 2^-23 absolute.
-    let mut worst = 0.0f64;
-    for _ in 0..1_000_000 {
-        let x = rng.sym(8192.0) as f32;
-        let (s, c) = Scalar::sin_cos(x);
-        let (es, ec) = libm::sincos(f64::from(x));
-        worst = worst.max((f64::from(s) - es).abs()).max((f64::from(c) - ec).abs());
+    // Beyond 8192 rad, every binade to f32::MAX, by the exact reduction: the same bounds as the
+    // exhaustive range's.
+    let (mut u, mut a) = (0.0f64, 0.0f64);
+    for exponent in 141u32..=254 {
+        for _ in 0..20_000 {
+            let x = f32::from_bits(exponent << 23 | (rng.next_u64() as u32 & 0x7f_ffff));
+            for x in [x, -x] {
+                let (s, c) = Scalar::sin_cos(x);
+                let (es, ec) = libm::sincos(f64::from(x));
+                for (got, exact) in [(s, es), (c, ec)] {
+                    let (ui, ai) = f32_error(got, exact);
+                    if exact.abs() < 2f64.powi(-3) {
+                        a = a.max(ai);
+                    } else {
+                        u = u.max(ui);
+                    }
+                }
+            }
+        }
     }
-    eprintln!("f32 sin_cos to 8192 rad: {worst:.3e} absolute");
-    assert!(worst <= 2f64.powi(-23), "{worst:e}");
+    eprintln!(
+        "f32 sin_cos beyond 8192 rad (4,560,000 arguments): {u:.3} ulp where |value| ≥ 1/8, {a:.3e} absolute near zeros"
+    );
+    assert!(u <= 2.0 && a <= 2f64.powi(-26), "{u} ulp, {a:e} absolute");
+    for x in [f32::INFINITY, f32::NEG_INFINITY, f32::NAN] {
+        let (s, c) = Scalar::sin_cos(x);
+        assert!(s.is_nan() && c.is_nan(), "{x}");
+    }
 }
 
 /// Arguments for the lane tests: ordinary angles, the reduction's hard cases, and the ones the
