@@ -50,7 +50,9 @@ const C6: f64 = f64::from_bits(0xBDA8_FAE9_BE88_38D4);
 /// 1e5 rad, and for NaN and ±∞, it is `libm::sincos`.
 #[inline(always)]
 pub fn sincos64(x: f64) -> (f64, f64) {
-    if x.is_nan() || x.abs() > 1e5 {
+    // NaN too, in one comparison: hence the negation.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    if !(x.abs() <= 1e5) {
         return libm::sincos(x);
     }
     let (k, y) = remainder64(x);
@@ -58,7 +60,9 @@ pub fn sincos64(x: f64) -> (f64, f64) {
     // fdlibm's finer rounds.
     let y = if y.abs() >= x.abs() * (1.0 / 65536.0) { y } else { near_a_multiple_of_half_pi(x, k) };
     let (s, c) = poly64(y);
-    match k as i32 & 3 {
+    // k mod 4: the low bits of k + 1.5 × 2^52, whose unit is 1 (`k as i32` would saturate,
+    // which costs a clamp).
+    match (k + TO_INT).to_bits() & 3 {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
@@ -99,16 +103,14 @@ fn remainder64<T: Arith<E = f64>>(x: T) -> (T, T) {
     (k, r - k * T::c(PIO2_1T))
 }
 
-/// fdlibm's minimax polynomials of sin and cos on [−π/4, π/4], by Estrin's scheme.
+/// fdlibm's minimax polynomials of sin and cos on [−π/4, π/4], in fdlibm's Horner order.
 #[inline(always)]
 fn poly64<T: Arith<E = f64>>(y: T) -> (T, T) {
     let c = T::c;
     let z = y * y;
-    let z2 = z * z;
-    let z4 = z2 * z2;
-    let ps = (c(S1) + z * c(S2)) + z2 * (c(S3) + z * c(S4)) + z4 * (c(S5) + z * c(S6));
-    let pc = (c(C1) + z * c(C2)) + z2 * (c(C3) + z * c(C4)) + z4 * (c(C5) + z * c(C6));
-    (y + (y * z) * ps, (c(1.0) - c(0.5) * z) + z2 * pc)
+    let rs = c(S2) + z * (c(S3) + z * (c(S4) + z * (c(S5) + z * c(S6))));
+    let rc = z * (c(C1) + z * (c(C2) + z * (c(C3) + z * (c(C4) + z * (c(C5) + z * c(C6))))));
+    (y + (z * y) * (c(S1) + z * rs), (c(1.0) - c(0.5) * z) + z * rc)
 }
 
 /// x − k π/2 for x near a multiple of π/2, as fdlibm's second and third rounds with the finer
