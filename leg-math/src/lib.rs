@@ -46,7 +46,7 @@ const C6: f64 = f64::from_bits(0xBDA8_FAE9_BE88_38D4);
 /// rounds of fdlibm ([`near_a_multiple_of_half_pi`]); then fdlibm's minimax polynomials on the
 /// remainder rounded to one double (fdlibm also carries its tail y1 through the polynomials;
 /// dropping it costs up to half an ulp more): ≤ 2 ulp, as tested against a double-double
-/// reference (`tests/tests/trig.rs`: 1.54 ulp found, libm 0.77 on the same arguments). Beyond
+/// reference (`tests/tests/trig.rs`: 1.53 ulp found, libm 0.77 on the same arguments). Beyond
 /// 1e5 rad, and for NaN and ±∞, it is `libm::sincos`.
 #[inline(always)]
 pub fn sincos64(x: f64) -> (f64, f64) {
