@@ -58,44 +58,46 @@ impl Evaluator {
             Form::Derived => None,
         };
         // The derived kernel's standard outputs the paper form lacks.
-        let extra = |d: &Model| -> Vec<usize> {
+        let extra: Vec<usize> = derived.as_ref().map_or_else(Vec::new, |d| {
             (0..d.outputs.len())
-                .filter(|&i| d.outputs[i].standard.is_some() && model.output(&d.outputs[i].name).is_none())
+                .filter(|&j| d.outputs[j].standard.is_some() && model.output(&d.outputs[j].name).is_none())
                 .collect()
+        });
+        let extra_named = |n: &str| {
+            let d = derived.as_ref()?;
+            extra.iter().copied().find(|&j| d.outputs[j].name == n)
         };
-        let (selected, derived): (Vec<usize>, Option<(Model, Vec<usize>)>) = match outputs {
+        let (selected, more): (Vec<usize>, Vec<usize>) = match outputs {
             Some(names) => {
-                let mut own = Vec::new();
-                let mut more = Vec::new();
+                let (mut own, mut more) = (Vec::new(), Vec::new());
                 for n in names {
                     if let Some(i) = model.outputs.iter().position(|o| &o.name == n) {
                         own.push(i);
-                    } else if let Some(j) =
-                        derived.as_ref().and_then(|d| extra(d).into_iter().find(|&j| &d.outputs[j].name == n))
-                    {
+                    } else if let Some(j) = extra_named(n) {
                         more.push(j);
                     } else {
-                        let mut available: Vec<String> =
-                            model.outputs.iter().map(|o| o.name.clone()).collect();
-                        if let Some(d) = &derived {
-                            available.extend(extra(d).into_iter().map(|j| d.outputs[j].name.clone()));
-                        }
+                        let own_names = model.outputs.iter().map(|o| o.name.clone());
+                        let extra_names =
+                            derived.iter().flat_map(|d| extra.iter().map(|&j| d.outputs[j].name.clone()));
+                        let available = own_names.chain(extra_names).collect();
                         return Err(Error::UnknownOutput { name: n.clone(), available });
                     }
                 }
-                (own, derived.map(|d| (d, more)))
+                (own, more)
             }
             None => {
                 let own =
                     (0..model.outputs.len()).filter(|&i| answered_by_default(&model.outputs[i])).collect();
-                let derived = derived.map(|d| {
-                    let more =
-                        extra(&d).into_iter().filter(|&j| answered_by_default(&d.outputs[j])).collect();
-                    (d, more)
-                });
-                (own, derived)
+                let more = match &derived {
+                    Some(d) => {
+                        extra.iter().copied().filter(|&j| answered_by_default(&d.outputs[j])).collect()
+                    }
+                    None => Vec::new(),
+                };
+                (own, more)
             }
         };
+        let derived = derived.map(|d| (d, more));
         let mut required: BTreeSet<Group> =
             selected.iter().flat_map(|&i| model.outputs[i].args.iter().flat_map(|a| a.groups())).collect();
         if let Some((d, more)) = &derived {

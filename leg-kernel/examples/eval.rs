@@ -3,8 +3,8 @@
 //! `cargo run -p leg-kernel --example eval < states.jsonl`: one state per line in, one object
 //! of outputs per line out, the same fields as `leg-codegen eval SPEC` (README, "JSON-lines
 //! evaluation"): the paper form's outputs, and from the derived form the standard outputs the
-//! paper's spec does not write (the derivatives and the regressor). Lines are read by the generator's parser for this kernel, so both tools read
-//! them alike.
+//! paper's spec does not write (the derivatives and the regressor). Lines are read by the
+//! generator's parser for this kernel, so both tools read them alike.
 //!
 //! A line with `target` or `foothold` is an inverse-kinematics request instead: `target` (the
 //! foot tip from the shoulder, body components, m), or `foothold` (R_d, inertial components, m)

@@ -32,7 +32,7 @@ pub trait Scalar:
 }
 
 macro_rules! impl_scalar {
-    ($t:ty, $sin:path, $cos:path, $sincos:path, $tan:path, $asin:path, $acos:path, $atan2:path, $sqrt:path, $abs:path) => {
+    ($t:ty, $sincos:path, $tan:path, $asin:path, $acos:path, $atan2:path, $sqrt:path, $abs:path) => {
         impl Scalar for $t {
             const EPSILON: f64 = <$t>::EPSILON as f64;
             #[inline]
@@ -41,11 +41,11 @@ macro_rules! impl_scalar {
             }
             #[inline]
             fn sin(self) -> Self {
-                $sin(self)
+                $sincos(self).0
             }
             #[inline]
             fn cos(self) -> Self {
-                $cos(self)
+                $sincos(self).1
             }
             // Always: a call would make the kernel save every live register around it.
             #[inline(always)]
@@ -80,22 +80,9 @@ macro_rules! impl_scalar {
     };
 }
 
-impl_scalar!(
-    f64,
-    sin64,
-    cos64,
-    leg_math::sincos64,
-    libm::tan,
-    libm::asin,
-    libm::acos,
-    libm::atan2,
-    libm::sqrt,
-    libm::fabs
-);
+impl_scalar!(f64, leg_math::sincos64, libm::tan, libm::asin, libm::acos, libm::atan2, libm::sqrt, libm::fabs);
 impl_scalar!(
     f32,
-    sin32,
-    cos32,
     leg_math::sincos32,
     libm::tanf,
     libm::asinf,
@@ -166,20 +153,4 @@ impl_scalar_lanes!(wide::f32x8, f32, leg_math::lanes::sincos_f32x8);
 /// Whether `x` is finite: false for NaN (every comparison is) and for ±∞.
 pub(crate) fn finite<T: Scalar + PartialOrd>(x: T) -> bool {
     x.abs() < T::from_f64(f64::INFINITY)
-}
-
-fn sin64(x: f64) -> f64 {
-    leg_math::sincos64(x).0
-}
-
-fn cos64(x: f64) -> f64 {
-    leg_math::sincos64(x).1
-}
-
-fn sin32(x: f32) -> f32 {
-    leg_math::sincos32(x).0
-}
-
-fn cos32(x: f32) -> f32 {
-    leg_math::sincos32(x).1
 }

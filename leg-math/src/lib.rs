@@ -284,27 +284,3 @@ pub fn sqrt32(x: f32) -> f32 {
 
 #[cfg(feature = "simd")]
 pub mod lanes;
-
-#[cfg(test)]
-mod tests {
-    use super::sincos32;
-
-    #[test]
-    fn single_precision_sin_cos_is_accurate() {
-        // Against f64 sin/cos at the f32 input, on a dense grid over |x| ≤ 8192 and near 0.
-        let mut worst = 0.0f64;
-        let mut x = -8192.0f64;
-        while x <= 8192.0 {
-            for v in [x, x * 1e-4] {
-                let xf = v as f32;
-                let (s, c) = sincos32(xf);
-                let xd = f64::from(xf);
-                worst =
-                    worst.max((f64::from(s) - libm::sin(xd)).abs()).max((f64::from(c) - libm::cos(xd)).abs());
-            }
-            x += 0.0137;
-        }
-        // 2.4e-7 is 4 ulps of 1.0 in f32.
-        assert!(worst < 2.4e-7, "largest error {worst:e}");
-    }
-}

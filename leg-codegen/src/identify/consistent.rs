@@ -36,9 +36,8 @@ pub fn parameters(theta: &[f64]) -> [f64; PER_LINK] {
     [j[(3, 3)], j[(0, 3)], j[(1, 3)], j[(2, 3)], i(0, 0), i(0, 1), i(1, 1), i(0, 2), i(1, 2), i(2, 2)]
 }
 
-/// A link's log-Cholesky coordinates from its parameters; `None` unless its pseudo-inertia is
-/// positive definite.
-pub fn coordinates(p: &[f64; PER_LINK]) -> Option<[f64; PER_LINK]> {
+/// A link's pseudo-inertia J = [[½ tr(I) 1 − I, h], [hᵀ, m]] from its parameters.
+fn pseudo_inertia(p: &[f64; PER_LINK]) -> Matrix4<f64> {
     let [m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz] = *p;
     let half = 0.5 * (ixx + iyy + izz);
     #[rustfmt::skip]
@@ -48,6 +47,13 @@ pub fn coordinates(p: &[f64; PER_LINK]) -> Option<[f64; PER_LINK]> {
         -ixz, -iyz, half - izz, hz,
         hx, hy, hz, m,
     );
+    j
+}
+
+/// A link's log-Cholesky coordinates from its parameters; `None` unless its pseudo-inertia is
+/// positive definite.
+pub fn coordinates(p: &[f64; PER_LINK]) -> Option<[f64; PER_LINK]> {
+    let j = pseudo_inertia(p);
     // J = U Uᵀ with U upper triangular: the Cholesky factor of J with rows and columns reversed.
     let flip = Matrix4::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
     let l = (flip * j * flip).cholesky()?.l();
@@ -72,15 +78,7 @@ pub fn coordinates(p: &[f64; PER_LINK]) -> Option<[f64; PER_LINK]> {
 /// pseudo-inertia's smallest eigenvalue is at least −tol × its trace (0 is a body on the edge of
 /// the consistent set, a rod or a point mass).
 pub fn is_consistent(p: &[f64; PER_LINK], tol: f64) -> bool {
-    let [m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz] = *p;
-    let half = 0.5 * (ixx + iyy + izz);
-    #[rustfmt::skip]
-    let j = Matrix4::new(
-        half - ixx, -ixy, -ixz, hx,
-        -ixy, half - iyy, -iyz, hy,
-        -ixz, -iyz, half - izz, hz,
-        hx, hy, hz, m,
-    );
+    let j = pseudo_inertia(p);
     let ev = j.symmetric_eigenvalues();
     ev.min() >= -tol * j.trace().abs()
 }
