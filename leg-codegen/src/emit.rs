@@ -467,21 +467,16 @@ fn function(model: &Model, output: &Output, opts: &EmitOptions) -> String {
             let mut at = 0;
             let fields = grp.standards().zip(grp.fields).map(|(s, f)| {
                 let shape = s.shape.shape(k.dof).unwrap_or(Shape::Vector(0));
-                let len = match shape {
-                    Shape::Scalar => 1,
-                    Shape::Vector(n) => n,
-                    Shape::Matrix(r, c) => r * c,
-                };
-                let part = &roots[at..at + len];
-                at += len;
+                let part = roots.get(at..at + shape.len()).unwrap_or(&[]);
+                at += shape.len();
                 let value = match shape {
-                    Shape::Scalar => leaf(&part[0]),
+                    Shape::Scalar => part.iter().map(leaf).collect(),
                     Shape::Vector(_) => {
                         let items = part.iter().map(leaf);
                         quote! { [#(#items),*] }
                     }
-                    Shape::Matrix(_, c) => {
-                        let rows = part.chunks(c).map(|row| {
+                    Shape::Matrix(..) => {
+                        let rows = shape.rows(part).map(|row| {
                             let items = row.iter().map(leaf);
                             quote! { [#(#items),*] }
                         });
@@ -494,7 +489,7 @@ fn function(model: &Model, output: &Output, opts: &EmitOptions) -> String {
             (quote! { #ty<T> }, quote! { #ty { #(#fields),* } })
         }
         (None, shape) => match shape {
-            Shape::Scalar => (quote! { T }, leaf(&roots[0])),
+            Shape::Scalar => (quote! { T }, roots.iter().map(leaf).collect()),
             Shape::Vector(n) => {
                 let n = usize_lit(n);
                 let items = roots.iter().map(leaf);
@@ -502,7 +497,7 @@ fn function(model: &Model, output: &Output, opts: &EmitOptions) -> String {
             }
             Shape::Matrix(r, c) => {
                 let (r, cl) = (usize_lit(r), usize_lit(c));
-                let rows = roots.chunks(c).map(|row| {
+                let rows = shape.rows(roots).map(|row| {
                     let items = row.iter().map(leaf);
                     quote! { [#(#items),*] }
                 });

@@ -58,7 +58,11 @@ impl Diagnostic {
     pub fn render(&self, path: &Path) -> String {
         let mut s = format!("{}:{}:{}: {}", path.display(), self.loc.line, self.loc.col, self.message());
         if let Some(text) = &self.formula {
-            s.push_str(&format!("\n    in formula `{text}`"));
+            // A formula of thousands of terms is quoted by its start.
+            const QUOTED: usize = 160;
+            let cut: String = text.chars().take(QUOTED).collect();
+            let more = if text.chars().nth(QUOTED).is_some() { " …" } else { "" };
+            s.push_str(&format!("\n    in formula `{cut}{more}`"));
         }
         s
     }
@@ -93,6 +97,11 @@ pub enum Error {
     /// Generated source could not be formatted (a generator bug, not a spec problem).
     Format {
         /// The parser's message.
+        message: String,
+    },
+    /// A bug of leg-codegen itself, caught by its own checks (not a problem of the input).
+    Internal {
+        /// What went wrong.
         message: String,
     },
     /// Lines of logged data that cannot be read; each is listed with its line number.
@@ -138,13 +147,13 @@ impl fmt::Display for Error {
                 Ok(())
             }
             Error::Format { message } => write!(f, "generated code does not parse: {message}"),
+            Error::Internal { message } => {
+                write!(f, "internal error (a bug of leg-codegen, please report it with the input): {message}")
+            }
             Error::Data { problems } => {
-                write!(
-                    f,
-                    "{} bad line{} of data",
-                    problems.len(),
-                    if problems.len() == 1 { "" } else { "s" }
-                )?;
+                let lines = problems.iter().filter(|p| p.starts_with("line ")).count();
+                let more = if lines < problems.len() { " (at least)" } else { "" };
+                write!(f, "{lines} bad line{} of data{more}", if lines == 1 { "" } else { "s" })?;
                 for p in problems {
                     write!(f, "\n{p}")?;
                 }

@@ -8,8 +8,11 @@
 //! fields the selected outputs read, except `tau`, `euler_d`, `euler_dd` (zero when absent) and
 //! `fg_foot` (from `fg` in foot-frame components). The answer holds every selected output by
 //! name, plus `tau` (inverse dynamics), `H` (the mass matrix) and `foot` (the foot position)
-//! when selected. A malformed line is answered with `{"line": N, "error": "..."}` naming the
-//! field, and evaluation goes on.
+//! when selected. Every input line is answered by one output line, in order: a malformed line
+//! (not UTF-8, longer than [`MAX_LINE`], blank, not a JSON object, a duplicate or unknown
+//! field, a value of the wrong kind, an attitude that is not a rotation) or a state whose
+//! outputs are not finite is answered with `{"line": N, "error": "..."}` naming the field, and
+//! evaluation goes on.
 
 use crate::interface::{Group, group_len, group_name};
 use crate::lower::{Model, Shape};
@@ -131,11 +134,18 @@ impl Evaluator {
 
     /// Parses one line into a state.
     pub fn parse(&self, line: &str) -> Result<State, String> {
-        let v: Value = serde_json::from_str(line).map_err(|e| format!("not JSON: {e}"))?;
-        let obj = v.as_object().ok_or("a line must be a JSON object")?;
+        let obj = object(line)?;
+        self.state(&obj)
+    }
+
+    /// The state a line's fields give.
+    pub fn state(&self, obj: &Map<String, Value>) -> Result<State, String> {
         let groups = self.groups();
         let fields: Vec<String> = groups.iter().map(|&g| self.field(g)).collect();
         // `t`, a log's time stamp, is not an input of any kernel.
+        if let Some(t) = obj.get("t").filter(|t| !t.as_f64().is_some_and(f64::is_finite)) {
+            return Err(format!("field `t` (the time stamp) must be a number, found {}", brief(t)));
+        }
         if let Some(k) = obj.keys().find(|k| !fields.contains(k) && k.as_str() != "t") {
             let forms = crate::Attitude::ALL
                 .map(|a| group_name(Group::Attitude, Base::Moving(a)).unwrap_or_default());
@@ -175,6 +185,7 @@ impl Evaluator {
                 Group::Qdd => s.qdd = values,
                 Group::Tau => s.tau = values,
                 Group::Attitude => {
+                    attitude_valid(&values, self.base()).map_err(|e| format!("field `{field}`: {e}"))?;
                     s.attitude = match self.base() {
                         Base::Moving(crate::Attitude::Euler321) => AttitudeValue::Euler(three()),
                         Base::Moving(crate::Attitude::Quaternion) => {
@@ -212,24 +223,175 @@ impl Evaluator {
         Ok(s)
     }
 
-    /// The answer to one state: every selected output by name, and the aliases.
-    pub fn answer(&self, s: &State) -> Map<String, Value> {
-        let vals = evaluate(&self.model, s);
+    /// The answer to one state: every selected output by name, and the aliases; an error
+    /// naming the first output that is not finite (JSON has no ∞ or NaN, and such a value
+    /// means the state is outside what f64 can compute, not an answer).
+    pub fn answer(&self, s: &State) -> Result<Map<String, Value>, String> {
         let mut out = Map::new();
-        for &i in &self.selected {
-            let o = &self.model.outputs[i];
-            out.insert(o.name.clone(), shaped(o.value.shape, &vals[i]));
-        }
-        if let Some((d, more)) = self.derived.as_ref().filter(|(_, more)| !more.is_empty()) {
-            let vals = evaluate(d, s);
-            for &j in more {
-                let o = &d.outputs[j];
-                out.insert(o.name.clone(), shaped(o.value.shape, &vals[j]));
+        let vals = evaluate(&self.model, s);
+        let own = self.selected.iter().map(|&i| (&self.model.outputs[i], &vals[i]));
+        let extra_vals;
+        let extra: Vec<(&crate::lower::Output, &Vec<f64>)> = match &self.derived {
+            Some((d, more)) if !more.is_empty() => {
+                extra_vals = evaluate(d, s);
+                more.iter().map(|&j| (&d.outputs[j], &extra_vals[j])).collect()
             }
+            _ => Vec::new(),
+        };
+        for (o, v) in own.chain(extra) {
+            if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
+                return Err(format!(
+                    "output `{}` is {bad} at this state: an input is too large for f64 (or, for forward dynamics, the mass matrix is singular there)",
+                    o.name
+                ));
+            }
+            out.insert(o.name.clone(), shaped(o.value.shape, v));
         }
         add_aliases(&mut out);
-        out
+        Ok(out)
     }
+}
+
+/// A JSON value in a message, cut short.
+fn brief(v: &Value) -> String {
+    let text = v.to_string();
+    if text.chars().count() > 60 { format!("{}…", text.chars().take(60).collect::<String>()) } else { text }
+}
+
+/// The largest departure from a rotation `eval` and `identify` accept in an attitude: far above
+/// the rounding of a normalised f64 quaternion or matrix, far below a real error.
+pub const ATTITUDE_TOLERANCE: f64 = 1e-6;
+
+/// A quaternion must have unit length, a matrix be a proper rotation, a gravity direction be a
+/// unit vector (to [`ATTITUDE_TOLERANCE`]): the kernels take them as they are.
+fn attitude_valid(v: &[f64], base: Base) -> Result<(), String> {
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let tol = ATTITUDE_TOLERANCE;
+    match base {
+        Base::Moving(crate::Attitude::Quaternion) | Base::Moving(crate::Attitude::Down)
+            if (norm(v) - 1.0).abs() > tol =>
+        {
+            Err(format!("its length is {:e}, not 1 (to {tol:e}): give a unit vector", norm(v)))
+        }
+        Base::Moving(crate::Attitude::RotationMatrix) => {
+            let m = Matrix3::from_row_slice(v);
+            let worst = (m * m.transpose() - Matrix3::identity()).amax();
+            if worst > tol || m.determinant() < 0.0 {
+                return Err(format!(
+                    "not a rotation matrix: M Mᵀ differs from the identity by {worst:e}, det M = {:e} (to {tol:e})",
+                    m.determinant()
+                ));
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// A line's JSON object; a key given twice is an error (JSON leaves it to the reader, and
+/// taking either value silently would answer for a state the line may not mean).
+pub fn object(line: &str) -> Result<Map<String, Value>, String> {
+    use serde::de::{Deserializer as _, Error as _, MapAccess, Visitor};
+    struct Strict;
+    impl<'de> Visitor<'de> for Strict {
+        type Value = Map<String, Value>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a JSON object")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut out = Map::new();
+            while let Some(key) = map.next_key::<String>()? {
+                if out.contains_key(&key) {
+                    return Err(A::Error::custom(format!("field `{key}` is given twice")));
+                }
+                let value: Value = map.next_value()?;
+                out.insert(key, value);
+            }
+            Ok(out)
+        }
+    }
+    let mut de = serde_json::Deserializer::from_str(line);
+    let obj = de.deserialize_any(Strict).map_err(|e| {
+        // serde_json places errors "at line 1 column N" of the one line it was given.
+        let text = e.to_string().replace(" at line 1 column ", " at column ");
+        if text.starts_with("field `") { text } else { format!("not a JSON object: {text}") }
+    })?;
+    de.end().map_err(|e| format!("not a JSON object: {e}"))?;
+    Ok(obj)
+}
+
+/// The longest input line `eval` reads, bytes (a line of a 64-joint state is under 10 KiB):
+/// longer lines are answered with an error, and never held in memory whole.
+pub const MAX_LINE: usize = 1 << 20;
+
+/// One line of input as read: its bytes (without the line end), or its length if it was longer
+/// than [`MAX_LINE`] (the rest skipped).
+pub enum Line {
+    /// The line's bytes.
+    Bytes(Vec<u8>),
+    /// A line longer than the limit, with its length.
+    TooLong(usize),
+}
+
+/// The next line of `input`, holding at most [`MAX_LINE`] bytes; `None` at the end.
+pub fn next_line(input: &mut impl BufRead) -> std::io::Result<Option<Line>> {
+    let (mut bytes, mut len, mut any) = (Vec::new(), 0usize, false);
+    loop {
+        let buf = input.fill_buf()?;
+        if buf.is_empty() {
+            break;
+        }
+        any = true;
+        let (chunk, done) = match buf.iter().position(|&b| b == b'\n') {
+            Some(i) => (&buf[..i], Some(i + 1)),
+            None => (buf, None),
+        };
+        len += chunk.len();
+        if len <= MAX_LINE {
+            bytes.extend_from_slice(chunk);
+        }
+        let used = done.unwrap_or(buf.len());
+        input.consume(used);
+        if done.is_some() {
+            break;
+        }
+    }
+    if !any {
+        return Ok(None);
+    }
+    if len > MAX_LINE {
+        return Ok(Some(Line::TooLong(len)));
+    }
+    if bytes.last() == Some(&b'\r') {
+        bytes.pop();
+    }
+    Ok(Some(Line::Bytes(bytes)))
+}
+
+/// A line's text, or what is wrong with it as a line (too long, not UTF-8, blank).
+pub fn line_text(line: Line, first: bool) -> Result<String, String> {
+    let bytes = match line {
+        Line::TooLong(n) => {
+            return Err(format!("the line is {n} bytes long, over the limit of {MAX_LINE}"));
+        }
+        Line::Bytes(b) => b,
+    };
+    let text = match String::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(e) => {
+            let at = e.utf8_error().valid_up_to();
+            return Err(format!(
+                "not UTF-8: byte {} (0x{:02x}) is not valid UTF-8",
+                at + 1,
+                e.as_bytes()[at]
+            ));
+        }
+    };
+    let text = if first { crate::source::without_bom(&text).to_string() } else { text };
+    if text.trim().is_empty() {
+        return Err("the line is blank: every line is one state".into());
+    }
+    Ok(text)
 }
 
 fn numbers(field: &str, v: &Value, g: Group, len: usize, base: Base) -> Result<Vec<f64>, String> {
@@ -268,7 +430,7 @@ pub fn shaped(shape: Shape, vals: &[f64]) -> Value {
     match shape {
         Shape::Scalar => json!(vals[0]),
         Shape::Vector(_) => json!(vals),
-        Shape::Matrix(_, c) => Value::Array(vals.chunks(c).map(|r| json!(r)).collect()),
+        Shape::Matrix(..) => Value::Array(shape.rows(vals).map(|r| json!(r)).collect()),
     }
 }
 
@@ -281,27 +443,29 @@ pub fn add_aliases(out: &mut Map<String, Value>) {
     }
 }
 
-/// Answers every line of `input` with `evaluator`; returns the number of malformed lines.
+/// Answers every line of `input` with `evaluator`, one output line per input line in order;
+/// returns the number of lines answered with an error.
 pub fn eval_stream(
     evaluator: &Evaluator,
-    input: impl BufRead,
+    mut input: impl BufRead,
     mut output: impl Write,
-) -> Result<usize, Error> {
-    let io = |e: std::io::Error| Error::Io { path: "<stdin/stdout>".into(), source: e };
+) -> Result<usize, std::io::Error> {
     let mut bad = 0;
-    for (k, line) in input.lines().enumerate() {
-        let line = line.map_err(io)?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let reply = match evaluator.parse(&line) {
-            Ok(s) => Value::Object(evaluator.answer(&s)),
+    let mut k = 0;
+    while let Some(line) = next_line(&mut input)? {
+        k += 1;
+        let reply = line_text(line, k == 1)
+            .and_then(|text| evaluator.parse(&text))
+            .and_then(|s| evaluator.answer(&s));
+        let reply = match reply {
+            Ok(obj) => Value::Object(obj),
             Err(msg) => {
                 bad += 1;
-                json!({ "line": k + 1, "error": msg })
+                json!({ "line": k, "error": msg })
             }
         };
-        writeln!(output, "{reply}").map_err(io)?;
+        writeln!(output, "{reply}")?;
     }
+    output.flush()?;
     Ok(bad)
 }

@@ -388,6 +388,61 @@ impl ShapeRule {
     }
 }
 
+/// The physical unit of an output's entries, as powers of mass, length and time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unit {
+    /// N·m (a torque; also N·m/rad).
+    Torque,
+    /// N·m·s/rad (∂τ/∂q̇).
+    TorquePerRate,
+    /// kg·m² (the mass matrix).
+    Inertia,
+    /// 1/(kg·m²) (∂q̈/∂τ).
+    PerInertia,
+    /// N.
+    Force,
+    /// m (also m/rad, a Jacobian).
+    Length,
+    /// kg·m (the gravity matrix).
+    MassLength,
+    /// m/s².
+    LinearAcceleration,
+    /// rad/s² (also 1/s², ∂q̈/∂q).
+    Acceleration,
+    /// rad/s (also 1/s, ∂q̈/∂q̇).
+    Rate,
+    /// A pure number (rotations, directions).
+    Ratio,
+    /// Entries of several units (wrenches, regressors): no common scale.
+    Mixed,
+}
+
+impl Unit {
+    /// The powers of mass, length and time, `None` for mixed units.
+    pub fn dimensions(self) -> Option<[i32; 3]> {
+        Some(match self {
+            Unit::Torque => [1, 2, -2],
+            Unit::TorquePerRate => [1, 2, -1],
+            Unit::Inertia => [1, 2, 0],
+            Unit::PerInertia => [-1, -2, 0],
+            Unit::Force => [1, 1, -2],
+            Unit::Length => [0, 1, 0],
+            Unit::MassLength => [1, 1, 0],
+            Unit::LinearAcceleration => [0, 1, -2],
+            Unit::Acceleration => [0, 0, -2],
+            Unit::Rate => [0, 0, -1],
+            Unit::Ratio => [0, 0, 0],
+            Unit::Mixed => return None,
+        })
+    }
+
+    /// The unit's natural size for a leg of mass `mass`, size `length`, moving on the time
+    /// scale `time`: m^a l^b t^c.
+    pub fn natural(self, mass: f64, length: f64, time: f64) -> Option<f64> {
+        self.dimensions().map(|[a, b, c]| mass.powi(a) * length.powi(b) * time.powi(c))
+    }
+}
+
 /// Which kernels have an output.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Needs {
@@ -457,6 +512,8 @@ pub struct Standard {
     pub args: &'static [Arg],
     /// Its shape.
     pub shape: ShapeRule,
+    /// Its unit, which gives the scale its errors are measured against when its values vanish.
+    pub unit: Unit,
     /// Which kernels have it.
     pub needs: Needs,
     /// Whether the derived form provides it (otherwise only a spec's formula can).
@@ -471,13 +528,14 @@ const DIFFERENCED: (f64, &str) =
     (1e-7, "the reference differentiates by five-point central differences (h = 1e-3): error ~h⁴ + ε/h");
 
 macro_rules! standard {
-    ($id:ident $name:literal, $shape:ident, [$($arg:ident),*], $needs:ident, $derived:literal, $doc:literal $(, $tol:expr)?) => {
+    ($id:ident $name:literal, $shape:ident, $unit:ident, [$($arg:ident),*], $needs:ident, $derived:literal, $doc:literal $(, $tol:expr)?) => {
         Standard {
             id: Id::$id,
             name: $name,
             doc: $doc,
             args: &[$(Arg::$arg),*],
             shape: ShapeRule::$shape,
+            unit: Unit::$unit,
             needs: Needs::$needs,
             derived: $derived,
             tolerance: standard!(@tol $($tol)?),
@@ -489,84 +547,84 @@ macro_rules! standard {
 
 /// The standard outputs, in the order kernels list them.
 pub const STANDARD: &[Standard] = &[
-    standard!(MassMatrix "mass_matrix", JointsByJoints, [Positions], Any, true,
+    standard!(MassMatrix "mass_matrix", JointsByJoints, Inertia, [Positions], Any, true,
         "The joint-space mass matrix H of τ = H q̈ + B v + g G n − A F_G − d (eq 18; its entries are eq 21): symmetric positive definite."),
-    standard!(VelocityTerms "velocity_terms", Joints, [State], Any, true,
+    standard!(VelocityTerms "velocity_terms", Joints, Torque, [State], Any, true,
         "The velocity torques B v of eq 18 (eq 22): Coriolis and centrifugal torques on a body at rest."),
-    standard!(GravityTerms "gravity_terms", Joints, [Positions, Attitude], Any, true,
+    standard!(GravityTerms "gravity_terms", Joints, Torque, [Positions, Attitude], Any, true,
         "The gravity torques g G n of eq 18 (eq 24): the joint torques that hold the leg still against gravity."),
-    standard!(GroundForceMap "ground_force_map", JointsByThree, [Positions], Any, true,
+    standard!(GroundForceMap "ground_force_map", JointsByThree, Length, [Positions], Any, true,
         "The ground-force map A of eq 23, acting on F_G in foot-frame components: A F_G = Jᵀ F."),
-    standard!(GroundTorques "ground_torques", Joints, [Positions, GroundForceFoot], Any, true,
+    standard!(GroundTorques "ground_torques", Joints, Torque, [Positions, GroundForceFoot], Any, true,
         "The generalised ground force A F_G of eq 18, the force given in foot-frame components."),
-    standard!(GroundTorquesBody "ground_torques_body", Joints, [Positions, GroundForce], Any, true,
+    standard!(GroundTorquesBody "ground_torques_body", Joints, Torque, [Positions, GroundForce], Any, true,
         "The generalised ground force A F_G of eq 18, the force given in body components."),
-    standard!(BodyMotionTerms "body_motion_terms", Joints, [State, Body], Moving, true,
+    standard!(BodyMotionTerms "body_motion_terms", Joints, Torque, [State, Body], Moving, true,
         "The body-motion torques d of eq 18 (eqs 25–39): what the body's rotation and acceleration add to the torques of q̇ alone."),
-    standard!(InverseDynamics "inverse_dynamics", Joints, [State, Accelerations, Body, GroundForce], Any, true,
+    standard!(InverseDynamics "inverse_dynamics", Joints, Torque, [State, Accelerations, Body, GroundForce], Any, true,
         "Inverse dynamics: the joint torques τ = H q̈ + B v + g G n − A F_G − d of eq 18 (the ground force in body components)."),
-    standard!(ForwardDynamics "forward_dynamics", Joints, [State, Torques, Body, GroundForce], Any, true,
+    standard!(ForwardDynamics "forward_dynamics", Joints, Acceleration, [State, Torques, Body, GroundForce], Any, true,
         "Forward dynamics: q̈ = H⁻¹ (τ − B v − g G n + A F_G + d) from eq 18, by an unrolled LDLᵀ solve."),
-    standard!(MassMatrixPivots "mass_matrix_pivots", Joints, [Positions], Any, true,
+    standard!(MassMatrixPivots "mass_matrix_pivots", Joints, Inertia, [Positions], Any, true,
         "The pivots D of H = L D Lᵀ (the factorisation forward_dynamics uses): all positive exactly when H is positive definite."),
-    standard!(ShoulderForce "shoulder_force", Three, [State, Accelerations, Body, GroundForce], Any, true,
+    standard!(ShoulderForce "shoulder_force", Three, Force, [State, Accelerations, Body, GroundForce], Any, true,
         "The force the leg applies to the body at the shoulder, −F1 of eqs 1 and 3, body components."),
-    standard!(ShoulderTorque "shoulder_torque", Three, [State, Accelerations, Body, GroundForce], Any, true,
+    standard!(ShoulderTorque "shoulder_torque", Three, Torque, [State, Accelerations, Body, GroundForce], Any, true,
         "The torque the leg applies to the body about the shoulder point, −τ1 of eq 8 (joint 1's motor reaction included), body components."),
-    standard!(JointWrenches "joint_wrenches", JointsBySix, [State, Accelerations, Body, GroundForce], Any, true,
+    standard!(JointWrenches "joint_wrenches", JointsBySix, Mixed, [State, Accelerations, Body, GroundForce], Any, true,
         "The wrench in every joint (eqs 1–8): row i is the force and the moment, about joint i's origin, that link i−1 (the body for i = 1) exerts on link i, both in link i's frame, [f1, f2, f3, m1, m2, m3]. The moment along the joint axis is τ_i of inverse_dynamics; the rest are the constraint forces and torques the joint's bearings and structure carry."),
-    standard!(InverseDynamicsDq "inverse_dynamics_dq", JointsByJoints, [State, Accelerations, Body, GroundForce], Any, true,
+    standard!(InverseDynamicsDq "inverse_dynamics_dq", JointsByJoints, Torque, [State, Accelerations, Body, GroundForce], Any, true,
         "∂τ/∂q of inverse_dynamics (row i, column j: ∂τ_i/∂q_j), every other argument held as given (the ground force in body components, the attitude, ω0, α0, R̈0).",
         DIFFERENCED),
-    standard!(InverseDynamicsDqd "inverse_dynamics_dqd", JointsByJoints, [State, Accelerations, Body, GroundForce], Any, true,
+    standard!(InverseDynamicsDqd "inverse_dynamics_dqd", JointsByJoints, TorquePerRate, [State, Accelerations, Body, GroundForce], Any, true,
         "∂τ/∂q̇ of inverse_dynamics (row i, column j: ∂τ_i/∂q̇_j), every other argument held as given.",
         DIFFERENCED),
-    standard!(InverseDynamicsDbody "inverse_dynamics_dbody", JointsByTwelve, [State, Accelerations, Body, GroundForce], Moving, true,
+    standard!(InverseDynamicsDbody "inverse_dynamics_dbody", JointsByTwelve, Mixed, [State, Accelerations, Body, GroundForce], Moving, true,
         "∂τ/∂(ω0, α0, R̈0, F) of inverse_dynamics: columns 1–3 by ω0, 4–6 by α0, 7–9 by R̈0, 10–12 by the ground force (body components), every other argument held as given.",
         DIFFERENCED),
-    standard!(ForwardDynamicsDq "forward_dynamics_dq", JointsByJoints, [State, Torques, Body, GroundForce], Any, true,
+    standard!(ForwardDynamicsDq "forward_dynamics_dq", JointsByJoints, Acceleration, [State, Torques, Body, GroundForce], Any, true,
         "∂q̈/∂q of forward_dynamics (row i, column j: ∂q̈_i/∂q_j) = −H⁻¹ ∂τ/∂q at q̈ = forward_dynamics, every other argument held as given.",
         DIFFERENCED),
-    standard!(ForwardDynamicsDqd "forward_dynamics_dqd", JointsByJoints, [State, Torques, Body, GroundForce], Any, true,
+    standard!(ForwardDynamicsDqd "forward_dynamics_dqd", JointsByJoints, Rate, [State, Torques, Body, GroundForce], Any, true,
         "∂q̈/∂q̇ of forward_dynamics = −H⁻¹ ∂τ/∂q̇ at q̈ = forward_dynamics, every other argument held as given.",
         DIFFERENCED),
-    standard!(ForwardDynamicsDtau "forward_dynamics_dtau", JointsByJoints, [State, Torques, Body, GroundForce], Any, true,
+    standard!(ForwardDynamicsDtau "forward_dynamics_dtau", JointsByJoints, PerInertia, [State, Torques, Body, GroundForce], Any, true,
         "∂q̈/∂τ of forward_dynamics: H⁻¹ (the arguments are forward_dynamics' so that a linearisation calls all three alike).",
         DIFFERENCED),
-    standard!(Regressor "regressor", JointsByParameters, [State, Accelerations, Body], Any, true,
+    standard!(Regressor "regressor", JointsByParameters, Mixed, [State, Accelerations, Body], Any, true,
         "The inertial-parameter regressor Y: inverse_dynamics = Y π + known_torques. Column block k (links 1..n) holds link k's parameters m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz: the centre of mass c and the inertia I about the link's joint (I = I_C + m S(c)ᵀS(c)), in the link's frame."),
-    standard!(KnownTorques "known_torques", Joints, [Positions, GroundForce], Any, true,
+    standard!(KnownTorques "known_torques", Joints, Torque, [Positions, GroundForce], Any, true,
         "The torques no inertial parameter scales, inverse_dynamics − Y π: the ground force's −Jᵀ F (body components)."),
-    standard!(BaseRegressor "base_regressor", JointsByBaseParameters, [State, Accelerations, Body], Any, true,
+    standard!(BaseRegressor "base_regressor", JointsByBaseParameters, Mixed, [State, Accelerations, Body], Any, true,
         "The base regressor Y_b: the columns of regressor that the torques determine independently, inverse_dynamics = Y_b β + known_torques with the base parameters β = P π that the kernel's `BASE_PARAMETERS` lists."),
-    standard!(SpringTorque "spring_torque", Joints, [State], Any, true,
+    standard!(SpringTorque "spring_torque", Joints, Torque, [State], Any, true,
         "The torque of each joint's spring and damper, −k (q − q_rest) − c q̇ (zero where a joint has none)."),
-    standard!(FootPosition "foot_position", Three, [Positions], Any, true,
+    standard!(FootPosition "foot_position", Three, Length, [Positions], Any, true,
         "The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components."),
-    standard!(FootFrame "foot_frame", ThreeByThree, [Positions], Any, true,
+    standard!(FootFrame "foot_frame", ThreeByThree, Ratio, [Positions], Any, true,
         "The foot frame: columns are the last link's unit vectors (eq 15), body components."),
-    standard!(FootJacobian "foot_jacobian", ThreeByJoints, [Positions], Any, true,
+    standard!(FootJacobian "foot_jacobian", ThreeByJoints, Length, [Positions], Any, true,
         "The foot Jacobian J = ∂(foot tip)/∂q, body components."),
-    standard!(FootJacobianDotQd "foot_jacobian_dot_qd", Three, [State], Any, true,
+    standard!(FootJacobianDotQd "foot_jacobian_dot_qd", Three, LinearAcceleration, [State], Any, true,
         "J̇ q̇: the foot tip's acceleration at q̈ = 0 on a body at rest, body components."),
-    standard!(BodyRotation "body_rotation", ThreeByThree, [Attitude], Rotation, true,
+    standard!(BodyRotation "body_rotation", ThreeByThree, Ratio, [Attitude], Rotation, true,
         "A01 of eq 11: maps world (inertial) components to body components."),
-    standard!(Omega0FromEulerRates "omega0_from_euler_rates", Three, [Attitude, EulerRates], Euler, true,
+    standard!(Omega0FromEulerRates "omega0_from_euler_rates", Three, Rate, [Attitude, EulerRates], Euler, true,
         "The body angular velocity ω0 (body components) from the Euler angles and their rates (eq 12).",
         (1e-8, "the reference differentiates A01 by central differences, h = 1e-6: error ~h² + ε/h")),
-    standard!(Alpha0FromEuler "alpha0_from_euler", Three, [Attitude, EulerRates, EulerAccelerations], Euler, true,
+    standard!(Alpha0FromEuler "alpha0_from_euler", Three, Acceleration, [Attitude, EulerRates, EulerAccelerations], Euler, true,
         "The body angular acceleration α0 = dω0/dt from the Euler angles, rates and accelerations (eq 12 differentiated).",
         (1e-5, "the reference differentiates twice by central differences (h = 1e-4, 1e-6)")),
-    standard!(VelocityProducts "velocity_products", Products, [State], Any, false,
+    standard!(VelocityProducts "velocity_products", Products, Acceleration, [State], Any, false,
         "The velocity-product vector v of eq 22: (q̇1², q̇1q̇2, …, q̇1q̇n, q̇2², …, q̇n²)."),
-    standard!(VelocityMatrix "velocity_matrix", JointsByProducts, [Positions], Any, false,
+    standard!(VelocityMatrix "velocity_matrix", JointsByProducts, Inertia, [Positions], Any, false,
         "The velocity matrix B of eq 22, columns in the order of velocity_products.",
         (1e-10, "polarisation of the reference's quadratic terms loses a few ulps of the scale")),
-    standard!(GravityDirection "gravity_direction", Three, [Positions, Attitude], Vertical, false,
+    standard!(GravityDirection "gravity_direction", Three, Ratio, [Positions, Attitude], Vertical, false,
         "n of eq 18: the components of the world's E3 along e13, e11, e12."),
-    standard!(GravityMatrix "gravity_matrix", JointsByThree, [Positions], Any, false,
+    standard!(GravityMatrix "gravity_matrix", JointsByThree, MassLength, [Positions], Any, false,
         "The gravity matrix G of eq 24, acting on n: G's columns are the torques of a unit gravity along e13, e11, e12."),
-    standard!(EulerRatesFromOmega0 "euler_rates_from_omega0", Three, [Body], Euler, false,
+    standard!(EulerRatesFromOmega0 "euler_rates_from_omega0", Three, Rate, [Body], Euler, false,
         "Eq 12 inverted: the Euler-angle rates from ω0 (singular at θ = ±π/2).",
         (1e-8, "the reference differentiates A01 by central differences, h = 1e-6: error ~h² + ε/h")),
 ];

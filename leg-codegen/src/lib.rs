@@ -40,6 +40,7 @@ pub mod ir;
 pub mod lower;
 pub mod mechanics;
 pub mod rng;
+mod source;
 pub mod spec;
 #[cfg(feature = "urdf")]
 pub mod urdf;
@@ -74,6 +75,17 @@ pub struct Options {
     pub emit: EmitOptions,
 }
 
+/// The base a kernel is to be generated for, from what a user asks: a fixed rig (whatever the
+/// attitude), a moving body with another attitude form, or `None` for the spec's own. The
+/// command line, the macro and the builder all decide it here.
+pub fn requested_base(fixed_base: bool, attitude: Option<Attitude>) -> Option<Base> {
+    match (fixed_base, attitude) {
+        (true, _) => Some(Base::Fixed),
+        (false, Some(a)) => Some(Base::Moving(a)),
+        (false, None) => None,
+    }
+}
+
 /// A generated kernel.
 #[derive(Debug, Clone)]
 pub struct Generated {
@@ -94,7 +106,37 @@ pub fn compile(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Erro
         o.value.nodes = it.by_ref().take(o.value.nodes.len()).collect();
     }
     model.graph = graph;
+    constants_fit(&model, &spec.path)?;
     Ok(model)
+}
+
+/// Every constant a kernel holds must be finite and fit f32 (the formulas' own are reported
+/// where they are made; this catches the rest, such as a derivation from extreme values).
+fn constants_fit(model: &Model, path: &Path) -> Result<(), Error> {
+    let mut cx = Ctxt::default();
+    for o in model.outputs.iter().filter(|o| o.group.is_none()) {
+        let live = model.graph.reachable(&o.value.nodes);
+        let bad = model.graph.nodes().iter().zip(&live).find_map(|(n, &l)| match n {
+            ir::Node::Const(bits) if l && !lower::fits_f32(f64::from_bits(*bits)) => {
+                Some(f64::from_bits(*bits))
+            }
+            _ => None,
+        });
+        if let Some(value) = bad {
+            let what = match o.origin {
+                lower::Origin::Derived => "derived from the spec's values",
+                lower::Origin::Formula => "from its formula",
+            };
+            cx.error(
+                o.loc.unwrap_or(Loc { line: 1, col: 1 }),
+                format!(
+                    "output `{}` needs the constant {value:e} ({what}), which is not finite or is beyond f32's range (3.4e38): kernels run in f32 as well as f64",
+                    o.name
+                ),
+            );
+        }
+    }
+    cx.finish(path)
 }
 
 /// The pure core: a spec in, the kernel's items out.
@@ -152,7 +194,7 @@ thread_local! {
 /// expands one spec into several kernels (paper, runtime parameters, derived) parses it once,
 /// which was a third of the generator's time for the paper's three.
 fn load_spec_cached(path: &Path) -> Result<Spec, Error> {
-    let Ok(text) = std::fs::read_to_string(path) else { return load_spec(path) };
+    let text = spec::read::read_source(path)?;
     let hit = LAST_SPEC.with_borrow(|last| match last {
         Some((p, t, spec)) if p == path && *t == text => Some(spec.clone()),
         _ => None,

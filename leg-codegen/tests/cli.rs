@@ -479,7 +479,7 @@ fn identify_reports_bad_data_by_line() {
         bin().args(["identify", &spec(), &log, "--fixed-base", "-o", "/dev/null"]).output().expect("runs");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    assert!(err.contains("line 1: no `tau`") && err.contains("line 2: not JSON"), "{err}");
+    assert!(err.contains("line 1: no `tau`") && err.contains("line 2: not a JSON object"), "{err}");
     // Too little data for the base parameters.
     let few = temp_file(
         "few",

@@ -1,10 +1,15 @@
-//! The `leg-codegen` command line: a thin layer over the library.
+//! The `leg-codegen` command line: a thin layer over the library, one function per subcommand.
+//!
+//! Its contract (docs/contract.md): exit status 0 only for a valid result; results on standard
+//! output, notes and errors on standard error; a closed standard output (`… | head`) ends the
+//! command quietly.
 
 use clap::{Args, Parser, Subcommand};
-use leg_codegen::validate::check::{Report, Settings, Verdict};
+use leg_codegen::validate::check::{FORMS_AGREE, Report, Settings, Verdict};
 use leg_codegen::validate::reference::Chain;
 use leg_codegen::validate::sample::Ranges;
 use leg_codegen::{Attitude, Base, Error, Form, Options, ParamMode, Spec};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -37,9 +42,24 @@ struct Kernel {
     attitude: Option<Attitude>,
 }
 
+/// A finite number.
+fn parse_finite(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(v) => Err(format!("{v} is not a finite number")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// A finite number above zero.
+fn parse_positive(s: &str) -> Result<f64, String> {
+    let v = parse_finite(s)?;
+    if v > 0.0 { Ok(v) } else { Err(format!("{v} is not above zero")) }
+}
+
+/// Three finite numbers X,Y,Z.
 fn parse_vector(s: &str) -> Result<[f64; 3], String> {
-    let v: Vec<f64> =
-        s.split(',').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
+    let v: Vec<f64> = s.split(',').map(parse_finite).collect::<Result<_, _>>()?;
     v.try_into().map_err(|v: Vec<f64>| format!("three numbers X,Y,Z, found {}", v.len()))
 }
 
@@ -54,10 +74,9 @@ impl Kernel {
     /// The spec, on the base the options ask for.
     fn load(&self) -> Result<Spec, Error> {
         let spec = leg_codegen::load_spec(&self.spec)?;
-        Ok(match (self.fixed_base, self.attitude) {
-            (true, _) => spec.with_base(Base::Fixed),
-            (false, Some(a)) => spec.with_base(Base::Moving(a)),
-            (false, None) => spec,
+        Ok(match leg_codegen::requested_base(self.fixed_base, self.attitude) {
+            Some(base) => spec.with_base(base),
+            None => spec,
         })
     }
 
@@ -69,363 +88,403 @@ impl Kernel {
 #[derive(Subcommand)]
 enum Command {
     /// Print (or write) the generated, formatted kernel source.
-    Generate {
-        #[command(flatten)]
-        kernel: Kernel,
-        /// Write to this file instead of standard output.
-        #[arg(short, long)]
-        output: Option<PathBuf>,
-        /// Read link parameters from a `Params` argument at run time instead of baking them.
-        #[arg(long)]
-        runtime: bool,
-    },
+    Generate(GenerateArgs),
     /// Validate the spec and compare every output of both forms with the Newton–Euler reference.
-    Check {
-        #[command(flatten)]
-        kernel: Kernel,
-        /// Number of random states.
-        #[arg(long, default_value_t = 1000)]
-        samples: usize,
-        /// Seed of the random states.
-        #[arg(long, default_value_t = 1999)]
-        seed: u64,
-        /// Outputs (comma-separated) that may pass without a reference.
-        #[arg(long, value_delimiter = ',')]
-        allow_unchecked: Vec<String>,
-        /// Largest ground force per component, N (default: 10 times the leg's weight).
-        #[arg(long)]
-        ground_force: Option<f64>,
-        /// Largest body acceleration per component, m/s² (default: 5 g).
-        #[arg(long)]
-        body_acceleration: Option<f64>,
-        /// Largest body angular acceleration per component, rad/s² (default 100).
-        #[arg(long)]
-        body_angular_acceleration: Option<f64>,
-        /// Largest body rate per component, rad/s (default 5).
-        #[arg(long)]
-        body_rate: Option<f64>,
-        /// Largest joint rate, rad/s (default 20).
-        #[arg(long)]
-        joint_rate: Option<f64>,
-        /// Largest joint acceleration, rad/s² (default 100).
-        #[arg(long)]
-        joint_acceleration: Option<f64>,
-    },
+    Check(CheckArgs),
     /// Import the chain from a base link to a foot link of a URDF as a spec.
-    Import {
-        /// The URDF file.
-        urdf: PathBuf,
-        /// The link whose frame is the body frame (where the leg is mounted).
-        #[arg(long)]
-        base: String,
-        /// The link at the end of the leg.
-        #[arg(long)]
-        foot: String,
-        /// The foot point from the foot link's origin, in its frame, m: X,Y,Z.
-        #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
-        foot_offset: Option<[f64; 3]>,
-        /// Gravity in the base frame at identity attitude, m/s²: X,Y,Z (default 0,0,-9.81).
-        #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
-        gravity: Option<[f64; 3]>,
-        /// Write a fixed-base spec (a rig) instead of a moving body.
-        #[arg(long)]
-        fixed_base: bool,
-        /// The attitude form of the moving body: euler_321, quaternion, rotation_matrix or down.
-        #[arg(long, value_parser = parse_attitude)]
-        attitude: Option<Attitude>,
-        /// The spec's name (default: the robot's and the foot link's).
-        #[arg(long)]
-        name: Option<String>,
-        /// Write the spec to this file instead of standard output.
-        #[arg(short, long)]
-        output: Option<PathBuf>,
-    },
+    Import(ImportArgs),
     /// Identify the leg's inertial parameters from logged torques and write a spec with them.
-    Identify {
-        /// The spec (its kinematics are trusted; its inertials are the starting point).
-        spec: PathBuf,
-        /// JSON lines of samples: `tau` (the total joint torques) and the state fields `eval` takes.
-        data: PathBuf,
-        /// The spec to write.
-        #[arg(short, long)]
-        output: PathBuf,
-        /// A picture of measured against predicted torques (SVG).
-        #[arg(long)]
-        plot: Option<PathBuf>,
-        /// The data come from a rig (the body at rest, level): identify the fixed-base leg's
-        /// base parameters, and let lines leave the body out.
-        #[arg(long)]
-        fixed_base: bool,
-    },
+    Identify(IdentifyArgs),
     /// Design an exciting trajectory for identification on a rig and write it as JSON lines.
-    Excite {
-        /// The spec.
-        spec: PathBuf,
-        /// The file to write (`t`, `q`, `qd`, `qdd` per line).
-        #[arg(short, long)]
-        output: PathBuf,
-        /// The trajectory's period, s.
-        #[arg(long, default_value_t = 10.0)]
-        period: f64,
-        /// Fourier harmonics per joint.
-        #[arg(long, default_value_t = 5)]
-        harmonics: usize,
-        /// Samples per second.
-        #[arg(long, default_value_t = 100.0)]
-        rate: f64,
-        /// Candidates the search tries.
-        #[arg(long, default_value_t = 400)]
-        iterations: usize,
-        /// The search's seed.
-        #[arg(long, default_value_t = 1997)]
-        seed: u64,
-    },
+    Excite(ExciteArgs),
     /// Evaluate JSON lines of states from standard input with the interpreter.
-    Eval {
-        #[command(flatten)]
-        kernel: Kernel,
-        /// Only these outputs (comma-separated); a line then needs only the fields they read.
-        #[arg(long, value_delimiter = ',')]
-        outputs: Option<Vec<String>>,
-    },
+    Eval(EvalArgs),
 }
 
-fn run(cli: Cli) -> Result<bool, Error> {
-    match cli.command {
-        Command::Generate { kernel, output, runtime } => {
-            let spec = kernel.load()?;
-            let params = if runtime { ParamMode::Runtime } else { ParamMode::Baked };
-            let opts = Options { params, form: kernel.form(), ..Options::default() };
-            if kernel.form() == Form::Paper && spec.outputs.is_empty() {
-                eprintln!(
-                    "note: `{}` writes no formula outputs: its standard outputs come from --derived",
-                    spec.name
-                );
-            }
-            let text = leg_codegen::generate_file(&spec, &opts)?;
-            match output {
-                Some(path) => std::fs::write(&path, text).map_err(|source| Error::Io { path, source })?,
-                None => print!("{text}"),
-            }
-            Ok(true)
-        }
-        Command::Check {
-            kernel,
-            samples,
-            seed,
-            allow_unchecked,
-            ground_force,
-            body_acceleration,
-            body_angular_acceleration,
-            body_rate,
-            joint_rate,
-            joint_acceleration,
-        } => {
-            let t0 = Instant::now();
-            let spec = kernel.load()?;
-            for form in [Form::Paper, Form::Derived] {
-                for params in [ParamMode::Baked, ParamMode::Runtime] {
-                    leg_codegen::generate(&spec, &Options { params, form, ..Options::default() })?;
-                }
-            }
-            let gen_time = t0.elapsed();
-            let t1 = Instant::now();
-            let base = match spec.body.base {
-                Base::Fixed => "fixed base".to_string(),
-                Base::Moving(a) => format!("moving base, attitude `{}`", a.name()),
-            };
-            println!(
-                "spec `{}` ({} joints, {base}, {:.4} kg): parsed, derived and generated (paper and derived form, baked and runtime) in {:.1} ms",
-                spec.name,
-                spec.dof(),
-                spec.leg_mass(),
-                gen_time.as_secs_f64() * 1e3
-            );
-            let mut ranges = Ranges::for_leg(&Chain::from_spec(&spec));
-            let set = |slot: &mut f64, v: Option<f64>| *slot = v.unwrap_or(*slot);
-            set(&mut ranges.ground_force, ground_force);
-            set(&mut ranges.body_acceleration, body_acceleration);
-            set(&mut ranges.body_angular_acceleration, body_angular_acceleration);
-            set(&mut ranges.body_rate, body_rate);
-            set(&mut ranges.joint_rate, joint_rate);
-            set(&mut ranges.joint_acceleration, joint_acceleration);
-            let settings = Settings { samples, seed, ranges: Some(ranges) };
-            println!("{samples} random states (seed {seed}): {ranges}");
-            println!("errors relative to each output's scale");
-            let mut failed = Vec::new();
-            for (form, title) in
-                [(Form::Paper, "paper form (the spec's formulas)"), (Form::Derived, "derived form")]
-            {
-                if form == Form::Paper && spec.outputs.is_empty() {
-                    println!("\n{title}: the spec writes no formula outputs");
-                    continue;
-                }
-                let report = leg_codegen::validate::check::check(&spec, form, &settings)?;
-                println!("\n{title} against the Newton–Euler reference");
-                table(
-                    &report,
-                    &allow_unchecked,
-                    &mut failed,
-                    if form == Form::Derived { "derived " } else { "" },
-                );
-            }
-            let diffs = leg_codegen::validate::check::compare_forms(&spec, &settings)?;
-            if !diffs.is_empty() {
-                println!("\npaper form against derived form, entry by entry");
-                println!(
-                    "{:<24} {:>10} {:>10} {:>12}  worst entry",
-                    "output", "paper ops", "derived", "max diff"
-                );
-                for d in &diffs {
-                    let (entry, diff, state) = d.worst();
-                    let verdict = if diff <= 1e-10 { "ok" } else { "DISAGREE" };
-                    println!(
-                        "{:<24} {:>10} {:>10} {:>12.2e}  [{entry}] at state {state}  {verdict}",
-                        d.name,
-                        d.ops.0.total(),
-                        d.ops.1.total(),
-                        diff
-                    );
-                    if diff > 1e-10 {
-                        for (i, &(e, k)) in d.entries.iter().enumerate().filter(|(_, (e, _))| *e > 1e-10) {
-                            println!("    entry {i}: {e:.3e} at state {k}");
-                        }
-                        failed.push(format!("{} (paper vs derived)", d.name));
-                    }
-                }
-            }
-            println!("\nchecked in {:.1} ms", t1.elapsed().as_secs_f64() * 1e3);
-            if failed.is_empty() {
-                Ok(true)
-            } else {
-                eprintln!("error: outputs that fail the check: {}", failed.join(", "));
-                Ok(false)
-            }
-        }
-        Command::Import { urdf, base, foot, foot_offset, gravity, fixed_base, attitude, name, output } => {
-            let mut opts = leg_codegen::urdf::ImportOptions::new(base, foot);
-            opts.foot_offset = foot_offset.unwrap_or(opts.foot_offset);
-            opts.gravity = gravity.unwrap_or(opts.gravity);
-            (opts.fixed_base, opts.attitude, opts.name) = (fixed_base, attitude, name);
-            let imported = leg_codegen::urdf::import(&urdf, &opts)?;
-            let spec = &imported.spec;
-            eprintln!(
-                "imported `{}`: {} joints ({}), moving mass {:.6} kg",
-                spec.name,
-                spec.dof(),
-                spec.links.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", "),
-                imported.moving_mass
-            );
-            for note in &imported.notes {
-                eprintln!("note: {note}");
-            }
-            match output {
-                Some(path) => {
-                    std::fs::write(&path, &imported.yaml).map_err(|source| Error::Io { path, source })?
-                }
-                None => print!("{}", imported.yaml),
-            }
-            Ok(true)
-        }
-        Command::Identify { spec: path, data, output, plot, fixed_base } => {
-            let read = |p: &PathBuf| {
-                std::fs::read_to_string(p).map_err(|source| Error::Io { path: p.clone(), source })
-            };
-            let (source, text) = (read(&path)?, read(&data)?);
-            let spec = leg_codegen::parse_spec(&source, &path)?;
-            let base = if fixed_base { Base::Fixed } else { spec.body.base };
-            let samples = leg_codegen::identify::read_samples(&spec, base, &text)?;
-            let name = data.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-            let found = leg_codegen::identify::identify(&spec, base, &samples, &source, &name)?;
-            let fit = &found.fit;
-            println!(
-                "{} samples, {} base parameters, condition number {:.1} (column-scaled, weighted)",
-                samples.len(),
-                fit.beta.len(),
-                fit.condition
-            );
-            println!("per joint: torque residual RMS / RMS measured");
-            for (i, (r, m)) in fit.rms.iter().zip(&fit.rms_measured).enumerate() {
-                println!("  q{}: {r:.4e} / {m:.4e} N·m", i + 1);
-            }
-            println!("base parameters (β = P π): estimate ± standard error");
-            let problem = leg_codegen::identify::Problem::new(&spec, base)?;
-            for (line, (b, se)) in
-                problem.base_parameters.describe().iter().zip(fit.beta.iter().zip(&fit.std_error))
-            {
-                println!("  {line}: {b:.6e} ± {se:.2e}");
-            }
-            println!(
-                "full set: physically consistent, nearest the spec's values among the best consistent fits (χ² {:.3e} for {} base parameters)",
-                found.full.chi2,
-                fit.beta.len()
-            );
-            if found.spec.kept_formulas {
-                println!(
-                    "wrote {}: the spec with new parameter values (its structure holds)",
-                    output.display()
-                );
-            } else {
-                println!("wrote {} in the derived form, because:", output.display());
-                for r in &found.spec.reasons {
-                    println!("  - {r}");
-                }
-            }
-            std::fs::write(&output, &found.spec.text)
-                .map_err(|source| Error::Io { path: output.clone(), source })?;
-            if let Some(p) = plot {
-                let svg = leg_codegen::identify::plot::svg(
-                    fit,
-                    &format!("{}: measured and predicted torques", spec.name),
-                )?;
-                std::fs::write(&p, svg).map_err(|source| Error::Io { path: p.clone(), source })?;
-                println!("plotted {}", p.display());
-            }
-            Ok(true)
-        }
-        Command::Excite { spec, output, period, harmonics, rate, iterations, seed } => {
-            let spec = leg_codegen::load_spec(&spec)?;
-            let settings =
-                leg_codegen::identify::excite::Settings { period, harmonics, rate, iterations, seed };
-            let t = leg_codegen::identify::excite::design(&spec, &settings)?;
-            std::fs::write(&output, t.json_lines(rate))
-                .map_err(|source| Error::Io { path: output.clone(), source })?;
-            println!(
-                "wrote {}: {} samples of one {period} s period, {harmonics} harmonics per joint, within the joint limits; base-regressor condition number {:.1} (column-scaled, on a rig)",
-                output.display(),
-                (period * rate).round(),
-                t.condition
-            );
-            println!(
-                "run it on the rig, log `tau`, then: leg-codegen identify SPEC LOG --fixed-base -o IDENTIFIED.yaml"
-            );
-            Ok(true)
-        }
-        Command::Eval { kernel, outputs } => {
-            let spec = kernel.load()?;
-            let form = if kernel.form() == Form::Paper && spec.outputs.is_empty() {
-                eprintln!("note: `{}` writes no formula outputs: evaluating its derived form", spec.name);
-                Form::Derived
-            } else {
-                kernel.form()
-            };
-            let evaluator = leg_codegen::eval::Evaluator::new(&spec, form, outputs.as_deref())?;
-            let stdin = std::io::stdin();
-            let bad = leg_codegen::eval::eval_stream(&evaluator, stdin.lock(), std::io::stdout().lock())?;
-            if bad > 0 {
-                eprintln!("{bad} malformed line(s)");
-            }
-            Ok(bad == 0)
-        }
+#[derive(Args)]
+struct GenerateArgs {
+    #[command(flatten)]
+    kernel: Kernel,
+    /// Write to this file instead of standard output.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Read link parameters from a `Params` argument at run time instead of baking them.
+    #[arg(long)]
+    runtime: bool,
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    #[command(flatten)]
+    kernel: Kernel,
+    /// Number of random states (1 to 1,000,000).
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    samples: u32,
+    /// Seed of the random states.
+    #[arg(long, default_value_t = 1999)]
+    seed: u64,
+    /// Outputs (comma-separated) that may pass without a reference.
+    #[arg(long, value_delimiter = ',')]
+    allow_unchecked: Vec<String>,
+    /// Largest ground force per component, N (default: 10 times the leg's weight).
+    #[arg(long, value_parser = parse_positive)]
+    ground_force: Option<f64>,
+    /// Largest body acceleration per component, m/s² (default: 5 g).
+    #[arg(long, value_parser = parse_positive)]
+    body_acceleration: Option<f64>,
+    /// Largest body angular acceleration per component, rad/s² (default 100).
+    #[arg(long, value_parser = parse_positive)]
+    body_angular_acceleration: Option<f64>,
+    /// Largest body rate per component, rad/s (default 5).
+    #[arg(long, value_parser = parse_positive)]
+    body_rate: Option<f64>,
+    /// Largest joint rate, rad/s (default 20).
+    #[arg(long, value_parser = parse_positive)]
+    joint_rate: Option<f64>,
+    /// Largest joint acceleration, rad/s² (default 100).
+    #[arg(long, value_parser = parse_positive)]
+    joint_acceleration: Option<f64>,
+}
+
+#[derive(Args)]
+struct ImportArgs {
+    /// The URDF file.
+    urdf: PathBuf,
+    /// The link whose frame is the body frame (where the leg is mounted).
+    #[arg(long)]
+    base: String,
+    /// The link at the end of the leg.
+    #[arg(long)]
+    foot: String,
+    /// The foot point from the foot link's origin, in its frame, m: X,Y,Z.
+    #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
+    foot_offset: Option<[f64; 3]>,
+    /// Gravity in the base frame at identity attitude, m/s²: X,Y,Z (default 0,0,-9.81).
+    #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
+    gravity: Option<[f64; 3]>,
+    /// Write a fixed-base spec (a rig) instead of a moving body.
+    #[arg(long)]
+    fixed_base: bool,
+    /// The attitude form of the moving body: euler_321, quaternion, rotation_matrix or down.
+    #[arg(long, value_parser = parse_attitude)]
+    attitude: Option<Attitude>,
+    /// The spec's name (default: the robot's and the foot link's).
+    #[arg(long)]
+    name: Option<String>,
+    /// Write the spec to this file instead of standard output.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct IdentifyArgs {
+    /// The spec (its kinematics are trusted; its inertials are the starting point).
+    spec: PathBuf,
+    /// JSON lines of samples: `tau` (the total joint torques) and the state fields `eval` takes.
+    data: PathBuf,
+    /// The spec to write.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// A picture of measured against predicted torques (SVG).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// The data come from a rig (the body at rest, level): identify the fixed-base leg's
+    /// base parameters, and let lines leave the body out.
+    #[arg(long)]
+    fixed_base: bool,
+}
+
+#[derive(Args)]
+struct ExciteArgs {
+    /// The spec.
+    spec: PathBuf,
+    /// The file to write (`t`, `q`, `qd`, `qdd` per line).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// The trajectory's period, s.
+    #[arg(long, default_value_t = 10.0, value_parser = parse_positive)]
+    period: f64,
+    /// Fourier harmonics per joint.
+    #[arg(long, default_value_t = 5)]
+    harmonics: usize,
+    /// Samples per second.
+    #[arg(long, default_value_t = 100.0, value_parser = parse_positive)]
+    rate: f64,
+    /// Candidates the search tries.
+    #[arg(long, default_value_t = 400)]
+    iterations: usize,
+    /// The search's seed.
+    #[arg(long, default_value_t = 1997)]
+    seed: u64,
+}
+
+#[derive(Args)]
+struct EvalArgs {
+    #[command(flatten)]
+    kernel: Kernel,
+    /// Only these outputs (comma-separated); a line then needs only the fields they read.
+    #[arg(long, value_delimiter = ',')]
+    outputs: Option<Vec<String>>,
+}
+
+/// Standard output, each failure to write it an error naming it (a closed pipe is told apart
+/// in `main`).
+struct Out(std::io::BufWriter<std::io::Stdout>);
+
+impl Out {
+    fn text(&mut self, text: &str) -> Result<(), Error> {
+        self.0.write_all(text.as_bytes()).map_err(stdout_error)
+    }
+
+    fn line(&mut self, text: impl std::fmt::Display) -> Result<(), Error> {
+        writeln!(self.0, "{text}").map_err(stdout_error)
     }
 }
 
+fn stdout_error(source: std::io::Error) -> Error {
+    Error::Io { path: PathBuf::from("<standard output>"), source }
+}
+
+/// A note on standard error; a closed standard error loses the note, nothing else.
+fn note(text: impl std::fmt::Display) {
+    let _ = writeln!(std::io::stderr(), "{text}");
+}
+
+fn write_file(path: &PathBuf, text: &str) -> Result<(), Error> {
+    std::fs::write(path, text).map_err(|source| Error::Io { path: path.clone(), source })
+}
+
+fn generate(a: GenerateArgs, out: &mut Out) -> Result<bool, Error> {
+    let spec = a.kernel.load()?;
+    let params = if a.runtime { ParamMode::Runtime } else { ParamMode::Baked };
+    let opts = Options { params, form: a.kernel.form(), ..Options::default() };
+    if a.kernel.form() == Form::Paper && spec.outputs.is_empty() {
+        note(format!(
+            "note: `{}` writes no formula outputs: its standard outputs come from --derived",
+            spec.name
+        ));
+    }
+    let text = leg_codegen::generate_file(&spec, &opts)?;
+    match a.output {
+        Some(path) => write_file(&path, &text)?,
+        None => out.text(&text)?,
+    }
+    Ok(true)
+}
+
+fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
+    let t0 = Instant::now();
+    let spec = a.kernel.load()?;
+    for form in [Form::Paper, Form::Derived] {
+        for params in [ParamMode::Baked, ParamMode::Runtime] {
+            leg_codegen::generate(&spec, &Options { params, form, ..Options::default() })?;
+        }
+    }
+    let gen_time = t0.elapsed();
+    let t1 = Instant::now();
+    let base = match spec.body.base {
+        Base::Fixed => "fixed base".to_string(),
+        Base::Moving(a) => format!("moving base, attitude `{}`", a.name()),
+    };
+    out.line(format!(
+        "spec `{}` ({} joints, {base}, {:.4} kg): parsed, derived and generated (paper and derived form, baked and runtime) in {:.1} ms",
+        spec.name,
+        spec.dof(),
+        spec.leg_mass(),
+        gen_time.as_secs_f64() * 1e3
+    ))?;
+    let mut ranges = Ranges::for_leg(&Chain::from_spec(&spec));
+    let set = |slot: &mut f64, v: Option<f64>| *slot = v.unwrap_or(*slot);
+    set(&mut ranges.ground_force, a.ground_force);
+    set(&mut ranges.body_acceleration, a.body_acceleration);
+    set(&mut ranges.body_angular_acceleration, a.body_angular_acceleration);
+    set(&mut ranges.body_rate, a.body_rate);
+    set(&mut ranges.joint_rate, a.joint_rate);
+    set(&mut ranges.joint_acceleration, a.joint_acceleration);
+    let samples = a.samples as usize;
+    let settings = Settings { samples, seed: a.seed, ranges: Some(ranges) };
+    out.line(format!("{samples} random states (seed {}): {ranges}", a.seed))?;
+    out.line("errors relative to each output's scale")?;
+    let mut failed = Vec::new();
+    for (form, title) in [(Form::Paper, "paper form (the spec's formulas)"), (Form::Derived, "derived form")]
+    {
+        if form == Form::Paper && spec.outputs.is_empty() {
+            out.line(format!("\n{title}: the spec writes no formula outputs"))?;
+            continue;
+        }
+        let report = leg_codegen::validate::check::check(&spec, form, &settings)?;
+        out.line(format!("\n{title} against the Newton–Euler reference"))?;
+        let prefix = if form == Form::Derived { "derived " } else { "" };
+        table(out, &report, &a.allow_unchecked, &mut failed, prefix)?;
+    }
+    let diffs = leg_codegen::validate::check::compare_forms(&spec, &settings)?;
+    if !diffs.is_empty() {
+        out.line("\npaper form against derived form, entry by entry")?;
+        out.line(format!(
+            "{:<24} {:>10} {:>10} {:>12}  worst entry",
+            "output", "paper ops", "derived", "max diff"
+        ))?;
+        for d in &diffs {
+            let (entry, diff, state) = d.worst();
+            let verdict = if d.agrees() { "ok" } else { "DISAGREE" };
+            out.line(format!(
+                "{:<24} {:>10} {:>10} {:>12.2e}  [{entry}] at state {state}  {verdict}",
+                d.name,
+                d.ops.0.total(),
+                d.ops.1.total(),
+                diff
+            ))?;
+            if !d.agrees() {
+                for (i, &(e, k)) in d.entries.iter().enumerate().filter(|(_, (e, _))| *e > FORMS_AGREE) {
+                    out.line(format!("    entry {i}: {e:.3e} at state {k}"))?;
+                }
+                failed.push(format!("{} (paper vs derived)", d.name));
+            }
+        }
+    }
+    out.line(format!("\nchecked in {:.1} ms", t1.elapsed().as_secs_f64() * 1e3))?;
+    if failed.is_empty() {
+        Ok(true)
+    } else {
+        note(format!("error: outputs that fail the check: {}", failed.join(", ")));
+        Ok(false)
+    }
+}
+
+fn import(a: ImportArgs, out: &mut Out) -> Result<bool, Error> {
+    let mut opts = leg_codegen::urdf::ImportOptions::new(a.base, a.foot);
+    opts.foot_offset = a.foot_offset.unwrap_or(opts.foot_offset);
+    opts.gravity = a.gravity.unwrap_or(opts.gravity);
+    (opts.fixed_base, opts.attitude, opts.name) = (a.fixed_base, a.attitude, a.name);
+    let imported = leg_codegen::urdf::import(&a.urdf, &opts)?;
+    let spec = &imported.spec;
+    note(format!(
+        "imported `{}`: {} joints ({}), moving mass {:.6} kg",
+        spec.name,
+        spec.dof(),
+        spec.links.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", "),
+        imported.moving_mass
+    ));
+    for n in &imported.notes {
+        note(format!("note: {n}"));
+    }
+    match a.output {
+        Some(path) => write_file(&path, &imported.yaml)?,
+        None => out.text(&imported.yaml)?,
+    }
+    Ok(true)
+}
+
+fn identify(a: IdentifyArgs, out: &mut Out) -> Result<bool, Error> {
+    let source = leg_codegen::spec::read::read_source(&a.spec)?;
+    let text = leg_codegen::identify::read_log(&a.data)?;
+    let spec = leg_codegen::parse_spec(&source, &a.spec)?;
+    let base = if a.fixed_base { Base::Fixed } else { spec.body.base };
+    let samples = leg_codegen::identify::read_samples(&spec, base, &text)?;
+    let name = a.data.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+    let found = leg_codegen::identify::identify(&spec, base, &samples, &source, &name)?;
+    let fit = &found.fit;
+    out.line(format!(
+        "{} samples, {} base parameters, condition number {:.1} (column-scaled, weighted)",
+        samples.len(),
+        fit.beta.len(),
+        fit.condition
+    ))?;
+    out.line("per joint: torque residual RMS / RMS measured")?;
+    for (i, (r, m)) in fit.rms.iter().zip(&fit.rms_measured).enumerate() {
+        out.line(format!("  q{}: {r:.4e} / {m:.4e} N·m", i + 1))?;
+    }
+    out.line("base parameters (β = P π): estimate ± standard error")?;
+    for (line, (b, se)) in found.base_parameters.describe().iter().zip(fit.beta.iter().zip(&fit.std_error)) {
+        out.line(format!("  {line}: {b:.6e} ± {se:.2e}"))?;
+    }
+    out.line(format!(
+        "full set: physically consistent, nearest the spec's values among the best consistent fits (χ² {:.3e} for {} base parameters)",
+        found.full.chi2,
+        fit.beta.len()
+    ))?;
+    write_file(&a.output, &found.spec.text)?;
+    if found.spec.kept_formulas {
+        out.line(format!(
+            "wrote {}: the spec with new parameter values (its structure holds)",
+            a.output.display()
+        ))?;
+    } else {
+        out.line(format!("wrote {} in the derived form, because:", a.output.display()))?;
+        for r in &found.spec.reasons {
+            out.line(format!("  - {r}"))?;
+        }
+    }
+    if let Some(p) = a.plot {
+        let svg =
+            leg_codegen::identify::plot::svg(fit, &format!("{}: measured and predicted torques", spec.name))?;
+        write_file(&p, &svg)?;
+        out.line(format!("plotted {}", p.display()))?;
+    }
+    Ok(true)
+}
+
+fn excite(a: ExciteArgs, out: &mut Out) -> Result<bool, Error> {
+    let spec = leg_codegen::load_spec(&a.spec)?;
+    let settings = leg_codegen::identify::excite::Settings {
+        period: a.period,
+        harmonics: a.harmonics,
+        rate: a.rate,
+        iterations: a.iterations,
+        seed: a.seed,
+    };
+    let t = leg_codegen::identify::excite::design(&spec, &settings)?;
+    write_file(&a.output, &t.json_lines(a.rate))?;
+    out.line(format!(
+        "wrote {}: {} samples of one {} s period, {} harmonics per joint, within the joint limits; base-regressor condition number {:.1} (column-scaled, on a rig)",
+        a.output.display(),
+        t.samples(a.rate),
+        a.period,
+        a.harmonics,
+        t.condition
+    ))?;
+    out.line(
+        "run it on the rig, log `tau`, then: leg-codegen identify SPEC LOG --fixed-base -o IDENTIFIED.yaml",
+    )?;
+    Ok(true)
+}
+
+fn eval(a: EvalArgs, out: &mut Out) -> Result<bool, Error> {
+    let spec = a.kernel.load()?;
+    let form = if a.kernel.form() == Form::Paper && spec.outputs.is_empty() {
+        note(format!("note: `{}` writes no formula outputs: evaluating its derived form", spec.name));
+        Form::Derived
+    } else {
+        a.kernel.form()
+    };
+    let evaluator = leg_codegen::eval::Evaluator::new(&spec, form, a.outputs.as_deref())?;
+    let stdin = std::io::stdin();
+    let bad = leg_codegen::eval::eval_stream(&evaluator, stdin.lock(), &mut out.0).map_err(|e| {
+        // Reading standard input and writing standard output are the stream's only I/O.
+        if e.kind() == std::io::ErrorKind::InvalidData {
+            Error::Io { path: PathBuf::from("<standard input>"), source: e }
+        } else {
+            stdout_error(e)
+        }
+    })?;
+    if bad > 0 {
+        note(format!("{bad} line(s) answered with an error"));
+    }
+    Ok(bad == 0)
+}
+
 /// Prints one form's results against the reference and records the failures.
-fn table(report: &Report, allowed: &[String], failed: &mut Vec<String>, prefix: &str) {
-    println!(
+fn table(
+    out: &mut Out,
+    report: &Report,
+    allowed: &[String],
+    failed: &mut Vec<String>,
+    prefix: &str,
+) -> Result<(), Error> {
+    out.line(format!(
         "{:<26} {:>6} {:>5} {:>5} {:>5} {:>6} {:>12} {:>8}  status",
         "output", "ops", "add", "mul", "trig", "depth", "max error", "tol"
-    );
+    ))?;
     for r in &report.outputs {
         let (err, tol, status) = match &r.verdict {
             Verdict::Checked { error, tolerance, .. } => {
@@ -450,7 +509,7 @@ fn table(report: &Report, allowed: &[String], failed: &mut Vec<String>, prefix: 
                 )
             }
         };
-        println!(
+        out.line(format!(
             "{:<26} {:>6} {:>5} {:>5} {:>5} {:>6} {:>12} {:>8}  {status}",
             r.name,
             r.ops.total(),
@@ -460,22 +519,36 @@ fn table(report: &Report, allowed: &[String], failed: &mut Vec<String>, prefix: 
             r.depth,
             err,
             tol
-        );
+        ))?;
         if !r.passed(allowed) {
             failed.push(format!("{prefix}{}", r.name));
             if let Verdict::Checked { scale, worst, .. } = &r.verdict {
-                println!("    worst at entry {} of state {} (scale {scale:.3e})", worst.0, worst.1);
+                out.line(format!("    worst at entry {} of state {} (scale {scale:.3e})", worst.0, worst.1))?;
             }
         }
     }
+    Ok(())
 }
 
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    let cli = Cli::parse();
+    let mut out = Out(std::io::BufWriter::new(std::io::stdout()));
+    let result = match cli.command {
+        Command::Generate(a) => generate(a, &mut out),
+        Command::Check(a) => check(a, &mut out),
+        Command::Import(a) => import(a, &mut out),
+        Command::Identify(a) => identify(a, &mut out),
+        Command::Excite(a) => excite(a, &mut out),
+        Command::Eval(a) => eval(a, &mut out),
+    };
+    let result = result.and_then(|ok| out.0.flush().map(|()| ok).map_err(stdout_error));
+    match result {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::FAILURE,
+        // The reader of standard output stopped reading (`… | head`): what it wanted, it has.
+        Err(Error::Io { source, .. }) if source.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            note(format!("error: {e}"));
             ExitCode::FAILURE
         }
     }

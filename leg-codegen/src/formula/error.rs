@@ -27,6 +27,22 @@ pub enum FormulaError {
     Literal,
     /// A number literal that does not fit an f64.
     NotFinite(String),
+    /// A number literal outside f32's range (nonzero and below its smallest normal magnitude,
+    /// or above its largest): kernels are generic over f32.
+    OutOfRange(String),
+    /// A formula nested deeper than the limit (brackets, calls and chained operators).
+    TooDeep {
+        /// The char offset where the depth passes the limit.
+        at: u32,
+        /// The limit.
+        limit: usize,
+    },
+    /// An operation whose value, computed at generation time, is not finite (`1 / 0`,
+    /// `asin(2)`) or is outside f32's range.
+    Constant {
+        /// The value.
+        value: f64,
+    },
     /// Syntax outside the formula language (indexing, closures, blocks, ...).
     Unsupported,
     /// A name that is not a parameter, input, built-in or definition.
@@ -158,6 +174,22 @@ impl fmt::Display for FormulaError {
             E::NotCallable => write!(f, "only named functions can be called"),
             E::Literal => write!(f, "only plain number literals are allowed (no suffix, no strings)"),
             E::NotFinite(text) => write!(f, "constant `{text}` is not finite"),
+            E::OutOfRange(text) => write!(
+                f,
+                "constant `{text}` is outside f32's range (0, or magnitudes from 1.2e-38 to 3.4e38): kernels run in f32 as well as f64"
+            ),
+            E::TooDeep { limit, .. } => write!(
+                f,
+                "formula nested deeper than {limit} levels (brackets, calls and each operator of a chain count one): split it into definitions"
+            ),
+            E::Constant { value } if value.is_finite() => write!(
+                f,
+                "this computes the constant {value:.3e}, outside f32's range (0, or magnitudes from 1.2e-38 to 3.4e38): kernels run in f32 as well as f64"
+            ),
+            E::Constant { value } => write!(
+                f,
+                "this computes {value} at generation time (a division by zero, or a function outside its domain): every input would meet it"
+            ),
             E::Unsupported => {
                 write!(f, "unsupported syntax: formulas use numbers, names, + - * /, calls and [lists]")
             }
@@ -166,6 +198,13 @@ impl fmt::Display for FormulaError {
                 did_you_mean(f, suggestion)
             }
             E::Unavailable { name, reason } => write!(f, "`{name}` is not available: {reason}"),
+            E::Cycle(names) if names.len() > 12 => write!(
+                f,
+                "definition cycle of {} definitions: {} → … → {}",
+                names.len() - 1,
+                names[..6].join(" → "),
+                names[names.len() - 3..].join(" → ")
+            ),
             E::Cycle(names) => write!(f, "definition cycle: {}", names.join(" → ")),
             E::UnknownFunction { name, suggestion } => {
                 write!(f, "unknown function `{name}`")?;

@@ -8,7 +8,7 @@ mod error;
 mod parse;
 
 pub use error::{DimOp, FormulaError, ListError};
-pub use parse::parse_formula;
+pub use parse::{MAX_DEPTH, f32_range, parse_formula};
 
 /// Where a node is in its formula's text: char offsets, `start..end`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
@@ -116,6 +116,17 @@ impl Shape {
     /// Whether the shape has no entries (an empty vector).
     pub fn is_empty(self) -> bool {
         self.len() == 0
+    }
+
+    /// The rows of a value's entries (row-major): one for a scalar or a vector, r for an r × c
+    /// matrix, each c long (empty ones too: a matrix may have no columns).
+    pub fn rows<T>(self, entries: &[T]) -> impl Iterator<Item = &[T]> {
+        let (r, c) = match self {
+            Shape::Scalar => (1, 1),
+            Shape::Vector(n) => (1, n),
+            Shape::Matrix(r, c) => (r, c),
+        };
+        (0..r).map(move |i| entries.get(i * c..(i + 1) * c).unwrap_or(&[]))
     }
 }
 

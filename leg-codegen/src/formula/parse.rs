@@ -14,6 +14,11 @@ pub fn parse_formula(text: &str) -> Result<Ast, FormulaError> {
     if text.trim().is_empty() {
         return Err(FormulaError::Empty);
     }
+    // Every pass over a formula (syn's parser, the conversion below, lowering, printing,
+    // dropping) recurses once per level of its tree: bound the tree before any of them runs.
+    if let Some(at) = too_deep(text) {
+        return Err(FormulaError::TooDeep { at, limit: MAX_DEPTH });
+    }
     let expr: syn::Expr = syn::parse_str(text).map_err(|e| {
         let open = text.matches(['(', '[']).count();
         let close = text.matches([')', ']']).count();
@@ -21,6 +26,69 @@ pub fn parse_formula(text: &str) -> Result<Ast, FormulaError> {
     })?;
     let mut tokens = Tokens { toks: lex(text), at: 0 };
     tokens.ast(&expr)
+}
+
+/// The deepest formula tree accepted: brackets, calls and operators nested, each operator of
+/// a chain (`a + b + c`) one level. Deeper formulas are split into definitions.
+pub const MAX_DEPTH: usize = 200;
+
+/// The char offset where an upper bound of the formula's tree depth first exceeds
+/// [`MAX_DEPTH`], if it does. The bound, per bracket level and argument: one level per operator
+/// or method call, one for the operand, plus the deepest bracketed group in it; linear in the
+/// text and without recursion, so it is safe on any input.
+fn too_deep(text: &str) -> Option<u32> {
+    /// One bracket level: operators in the current argument, the deepest closed group in it,
+    /// and the deepest argument before it.
+    #[derive(Default)]
+    struct Level {
+        ops: usize,
+        group: usize,
+        args: usize,
+    }
+    impl Level {
+        fn current(&self) -> usize {
+            self.ops + 1 + self.group
+        }
+    }
+    let mut levels = vec![Level::default()];
+    // Where the path from the root first runs past the limit, for the message.
+    let (mut path, mut first) = (1usize, None);
+    for (i, c) in text.chars().enumerate() {
+        match c {
+            '(' | '[' => {
+                levels.push(Level::default());
+                path += 1;
+            }
+            ')' | ']' if levels.len() > 1 => {
+                let closed = levels.pop()?;
+                path -= 1 + closed.ops;
+                let outer = levels.last_mut()?;
+                outer.group = outer.group.max(closed.args.max(closed.current()) + 1);
+            }
+            ',' => {
+                let l = levels.last_mut()?;
+                l.args = l.args.max(l.current());
+                path -= l.ops;
+                (l.ops, l.group) = (0, 0);
+            }
+            '+' | '-' | '*' | '/' | '.' | '!' | '%' | '&' | '|' | '^' | '<' | '>' | '=' => {
+                levels.last_mut()?.ops += 1;
+                path += 1;
+            }
+            _ => {}
+        }
+        if first.is_none() && path > MAX_DEPTH {
+            first = Some(i as u32);
+        }
+    }
+    // Brackets left open (a syntax error syn reports) close at the end.
+    while levels.len() > 1 {
+        let closed = levels.pop()?;
+        let outer = levels.last_mut()?;
+        outer.group = outer.group.max(closed.args.max(closed.current()) + 1);
+    }
+    let bound = levels.first().map_or(0, |root| root.args.max(root.current()));
+    (bound > MAX_DEPTH).then(|| first.unwrap_or(text.chars().count().saturating_sub(1) as u32))
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -178,6 +246,12 @@ impl Tokens {
     }
 }
 
+/// Whether `v` is 0 or a normal f32 magnitude: kernels are generic over f32 and f64, and an
+/// f32 kernel would read anything else as ∞, 0 or a subnormal.
+pub fn f32_range(v: f64) -> bool {
+    v == 0.0 || (f64::from(f32::MIN_POSITIVE)..=f64::from(f32::MAX)).contains(&v.abs())
+}
+
 fn literal(l: &syn::Lit) -> Result<f64, FormulaError> {
     let v = match l {
         syn::Lit::Int(i) if i.suffix().is_empty() => i.base10_digits().parse::<f64>(),
@@ -185,8 +259,12 @@ fn literal(l: &syn::Lit) -> Result<f64, FormulaError> {
         _ => return Err(FormulaError::Literal),
     }
     .map_err(|_| FormulaError::Literal)?;
+    let text = || quote::quote!(#l).to_string();
     if !v.is_finite() {
-        return Err(FormulaError::NotFinite(quote::quote!(#l).to_string()));
+        return Err(FormulaError::NotFinite(text()));
+    }
+    if !f32_range(v) {
+        return Err(FormulaError::OutOfRange(text()));
     }
     Ok(v)
 }
@@ -230,5 +308,24 @@ mod tests {
         assert_eq!(parse_formula("1e999"), Err(FormulaError::NotFinite("1e999".into())));
         assert_eq!(parse_formula("x[0]"), Err(FormulaError::Unsupported));
         assert_eq!(parse_formula("  "), Err(FormulaError::Empty));
+        assert_eq!(parse_formula("1e39 * a"), Err(FormulaError::OutOfRange("1e39".into())));
+        assert_eq!(parse_formula("a * 1e-300"), Err(FormulaError::OutOfRange("1e-300".into())));
+    }
+
+    #[test]
+    fn depth_is_bounded_before_parsing() {
+        // Long chains, deep brackets and unary minus runs are refused where they pass the limit;
+        // wide lists and sums in separate arguments are not deep.
+        let deep = |t: &str| matches!(parse_formula(t), Err(FormulaError::TooDeep { .. }));
+        let n = MAX_DEPTH + 5;
+        assert!(deep(&vec!["a"; n].join(" + ")));
+        assert!(deep(&format!("{}a{}", "(".repeat(n), ")".repeat(n))));
+        assert!(deep(&format!("{}a", "-".repeat(n))));
+        assert!(deep(&format!("{}a{}", "sin(".repeat(n), ")".repeat(n))));
+        let wide = format!("[{}]", vec!["a + b * c"; 5000].join(", "));
+        assert!(parse_formula(&wide).is_ok());
+        assert!(parse_formula(&vec!["a"; MAX_DEPTH / 2].join(" * ")).is_ok());
+        // Unbalanced closing brackets cannot underflow the scan.
+        assert!(!deep(")))a((("));
     }
 }

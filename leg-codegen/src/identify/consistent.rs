@@ -79,8 +79,11 @@ pub fn coordinates(p: &[f64; PER_LINK]) -> Option<[f64; PER_LINK]> {
 /// the consistent set, a rod or a point mass).
 pub fn is_consistent(p: &[f64; PER_LINK], tol: f64) -> bool {
     let j = pseudo_inertia(p);
-    let ev = j.symmetric_eigenvalues();
-    ev.min() >= -tol * j.trace().abs()
+    // A bounded eigen-solve: an entry that is not finite is not consistent (and never converges).
+    if j.iter().any(|v| !v.is_finite()) {
+        return false;
+    }
+    j.try_symmetric_eigen(f64::EPSILON, 10_000).is_some_and(|e| e.eigenvalues.min() >= -tol * j.trace().abs())
 }
 
 /// The full set found, and how well it reproduces the fit.

@@ -36,6 +36,68 @@ impl Default for Settings {
     }
 }
 
+/// The largest settings [`design`] accepts: a day-long period, 10 kHz sampling, ten million
+/// samples written, 50 harmonics and a million candidates (each candidate evaluates the base
+/// regressor along the period, so the search's time grows with the product).
+pub mod limits {
+    /// The period, s.
+    pub const PERIOD: f64 = 86_400.0;
+    /// Samples per second.
+    pub const RATE: f64 = 1e4;
+    /// Samples written (period × rate).
+    pub const SAMPLES: f64 = 1e7;
+    /// Harmonics per joint.
+    pub const HARMONICS: usize = 50;
+    /// Candidates tried.
+    pub const ITERATIONS: usize = 1_000_000;
+}
+
+impl Settings {
+    /// Every setting finite and within [`limits`], with what is wrong.
+    pub fn validate(&self) -> Result<(), Error> {
+        let bad = |message: String| Err(Error::Identification { message });
+        let range = |v: f64, max: f64| v.is_finite() && v > 0.0 && v <= max;
+        if !range(self.period, limits::PERIOD) {
+            return bad(format!(
+                "the period must be above 0 and at most {} s, found {}",
+                limits::PERIOD,
+                self.period
+            ));
+        }
+        if !range(self.rate, limits::RATE) {
+            return bad(format!(
+                "the rate must be above 0 and at most {} per second, found {}",
+                limits::RATE,
+                self.rate
+            ));
+        }
+        if self.period * self.rate > limits::SAMPLES || (self.period * self.rate).round() < 1.0 {
+            return bad(format!(
+                "a period of {} s at {} per second is {} samples: write from 1 to {:e}",
+                self.period,
+                self.rate,
+                (self.period * self.rate).round(),
+                limits::SAMPLES
+            ));
+        }
+        if !(1..=limits::HARMONICS).contains(&self.harmonics) {
+            return bad(format!(
+                "harmonics per joint must be from 1 to {}, found {}",
+                limits::HARMONICS,
+                self.harmonics
+            ));
+        }
+        if !(1..=limits::ITERATIONS).contains(&self.iterations) {
+            return bad(format!(
+                "iterations must be from 1 to {}, found {}",
+                limits::ITERATIONS,
+                self.iterations
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// A designed trajectory.
 #[derive(Debug, Clone)]
 pub struct Trajectory {
@@ -68,9 +130,14 @@ impl Trajectory {
         out
     }
 
+    /// How many samples one period at `rate` per second has.
+    pub fn samples(&self, rate: f64) -> usize {
+        (self.period * rate).round().max(1.0) as usize
+    }
+
     /// The samples of one period at `rate` per second, as JSON lines (`t`, `q`, `qd`, `qdd`).
     pub fn json_lines(&self, rate: f64) -> String {
-        let count = (self.period * rate).round().max(1.0) as usize;
+        let count = self.samples(rate);
         let mut text = String::new();
         for k in 0..count {
             let t = k as f64 / rate;
@@ -124,13 +191,12 @@ fn condition(problem: &Problem, t: &Trajectory, points: usize) -> f64 {
             w.column_mut(c).scale_mut(1.0 / norm);
         }
     }
-    let sv = w.svd(false, false).singular_values;
-    let cond = sv.max() / sv.min();
-    if cond.is_finite() { cond } else { f64::INFINITY }
+    super::fit::condition(w)
 }
 
 /// Designs an exciting trajectory for `spec` on a rig.
 pub fn design(spec: &Spec, settings: &Settings) -> Result<Trajectory, Error> {
+    settings.validate()?;
     let problem = Problem::new(spec, Base::Fixed)?;
     let w = 2.0 * std::f64::consts::PI / settings.period;
     let ranges = ranges(spec);

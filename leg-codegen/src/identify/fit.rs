@@ -45,9 +45,33 @@ fn stack(problem: &Problem, samples: &[Sample]) -> (DMatrix<f64>, DVector<f64>) 
     (w, y)
 }
 
+/// The most sweeps an SVD may take: it converges in a few dozen, and without a cap a matrix
+/// holding an ∞ or NaN never does.
+const SVD_SWEEPS: usize = 10_000;
+
+/// The SVD of a matrix of finite entries, within [`SVD_SWEEPS`]; `None` otherwise.
+pub fn svd(w: DMatrix<f64>, vectors: bool) -> Option<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
+    if w.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    w.try_svd(vectors, vectors, f64::EPSILON, SVD_SWEEPS)
+}
+
+/// The condition number of a matrix (∞ when it is rank-deficient, not finite, or its SVD does
+/// not converge).
+pub fn condition(w: DMatrix<f64>) -> f64 {
+    match svd(w, false) {
+        Some(s) if s.singular_values.min() > 0.0 => s.singular_values.max() / s.singular_values.min(),
+        _ => f64::INFINITY,
+    }
+}
+
 /// Least squares by SVD: the solution and the singular values.
 fn solve(w: &DMatrix<f64>, y: &DVector<f64>) -> Result<(DVector<f64>, DVector<f64>), Error> {
-    let svd = w.clone().svd(true, true);
+    let failed = || Error::Identification {
+        message: "least squares did not converge: the data hold values too large for f64 arithmetic".into(),
+    };
+    let svd = svd(w.clone(), true).ok_or_else(failed)?;
     let sv = svd.singular_values.clone();
     let tol = sv.max() * 1e-13;
     let x =
@@ -69,15 +93,21 @@ pub fn fit(problem: &Problem, samples: &[Sample]) -> Result<Fit, Error> {
         });
     }
     let (w, y) = stack(problem, samples);
+    if y.iter().all(|v| *v == 0.0) {
+        return Err(Error::Identification {
+            message: "every logged torque equals the torques no inertial parameter scales (all zero for a leg in the air): the log holds no information on the inertials; check that `tau` was logged".into(),
+        });
+    }
     let (beta0, _) = solve(&w, &y)?;
     let m = samples.len();
     let residual = &y - &w * &beta0;
     let rms_of =
         |v: &DVector<f64>, i: usize| ((0..m).map(|s| v[s * n + i].powi(2)).sum::<f64>() / m as f64).sqrt();
     let rms_measured: Vec<f64> = (0..n).map(|i| rms_of(&y, i)).collect();
-    // Each joint's noise, floored far below any sensor's so that noise-free data stay finite.
-    let sigma: Vec<f64> =
-        (0..n).map(|i| rms_of(&residual, i).max(1e-12 * rms_measured[i]).max(f64::MIN_POSITIVE)).collect();
+    // Each joint's noise, floored far below any sensor's so that noise-free data stay finite
+    // (and a joint that carries no torque does not weigh its rows by 1/0).
+    let largest = rms_measured.iter().fold(0.0f64, |a, &b| a.max(b));
+    let sigma: Vec<f64> = (0..n).map(|i| rms_of(&residual, i).max(1e-12 * largest)).collect();
     let mut ww = w.clone();
     let mut yw = y.clone();
     for s in 0..m {
@@ -95,9 +125,8 @@ pub fn fit(problem: &Problem, samples: &[Sample]) -> Result<Fit, Error> {
             scaled.column_mut(c).scale_mut(1.0 / norm);
         }
     }
-    let sv = scaled.clone().svd(false, false).singular_values;
-    let condition = sv.max() / sv.min();
-    if condition.is_nan() || condition >= 1e12 {
+    let condition = condition(scaled);
+    if condition >= 1e12 {
         return Err(Error::Identification {
             message: format!(
                 "the data do not excite every base parameter (condition number {condition:.1e} of the {b} columns): log a richer motion (`leg-codegen excite` designs one), or, for data from a rig with the body at rest, identify with --fixed-base"

@@ -64,6 +64,40 @@ impl Problem {
     }
 }
 
+/// A log file's text: within the size limit, every line UTF-8 (each one that is not is
+/// reported with its number).
+pub fn read_log(path: &std::path::Path) -> Result<String, Error> {
+    use std::io::Read;
+    let io = |source| Error::Io { path: path.to_path_buf(), source };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(crate::source::MAX_FILE + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > crate::source::MAX_FILE {
+        let limit = crate::source::MAX_FILE >> 20;
+        return Err(Error::Data {
+            problems: vec![format!("the log is larger than {limit} MiB, the largest input read")],
+        });
+    }
+    let bad: Vec<String> = bytes
+        .split(|&b| b == b'\n')
+        .enumerate()
+        .filter_map(|(i, line)| {
+            std::str::from_utf8(line).err().map(|e| {
+                let at = e.valid_up_to();
+                format!("line {}: not UTF-8: byte {} (0x{:02x}) is not valid UTF-8", i + 1, at + 1, line[at])
+            })
+        })
+        .collect();
+    if !bad.is_empty() {
+        return Err(Error::Data { problems: bad });
+    }
+    let text = String::from_utf8(bytes).unwrap_or_default();
+    Ok(crate::source::without_bom(&text).to_string())
+}
+
 /// Reads JSON lines of logged samples: the fields `leg-codegen eval` takes for the regressor on
 /// `base` (q, qd, qdd and, on a moving base, the body's), `tau` required, `fg` optional (zero:
 /// the foot in the air), a time stamp `t` ignored. Every bad line is reported, with its number.
@@ -75,18 +109,68 @@ pub fn read_samples(spec: &Spec, base: Base, text: &str) -> Result<Vec<Sample>, 
         if line.trim().is_empty() {
             continue;
         }
-        let has_tau =
-            serde_json::from_str::<serde_json::Value>(line).ok().is_some_and(|v| v.get("tau").is_some());
-        match parser.parse(line) {
-            Ok(_) if !has_tau => bad.push(format!("line {}: no `tau` (the measured joint torques)", n + 1)),
+        let read = crate::eval::object(line).and_then(|obj| {
+            let s = parser.state(&obj)?;
+            if !obj.contains_key("tau") {
+                return Err("no `tau` (the measured joint torques)".to_string());
+            }
+            within_limits(&s)?;
+            Ok(s)
+        });
+        match read {
             Ok(s) => samples.push(s),
             Err(e) => bad.push(format!("line {}: {e}", n + 1)),
+        }
+        if bad.len() >= 100 {
+            bad.push(format!("(reading stopped at line {}: more lines may be bad)", n + 1));
+            break;
         }
     }
     if !bad.is_empty() {
         return Err(Error::Data { problems: bad });
     }
     Ok(samples)
+}
+
+/// The largest magnitudes a logged sample may hold, SI units: beyond any robot's, small enough
+/// that the regressor's products stay far inside f64.
+pub mod limits {
+    /// A joint angle, rad (a continuous joint may wind up).
+    pub const ANGLE: f64 = 1e4;
+    /// A joint or body rate, rad/s.
+    pub const RATE: f64 = 1e4;
+    /// A joint or body (angular) acceleration, rad/s² or m/s².
+    pub const ACCELERATION: f64 = 1e7;
+    /// A joint torque, N·m.
+    pub const TORQUE: f64 = 1e9;
+    /// A ground force, N.
+    pub const FORCE: f64 = 1e9;
+}
+
+/// A sample's values within [`limits`].
+fn within_limits(s: &Sample) -> Result<(), String> {
+    let fields: [(&str, &[f64], f64, &str); 11] = [
+        ("q", &s.q, limits::ANGLE, "rad"),
+        ("qd", &s.qd, limits::RATE, "rad/s"),
+        ("qdd", &s.qdd, limits::ACCELERATION, "rad/s²"),
+        ("tau", &s.tau, limits::TORQUE, "N·m"),
+        ("omega0", &s.omega0, limits::RATE, "rad/s"),
+        ("alpha0", &s.alpha0, limits::ACCELERATION, "rad/s²"),
+        ("r0dd", &s.r0dd, limits::ACCELERATION, "m/s²"),
+        ("fg", &s.fg, limits::FORCE, "N"),
+        ("fg_foot", &s.fg_foot, limits::FORCE, "N"),
+        ("euler_d", &s.euler_d, limits::RATE, "rad/s"),
+        ("euler_dd", &s.euler_dd, limits::ACCELERATION, "rad/s²"),
+    ];
+    for (field, values, max, unit) in fields {
+        if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| v.abs() > max) {
+            return Err(format!(
+                "`{field}` entry {} is {v:e} {unit}, beyond the largest a log may hold ({max:e} {unit}): check the units",
+                i + 1
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The spec's own inertial parameters, π (10 per link, in the regressor's order).
@@ -110,6 +194,8 @@ pub struct Identified {
     pub full: consistent::Consistent,
     /// The spec text written, and why it has the form it has.
     pub spec: write::Written,
+    /// The chain's base parameters the fit is of.
+    pub base_parameters: BaseParameters,
 }
 
 /// Identifies `spec`'s leg on `base` from `samples`: the base parameters, a physically
@@ -125,8 +211,55 @@ pub fn identify(
     let fit = fit::fit(&problem, samples)?;
     let prior = spec_parameters(spec);
     let full = consistent::nearest(&problem.base_parameters, &fit, &prior, spec)?;
-    let spec_text = write::spec(spec, source, data, &problem, &fit, &full);
-    Ok(Identified { fit, full, spec: spec_text })
+    let count = problem.base_parameters.count();
+    if full.chi2.is_nan() || full.chi2 > CHI2_LIMIT * count as f64 {
+        return Err(Error::Identification {
+            message: format!(
+                "no physically consistent leg reproduces these torques (χ² {:.3e} for {count} base parameters, where a real leg's data give about {count}): check the sign of `tau` (inverse_dynamics' convention: the torque the joint applies), its units (N·m) and that the log is of this leg",
+                full.chi2
+            ),
+        });
+    }
+    let written = write::spec(spec, source, data, &problem, &fit, &full);
+    verify(spec, &written, &problem, &fit, &full)?;
+    Ok(Identified { fit, full, spec: written, base_parameters: problem.base_parameters })
+}
+
+/// The largest χ² per base parameter of the consistent set nearest the fit that identification
+/// accepts. Data of a real leg put it near 1 (the fit's own noise); torques of the wrong sign or
+/// scale put it at 1e15 and beyond, where no leg's inertials explain them.
+pub const CHI2_LIMIT: f64 = 1e6;
+
+/// The written spec must read back as any spec does, and its inertials must be the ones the
+/// fit found (to 1e-6 of each link's scales, the written digits' precision).
+fn verify(
+    spec: &Spec,
+    written: &write::Written,
+    problem: &Problem,
+    fit: &fit::Fit,
+    full: &consistent::Consistent,
+) -> Result<(), Error> {
+    // Values a spec cannot hold (beyond its limits, inertias on the edge of consistency) come
+    // from the data: said so, not written.
+    let back = crate::parse_spec(&written.text, &spec.path).map_err(|e| Error::Identification {
+        message: format!("the identified values make no valid spec (check the units of `tau`): {e}"),
+    })?;
+    let pi = spec_parameters(&back);
+    let scales = consistent::beta_scales(&problem.base_parameters, spec, &spec_parameters(spec));
+    let weight = consistent::chi2_weights(fit, &scales);
+    let (want, got) = (problem.base_parameters.of(&full.pi), problem.base_parameters.of(&pi));
+    let off = want.iter().zip(&got).zip(&scales).map(|((a, b), s)| (a - b).abs() / s).fold(0.0f64, f64::max);
+    let chi2: f64 = got.iter().zip(&fit.beta).zip(&weight).map(|((b, t), w)| ((b - t) / w).powi(2)).sum();
+    let count = problem.base_parameters.count() as f64;
+    if off > 1e-6 && chi2 > full.chi2 + count + 3.0 * (2.0 * count).sqrt() {
+        return Err(Error::Internal {
+            message: format!(
+                "identification wrote a spec whose base parameters differ from the fit's by {off:.1e} of their scale (χ² {chi2:.3e} against {:.3e})",
+                full.chi2
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Link k's ten parameters of a full set.

@@ -323,6 +323,7 @@ pub fn expand_angle_sums(g: &Graph, roots: &[NodeId]) -> (Graph, Vec<NodeId>) {
     let mut out = Graph::new();
     let live = g.reachable(roots);
     let mut map: Vec<Option<NodeId>> = vec![None; g.nodes().len()];
+    let mut trig = SumTrig::default();
     for (i, node) in g.nodes().iter().enumerate() {
         if !live[i] {
             continue;
@@ -336,8 +337,8 @@ pub fn expand_angle_sums(g: &Graph, roots: &[NodeId]) -> (Graph, Vec<NodeId>) {
             Node::Mul(a, b) => out.mul(m(a), m(b)),
             Node::Div(a, b) => out.div(m(a), m(b)),
             Node::Neg(a) => out.neg(m(a)),
-            Node::Sin(a) => sin_of(&mut out, m(a)),
-            Node::Cos(a) => cos_of(&mut out, m(a)),
+            Node::Sin(a) => trig.of(&mut out, Trig::Sin, m(a)),
+            Node::Cos(a) => trig.of(&mut out, Trig::Cos, m(a)),
             Node::Tan(a) => out.tan(m(a)),
             Node::Asin(a) => out.asin(m(a)),
             Node::Acos(a) => out.acos(m(a)),
@@ -351,35 +352,69 @@ pub fn expand_angle_sums(g: &Graph, roots: &[NodeId]) -> (Graph, Vec<NodeId>) {
     (out, roots)
 }
 
-fn sin_of(g: &mut Graph, a: NodeId) -> NodeId {
-    match g.node(a) {
-        Node::Add(x, y) => {
-            let (sx, cx, sy, cy) = (sin_of(g, x), cos_of(g, x), sin_of(g, y), cos_of(g, y));
-            let (p, q) = (g.mul(sx, cy), g.mul(cx, sy));
-            g.add(p, q)
-        }
-        Node::Sub(x, y) => {
-            let (sx, cx, sy, cy) = (sin_of(g, x), cos_of(g, x), sin_of(g, y), cos_of(g, y));
-            let (p, q) = (g.mul(sx, cy), g.mul(cx, sy));
-            g.sub(p, q)
-        }
-        _ => g.sin(a),
-    }
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Trig {
+    Sin,
+    Cos,
 }
 
-fn cos_of(g: &mut Graph, a: NodeId) -> NodeId {
-    match g.node(a) {
-        Node::Add(x, y) => {
-            let (sx, cx, sy, cy) = (sin_of(g, x), cos_of(g, x), sin_of(g, y), cos_of(g, y));
-            let (p, q) = (g.mul(cx, cy), g.mul(sx, sy));
-            g.sub(p, q)
+/// The sines and cosines of sums already expanded, so that each is built once: an angle that is
+/// a chain of k sums costs O(k), not O(2^k), and is expanded with an explicit stack, not by
+/// recursion, whatever k.
+#[derive(Default)]
+struct SumTrig {
+    done: std::collections::HashMap<(Trig, NodeId), NodeId>,
+}
+
+impl SumTrig {
+    /// sin or cos of `angle` in `g`, with sums and differences expanded: sin(x ± y) = sin x cos y
+    /// ± cos x sin y, cos(x ± y) = cos x cos y ∓ sin x sin y, the four factors built in that
+    /// order (sin x, cos x, sin y, cos y) as a recursive expansion would build them.
+    fn of(&mut self, g: &mut Graph, f: Trig, angle: NodeId) -> NodeId {
+        let mut stack: Vec<(Trig, NodeId, usize)> = vec![(f, angle, 0)];
+        while let Some(&(f, a, k)) = stack.last() {
+            if self.done.contains_key(&(f, a)) {
+                stack.pop();
+                continue;
+            }
+            let (x, y, sum) = match g.node(a) {
+                Node::Add(x, y) => (x, y, true),
+                Node::Sub(x, y) => (x, y, false),
+                _ => {
+                    let v = match f {
+                        Trig::Sin => g.sin(a),
+                        Trig::Cos => g.cos(a),
+                    };
+                    self.done.insert((f, a), v);
+                    stack.pop();
+                    continue;
+                }
+            };
+            let factors = [(Trig::Sin, x), (Trig::Cos, x), (Trig::Sin, y), (Trig::Cos, y)];
+            if let Some(&(ff, n)) = factors.get(k) {
+                if let Some(top) = stack.last_mut() {
+                    top.2 += 1;
+                }
+                if !self.done.contains_key(&(ff, n)) {
+                    stack.push((ff, n, 0));
+                }
+                continue;
+            }
+            let [sx, cx, sy, cy] = factors.map(|key| self.done[&key]);
+            let v = match (f, sum) {
+                (Trig::Sin, _) => {
+                    let (p, q) = (g.mul(sx, cy), g.mul(cx, sy));
+                    if sum { g.add(p, q) } else { g.sub(p, q) }
+                }
+                (Trig::Cos, _) => {
+                    let (p, q) = (g.mul(cx, cy), g.mul(sx, sy));
+                    if sum { g.sub(p, q) } else { g.add(p, q) }
+                }
+            };
+            self.done.insert((f, a), v);
+            stack.pop();
         }
-        Node::Sub(x, y) => {
-            let (sx, cx, sy, cy) = (sin_of(g, x), cos_of(g, x), sin_of(g, y), cos_of(g, y));
-            let (p, q) = (g.mul(cx, cy), g.mul(sx, sy));
-            g.add(p, q)
-        }
-        _ => g.cos(a),
+        self.done[&(f, angle)]
     }
 }
 

@@ -67,8 +67,8 @@ pub enum Node {
 
 impl Node {
     /// The children, in order.
-    pub fn children(&self) -> impl Iterator<Item = NodeId> {
-        let (a, b) = match *self {
+    pub fn children(self) -> impl Iterator<Item = NodeId> {
+        let (a, b) = match self {
             Node::Const(_) | Node::Input(_) => (None, None),
             Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Atan2(a, b) => {
                 (Some(a), Some(b))

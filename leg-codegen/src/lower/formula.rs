@@ -23,16 +23,27 @@ pub(crate) struct Lowerer<'s> {
     /// Built-in names this kernel lacks, with the reason.
     pub unavailable: HashMap<String, String>,
     defs: HashMap<&'s str, &'s Definition>,
-    done: HashMap<String, Option<Value>>,
-    stack: Vec<String>,
-    groups: HashMap<String, BTreeSet<Group>>,
+    /// The definitions and outputs in the order they are lowered: each after the ones it
+    /// refers to, so that lowering never recurses from one definition into another.
+    order: Vec<&'s str>,
+    /// For each definition or output, the others its formula names, in order of first mention.
+    refs: HashMap<&'s str, Vec<&'s str>>,
+    /// The references that close a cycle, (referring, referred), with the cycle's names.
+    cycles: HashMap<(&'s str, &'s str), Vec<String>>,
+    done: HashMap<&'s str, Option<Value>>,
+    /// The definition or output being lowered.
+    current: Option<&'s str>,
+    groups: HashMap<&'s str, BTreeSet<Group>>,
+    /// The graph's nodes up to here have been checked for constants that do not fit f32.
+    checked: usize,
     /// Uses of names this kernel lacks, by the definition or output whose formula has them:
     /// errors only where a kept output needs that definition (see [`super::lower`]).
     pub unavailable_uses: Vec<(String, Diagnostic)>,
 }
 
 impl<'s> Lowerer<'s> {
-    /// A lowerer over `defs` (the spec's definitions and outputs, which may refer to each other).
+    /// A lowerer over `defs` (the spec's definitions and outputs, which may refer to each
+    /// other), in the order given.
     pub fn new(
         g: Graph,
         base: Base,
@@ -40,30 +51,61 @@ impl<'s> Lowerer<'s> {
         unavailable: HashMap<String, String>,
         defs: impl IntoIterator<Item = &'s Definition>,
     ) -> Self {
-        let defs = defs.into_iter().map(|d| (d.name.as_str(), d)).collect();
-        Lowerer {
+        let list: Vec<&'s Definition> = defs.into_iter().collect();
+        let defs: HashMap<&'s str, &'s Definition> = list.iter().map(|d| (d.name.as_str(), *d)).collect();
+        let mut refs: HashMap<&'s str, Vec<&'s str>> = HashMap::new();
+        for d in &list {
+            let mut names = Vec::new();
+            names_in(&d.value, &mut names);
+            let mut seen = BTreeSet::new();
+            let own: Vec<&'s str> = names
+                .into_iter()
+                .filter(|n| !env.contains_key(*n) && seen.insert(*n))
+                .filter_map(|n| defs.get_key_value(n).map(|(k, _)| *k))
+                .collect();
+            refs.insert(d.name.as_str(), own);
+        }
+        let (order, cycles) = lowering_order(&list, &refs);
+        let checked = g.nodes().len();
+        let mut low = Lowerer {
             g,
             base,
             env,
             unavailable,
             defs,
+            order,
+            refs,
+            cycles,
             done: HashMap::new(),
-            stack: Vec::new(),
+            current: None,
             groups: HashMap::new(),
+            checked,
             unavailable_uses: Vec::new(),
+        };
+        for i in 0..low.order.len() {
+            let name = low.order[i];
+            let mut out = BTreeSet::new();
+            low.value_groups(&low.defs[name].value, &mut out);
+            low.groups.insert(name, out);
+        }
+        low
+    }
+
+    /// Lowers every definition and output, each once, in dependency order.
+    pub fn lower_all(&mut self, cx: &mut Ctxt) {
+        for i in 0..self.order.len() {
+            let name = self.order[i];
+            let d = self.defs[name];
+            self.current = Some(name);
+            let v = self.formula_value(cx, &d.value);
+            self.current = None;
+            self.done.insert(name, v);
         }
     }
 
-    /// The value of a definition or output, lowered once.
-    pub fn definition(&mut self, cx: &mut Ctxt, d: &'s Definition) -> Option<Value> {
-        if let Some(v) = self.done.get(&d.name) {
-            return v.clone();
-        }
-        self.stack.push(d.name.clone());
-        let v = self.formula_value(cx, &d.value);
-        self.stack.pop();
-        self.done.insert(d.name.clone(), v.clone());
-        v
+    /// The lowered value of a definition or output (`None` if it failed).
+    pub fn value(&self, name: &str) -> Option<Value> {
+        self.done.get(name).cloned().flatten()
     }
 
     fn formula_value(&mut self, cx: &mut Ctxt, fv: &'s FormulaValue) -> Option<Value> {
@@ -100,7 +142,7 @@ impl<'s> Lowerer<'s> {
                 let Some(&d) = self.defs.get(name.as_str()) else {
                     if let Some(reason) = self.unavailable.get(name) {
                         let e = FormulaError::Unavailable { name: name.clone(), reason: reason.clone() };
-                        let owner = self.stack.last().cloned().unwrap_or_default();
+                        let owner = self.current.unwrap_or_default().to_string();
                         self.unavailable_uses
                             .push((owner, Diagnostic::formula(f.loc_of(ast.span), e, &f.text)));
                         return None;
@@ -114,12 +156,14 @@ impl<'s> Lowerer<'s> {
                         FormulaError::UnknownName { name: name.clone(), suggestion },
                     );
                 };
-                if let Some(pos) = self.stack.iter().position(|n| n == name) {
-                    let mut cycle = self.stack[pos..].to_vec();
-                    cycle.push(name.clone());
-                    return Self::fail(cx, f, ast, FormulaError::Cycle(cycle));
+                if let Some(v) = self.done.get(d.name.as_str()) {
+                    return v.clone();
                 }
-                return self.definition(cx, d);
+                // Lowered in dependency order: a definition not lowered yet is one this formula
+                // reaches again through its own references.
+                let key = (self.current.unwrap_or_default(), d.name.as_str());
+                let cycle = self.cycles.get(&key).cloned().unwrap_or_else(|| vec![name.clone()]);
+                return Self::fail(cx, f, ast, FormulaError::Cycle(cycle));
             }
             AstKind::Neg(a) => {
                 let v = self.expr(cx, f, a)?;
@@ -168,10 +212,26 @@ impl<'s> Lowerer<'s> {
                 }
             }
         };
-        match result {
+        match result.and_then(|v| self.constants_fit(&v).map(|()| v)) {
             Ok(v) => Some(v),
             Err(e) => Self::fail(cx, f, ast, e),
         }
+    }
+
+    /// An operation's value must not hold a constant that is not finite (`1 / 0`, `asin(2)`)
+    /// or too large for f32: among the nodes it created (the first time such a constant is
+    /// made) and among its entries and their operands (a constant made before, shared).
+    fn constants_fit(&mut self, v: &Value) -> Result<(), FormulaError> {
+        let end = self.g.nodes().len();
+        let new = (self.checked..end).map(|i| crate::ir::NodeId(i as u32));
+        self.checked = end;
+        let entries = v.nodes.iter().flat_map(|&n| std::iter::once(n).chain(self.g.node(n).children()));
+        for n in new.chain(entries) {
+            if let Some(value) = self.g.as_const(n).filter(|c| !fits_f32(*c)) {
+                return Err(FormulaError::Constant { value });
+            }
+        }
+        Ok(())
     }
 
     fn map(&mut self, v: &Value, f: impl Fn(&mut Graph, crate::ir::NodeId) -> crate::ir::NodeId) -> Value {
@@ -226,45 +286,33 @@ impl<'s> Lowerer<'s> {
     /// The definitions and outputs `name`'s formula refers to, directly or through others,
     /// `name` included.
     pub fn needs(&self, name: &str, out: &mut BTreeSet<String>) {
-        let Some(&d) = self.defs.get(name) else { return };
-        if !out.insert(name.to_string()) {
-            return;
-        }
-        let mut names = Vec::new();
-        names_in(&d.value, &mut names);
-        for n in names {
-            self.needs(&n, out);
+        let mut todo: Vec<&str> = self.defs.get_key_value(name).map(|(k, _)| *k).into_iter().collect();
+        while let Some(n) = todo.pop() {
+            if out.insert(n.to_string()) {
+                todo.extend(self.refs.get(n).into_iter().flatten().copied());
+            }
         }
     }
 
     /// The input groups a definition's formula mentions, through the names it uses: what its
     /// value can depend on whatever the simplifier later cancels (parameters' values included).
-    pub fn groups(&mut self, name: &str) -> BTreeSet<Group> {
-        if let Some(b) = self.env.get(name) {
-            return b.groups.clone();
+    pub fn groups(&self, name: &str) -> BTreeSet<Group> {
+        match self.env.get(name) {
+            Some(b) => b.groups.clone(),
+            None => self.groups.get(name).cloned().unwrap_or_default(),
         }
-        if let Some(g) = self.groups.get(name) {
-            return g.clone();
-        }
-        let Some(&d) = self.defs.get(name) else {
-            return BTreeSet::new();
-        };
-        // A cycle (already reported) contributes nothing the second time round.
-        self.groups.insert(name.to_string(), BTreeSet::new());
-        let mut out = BTreeSet::new();
-        self.value_groups(&d.value, &mut out);
-        self.groups.insert(name.to_string(), out.clone());
-        out
     }
 
-    fn value_groups(&mut self, fv: &FormulaValue, out: &mut BTreeSet<Group>) {
+    /// Groups computed in dependency order: a name not computed yet closes a cycle (already
+    /// an error) and contributes nothing.
+    fn value_groups(&self, fv: &FormulaValue, out: &mut BTreeSet<Group>) {
         match fv {
             FormulaValue::Expr(f) => self.ast_groups(&f.ast, out),
             FormulaValue::List(items, _) => items.iter().for_each(|i| self.value_groups(i, out)),
         }
     }
 
-    fn ast_groups(&mut self, ast: &Ast, out: &mut BTreeSet<Group>) {
+    fn ast_groups(&self, ast: &Ast, out: &mut BTreeSet<Group>) {
         match &ast.kind {
             AstKind::Num(_) => {}
             AstKind::Var(name) => out.extend(self.groups(name)),
@@ -325,12 +373,69 @@ fn stack_values(vals: Vec<Value>) -> Result<Value, FormulaError> {
     }
 }
 
-/// Every name a formula value mentions.
-fn names_in(fv: &FormulaValue, out: &mut Vec<String>) {
-    fn walk(a: &Ast, out: &mut Vec<String>) {
+/// Whether a constant the generator computes can be written into a kernel that may run in
+/// f32: finite and no larger than f32's largest number (a smaller one becomes 0 or a subnormal
+/// in f32, as f32 arithmetic itself would round the product that gives it).
+pub(crate) fn fits_f32(c: f64) -> bool {
+    c.is_finite() && c.abs() <= f64::from(f32::MAX)
+}
+
+/// The lowering order of `defs` (file order, each after the definitions it refers to, depth
+/// first in order of first mention), found with an explicit stack; and the references that
+/// close a cycle, with the cycle.
+#[allow(clippy::type_complexity)]
+fn lowering_order<'s>(
+    defs: &[&'s Definition],
+    refs: &HashMap<&'s str, Vec<&'s str>>,
+) -> (Vec<&'s str>, HashMap<(&'s str, &'s str), Vec<String>>) {
+    #[derive(Clone, Copy, PartialEq)]
+    enum Mark {
+        Open,
+        Done,
+    }
+    let mut mark: HashMap<&str, Mark> = HashMap::new();
+    let (mut order, mut cycles) = (Vec::new(), HashMap::new());
+    for root in defs.iter().map(|d| d.name.as_str()) {
+        if mark.contains_key(root) {
+            continue;
+        }
+        mark.insert(root, Mark::Open);
+        let mut stack: Vec<(&str, usize)> = vec![(root, 0)];
+        while let Some(&(name, i)) = stack.last() {
+            let next = refs.get(name).and_then(|r| r.get(i)).copied();
+            let Some(next) = next else {
+                mark.insert(name, Mark::Done);
+                order.push(name);
+                stack.pop();
+                continue;
+            };
+            if let Some(top) = stack.last_mut() {
+                top.1 += 1;
+            }
+            match mark.get(next) {
+                None => {
+                    mark.insert(next, Mark::Open);
+                    stack.push((next, 0));
+                }
+                Some(Mark::Open) => {
+                    let from = stack.iter().position(|(n, _)| *n == next).unwrap_or(0);
+                    let mut cycle: Vec<String> = stack[from..].iter().map(|(n, _)| n.to_string()).collect();
+                    cycle.push(next.to_string());
+                    cycles.insert((name, next), cycle);
+                }
+                Some(Mark::Done) => {}
+            }
+        }
+    }
+    (order, cycles)
+}
+
+/// Every name a formula value mentions, in order.
+fn names_in<'s>(fv: &'s FormulaValue, out: &mut Vec<&'s str>) {
+    fn walk<'s>(a: &'s Ast, out: &mut Vec<&'s str>) {
         match &a.kind {
             AstKind::Num(_) => {}
-            AstKind::Var(n) => out.push(n.clone()),
+            AstKind::Var(n) => out.push(n),
             AstKind::Neg(x) => walk(x, out),
             AstKind::Bin(_, x, y) => {
                 walk(x, out);

@@ -12,6 +12,7 @@ mod names;
 
 pub use crate::formula::Shape;
 pub use crate::interface::{Form, ParamMode};
+pub(crate) use formula::fits_f32;
 
 use crate::error::{Ctxt, Diagnostic, Error};
 use crate::formula::FormulaError;
@@ -74,6 +75,8 @@ pub struct Output {
     pub value: Value,
     /// The output group this function computes, for a group's function.
     pub group: Option<&'static OutputGroup>,
+    /// Where the spec defines it, for a formula output.
+    pub loc: Option<crate::error::Loc>,
 }
 
 /// What a kernel is, beyond its outputs: everything the emitter needs of the spec.
@@ -232,9 +235,7 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
         builtins.unavailable,
         spec.definitions.iter().chain(&spec.outputs),
     );
-    for d in &spec.definitions {
-        low.definition(&mut cx, d);
-    }
+    low.lower_all(&mut cx);
     // On the spec's own base it is strict: an output or name that base cannot have is an error.
     // On another base the options ask for, outputs that base cannot have (standard ones, and
     // the spec's own whose formulas need what it lacks) are left out.
@@ -242,7 +243,7 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
     let mut outputs = Vec::new();
     let mut needed = BTreeSet::new();
     for d in &spec.outputs {
-        let value = low.definition(&mut cx, d);
+        let value = low.value(&d.name);
         let groups = low.groups(&d.name);
         let standard = Standard::get(&d.name);
         let args = match standard {
@@ -314,6 +315,7 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
                 origin: Origin::Formula,
                 value,
                 group: None,
+                loc: Some(d.loc),
             });
         }
     }
@@ -341,6 +343,7 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
                 origin: Origin::Derived,
                 value: Value { shape, nodes },
                 group: None,
+                loc: None,
             })
             .collect();
         base_parameters = Some(derived.base_parameters);
@@ -371,6 +374,7 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
             origin,
             value: Value { shape: crate::formula::Shape::Vector(nodes.len()), nodes },
             group: Some(grp),
+            loc: None,
         });
     }
     let file = spec.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();

@@ -4,23 +4,30 @@
 //! Every problem is recorded in a [`Ctxt`] and reading goes on, so that one run reports all of
 //! a spec's errors, each with its line and column.
 
-use super::validate;
+use super::validate::{self, limits};
 use super::yaml::{self, Kind, Node, Style};
 use super::*;
 use crate::error::{Ctxt, Diagnostic, Error, Loc, suggestion};
-use crate::formula::parse_formula;
+use crate::formula::{f32_range, parse_formula};
 use std::collections::HashMap;
 use std::path::Path;
 
 /// Reads and parses a spec file.
 pub fn load_spec(path: &Path) -> Result<Spec, Error> {
-    let source =
-        std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
-    parse_spec(&source, path)
+    parse_spec(&read_source(path)?, path)
+}
+
+/// A spec file's text (within the size limit, UTF-8, errors located).
+pub fn read_source(path: &Path) -> Result<String, Error> {
+    crate::source::read(path).map_err(|e| match e {
+        crate::source::TextError::Io(source) => Error::Io { path: path.to_path_buf(), source },
+        crate::source::TextError::Bad(d) => Error::Spec { path: path.to_path_buf(), diagnostics: vec![d] },
+    })
 }
 
 /// Parses spec text; `path` is used in messages only.
 pub fn parse_spec(source: &str, path: &Path) -> Result<Spec, Error> {
+    let source = crate::source::without_bom(source);
     let root =
         yaml::parse(source).map_err(|d| Error::Spec { path: path.to_path_buf(), diagnostics: vec![d] })?;
     let mut cx = Ctxt::default();
@@ -112,6 +119,10 @@ fn scalar_text<'n>(cx: &mut Ctxt, node: &'n Node, what: &str) -> Option<&'n str>
 fn number(cx: &mut Ctxt, node: &Node, what: &str) -> Option<f64> {
     let text = scalar_text(cx, node, what)?;
     match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && !f32_range(v) => {
+            cx.error(node.loc, format!("{what}: `{text}` is outside f32's range (0, or magnitudes from 1.2e-38 to 3.4e38): kernels run in f32 as well as f64"));
+            None
+        }
         Ok(v) if v.is_finite() => Some(v),
         Ok(_) => {
             cx.error(node.loc, format!("{what} is not finite: `{text}`"));
@@ -160,6 +171,26 @@ impl Reader<'_> {
         }
     }
 
+    /// At most `max` in magnitude (one of [`validate::limits`]).
+    fn within(&self, cx: &mut Ctxt, node: &Node, q: &Quantity, what: &str, max: f64, unit: &str) {
+        if let Err(msg) = validate::magnitude(self.value(q), max, unit) {
+            let text = node.as_scalar().unwrap_or("").trim();
+            let named = if matches!(q, Quantity::Number(_)) { String::new() } else { format!(" (`{text}`)") };
+            cx.error(node.loc, format!("{what}{named}: {msg}"));
+        }
+    }
+
+    /// A 3-vector of quantities, each within `max`.
+    fn bounded_vector(&self, cx: &mut Ctxt, node: &Node, what: &str, max: f64, unit: &str) -> [Quantity; 3] {
+        let v = self.vector(cx, node, what);
+        if let Kind::Seq(items) = &node.kind {
+            for (item, q) in items.iter().zip(&v) {
+                self.within(cx, item, q, what, max, unit);
+            }
+        }
+        v
+    }
+
     fn positive(&self, cx: &mut Ctxt, node: &Node, q: &Quantity, what: &str, rule: &str) {
         if self.value(q) <= 0.0 {
             cx.error(node.loc, format!("{what}: {} is not positive ({rule})", self.describe(node, q)));
@@ -182,10 +213,14 @@ impl Reader<'_> {
         };
         let t = text.trim();
         if let Ok(v) = t.parse::<f64>() {
-            if v.is_finite() {
+            if v.is_finite() && f32_range(v) {
                 return Quantity::Number(v);
             }
-            cx.error(node.loc, format!("{what} is not finite: `{t}`"));
+            if v.is_finite() {
+                cx.error(node.loc, format!("{what}: `{t}` is outside f32's range (0, or magnitudes from 1.2e-38 to 3.4e38): kernels run in f32 as well as f64"));
+            } else {
+                cx.error(node.loc, format!("{what} is not finite: `{t}`"));
+            }
             return UNRESOLVED;
         }
         let (negate, name) = match t.strip_prefix('-') {
@@ -242,12 +277,14 @@ impl Reader<'_> {
         if items.iter().all(|i| i.as_scalar().is_some()) {
             for (k, item) in items.iter().enumerate() {
                 m[k][k] = self.quantity(cx, item, what);
+                self.within(cx, item, &m[k][k], what, limits::INERTIA, "kg·m²");
             }
         } else {
             for (r, row) in items.iter().enumerate() {
                 if let Some(cells) = list(cx, row, what, 3) {
                     for (c, cell) in cells.iter().enumerate() {
                         m[r][c] = self.quantity(cx, cell, what);
+                        self.within(cx, cell, &m[r][c], what, limits::INERTIA, "kg·m²");
                     }
                 }
             }
@@ -445,8 +482,15 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
     if items.is_empty() {
         cx.error(node.loc, "`links` is empty: a leg needs at least one joint");
     }
-    if items.len() > 64 {
-        cx.error(node.loc, format!("`links` has {} links: at most 64 are supported", items.len()));
+    if items.len() > limits::JOINTS {
+        cx.error(
+            node.loc,
+            format!(
+                "`links` has {} links: at most {} are supported (docs/contract.md, \"Limits\": the derivation's cost grows with the square of the joints)",
+                items.len(),
+                limits::JOINTS
+            ),
+        );
         return Vec::new();
     }
     let mut out = Vec::new();
@@ -467,7 +511,11 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
             let o = entries(cx, n, &what, ORIGIN_KEYS);
             let v = |cx: &mut Ctxt, key: &str| {
                 o.get(key)
-                    .map(|n| reader.vector(cx, n, &format!("{what} `{key}`")))
+                    .map(|n| {
+                        let (max, unit) =
+                            if key == "xyz" { (limits::LENGTH, "m") } else { (limits::ANGLE, "rad") };
+                        reader.bounded_vector(cx, n, &format!("{what} `{key}`"), max, unit)
+                    })
                     .unwrap_or([Quantity::Number(0.0); 3])
             };
             if !o.contains_key("xyz") {
@@ -487,10 +535,12 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
         let axis = axis_n.map(|n| read_axis(cx, n, &format!("{what} `axis`"))).unwrap_or([1.0, 0.0, 0.0]);
         let z = || Quantity::Number(0.0);
         let v3 = |cx: &mut Ctxt, n: Option<&Node>, key: &str| match n {
-            Some(n) => reader.vector(cx, n, &format!("{what} `{key}`")),
+            Some(n) => reader.bounded_vector(cx, n, &format!("{what} `{key}`"), limits::LENGTH, "m"),
             None => [z(), z(), z()],
         };
-        let tip = e.get("tip").map(|n| (reader.vector(cx, n, &format!("{what} `tip`")), n.loc));
+        let tip = e
+            .get("tip")
+            .map(|n| (reader.bounded_vector(cx, n, &format!("{what} `tip`"), limits::LENGTH, "m"), n.loc));
         let com = v3(cx, com_n, "com");
         let mass = mass_n.map(|n| reader.quantity(cx, n, &format!("{what} `mass`"))).unwrap_or(z());
         let inertia = match inertia_n {
@@ -499,6 +549,7 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
         };
         if let Some(n) = mass_n {
             reader.positive(cx, n, &mass, &format!("{what} `mass`"), "a mass must be positive");
+            reader.within(cx, n, &mass, &format!("{what} `mass`"), limits::MASS, "kg");
         }
         if let Some(n) = inertia_n {
             if let Err(msg) = validate::inertia(inertia.map(|row| row.map(|q| reader.value(&q)))) {
@@ -517,6 +568,15 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
             };
             let spring =
                 Spring { stiffness: q("stiffness"), rest_angle: q("rest_angle"), damping: q("damping") };
+            for (key, value, max, unit) in [
+                ("stiffness", &spring.stiffness, limits::GAIN, "N·m/rad"),
+                ("rest_angle", &spring.rest_angle, limits::ANGLE, "rad"),
+                ("damping", &spring.damping, limits::GAIN, "N·m·s/rad"),
+            ] {
+                if let Some(node) = s.get(key) {
+                    reader.within(cx, node, value, &format!("{what} `{key}`"), max, unit);
+                }
+            }
             for (key, value) in [("stiffness", &spring.stiffness), ("damping", &spring.damping)] {
                 if let Some(node) = s.get(key) {
                     reader.non_negative(
@@ -535,6 +595,9 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
             let z = Quantity::Number(0.0);
             let Some(items) = list(cx, n, &what, 2) else { return [z, z] };
             let lim = [reader.quantity(cx, &items[0], &what), reader.quantity(cx, &items[1], &what)];
+            for (item, q) in items.iter().zip(&lim) {
+                reader.within(cx, item, q, &what, limits::ANGLE, "rad");
+            }
             let (lo, hi) = (reader.value(&lim[0]), reader.value(&lim[1]));
             if lo >= hi {
                 cx.error(n.loc, format!("{what}: the lower limit {lo} must be below the upper limit {hi}"));
@@ -580,11 +643,14 @@ struct Body {
 fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
     let b = entries(cx, n, "`body`", BODY_KEYS);
     let gravity = match b.get("gravity") {
-        Some(g) if matches!(g.kind, Kind::Seq(_)) => Gravity::Vector(reader.vector(cx, g, "`body.gravity`")),
+        Some(g) if matches!(g.kind, Kind::Seq(_)) => {
+            Gravity::Vector(reader.bounded_vector(cx, g, "`body.gravity`", limits::GRAVITY, "m/s²"))
+        }
         Some(g) => {
             let q = reader.quantity(cx, g, "`body.gravity`");
             let rule = "a single number is g along E3, which points down: g is not negative (write a vector such as [0, 0, -9.81] for another direction)";
             reader.non_negative(cx, g, &q, "`body.gravity`", rule);
+            reader.within(cx, g, &q, "`body.gravity`", limits::GRAVITY, "m/s²");
             Gravity::Down(q)
         }
         None => {
@@ -592,7 +658,9 @@ fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
             Gravity::Down(Quantity::Number(0.0))
         }
     };
-    let shoulder = b.get("shoulder").map(|s| (reader.vector(cx, s, "`body.shoulder`"), s.loc));
+    let shoulder = b
+        .get("shoulder")
+        .map(|s| (reader.bounded_vector(cx, s, "`body.shoulder`", limits::LENGTH, "m"), s.loc));
     let word = |cx: &mut Ctxt, key: &str, known: &[&str]| {
         let node = b.get(key)?;
         let text = scalar_text(cx, node, &format!("`body.{key}`"))?;
@@ -655,14 +723,21 @@ fn read_formula_value(cx: &mut Ctxt, node: &Node, lines: &[Vec<char>]) -> Formul
         }
         Kind::Scalar { text, style } => {
             let runs = runs(lines, node.loc, *style, text);
-            let ast = match parse_formula(text) {
-                Ok(ast) => ast,
+            let placeholder = crate::formula::AstKind::Num(0.0).into();
+            let mut formula = Formula { text: text.clone(), loc: node.loc, ast: placeholder, runs };
+            match parse_formula(text) {
+                Ok(ast) => formula.ast = ast,
                 Err(e) => {
-                    cx.push(Diagnostic::formula(node.loc, e, text));
-                    crate::formula::AstKind::Num(0.0).into()
+                    let at = match e {
+                        crate::formula::FormulaError::TooDeep { at, .. } => {
+                            formula.loc_of(crate::formula::Span { start: at, end: at + 1 })
+                        }
+                        _ => node.loc,
+                    };
+                    cx.push(Diagnostic::formula(at, e, text));
                 }
-            };
-            FormulaValue::Expr(Formula { text: text.clone(), loc: node.loc, ast, runs })
+            }
+            FormulaValue::Expr(formula)
         }
     }
 }

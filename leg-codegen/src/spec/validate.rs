@@ -1,6 +1,37 @@
 //! The physics a spec must obey, as rules on numbers: each returns the sentence that says what
 //! is wrong, and [`super::read`] attaches it to the line and column of the offending entry.
 
+/// The largest magnitudes a spec's quantities may have, SI units. They bound what a kernel's
+/// constants can reach (the derivation multiplies masses, lengths and inertias), so that every
+/// kernel fits f32; each is orders of magnitude beyond any leg or arm.
+pub mod limits {
+    /// A length or position (shoulder, origins, tips, centres of mass), m.
+    pub const LENGTH: f64 = 1e3;
+    /// A link's mass, kg.
+    pub const MASS: f64 = 1e6;
+    /// An entry of an inertia tensor, kg·m².
+    pub const INERTIA: f64 = 1e12;
+    /// Gravity, m/s² (a hundred times the Earth's).
+    pub const GRAVITY: f64 = 1e3;
+    /// A spring's stiffness (N·m/rad) or damping (N·m·s/rad).
+    pub const GAIN: f64 = 1e12;
+    /// A joint limit or a spring's rest angle, rad.
+    pub const ANGLE: f64 = 1e6;
+    /// Joints (links) in a chain: a derived 12-joint kernel takes about 1.3 s and 0.4 GB to
+    /// generate, and the cost grows with the square of the joint count.
+    pub const JOINTS: usize = 12;
+}
+
+/// A quantity's magnitude must not exceed `max` (one of [`limits`]).
+pub fn magnitude(v: f64, max: f64, unit: &str) -> Result<(), String> {
+    if v.abs() > max {
+        return Err(format!(
+            "{v:e} {unit} is beyond the largest magnitude a spec may hold, {max:e} {unit} (docs/contract.md, \"Limits\"): check the units"
+        ));
+    }
+    Ok(())
+}
+
 /// The eigenvalues of a symmetric 3×3 matrix, ascending (the trigonometric method).
 pub fn symmetric_eigenvalues(a: [[f64; 3]; 3]) -> [f64; 3] {
     let p1 = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];

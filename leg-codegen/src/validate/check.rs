@@ -37,7 +37,8 @@ pub enum Verdict {
     Checked {
         /// The largest |kernel − reference| over states and entries, divided by the scale.
         error: f64,
-        /// The scale: the largest |reference| over states and entries (at least 1e-300).
+        /// The scale: the largest |reference| over states and entries, at least
+        /// [`scale_floor`] of the output's unit.
         scale: f64,
         /// The entry (row-major index) and the state where the largest error occurred.
         worst: (usize, usize),
@@ -123,6 +124,25 @@ pub fn evaluate(model: &Model, x: &State) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// How much of a leg's natural scale an output's errors are measured against at least: an
+/// output that vanishes (the velocity torques of a one-joint leg, ∂τ/∂q̇ where q̇ enters
+/// nowhere) is exactly 0 in a kernel and a few ulps of its terms in the reference, and the
+/// ratio of two round-offs says nothing. A thousandth keeps the floor below every output that
+/// does not vanish, and the reference's round-off (~1e-16 of the terms it sums, 1e-13 for
+/// differences) far below the tolerances.
+pub const SCALE_FLOOR: f64 = 1e-3;
+
+/// The scale an output's errors are relative to: its largest reference value, or
+/// [`SCALE_FLOOR`] of its unit's natural size for this leg, whichever is larger (the leg's mass,
+/// its reach, and the time a joint takes to turn a radian at the states' largest rate).
+pub fn scale_floor(unit: Option<crate::interface::Unit>, chain: &Chain, ranges: &Ranges) -> f64 {
+    let mass: f64 = chain.links.iter().map(|l| l.mass).sum();
+    let reach: f64 = chain.shoulder.norm() + chain.links.iter().map(|l| l.tip.norm()).sum::<f64>();
+    let time = 1.0 / ranges.joint_rate.max(f64::MIN_POSITIVE);
+    unit.and_then(|u| u.natural(mass, reach.max(1e-3), time))
+        .map_or(1e-300, |n| (SCALE_FLOOR * n).max(1e-300))
+}
+
 /// Checks every output of `spec` in `form` (interpreted, baked parameters) against the reference.
 pub fn check(spec: &Spec, form: Form, settings: &Settings) -> Result<Report, Error> {
     let model = crate::compile(spec, ParamMode::Baked, form)?;
@@ -130,9 +150,23 @@ pub fn check(spec: &Spec, form: Form, settings: &Settings) -> Result<Report, Err
     let ranges = settings.ranges.unwrap_or_else(|| Ranges::for_leg(&chain));
     let states = random_states(&chain, spec.body.base, &ranges, settings.samples, settings.seed);
     // The largest |kernel − reference| of each output so far with its entry and state, and
-    // the largest |reference|.
+    // the largest |reference| (at least the floor of its unit).
     let mut worst: Vec<Option<(f64, usize, usize)>> = vec![None; model.outputs.len()];
-    let mut scale = vec![1e-300f64; model.outputs.len()];
+    let mut scale: Vec<f64> = model
+        .outputs
+        .iter()
+        .map(|o| {
+            let unit = match (o.standard, o.group) {
+                (Some(s), _) => Some(s.unit),
+                // A group's entries have its members' units: the smallest floor of them.
+                (None, Some(g)) => g.standards().map(|s| s.unit).min_by(|a, b| {
+                    scale_floor(Some(*a), &chain, &ranges).total_cmp(&scale_floor(Some(*b), &chain, &ranges))
+                }),
+                (None, None) => None,
+            };
+            scale_floor(unit, &chain, &ranges)
+        })
+        .collect();
     for (k, x) in states.iter().enumerate() {
         let vals = evaluate(&model, x);
         for (j, o) in model.outputs.iter().enumerate() {
@@ -212,11 +246,21 @@ pub struct FormDiff {
     /// Per entry (row-major): the largest |paper − derived| divided by the output's scale, and
     /// the state where it occurred.
     pub entries: Vec<(f64, usize)>,
-    /// The output's scale: its largest |derived value|.
+    /// The output's scale: its largest |derived value| (at least [`scale_floor`]).
     pub scale: f64,
 }
 
+/// What the paper form and the derived form of one output must agree to, relative to its
+/// scale: both are exact symbolic expressions evaluated in f64 (no finite differences), so a
+/// few hundred ulps.
+pub const FORMS_AGREE: f64 = 1e-10;
+
 impl FormDiff {
+    /// Whether the two forms agree to [`FORMS_AGREE`].
+    pub fn agrees(&self) -> bool {
+        self.worst().1 <= FORMS_AGREE
+    }
+
     /// The worst entry: (index, relative difference, state).
     pub fn worst(&self) -> (usize, f64, usize) {
         self.entries
@@ -233,6 +277,7 @@ pub fn compare_forms(spec: &Spec, settings: &Settings) -> Result<Vec<FormDiff>, 
     let paper = crate::compile(spec, ParamMode::Baked, Form::Paper)?;
     let derived = crate::compile(spec, ParamMode::Baked, Form::Derived)?;
     let chain = Chain::from_spec(spec);
+    let ranges = settings.ranges.unwrap_or_else(|| Ranges::for_leg(&chain));
     let pairs: Vec<(usize, usize)> = paper
         .outputs
         .iter()
@@ -249,10 +294,9 @@ pub fn compare_forms(spec: &Spec, settings: &Settings) -> Result<Vec<FormDiff>, 
                 derived.graph.op_counts(&derived.outputs[j].value.nodes),
             ),
             entries: vec![(0.0, 0); paper.outputs[i].value.nodes.len()],
-            scale: 1e-300,
+            scale: scale_floor(paper.outputs[i].standard.map(|s| s.unit), &chain, &ranges),
         })
         .collect();
-    let ranges = settings.ranges.unwrap_or_else(|| Ranges::for_leg(&chain));
     for (k, x) in
         random_states(&chain, spec.body.base, &ranges, settings.samples, settings.seed).iter().enumerate()
     {
