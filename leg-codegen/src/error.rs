@@ -115,6 +115,13 @@ pub enum Error {
         /// What is wrong and what to do.
         message: String,
     },
+    /// An option has a value it cannot take.
+    Option {
+        /// The option, as the library names it (`gravity`; `--gravity` on the command line).
+        option: &'static str,
+        /// What is wrong.
+        message: String,
+    },
     /// An output was asked for by a name the kernel does not have.
     UnknownOutput {
         /// The name asked for.
@@ -160,6 +167,7 @@ impl fmt::Display for Error {
                 Ok(())
             }
             Error::Identification { message } => write!(f, "cannot identify: {message}"),
+            Error::Option { option, message } => write!(f, "option `{option}`: {message}"),
             Error::UnknownOutput { name, available } => {
                 write!(f, "the kernel has no output `{name}`")?;
                 match nearest(name, available.iter().map(String::as_str)) {
@@ -210,6 +218,16 @@ impl Ctxt {
         self.diagnostics.sort_by_key(|d| d.loc);
         self.diagnostics.dedup();
         Err(Error::Spec { path: path.to_path_buf(), diagnostics: self.diagnostics })
+    }
+
+    /// Ends collection of a URDF's problems: the error with them, in file order.
+    pub fn finish_urdf(mut self, path: &Path) -> Error {
+        self.diagnostics.sort_by_key(|d| d.loc);
+        self.diagnostics.dedup();
+        if self.diagnostics.is_empty() {
+            return Error::Internal { message: "a URDF was refused without a reason".into() };
+        }
+        Error::Urdf { path: path.to_path_buf(), diagnostics: self.diagnostics }
     }
 }
 

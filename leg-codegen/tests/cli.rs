@@ -267,7 +267,7 @@ fn import_merges_fixed_links_and_notes_what_it_ignores() {
         yaml.contains("# the body it moves: `LF_HIP` 0.001 kg, `LF_hip_fixed` 0.74 kg, `LF_HFE` 2.04 kg"),
         "{yaml}"
     );
-    assert!(yaml.contains("through fixed joint(s) `base_LF_HAA`"), "{yaml}");
+    assert!(yaml.contains("through joint(s) `base_LF_HAA`"), "{yaml}");
     // Alexander: <gazebo> elements are noted and skipped; a fixed base writes `base: fixed`.
     let out = bin()
         .args([

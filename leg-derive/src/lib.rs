@@ -16,7 +16,10 @@
 //! leg_derive::leg_kernel!(urdf = "robot.urdf", base_link = "base", foot_link = "LF_FOOT", module = lf);
 //! ```
 //! with optional `foot_offset = [x, y, z]` (m, in the foot link's frame), `gravity = [x, y, z]`
-//! (m/s², default `[0, 0, -9.81]`) and `name`; its form is derived unless said otherwise.
+//! (m/s², default `[0, 0, -9.81]`), `name`, `lock = "JOINT[=VALUE],…"` (joints taken as fixed;
+//! `""`: every joint branching off the chain, at 0) and `repair_inertia = true`; its form is
+//! derived unless said otherwise. The import's warnings are not shown by the macro:
+//! `leg-codegen import` prints them.
 //!
 //! Arguments: `spec` (path relative to the calling crate's `CARGO_MANIFEST_DIR`) or `urdf`,
 //! `params` (`baked`, the default, or `runtime`), `form` (`paper`, the default for a spec: its
@@ -70,10 +73,11 @@ fn vector(input: ParseStream) -> syn::Result<[f64; 3]> {
 
 impl Parse for Args {
     fn parse(input: ParseStream) -> syn::Result<Self> {
-        use leg_codegen::{Attitude, Base, Form, ParamMode};
+        use leg_codegen::{Attitude, Form, ParamMode};
         let (mut spec, mut urdf) = (None, None);
         let (mut base_link, mut foot_link, mut foot_offset, mut gravity, mut name) =
             (None, None, None, None, None);
+        let (mut lock, mut repair): (Option<LitStr>, bool) = (None, false);
         let mut opts = leg_codegen::Options::default();
         let (mut fixed, mut attitude, mut form) = (false, None, None);
         let mut module = None;
@@ -88,6 +92,8 @@ impl Parse for Args {
                 "foot_offset" => foot_offset = Some(vector(input)?),
                 "gravity" => gravity = Some(vector(input)?),
                 "name" => name = Some(input.parse::<LitStr>()?.value()),
+                "lock" => lock = Some(input.parse::<LitStr>()?),
+                "repair_inertia" => repair = input.parse::<syn::LitBool>()?.value,
                 "params" => {
                     let modes = [("baked", ParamMode::Baked), ("runtime", ParamMode::Runtime)];
                     opts.params = choice(&input.parse()?, "params", &modes)?;
@@ -107,7 +113,7 @@ impl Parse for Args {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown argument `{other}`: expected `spec` or `urdf` (with `base_link`, `foot_link`, `foot_offset`, `gravity`, `name`), `params`, `form`, `base`, `attitude`, `module` or `kernel_crate`"
+                            "unknown argument `{other}`: expected `spec` or `urdf` (with `base_link`, `foot_link`, `foot_offset`, `gravity`, `name`, `lock`, `repair_inertia`), `params`, `form`, `base`, `attitude`, `module` or `kernel_crate`"
                         ),
                     ));
                 }
@@ -116,11 +122,7 @@ impl Parse for Args {
                 input.parse::<Token![,]>()?;
             }
         }
-        opts.base = match (fixed, attitude) {
-            (true, _) => Some(Base::Fixed),
-            (false, Some(a)) => Some(Base::Moving(a)),
-            (false, None) => None,
-        };
+        opts.base = leg_codegen::requested_base(fixed, attitude);
         let (file, import) = match (spec, urdf) {
             (Some(spec), None) => (spec, None),
             (None, Some(urdf)) => {
@@ -133,6 +135,23 @@ impl Parse for Args {
                 import.foot_offset = foot_offset.unwrap_or(import.foot_offset);
                 import.gravity = gravity.unwrap_or(import.gravity);
                 import.name = name;
+                import.repair_inertia = repair;
+                if let Some(l) = lock {
+                    // `JOINT[=VALUE],…`, as the command line's `--lock`; empty: every branch.
+                    for item in l.value().split(',').map(str::trim).filter(|t| !t.is_empty()) {
+                        let (joint, value) = match item.split_once('=') {
+                            Some((j, v)) => {
+                                let v = v.trim().parse::<f64>().map_err(|_| {
+                                    syn::Error::new(l.span(), format!("`lock`: `{v}` is not a number"))
+                                })?;
+                                (j.trim().to_string(), v)
+                            }
+                            None => (item.to_string(), 0.0),
+                        };
+                        import.lock.joints.push((joint, value));
+                    }
+                    import.lock.branches = import.lock.joints.is_empty();
+                }
                 (urdf, Some(import))
             }
             (Some(s), Some(_)) => return Err(syn::Error::new(s.span(), "give `spec` or `urdf`, not both")),

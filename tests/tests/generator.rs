@@ -250,11 +250,15 @@ fn physics_rules_name_the_parameter_its_value_the_rule_and_the_location() {
     let case = |from: &str, to: &str| errors(&BASE.replace(from, to));
     assert_eq!(
         case("  m: 1.0\n", "  m: -1.0\n"),
-        ["12:11: link 1 `mass`: `m` = -1 is not positive (a mass must be positive)"]
+        [
+            "12:11: link 1 `mass`: `m` = -1 is negative (a mass is not negative (0 for a massless link, such as a URDF's between two joints))"
+        ]
     );
     assert_eq!(
-        case("mass: m", "mass: 0"),
-        ["12:11: link 1 `mass`: 0 is not positive (a mass must be positive)"]
+        case("mass: m", "mass: -1"),
+        [
+            "12:11: link 1 `mass`: -1 is negative (a mass is not negative (0 for a massless link, such as a URDF's between two joints))"
+        ]
     );
     assert_eq!(
         case("inertia: [0.001, 0.01, 0.01]", "inertia: [[0.01, 0.001, 0], [0, 0.01, 0], [0, 0, 0.01]]"),
@@ -269,7 +273,7 @@ fn physics_rules_name_the_parameter_its_value_the_rule_and_the_location() {
     assert_eq!(
         case("inertia: [0.001, 0.01, 0.01]", "inertia: [0.001, 0.001, 0.01]"),
         [
-            "13:14: link 1 `inertia` violates the triangle inequality: the principal moment 1e-2 exceeds the sum of the others, 1e-3 + 1e-3 (no rigid body has such an inertia)"
+            "13:14: link 1 `inertia` violates the triangle inequality: the principal moment 1e-2 exceeds the sum of the others, 1e-3 + 1e-3, by 8e-3 kg·m² (no rigid body has such an inertia)"
         ]
     );
     assert_eq!(

@@ -171,9 +171,30 @@ struct ImportArgs {
     /// The spec's name (default: the robot's and the foot link's).
     #[arg(long)]
     name: Option<String>,
+    /// Lock joints, taken as fixed at a value (rad or m, default 0), their bodies merged, as
+    /// Pinocchio's reduced model does: JOINT[=VALUE],…; alone, every joint that branches off
+    /// the chain at 0.
+    #[arg(long, num_args = 0..=1, default_missing_value = "", value_name = "JOINT[=VALUE],…", value_parser = parse_locks)]
+    lock: Vec<Vec<(String, f64)>>,
+    /// Replace an inertia no rigid body has (a URDF's) by the nearest physically consistent one,
+    /// printing the change; by default it is imported as it is, with a warning.
+    #[arg(long)]
+    repair_inertia: bool,
     /// Write the spec to this file instead of standard output.
     #[arg(short, long)]
     output: Option<PathBuf>,
+}
+
+/// `JOINT[=VALUE],…` (empty: every branch).
+fn parse_locks(s: &str) -> Result<Vec<(String, f64)>, String> {
+    s.split(',')
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+        .map(|t| match t.split_once('=') {
+            Some((j, v)) => Ok((j.trim().to_string(), parse_finite(v)?)),
+            None => Ok((t.to_string(), 0.0)),
+        })
+        .collect()
 }
 
 #[derive(Args)]
@@ -356,6 +377,9 @@ fn import(a: ImportArgs, out: &mut Out) -> Result<bool, Error> {
     opts.foot_offset = a.foot_offset.unwrap_or(opts.foot_offset);
     opts.gravity = a.gravity.unwrap_or(opts.gravity);
     (opts.fixed_base, opts.attitude, opts.name) = (a.fixed_base, a.attitude, a.name);
+    opts.lock.branches = a.lock.iter().any(Vec::is_empty);
+    opts.lock.joints = a.lock.into_iter().flatten().collect();
+    opts.repair_inertia = a.repair_inertia;
     let imported = leg_codegen::urdf::import(&a.urdf, &opts)?;
     let spec = &imported.spec;
     note(format!(
@@ -365,6 +389,9 @@ fn import(a: ImportArgs, out: &mut Out) -> Result<bool, Error> {
         spec.links.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", "),
         imported.moving_mass
     ));
+    for w in &imported.warnings {
+        note(format!("warning: {w}"));
+    }
     for n in &imported.notes {
         note(format!("note: {n}"));
     }

@@ -1,9 +1,10 @@
 //! The typed form of a leg spec: parameters, the body and its declared options, the kinematic
 //! chain, and the formula sections.
 //!
-//! The schema is documented for users in `docs/spec.md`; this module is its single definition.
-//! [`read`] builds a [`Spec`] from YAML (schema errors), [`validate`] holds the physics rules it
-//! applies on the way (masses, inertias, rotations).
+//! The schema is documented for users in `docs/spec.md`; this module defines it: [`read`]
+//! builds a [`Spec`] from YAML (schema errors), [`validate`] holds the physics rules it applies
+//! on the way (masses, inertias, rotations), and [`write`] is the one writer, whose text
+//! `read` reads back to the same spec.
 
 use crate::error::Loc;
 use crate::formula::{Ast, FormulaError, Span};
@@ -11,6 +12,7 @@ use std::path::PathBuf;
 
 pub mod read;
 pub mod validate;
+pub mod write;
 mod yaml;
 
 /// A whole spec, as read from one YAML file.
@@ -180,6 +182,9 @@ pub struct Link {
     pub mass: Quantity,
     /// The inertia tensor about the centre of mass, in this link's frame.
     pub inertia: [[Quantity; 3]; 3],
+    /// Why the inertia is taken although it is not a rigid body's (a URDF's, imported as it
+    /// is): `None` for every inertia that is physically consistent.
+    pub inertia_accepted: Option<String>,
     /// A torsion spring and damper in this joint, if any.
     pub spring: Option<Spring>,
     /// The joint's range of motion [lower, upper], rad (unbounded when absent).

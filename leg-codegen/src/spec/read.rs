@@ -42,8 +42,19 @@ const TOP_KEYS: &[&str] =
 const INPUT_KEYS: &[&str] = &["size", "doc"];
 const PARAM_KEYS: &[&str] = &["value", "unit", "doc"];
 const BODY_KEYS: &[&str] = &["gravity", "shoulder", "base", "attitude"];
-const LINK_KEYS: &[&str] =
-    &["name", "origin", "rotation", "axis", "tip", "com", "mass", "inertia", "spring", "limits"];
+const LINK_KEYS: &[&str] = &[
+    "name",
+    "origin",
+    "rotation",
+    "axis",
+    "tip",
+    "com",
+    "mass",
+    "inertia",
+    "inertia_accepted",
+    "spring",
+    "limits",
+];
 const ORIGIN_KEYS: &[&str] = &["xyz", "rpy"];
 const SPRING_KEYS: &[&str] = &["stiffness", "rest_angle", "damping"];
 const FORMULA_KEYS: &[&str] = &["value", "eq", "doc", "unchecked"];
@@ -189,12 +200,6 @@ impl Reader<'_> {
             }
         }
         v
-    }
-
-    fn positive(&self, cx: &mut Ctxt, node: &Node, q: &Quantity, what: &str, rule: &str) {
-        if self.value(q) <= 0.0 {
-            cx.error(node.loc, format!("{what}: {} is not positive ({rule})", self.describe(node, q)));
-        }
     }
 
     fn non_negative(&self, cx: &mut Ctxt, node: &Node, q: &Quantity, what: &str, rule: &str) {
@@ -521,15 +526,15 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
             if !o.contains_key("xyz") {
                 cx.error(n.loc, format!("{what} has no `xyz`"));
             }
-            (v(cx, "xyz"), v(cx, "rpy"), n.loc)
+            (v(cx, "xyz"), o.contains_key("rpy").then(|| v(cx, "rpy")), n.loc)
         });
         let rotation = match (e.get("rotation"), &origin) {
-            (Some(n), Some(_)) => {
+            (Some(n), Some((_, Some(_), _))) => {
                 cx.error(n.loc, format!("{what} has both `rotation` and `origin.rpy`: keep one"));
                 Rotation::Matrix([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
             }
-            (Some(n), None) => Rotation::Matrix(read_rotation(cx, n, &format!("{what} `rotation`"))),
-            (None, Some((_, rpy, _))) => Rotation::Rpy(*rpy),
+            (Some(n), _) => Rotation::Matrix(read_rotation(cx, n, &format!("{what} `rotation`"))),
+            (None, Some((_, rpy, _))) => Rotation::Rpy(rpy.unwrap_or([Quantity::Number(0.0); 3])),
             (None, None) => Rotation::Matrix([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
         };
         let axis = axis_n.map(|n| read_axis(cx, n, &format!("{what} `axis`"))).unwrap_or([1.0, 0.0, 0.0]);
@@ -548,14 +553,27 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
             None => [[z(), z(), z()], [z(), z(), z()], [z(), z(), z()]],
         };
         if let Some(n) = mass_n {
-            reader.positive(cx, n, &mass, &format!("{what} `mass`"), "a mass must be positive");
+            let rule = "a mass is not negative (0 for a massless link, such as a URDF's between two joints)";
+            reader.non_negative(cx, n, &mass, &format!("{what} `mass`"), rule);
             reader.within(cx, n, &mass, &format!("{what} `mass`"), limits::MASS, "kg");
         }
+        let accepted = e.get("inertia_accepted").and_then(|n| Some((scalar_text(cx, n, &what)?, n.loc)));
         if let Some(n) = inertia_n {
-            if let Err(msg) = validate::inertia(inertia.map(|row| row.map(|q| reader.value(&q)))) {
-                cx.error(n.loc, format!("{what} `inertia` {msg}"));
+            let values = inertia.map(|row| row.map(|q| reader.value(&q)));
+            let (m, c) = (reader.value(&mass), com.map(|q| reader.value(&q)));
+            match (validate::inertia(values, m, c), accepted) {
+                (Err(v @ validate::InertiaViolation::Asymmetric { .. }), _) | (Err(v), None) => {
+                    cx.error(n.loc, format!("{what} `inertia` {v}"))
+                }
+                (Err(_), Some(_)) => {}
+                (Ok(()), Some((_, at))) => cx.error(
+                    at,
+                    format!("{what} has `inertia_accepted`, but its inertia is physically consistent: drop the key"),
+                ),
+                (Ok(()), None) => {}
             }
         }
+        let inertia_accepted = accepted.map(|(text, _)| text.to_string());
         let spring = e.get("spring").map(|n| {
             let what = format!("{what} `spring`");
             let s = entries(cx, n, &what, SPRING_KEYS);
@@ -604,8 +622,19 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
             }
             lim
         });
-        let link =
-            Link { name, rotation, axis, tip: [z(); 3], com, mass, inertia, spring, limits, loc: item.loc };
+        let link = Link {
+            name,
+            rotation,
+            axis,
+            tip: [z(); 3],
+            com,
+            mass,
+            inertia,
+            inertia_accepted,
+            spring,
+            limits,
+            loc: item.loc,
+        };
         out.push(Written { link, tip, origin: origin.map(|(xyz, _, at)| (xyz, at)) });
     }
     out

@@ -1,10 +1,45 @@
 //! The chain from a base link to a foot link: its moving joints, each with the rigid body it
-//! moves (every link reached from the joint's child through fixed joints, merged), placed in the
-//! previous body's frame.
+//! moves (every link reached from the joint's child through fixed or locked joints, merged),
+//! placed in the previous body's frame. Linear in the URDF: the path is followed up from the
+//! foot through the index of joints by child, each rigid set down through the index by parent.
 
-use super::geometry::{self, M3, Pose, V3};
-use super::model::{Joint, JointKind, Robot};
+use super::geometry::{self, Pose, V3};
+use super::model::{Inertial, Joint, JointKind, Robot};
 use crate::error::{Ctxt, nearest};
+use std::collections::{HashMap, HashSet};
+
+/// Which joints are locked (taken as fixed at a value), as Pinocchio's `buildReducedModel`
+/// locks them.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Locks {
+    /// Joints by name, at a value (rad for a revolute joint, m for a prismatic one), 0 when
+    /// none is given.
+    pub joints: Vec<(String, f64)>,
+    /// Every joint that branches off the chain's moving bodies, at 0 (`--lock` alone).
+    pub branches: bool,
+}
+
+/// A fixed or locked joint between two moving ones: its placement, and which it is.
+#[derive(Debug, Clone)]
+pub struct Rigid<'r> {
+    /// The URDF joint.
+    pub joint: &'r Joint,
+    /// Its child's frame in its parent's: the origin, turned or moved by the locked value.
+    pub pose: Pose,
+    /// The value it is locked at, if it moves in the URDF.
+    pub locked: Option<f64>,
+}
+
+/// One part of a moving body: a URDF link with mass, in the body's frame.
+#[derive(Debug, Clone)]
+pub struct Part<'r> {
+    /// The link's name.
+    pub name: &'r str,
+    /// Its `<inertial>`.
+    pub inertial: &'r Inertial,
+    /// The inertial frame in the body's (joint's) frame.
+    pub frame: Pose,
+}
 
 /// One moving joint of the chain and the body it moves.
 #[derive(Debug, Clone)]
@@ -12,20 +47,16 @@ pub struct Moving<'r> {
     /// The URDF joint.
     pub joint: &'r Joint,
     /// The joint's frame (its child link's) in the previous body's frame (the base link's for
-    /// the first), through the fixed joints between them.
+    /// the first), through the rigid joints between them.
     pub placement: Pose,
-    /// The fixed joints composed into the placement, in order.
-    pub fixed_before: Vec<&'r Joint>,
-    /// The axis in the joint's frame, unit length.
-    pub axis: V3,
-    /// The links the body is made of, with each one's mass.
-    pub links: Vec<(String, f64)>,
-    /// The merged mass, kg.
-    pub mass: f64,
-    /// The merged centre of mass, in the joint's frame.
-    pub com: V3,
-    /// The merged inertia about the centre of mass, in the joint's frame.
-    pub inertia: M3,
+    /// The rigid joints composed into the placement, in order.
+    pub rigid_before: Vec<Rigid<'r>>,
+    /// The links the body is made of, with each one's mass, the child link first.
+    pub links: Vec<(&'r str, f64)>,
+    /// The links with mass, with their frames in the body's.
+    pub parts: Vec<Part<'r>>,
+    /// The joints locked inside the body (branches), by name and value.
+    pub locked_inside: Vec<(&'r str, f64)>,
 }
 
 /// The chain.
@@ -35,67 +66,75 @@ pub struct Chain<'r> {
     pub joints: Vec<Moving<'r>>,
     /// The foot point in the last body's frame.
     pub foot: V3,
-    /// The fixed joints between the last moving joint and the foot link.
-    pub fixed_after: Vec<&'r Joint>,
+    /// The rigid joints between the last moving joint and the foot link.
+    pub rigid_after: Vec<Rigid<'r>>,
     /// Mimic joints in the chain (imported as independent joints).
     pub mimics: Vec<&'r Joint>,
 }
 
-/// The joint whose child is `link`.
-fn parent_joint<'r>(robot: &'r Robot, link: &str) -> Option<&'r Joint> {
-    robot.joints.iter().find(|j| j.child == link)
-}
-
-/// `link`'s frame and every link hanging from it through fixed joints only, with each one's
-/// pose in `link`'s frame; and the non-fixed joints that leave that rigid set.
-fn rigid_set<'r>(robot: &'r Robot, link: &str) -> (Vec<(&'r str, Pose)>, Vec<&'r Joint>) {
-    let mut set: Vec<(&str, Pose)> =
-        vec![(robot.links.iter().find(|l| l.name == link).map_or("", |l| &l.name), Pose::IDENTITY)];
-    let mut moving = Vec::new();
-    let mut k = 0;
-    while k < set.len() {
-        let (name, pose) = set[k];
-        for j in robot.joints.iter().filter(|j| j.parent == name) {
-            match j.kind {
-                JointKind::Fixed => set.push((j.child.as_str(), pose.then(&j.origin))),
-                _ => moving.push(j),
-            }
+/// A joint's pose at `value`: its origin, then turned about (revolute) or moved along
+/// (prismatic) its axis.
+fn locked_pose(j: &Joint, value: f64) -> Pose {
+    let norm = j.axis.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let axis = if norm > 0.0 { j.axis.map(|v| v / norm) } else { [1.0, 0.0, 0.0] };
+    let motion = match j.kind {
+        JointKind::Revolute | JointKind::Continuous if value != 0.0 => {
+            Pose { rotation: geometry::axis_angle(axis, value), position: [0.0; 3] }
         }
-        k += 1;
-    }
-    (set, moving)
+        JointKind::Prismatic if value != 0.0 => {
+            Pose { rotation: geometry::IDENTITY, position: axis.map(|a| a * value) }
+        }
+        _ => return j.origin.pose,
+    };
+    j.origin.pose.then(&motion)
 }
 
 /// The chain from `base` to `foot`, the foot point `offset` from the foot link's origin in its
-/// frame. Every problem is recorded in `cx`.
-pub fn chain<'r>(cx: &mut Ctxt, robot: &'r Robot, base: &str, foot: &str, offset: V3) -> Option<Chain<'r>> {
+/// frame, with `locks`. Every problem is recorded in `cx`.
+pub fn chain<'r>(
+    cx: &mut Ctxt,
+    robot: &'r Robot,
+    base: &str,
+    foot: &str,
+    offset: V3,
+    locks: &Locks,
+) -> Option<Chain<'r>> {
     let names = || robot.links.iter().map(|l| l.name.as_str());
     let mut known = true;
     for (what, name) in [("base", base), ("foot", foot)] {
-        if !robot.links.iter().any(|l| l.name == name) {
+        if robot.link(name).is_none() {
             let hint = nearest(name, names()).map(|n| format!(" (did you mean `{n}`?)")).unwrap_or_default();
             cx.error(robot.loc, format!("the {what} link `{name}` is not a link of the URDF{hint}"));
+            known = false;
+        }
+    }
+    let joint_names: HashSet<&str> = robot.joints.iter().map(|j| j.name.as_str()).collect();
+    for (name, _) in &locks.joints {
+        if !joint_names.contains(name.as_str()) {
+            let hint = crate::error::suggestion(name, joint_names.iter().copied());
+            cx.error(robot.loc, format!("`--lock {name}`: the URDF has no joint `{name}`{hint}"));
             known = false;
         }
     }
     if !known {
         return None;
     }
-    // Up from the foot to the base: the path's joints, then reversed.
+    let locked: HashMap<&str, f64> = locks.joints.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+    // Up from the foot to the base: the path's joints, then reversed. A URDF whose joints make
+    // a loop (not a tree) would go round for ever: the path is at most every joint once.
     let mut path = Vec::new();
     let mut at = foot;
     while at != base {
-        match parent_joint(robot, at) {
-            Some(j) if path.len() <= robot.joints.len() => {
+        match robot.parent_joint(at) {
+            Some(j) if path.len() < robot.joints.len() => {
                 path.push(j);
                 at = &j.parent;
             }
             _ => {
-                let root = at;
                 cx.error(
                     robot.loc,
                     format!(
-                        "no path from the base link `{base}` down to the foot link `{foot}`: going up from the foot ends at `{root}`, the URDF's root, without passing `{base}` (the base must be an ancestor of the foot)"
+                        "no path from the base link `{base}` down to the foot link `{foot}`: going up from the foot ends at `{at}`, the URDF's root, without passing `{base}` (the base must be an ancestor of the foot)"
                     ),
                 );
                 return None;
@@ -103,26 +142,41 @@ pub fn chain<'r>(cx: &mut Ctxt, robot: &'r Robot, base: &str, foot: &str, offset
         }
     }
     path.reverse();
+    let on_path: HashSet<&str> = path.iter().map(|j| j.name.as_str()).collect();
+    // A joint of the path is rigid when fixed or locked; the others must turn.
+    let rigid_value = |j: &Joint| -> Option<Option<f64>> {
+        match (j.kind, locked.get(j.name.as_str())) {
+            (_, Some(&v)) => Some(Some(v)),
+            (JointKind::Fixed, None) => Some(None),
+            _ => None,
+        }
+    };
     for j in &path {
-        if matches!(j.kind, JointKind::Prismatic | JointKind::Planar | JointKind::Floating) {
+        if rigid_value(j).is_none() && !j.kind.turns() {
             cx.error(
                 j.loc,
                 format!(
-                    "joint `{}` between `{base}` and `{foot}` is {}: a leg's kernels take revolute and continuous joints (fixed ones are merged)",
+                    "joint `{}` between `{base}` and `{foot}` is {}: a leg's kernels take revolute and continuous joints (fixed ones are merged; lock it with `--lock {}`)",
                     j.name,
-                    match j.kind {
-                        JointKind::Prismatic => "prismatic",
-                        JointKind::Planar => "planar",
-                        _ => "floating",
-                    }
+                    j.kind.name(),
+                    j.name
                 ),
             );
+        }
+    }
+    for j in path.iter().copied().chain(robot.joints.iter().filter(|j| locked.contains_key(j.name.as_str())))
+    {
+        let value = locked.get(j.name.as_str()).copied().unwrap_or(0.0);
+        if value != 0.0
+            && !matches!(j.kind, JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic)
+        {
+            cx.error(j.loc, format!("joint `{}` is {}: it can be locked at 0 only", j.name, j.kind.name()));
         }
     }
     let moving_indices: Vec<usize> = path
         .iter()
         .enumerate()
-        .filter(|(_, j)| matches!(j.kind, JointKind::Revolute | JointKind::Continuous))
+        .filter(|(_, j)| rigid_value(j).is_none() && j.kind.turns())
         .map(|(i, _)| i)
         .collect();
     if moving_indices.is_empty() {
@@ -132,66 +186,82 @@ pub fn chain<'r>(cx: &mut Ctxt, robot: &'r Robot, base: &str, foot: &str, offset
         );
         return None;
     }
+    let rigid = |j: &'r Joint| -> Rigid<'r> {
+        let value = locked.get(j.name.as_str()).copied();
+        let locked = value.or(if j.kind == JointKind::Fixed { None } else { Some(0.0) });
+        Rigid { joint: j, pose: locked_pose(j, locked.unwrap_or(0.0)), locked }
+    };
     let mut joints: Vec<Moving> = Vec::new();
     let mut mimics = Vec::new();
     let mut start = 0;
     for (k, &i) in moving_indices.iter().enumerate() {
         let j = path[i];
-        let fixed_before: Vec<&Joint> = path[start..i].to_vec();
-        let placement = fixed_before.iter().fold(Pose::IDENTITY, |p, f| p.then(&f.origin)).then(&j.origin);
-        let norm = j.axis.iter().map(|v| v * v).sum::<f64>().sqrt();
-        // A NaN norm fails `> 0.0` too, so it takes the error branch.
-        let axis = if norm > 0.0 {
-            j.axis.map(|v| v / norm)
-        } else {
-            cx.error(j.loc, format!("joint `{}` has a zero axis", j.name));
-            [1.0, 0.0, 0.0]
-        };
+        let rigid_before: Vec<Rigid> = path[start..i].iter().map(|f| rigid(f)).collect();
+        let placement = rigid_before.iter().fold(Pose::IDENTITY, |p, f| p.then(&f.pose)).then(&j.origin.pose);
         if j.mimic.is_some() {
             mimics.push(j);
         }
-        // The body: the child's rigid set. A moving joint leaving it is the chain's next joint,
-        // or a branch a serial chain cannot hold.
-        let (set, leaving) = rigid_set(robot, &j.child);
+        // The body: the child's rigid set (through fixed joints, locked ones, and the path's
+        // rigid joints up to the next moving one). A joint leaving it that is not the chain's
+        // next moving joint is a branch a serial chain cannot hold, unless it is locked.
         let next = moving_indices.get(k + 1).map(|&n| path[n].name.as_str());
-        for b in leaving.iter().filter(|b| Some(b.name.as_str()) != next) {
-            cx.error(
-                b.loc,
-                format!(
-                    "joint `{}` ({}) branches off the chain at link `{}`, on the body that joint `{}` moves: a leg's kernels model one serial chain (make it fixed in the URDF if it is locked, or choose a foot beyond it)",
-                    b.name,
-                    b.kind.name(),
-                    b.parent,
-                    j.name
-                ),
-            );
-        }
-        let mut parts = Vec::new();
-        let mut links = Vec::new();
-        for (name, pose) in &set {
-            let Some(link) = robot.links.iter().find(|l| l.name == *name) else { continue };
-            let mass = link.inertial.map_or(0.0, |i| i.mass);
-            links.push((link.name.clone(), mass));
-            if let Some(inertial) = link.inertial {
-                if inertial.mass < 0.0 {
-                    cx.error(inertial.loc, format!("link `{name}` has a negative mass {}", inertial.mass));
+        let mut set: Vec<(&'r str, Pose)> = vec![(j.child.as_str(), Pose::IDENTITY)];
+        let mut locked_inside = Vec::new();
+        let mut s = 0;
+        while s < set.len() {
+            let (name, pose) = set[s];
+            s += 1;
+            for b in robot.child_joints(name) {
+                let value = locked.get(b.name.as_str()).copied();
+                let branch = !on_path.contains(b.name.as_str());
+                let take = match (b.kind, value) {
+                    (_, Some(v)) => Some(v),
+                    (JointKind::Fixed, None) => Some(0.0),
+                    (_, None) if branch && locks.branches => Some(0.0),
+                    _ => None,
+                };
+                match take {
+                    Some(v) => {
+                        if b.kind != JointKind::Fixed {
+                            locked_inside.push((b.name.as_str(), v));
+                        }
+                        set.push((b.child.as_str(), pose.then(&locked_pose(b, v))));
+                    }
+                    None if Some(b.name.as_str()) == next => {}
+                    None => cx.error(
+                        b.loc,
+                        format!(
+                            "joint `{}` ({}) branches off the chain at link `{}`, on the body that joint `{}` moves: a leg's kernels model one serial chain; lock it (`--lock {}` at 0, `--lock {}=VALUE`, or `--lock` alone for every branch), or choose a foot beyond it",
+                            b.name,
+                            b.kind.name(),
+                            b.parent,
+                            j.name,
+                            b.name,
+                            b.name
+                        ),
+                    ),
                 }
-                let frame = pose.then(&inertial.origin);
-                let r = frame.rotation;
-                let turned = geometry::mul(&geometry::mul(&r, &inertial.inertia), &geometry::transpose(&r));
-                if let Err(msg) = crate::spec::validate::inertia(inertial.inertia) {
-                    cx.error(inertial.loc, format!("the inertia of link `{name}` {msg}"));
-                }
-                parts.push((inertial.mass, frame.position, turned));
             }
         }
-        let (mass, com, inertia) = geometry::merge(&parts);
-        joints.push(Moving { joint: j, placement, fixed_before, axis, links, mass, com, inertia });
+        // Links of the path's rigid joints after this body's joint belong to this body and
+        // are already in the set (they hang from it through joints taken as rigid); the next
+        // moving joint's child starts the next body.
+        let mut links = Vec::new();
+        let mut parts = Vec::new();
+        for (name, pose) in &set {
+            let Some(link) = robot.link(name) else { continue };
+            let mass = link.inertial.map_or(0.0, |i| i.mass);
+            links.push((link.name.as_str(), mass));
+            if let Some(inertial) = &link.inertial {
+                parts.push(Part { name: &link.name, inertial, frame: pose.then(&inertial.origin.pose) });
+            }
+        }
+        joints.push(Moving { joint: j, placement, rigid_before, links, parts, locked_inside });
         start = i + 1;
     }
-    let fixed_after: Vec<&Joint> = path[start..].to_vec();
-    let foot_pose = fixed_after.iter().fold(Pose::IDENTITY, |p, f| p.then(&f.origin));
-    if joints.iter().all(|m| m.mass <= 0.0) {
+    let rigid_after: Vec<Rigid> = path[start..].iter().map(|f| rigid(f)).collect();
+    let foot_pose = rigid_after.iter().fold(Pose::IDENTITY, |p, f| p.then(&f.pose));
+    if joints.iter().all(|m| m.parts.iter().all(|p| p.inertial.mass <= 0.0)) {
         cx.error(
             robot.loc,
             format!(
@@ -200,5 +270,6 @@ pub fn chain<'r>(cx: &mut Ctxt, robot: &'r Robot, base: &str, foot: &str, offset
             ),
         );
     }
-    Some(Chain { joints, foot: foot_pose.point(offset), fixed_after, mimics })
+    let foot = if rigid_after.is_empty() { offset } else { foot_pose.point(offset) };
+    Some(Chain { joints, foot, rigid_after, mimics })
 }

@@ -66,6 +66,18 @@ pub fn scale(k: f64, a: V3) -> V3 {
     a.map(|x| k * x)
 }
 
+/// The rotation by `angle` about the unit vector `axis` (Rodrigues), its axes as columns.
+pub fn axis_angle(axis: V3, angle: f64) -> M3 {
+    let (s, c) = angle.sin_cos();
+    let [x, y, z] = axis;
+    let t = 1.0 - c;
+    [
+        [c + x * x * t, x * y * t - z * s, x * z * t + y * s],
+        [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
+        [z * x * t - y * s, z * y * t + x * s, c + z * z * t],
+    ]
+}
+
 /// The roll, pitch and yaw whose `Rz(yaw)·Ry(pitch)·Rx(roll)` is `r` (a proper rotation). At
 /// pitch ±π/2 only roll ∓ yaw is determined: roll is taken as 0 there.
 pub fn rpy(r: &M3) -> V3 {
@@ -82,6 +94,13 @@ pub fn rpy(r: &M3) -> V3 {
 /// centre of mass at `c`, in one frame), by the parallel-axis theorem; with the total mass and
 /// centre of mass.
 pub fn merge(parts: &[(f64, V3, M3)]) -> (f64, V3, M3) {
+    // Parts with neither mass nor inertia add nothing; one part alone is itself, exactly (the
+    // sums below would round its centre of mass).
+    let parts: Vec<&(f64, V3, M3)> =
+        parts.iter().filter(|(m, _, i)| *m != 0.0 || i.iter().flatten().any(|v| *v != 0.0)).collect();
+    if let [only] = parts.as_slice() {
+        return **only;
+    }
     let mass: f64 = parts.iter().map(|p| p.0).sum();
     let com = if mass > 0.0 {
         scale(1.0 / mass, parts.iter().fold([0.0; 3], |acc, (m, c, _)| add(acc, scale(*m, *c))))
@@ -89,7 +108,7 @@ pub fn merge(parts: &[(f64, V3, M3)]) -> (f64, V3, M3) {
         [0.0; 3]
     };
     let mut inertia = [[0.0; 3]; 3];
-    for (m, c, i) in parts {
+    for &&(m, c, i) in &parts {
         let d: V3 = std::array::from_fn(|k| c[k] - com[k]);
         let dd: f64 = d.iter().map(|x| x * x).sum();
         for r in 0..3 {

@@ -1,19 +1,27 @@
 //! Importing a robot's URDF: the chain from a base link to a foot link becomes a spec, in the
-//! URDF's own frames.
+//! URDF's own frames and with its own numbers.
 //!
-//! Revolute and continuous joints become the spec's links; fixed joints are merged (every link
-//! reached through them joins the body before it: mass, centre of mass, inertia by the
-//! parallel-axis theorem, inertial frames turned); placements are written as the URDF's
-//! `origin: { xyz, rpy }`; limits are kept, axes normalised, `<dynamics>` recorded as comments.
-//! The body frame is the base link's and gravity is written in it (`[0, 0, -9.81]` unless told
-//! otherwise). docs/spec.md, "From URDF", has the conventions.
+//! Revolute and continuous joints become the spec's links; fixed joints, and joints the user
+//! locks, are merged (every link reached through them joins the body before it: mass, centre
+//! of mass, inertia by the parallel-axis theorem, inertial frames turned); placements are
+//! written as the URDF's `origin: { xyz, rpy }`; limits are kept, axes made unit (reported),
+//! `<dynamics>` recorded as comments. An inertia no rigid body has is imported as it is, with a
+//! warning, or repaired on request. The body frame is the base link's and gravity is written in
+//! it (`[0, 0, -9.81]` unless told otherwise). docs/spec.md, "From URDF", has the conventions.
+//!
+//! The import builds a [`Spec`] ([`build`]) that the one spec writer turns into text, and every
+//! problem is reported at its line of the URDF.
 
+mod build;
 mod chain;
 pub mod geometry;
 mod model;
-mod write;
+
+pub use chain::Locks;
 
 use crate::error::{Ctxt, Error};
+use crate::spec::validate::limits;
+use crate::spec::write::Placement;
 use crate::spec::{Attitude, Spec};
 use std::path::Path;
 
@@ -34,11 +42,16 @@ pub struct ImportOptions {
     pub attitude: Option<Attitude>,
     /// The spec's name (default: the robot's and the foot link's).
     pub name: Option<String>,
+    /// Joints taken as fixed at a value.
+    pub lock: Locks,
+    /// Replace an inertia no rigid body has by the nearest consistent one (default: import it
+    /// as it is, with a warning).
+    pub repair_inertia: bool,
 }
 
 impl ImportOptions {
     /// The chain from `base` to `foot`, with the defaults: the foot link's origin, gravity
-    /// `[0, 0, -9.81]`, a moving base with Euler angles.
+    /// `[0, 0, -9.81]`, a moving base with Euler angles, nothing locked or repaired.
     pub fn new(base: impl Into<String>, foot: impl Into<String>) -> Self {
         ImportOptions {
             base: base.into(),
@@ -48,6 +61,8 @@ impl ImportOptions {
             fixed_base: false,
             attitude: None,
             name: None,
+            lock: Locks::default(),
+            repair_inertia: false,
         }
     }
 
@@ -71,17 +86,78 @@ impl ImportOptions {
         if let Some(n) = &self.name {
             c.push_str(&format!(" --name {n}"));
         }
+        let joints: Vec<String> = self
+            .lock
+            .joints
+            .iter()
+            .map(|(j, v)| if *v == 0.0 { j.clone() } else { format!("{j}={v}") })
+            .collect();
+        match (self.lock.branches, joints.is_empty()) {
+            (true, true) => c.push_str(" --lock"),
+            (true, false) => c.push_str(&format!(" --lock --lock {}", joints.join(","))),
+            (false, false) => c.push_str(&format!(" --lock {}", joints.join(","))),
+            (false, true) => {}
+        }
+        if self.repair_inertia {
+            c.push_str(" --repair-inertia");
+        }
         c
+    }
+
+    /// Every option within what a spec may hold, each problem naming the option.
+    pub fn validate(&self) -> Result<(), Error> {
+        let bad = |option: &'static str, message: String| Err(Error::Option { option, message });
+        let within = |v: &[f64; 3], max: f64| v.iter().all(|x| x.is_finite() && x.abs() <= max);
+        if !within(&self.gravity, limits::GRAVITY) {
+            return bad(
+                "gravity",
+                format!(
+                    "{:?} must be three finite numbers of at most {:e} m/s²",
+                    self.gravity,
+                    limits::GRAVITY
+                ),
+            );
+        }
+        if !within(&self.foot_offset, limits::LENGTH) {
+            return bad(
+                "foot_offset",
+                format!(
+                    "{:?} must be three finite numbers of at most {:e} m",
+                    self.foot_offset,
+                    limits::LENGTH
+                ),
+            );
+        }
+        if let Some(n) = &self.name {
+            let mut c = n.chars();
+            let ident = matches!(c.next(), Some(f) if f.is_ascii_alphabetic() || f == '_')
+                && c.all(|c| c.is_ascii_alphanumeric() || c == '_');
+            if !ident {
+                return bad("name", format!("`{n}` must be a Rust identifier (letters, digits, `_`)"));
+            }
+        }
+        if let Some((j, v)) = self.lock.joints.iter().find(|(_, v)| !v.is_finite() || v.abs() > limits::ANGLE)
+        {
+            return bad(
+                "lock",
+                format!("joint `{j}` at {v}: a lock value must be finite, at most {:e}", limits::ANGLE),
+            );
+        }
+        Ok(())
     }
 }
 
 /// An imported chain.
 #[derive(Debug, Clone)]
 pub struct Imported {
-    /// The spec, as read back from `yaml` (its path is the URDF's).
+    /// The spec; its links are placed at their joints' lines of the URDF, so that a problem
+    /// found later is reported there.
     pub spec: Spec,
-    /// The spec as YAML text, every entry commented with its URDF origin.
+    /// The spec as YAML text, every entry commented with its URDF origin; it reads back to
+    /// `spec`.
     pub yaml: String,
+    /// Values the import changed or could not take as they are, each with its size.
+    pub warnings: Vec<String>,
     /// What the import left out or only recorded (ignored elements, damping, mimic joints).
     pub notes: Vec<String>,
     /// The mass of the chain's moving bodies, kg.
@@ -90,37 +166,46 @@ pub struct Imported {
 
 /// Imports the chain from `opts.base` to `opts.foot` of the URDF at `path`.
 pub fn import(path: &Path, opts: &ImportOptions) -> Result<Imported, Error> {
-    let text =
-        std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    let text = crate::source::read(path).map_err(|e| match e {
+        crate::source::TextError::Io(source) => Error::Io { path: path.to_path_buf(), source },
+        crate::source::TextError::Bad(d) => Error::Urdf { path: path.to_path_buf(), diagnostics: vec![d] },
+    })?;
     import_str(&text, path, opts)
 }
 
 /// Imports from URDF text; `path` names it in messages and in the spec.
 pub fn import_str(text: &str, path: &Path, opts: &ImportOptions) -> Result<Imported, Error> {
-    let urdf_error = |cx: Ctxt| match cx.finish(path) {
-        Err(Error::Spec { path, diagnostics }) => Error::Urdf { path, diagnostics },
-        Err(e) => e,
-        Ok(()) => Error::Format { message: "a URDF problem without a diagnostic".into() },
-    };
+    opts.validate()?;
     let mut cx = Ctxt::default();
-    let Some(robot) = model::read(&mut cx, text) else {
-        return Err(urdf_error(cx));
+    let robot = model::read(&mut cx, crate::source::without_bom(text));
+    let chain = match &robot {
+        Some(robot) if cx.is_empty() => {
+            chain::chain(&mut cx, robot, &opts.base, &opts.foot, opts.foot_offset, &opts.lock)
+        }
+        _ => None,
     };
-    if !cx.is_empty() {
-        return Err(urdf_error(cx));
-    }
-    let chain = chain::chain(&mut cx, &robot, &opts.base, &opts.foot, opts.foot_offset);
-    let Some(chain) = chain.filter(|_| cx.is_empty()) else {
-        return Err(urdf_error(cx));
+    let (Some(robot), Some(chain)) = (&robot, chain.filter(|_| cx.is_empty())) else {
+        return Err(cx.finish_urdf(path));
     };
     let file = path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-    let (mut yaml, notes) = write::spec(&robot, &chain, opts, &file, &opts.command(&file));
-    if let Some(a) = opts.attitude.filter(|_| !opts.fixed_base) {
-        yaml = yaml.replace("  base: moving\n", &format!("  base: moving\n  attitude: {}\n", a.name()));
+    let built = build::spec(&mut cx, robot, &chain, opts, path, &file);
+    if !cx.is_empty() {
+        return Err(cx.finish_urdf(path));
     }
-    // The spec is read back as any spec is: one reader, one set of rules. The URDF's own
-    // problems were reported above; what the spec's rules find here is the importer's.
-    let spec = crate::parse_spec(&yaml, path)?;
-    let moving_mass = chain.joints.iter().map(|m| m.mass).sum();
-    Ok(Imported { spec, yaml, notes, moving_mass })
+    let yaml = built.spec.to_yaml(Placement::Origins, &built.notes);
+    // The text must read back as the spec it was written from: one reader, one set of rules.
+    let back = crate::parse_spec(&yaml, &path.with_extension("imported.yaml"))
+        .map_err(|e| Error::Internal { message: format!("the imported spec does not read back: {e}") })?;
+    if back.to_yaml(Placement::Origins, &built.notes) != yaml {
+        return Err(Error::Internal {
+            message: "the imported spec reads back differently from what was written".into(),
+        });
+    }
+    Ok(Imported {
+        spec: built.spec,
+        yaml,
+        warnings: built.warnings,
+        notes: built.info,
+        moving_mass: built.moving_mass,
+    })
 }

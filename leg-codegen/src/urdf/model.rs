@@ -1,8 +1,11 @@
 //! A URDF read into typed links and joints, each with where it is in the file. roxmltree parses
-//! the XML; this module reads URDF's elements from its tree, collecting every problem.
+//! the XML; this module reads URDF's elements from its tree, collecting every problem, in time
+//! linear in the file: links and joints are found by name through hash maps.
 
 use super::geometry::{M3, Pose, V3};
 use crate::error::{Ctxt, Loc};
+use crate::spec::validate::{self, limits};
+use std::collections::HashMap;
 
 /// A URDF joint's kind.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,6 +25,8 @@ pub enum JointKind {
 }
 
 impl JointKind {
+    const NAMES: [&'static str; 6] = ["revolute", "continuous", "fixed", "prismatic", "planar", "floating"];
+
     fn from_name(s: &str) -> Option<JointKind> {
         Some(match s {
             "revolute" => JointKind::Revolute,
@@ -45,13 +50,38 @@ impl JointKind {
             JointKind::Floating => "floating",
         }
     }
+
+    /// Whether a leg's kernels take it as a joint.
+    pub fn turns(self) -> bool {
+        matches!(self, JointKind::Revolute | JointKind::Continuous)
+    }
+}
+
+/// An `<origin xyz rpy>` as written, and the pose it is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Origin {
+    /// `xyz`, m.
+    pub xyz: V3,
+    /// `rpy`, rad.
+    pub rpy: V3,
+    /// The pose.
+    pub pose: Pose,
+}
+
+impl Origin {
+    /// No `<origin>`: the identity.
+    pub const NONE: Origin = Origin { xyz: [0.0; 3], rpy: [0.0; 3], pose: Pose::IDENTITY };
+
+    fn new(xyz: V3, rpy: V3) -> Origin {
+        Origin { xyz, rpy, pose: Pose::from_xyz_rpy(xyz, rpy) }
+    }
 }
 
 /// A link's `<inertial>`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inertial {
     /// The inertial frame in the link's frame (its origin is the centre of mass).
-    pub origin: Pose,
+    pub origin: Origin,
     /// kg
     pub mass: f64,
     /// About the centre of mass, in the inertial frame, kg·m².
@@ -67,6 +97,8 @@ pub struct Link {
     pub name: String,
     /// Its mass properties (a link without `<inertial>` has none).
     pub inertial: Option<Inertial>,
+    /// Where it is.
+    pub loc: Loc,
 }
 
 /// A `<joint>`.
@@ -81,9 +113,11 @@ pub struct Joint {
     /// The child link's name.
     pub child: String,
     /// The child link's frame in the parent's at q = 0 (`<origin>`).
-    pub origin: Pose,
+    pub origin: Origin,
     /// The axis in the child's frame (`<axis>`, default x), as written.
     pub axis: V3,
+    /// Where `<axis>` is (the joint's place if it has none).
+    pub axis_loc: Loc,
     /// `<limit lower upper>`, rad.
     pub limits: Option<[f64; 2]>,
     /// `<limit effort velocity>`.
@@ -96,7 +130,7 @@ pub struct Joint {
     pub loc: Loc,
 }
 
-/// A whole URDF.
+/// A whole URDF, with its links and joints indexed by name.
 #[derive(Debug, Clone)]
 pub struct Robot {
     /// `<robot name>`.
@@ -108,8 +142,32 @@ pub struct Robot {
     /// Elements that describe no rigid-body property (`<transmission>`, `<gazebo>`), by tag,
     /// with where they are.
     pub ignored: Vec<(String, Loc)>,
+    /// Values the reader changed (flushed to 0), with their places and sizes.
+    pub changed: Vec<String>,
+    /// What the reader noticed but accepted (attributes URDF does not define).
+    pub notes: Vec<String>,
     /// Where `<robot>` is.
     pub loc: Loc,
+    link_index: HashMap<String, usize>,
+    joint_of_child: HashMap<String, usize>,
+    joints_of_parent: HashMap<String, Vec<usize>>,
+}
+
+impl Robot {
+    /// The link called `name`.
+    pub fn link(&self, name: &str) -> Option<&Link> {
+        self.link_index.get(name).map(|&i| &self.links[i])
+    }
+
+    /// The joint whose child is `link`.
+    pub fn parent_joint(&self, link: &str) -> Option<&Joint> {
+        self.joint_of_child.get(link).map(|&i| &self.joints[i])
+    }
+
+    /// The joints whose parent is `link`, in file order.
+    pub fn child_joints<'r>(&'r self, link: &str) -> impl Iterator<Item = &'r Joint> + 'r {
+        self.joints_of_parent.get(link).into_iter().flatten().map(|&i| &self.joints[i])
+    }
 }
 
 fn loc(doc: &roxmltree::Document, node: roxmltree::Node) -> Loc {
@@ -119,6 +177,10 @@ fn loc(doc: &roxmltree::Document, node: roxmltree::Node) -> Loc {
 
 struct Reader<'a, 'd> {
     doc: &'a roxmltree::Document<'d>,
+    /// Values changed on reading (flushed to 0), each with its place and size.
+    changed: Vec<String>,
+    /// Attributes URDF does not define, by element and name, with the lines they are on.
+    unknown: std::collections::BTreeMap<(String, String), Vec<u32>>,
 }
 
 impl<'d> Reader<'_, 'd> {
@@ -130,69 +192,150 @@ impl<'d> Reader<'_, 'd> {
         node.children().find(|c| c.has_tag_name(tag))
     }
 
-    /// An attribute's numbers (`n` of them, separated by blanks).
-    fn numbers<const N: usize>(&self, cx: &mut Ctxt, node: roxmltree::Node, attr: &str) -> Option<[f64; N]> {
+    /// Notes the attributes of `node` outside `known` (URDF readers ignore them, so a misspelt
+    /// one would silently leave its value out).
+    fn known_attributes(&mut self, node: roxmltree::Node, known: &[&str]) {
+        for a in node.attributes() {
+            if !known.contains(&a.name()) {
+                let hint = crate::error::suggestion(a.name(), known.iter().copied());
+                let key = (node.tag_name().name().to_string(), format!("`{}`{hint}", a.name()));
+                let line = self.at(node).line;
+                self.unknown.entry(key).or_default().push(line);
+            }
+        }
+    }
+
+    /// An attribute's numbers (`N` of them, separated by blanks), finite; 0 and magnitudes from
+    /// f32's smallest normal up are kept exactly, smaller ones (which no kernel can hold in f32)
+    /// become 0 with a note.
+    fn numbers<const N: usize>(
+        &mut self,
+        cx: &mut Ctxt,
+        node: roxmltree::Node,
+        attr: &str,
+    ) -> Option<[f64; N]> {
         let text = node.attribute(attr)?;
         let values: Vec<f64> = text.split_whitespace().filter_map(|t| t.parse().ok()).collect();
         let count = text.split_whitespace().count();
         if values.len() != N || count != N || values.iter().any(|v| !v.is_finite()) {
-            let what = if N == 1 { "a number".to_string() } else { format!("{N} numbers") };
+            let what = if N == 1 { "a finite number".to_string() } else { format!("{N} finite numbers") };
             cx.error(
                 self.at(node),
-                format!("<{}> `{attr}` must be {what}, found \"{text}\"", node.tag_name().name()),
+                format!("<{}> `{attr}` must be {what}, found \"{}\"", node.tag_name().name(), brief(text)),
             );
             return None;
         }
-        values.try_into().ok()
+        let mut out: [f64; N] = values.try_into().ok()?;
+        for v in &mut out {
+            if *v != 0.0 && !crate::formula::f32_range(*v) && v.abs() < 1.0 {
+                let at = self.at(node);
+                self.changed.push(format!(
+                    "line {}: <{}> `{attr}`: {v:e} is below f32's smallest normal number (1.2e-38) and is imported as 0 (changed by {:e})",
+                    at.line,
+                    node.tag_name().name(),
+                    v.abs()
+                ));
+                *v = 0.0;
+            }
+        }
+        Some(out)
     }
 
-    fn number(&self, cx: &mut Ctxt, node: roxmltree::Node, attr: &str) -> Option<f64> {
-        self.numbers::<1>(cx, node, attr).map(|[v]| v)
+    /// A required attribute's numbers.
+    fn required<const N: usize>(
+        &mut self,
+        cx: &mut Ctxt,
+        node: roxmltree::Node,
+        attr: &str,
+        known: &[&str],
+    ) -> Option<[f64; N]> {
+        if node.attribute(attr).is_none() {
+            let near = node.attributes().map(|a| a.name()).filter(|a| !known.contains(a));
+            let hint = crate::error::nearest(attr, near)
+                .map(|n| format!(" (is `{n}` a misspelling of it?)"))
+                .unwrap_or_default();
+            cx.error(self.at(node), format!("<{}> has no `{attr}`{hint}", node.tag_name().name()));
+            return None;
+        }
+        self.numbers(cx, node, attr)
     }
 
-    fn pose(&self, cx: &mut Ctxt, node: Option<roxmltree::Node>) -> Pose {
-        match node {
-            Some(o) => Pose::from_xyz_rpy(
-                self.numbers(cx, o, "xyz").unwrap_or([0.0; 3]),
-                self.numbers(cx, o, "rpy").unwrap_or([0.0; 3]),
-            ),
-            None => Pose::IDENTITY,
+    /// A value within a spec's limit, else an error at `node`.
+    fn bounded(&self, cx: &mut Ctxt, node: roxmltree::Node, what: &str, v: &[f64], max: f64, unit: &str) {
+        if let Some(bad) = v.iter().find(|x| x.abs() > max) {
+            if let Err(msg) = validate::magnitude(*bad, max, unit) {
+                cx.error(self.at(node), format!("{what}: {msg}"));
+            }
         }
     }
 
-    fn link(&self, cx: &mut Ctxt, node: roxmltree::Node, name: &str) -> Link {
+    fn origin(&mut self, cx: &mut Ctxt, node: Option<roxmltree::Node>, what: &str) -> Origin {
+        let Some(o) = node else { return Origin::NONE };
+        self.known_attributes(o, &["xyz", "rpy"]);
+        let xyz = self.numbers(cx, o, "xyz").unwrap_or([0.0; 3]);
+        let rpy = self.numbers(cx, o, "rpy").unwrap_or([0.0; 3]);
+        self.bounded(cx, o, &format!("{what} `xyz`"), &xyz, limits::LENGTH, "m");
+        self.bounded(cx, o, &format!("{what} `rpy`"), &rpy, limits::ANGLE, "rad");
+        Origin::new(xyz, rpy)
+    }
+
+    fn link(&mut self, cx: &mut Ctxt, node: roxmltree::Node, name: &str) -> Link {
         let inertial = self.child(node, "inertial").map(|i| {
-            let origin = self.pose(cx, self.child(i, "origin"));
+            let what = format!("link `{name}`'s <inertial>");
+            let origin = self.origin(cx, self.child(i, "origin"), &format!("{what} <origin>"));
             let mass = match self.child(i, "mass") {
-                Some(m) => self.number(cx, m, "value").unwrap_or(0.0),
+                Some(m) => {
+                    self.known_attributes(m, &["value"]);
+                    let v = self.required::<1>(cx, m, "value", &["value"]).map_or(0.0, |[v]| v);
+                    if v < 0.0 {
+                        cx.error(self.at(m), format!("link `{name}` has a negative mass {v}"));
+                    }
+                    self.bounded(cx, m, &format!("link `{name}`'s mass"), &[v], limits::MASS, "kg");
+                    v
+                }
                 None => {
-                    cx.error(self.at(i), format!("<inertial> of link `{name}` has no <mass>"));
+                    cx.error(self.at(i), format!("{what} has no <mass>"));
                     0.0
                 }
             };
+            const KEYS: [&str; 6] = ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"];
             let inertia = match self.child(i, "inertia") {
                 Some(t) => {
-                    let mut v = |a: &str| self.number(cx, t, a).unwrap_or(0.0);
-                    let (xx, xy, xz, yy, yz, zz) =
-                        (v("ixx"), v("ixy"), v("ixz"), v("iyy"), v("iyz"), v("izz"));
-                    [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]
+                    self.known_attributes(t, &KEYS);
+                    let [xx, xy, xz, yy, yz, zz] =
+                        KEYS.map(|a| self.required::<1>(cx, t, a, &KEYS).map_or(0.0, |[v]| v));
+                    let m = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
+                    self.bounded(
+                        cx,
+                        t,
+                        &format!("link `{name}`'s inertia"),
+                        &[xx, xy, xz, yy, yz, zz],
+                        limits::INERTIA,
+                        "kg·m²",
+                    );
+                    m
                 }
-                None => [[0.0; 3]; 3],
+                None => {
+                    cx.error(
+                        self.at(i),
+                        format!("{what} has no <inertia> (URDF requires one; write zeros for a point mass)"),
+                    );
+                    [[0.0; 3]; 3]
+                }
             };
             Inertial { origin, mass, inertia, loc: self.at(i) }
         });
-        Link { name: name.to_string(), inertial }
+        Link { name: name.to_string(), inertial, loc: self.at(node) }
     }
 
-    fn joint(&self, cx: &mut Ctxt, node: roxmltree::Node, name: &str) -> Option<Joint> {
+    fn joint(&mut self, cx: &mut Ctxt, node: roxmltree::Node, name: &str) -> Option<Joint> {
         let at = self.at(node);
         let kind = match node.attribute("type") {
             Some(t) => match JointKind::from_name(t) {
                 Some(k) => k,
                 None => {
-                    let kinds = ["revolute", "continuous", "fixed", "prismatic", "planar", "floating"];
-                    let hint = crate::error::suggestion(t, kinds);
-                    cx.error(at, format!("joint `{name}` has an unknown type `{t}`{hint}"));
+                    let hint = crate::error::suggestion(t, JointKind::NAMES);
+                    cx.error(at, format!("joint `{name}` has an unknown type `{}`{hint}", brief(t)));
                     return None;
                 }
             },
@@ -209,17 +352,30 @@ impl<'d> Reader<'_, 'd> {
             }
         };
         let (parent, child) = (end("parent"), end("child"));
-        let origin = self.pose(cx, self.child(node, "origin"));
-        let axis =
-            self.child(node, "axis").and_then(|a| self.numbers(cx, a, "xyz")).unwrap_or([1.0, 0.0, 0.0]);
+        let origin = self.origin(cx, self.child(node, "origin"), &format!("joint `{name}`'s <origin>"));
+        let axis_node = self.child(node, "axis");
+        let axis = match axis_node {
+            Some(a) => {
+                self.known_attributes(a, &["xyz"]);
+                self.numbers(cx, a, "xyz").unwrap_or([1.0, 0.0, 0.0])
+            }
+            None => [1.0, 0.0, 0.0],
+        };
         let limit = self.child(node, "limit");
-        let limits = limit.and_then(|l| Some([self.number(cx, l, "lower")?, self.number(cx, l, "upper")?]));
-        let effort_velocity =
-            limit.and_then(|l| Some([self.number(cx, l, "effort")?, self.number(cx, l, "velocity")?]));
+        if let Some(l) = limit {
+            self.known_attributes(l, &["lower", "upper", "effort", "velocity"]);
+        }
+        let mut one = |cx: &mut Ctxt, n: roxmltree::Node, a: &str| self.numbers::<1>(cx, n, a).map(|[v]| v);
+        let limits = limit.and_then(|l| Some([one(cx, l, "lower")?, one(cx, l, "upper")?]));
+        let effort_velocity = limit.and_then(|l| Some([one(cx, l, "effort")?, one(cx, l, "velocity")?]));
         let dynamics = self.child(node, "dynamics").map(|d| {
-            let v = |a: &str| d.attribute(a).and_then(|t| t.trim().parse().ok()).unwrap_or(0.0);
+            self.known_attributes(d, &["damping", "friction"]);
+            let mut v = |a: &str| self.numbers::<1>(cx, d, a).map_or(0.0, |[v]| v);
             [v("damping"), v("friction")]
         });
+        if let Some(l) = limits {
+            self.bounded(cx, limit?, &format!("joint `{name}`'s <limit>"), &l, limits::ANGLE, "rad");
+        }
         let mimic = self.child(node, "mimic").and_then(|m| m.attribute("joint")).map(str::to_string);
         Some(Joint {
             name: name.to_string(),
@@ -228,6 +384,7 @@ impl<'d> Reader<'_, 'd> {
             child: child?,
             origin,
             axis,
+            axis_loc: axis_node.map_or(at, |a| self.at(a)),
             limits,
             effort_velocity,
             dynamics,
@@ -235,6 +392,12 @@ impl<'d> Reader<'_, 'd> {
             loc: at,
         })
     }
+}
+
+/// Text in a message, cut short.
+fn brief(text: &str) -> String {
+    let cut: String = text.chars().take(40).collect();
+    if cut.len() < text.len() { format!("{cut}…") } else { cut }
 }
 
 /// Reads a URDF; every problem is recorded in `cx`. `None` when the XML itself is malformed.
@@ -247,7 +410,7 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
             return None;
         }
     };
-    let r = Reader { doc: &doc };
+    let mut r = Reader { doc: &doc, changed: Vec::new(), unknown: Default::default() };
     let root = doc.root_element();
     if !root.has_tag_name("robot") {
         cx.error(r.at(root), format!("a URDF's root element is <robot>, found <{}>", root.tag_name().name()));
@@ -258,8 +421,14 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
         links: Vec::new(),
         joints: Vec::new(),
         ignored: Vec::new(),
+        changed: Vec::new(),
+        notes: Vec::new(),
         loc: r.at(root),
+        link_index: HashMap::new(),
+        joint_of_child: HashMap::new(),
+        joints_of_parent: HashMap::new(),
     };
+    let mut joint_names: HashMap<String, Loc> = HashMap::new();
     for node in root.children().filter(|n| n.is_element()) {
         let name = node.attribute("name").unwrap_or_default();
         match node.tag_name().name() {
@@ -267,15 +436,19 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
                 cx.error(r.at(node), format!("a <{tag}> has no `name`"))
             }
             "link" => {
-                if robot.links.iter().any(|l| l.name == name) {
-                    cx.error(r.at(node), format!("link `{name}` is defined twice"));
-                }
                 let link = r.link(cx, node, name);
+                if let Some(&first) = robot.link_index.get(name) {
+                    let line = robot.links[first].loc.line;
+                    cx.error(r.at(node), format!("link `{name}` is defined twice (first at line {line})"));
+                } else {
+                    robot.link_index.insert(name.to_string(), robot.links.len());
+                }
                 robot.links.push(link);
             }
             "joint" => {
-                if robot.joints.iter().any(|j| j.name == name) {
-                    cx.error(r.at(node), format!("joint `{name}` is defined twice"));
+                if let Some(first) = joint_names.insert(name.to_string(), r.at(node)) {
+                    let line = first.line;
+                    cx.error(r.at(node), format!("joint `{name}` is defined twice (first at line {line})"));
                 }
                 if let Some(j) = r.joint(cx, node, name) {
                     robot.joints.push(j);
@@ -285,9 +458,9 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
             _ => {}
         }
     }
-    for j in &robot.joints {
+    for (i, j) in robot.joints.iter().enumerate() {
         for (end, link) in [("parent", &j.parent), ("child", &j.child)] {
-            if !robot.links.iter().any(|l| &l.name == link) {
+            if !robot.link_index.contains_key(link) {
                 let hint = crate::error::suggestion(link, robot.links.iter().map(|l| l.name.as_str()));
                 cx.error(
                     j.loc,
@@ -295,17 +468,32 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
                 );
             }
         }
-    }
-    for (i, j) in robot.joints.iter().enumerate() {
-        if let Some(first) = robot.joints[..i].iter().find(|k| k.child == j.child) {
-            cx.error(
+        match robot.joint_of_child.get(&j.child) {
+            Some(&first) => cx.error(
                 j.loc,
                 format!(
                     "link `{}` is the child of joints `{}` and `{}`: a URDF is a tree",
-                    j.child, first.name, j.name
+                    j.child, robot.joints[first].name, j.name
                 ),
-            );
+            ),
+            None => {
+                robot.joint_of_child.insert(j.child.clone(), i);
+            }
         }
+        robot.joints_of_parent.entry(j.parent.clone()).or_default().push(i);
     }
+    robot.changed = r.changed;
+    robot.notes = r
+        .unknown
+        .into_iter()
+        .map(|((tag, attr), lines)| {
+            let shown: Vec<String> = lines.iter().take(5).map(u32::to_string).collect();
+            let more = if lines.len() > 5 { format!(" and {} more", lines.len() - 5) } else { String::new() };
+            format!(
+                "<{tag}> attribute {attr}, which URDF does not define, is ignored (line(s) {}{more})",
+                shown.join(", ")
+            )
+        })
+        .collect();
     Some(robot)
 }

@@ -1,0 +1,378 @@
+//! The spec of an imported chain, built as a [`Spec`] (the one writer turns it into text), with
+//! the URDF's numbers kept exactly where a value is the URDF's own: a joint's `xyz` and `rpy`,
+//! its axis, a link's mass, centre of mass and inertia. Where the spec needs a value the URDF
+//! does not write as one (joints placed through fixed ones, bodies merged, inertias turned
+//! into the link frame, an axis made unit), it is computed in f64 as any URDF reader computes
+//! it, said so in a comment, and, where it changes a written value, reported with its size.
+
+use super::ImportOptions;
+use super::chain::{Chain, Moving};
+use super::geometry::{self, M3, V3};
+use super::model::{JointKind, Robot};
+use crate::error::Ctxt;
+use crate::spec::validate::{self, InertiaViolation};
+use crate::spec::write::{Notes, number};
+use crate::spec::{Attitude, Base, Body, Gravity, Link, Quantity, Rotation, Spec};
+use std::path::Path;
+
+/// The spec of a chain, its comments, and what the import tells its user.
+pub struct Built {
+    /// The spec; its links are placed at their joints' lines of the URDF.
+    pub spec: Spec,
+    /// The comments the written spec carries.
+    pub notes: Notes,
+    /// Values the import changed or could not take as they are (an axis made unit, an
+    /// inertia no rigid body has), each with its size.
+    pub warnings: Vec<String>,
+    /// What the import left out or only recorded.
+    pub info: Vec<String>,
+    /// The mass of the chain's moving bodies, kg.
+    pub moving_mass: f64,
+}
+
+fn numbers(v: V3) -> [Quantity; 3] {
+    v.map(Quantity::Number)
+}
+
+fn vec3(v: V3) -> String {
+    format!("[{}, {}, {}]", number(v[0]), number(v[1]), number(v[2]))
+}
+
+/// A Rust identifier from `s`: letters, digits and `_`, lower case, not starting with a digit.
+pub fn identifier(s: &str) -> String {
+    let mut id: String =
+        s.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
+    if id.is_empty() || id.starts_with(|c: char| c.is_ascii_digit()) {
+        id.insert(0, '_');
+    }
+    id
+}
+
+/// A body's mass, centre of mass and inertia in its joint's frame, with how they were had.
+struct Inertials {
+    mass: f64,
+    com: V3,
+    inertia: M3,
+    /// The URDF's own numbers (one link, its inertial frame not turned).
+    verbatim: bool,
+}
+
+fn inertials(m: &Moving) -> Inertials {
+    let turned: Vec<(f64, V3, M3)> = m
+        .parts
+        .iter()
+        .map(|p| {
+            let r = p.frame.rotation;
+            let i = if r == geometry::IDENTITY {
+                p.inertial.inertia
+            } else {
+                geometry::mul(&geometry::mul(&r, &p.inertial.inertia), &geometry::transpose(&r))
+            };
+            (p.inertial.mass, p.frame.position, i)
+        })
+        .collect();
+    let (mass, com, inertia) = geometry::merge(&turned);
+    let nonzero = m.parts.iter().filter(|p| p.inertial.mass != 0.0 || p.inertial.inertia != [[0.0; 3]; 3]);
+    let verbatim =
+        nonzero.clone().count() <= 1 && nonzero.into_iter().all(|p| p.frame.rotation == geometry::IDENTITY);
+    Inertials { mass, com, inertia, verbatim }
+}
+
+/// The spec of `chain`, from the URDF at `path` (file name `file`), imported with `opts`.
+pub fn spec(
+    cx: &mut Ctxt,
+    robot: &Robot,
+    chain: &Chain,
+    opts: &ImportOptions,
+    path: &Path,
+    file: &str,
+) -> Built {
+    let (mut warnings, mut info) = (Vec::new(), Vec::new());
+    let mut notes = Notes::default();
+    let n = chain.joints.len();
+    let names: Vec<&str> = chain.joints.iter().map(|m| m.joint.name.as_str()).collect();
+    let bodies: Vec<Inertials> = chain.joints.iter().map(inertials).collect();
+    let moving_mass: f64 = bodies.iter().map(|b| b.mass).sum();
+    notes.header = vec![
+        format!(
+            "Imported by leg-codegen from {file} (robot `{}`): the chain from link `{}` to link `{}`.",
+            robot.name, opts.base, opts.foot
+        ),
+        "The URDF stays the source: regenerate rather than edit, with".into(),
+        format!("  {}", opts.command(file)),
+        format!(
+            "Frames are the URDF's: the body frame is link `{}`'s (R̈0 is the acceleration of its origin),",
+            opts.base
+        ),
+        format!("gravity is {} in it at identity attitude, and q1..q{n} are the joints", vec3(opts.gravity)),
+        format!("{} in this order. Moving mass {} kg.", names.join(", "), number(moving_mass)),
+        "Numbers are the URDF's own; a value computed from several (a placement through fixed joints,".into(),
+        "merged bodies, an inertia turned into the link frame) says so.".into(),
+    ];
+    let mut links = Vec::new();
+    let mut placements: Vec<V3> = Vec::new();
+    for (i, (m, body)) in chain.joints.iter().zip(&bodies).enumerate() {
+        let j = m.joint;
+        let parent = if i == 0 { opts.base.as_str() } else { chain.joints[i - 1].joint.child.as_str() };
+        let before = vec![format!(
+            "q{}: joint `{}` ({}), from `{}` to `{}`, URDF line {}",
+            i + 1,
+            j.name,
+            j.kind.name(),
+            j.parent,
+            j.child,
+            j.loc.line
+        )];
+        let mut keys: Vec<(&'static str, Vec<String>)> = Vec::new();
+        // The placement: the joint's own origin, exactly, unless fixed joints before it turn it.
+        let turned_before = m.rigid_before.iter().any(|r| r.pose.rotation != geometry::IDENTITY);
+        let (xyz, rotation) = if m.rigid_before.is_empty() {
+            (j.origin.xyz, Rotation::Rpy(numbers(j.origin.rpy)))
+        } else if !turned_before {
+            (m.placement.position, Rotation::Rpy(numbers(j.origin.rpy)))
+        } else {
+            (m.placement.position, Rotation::Matrix(geometry::transpose(&m.placement.rotation)))
+        };
+        if !m.rigid_before.is_empty() {
+            let through: Vec<String> = m
+                .rigid_before
+                .iter()
+                .map(|r| match r.locked {
+                    Some(v) => format!("`{}` (locked at {})", r.joint.name, number(v)),
+                    None => format!("`{}`", r.joint.name),
+                })
+                .collect();
+            let how = if turned_before {
+                "xyz and the rotation composed"
+            } else {
+                "xyz composed (they do not turn), rpy the joint's own"
+            };
+            keys.push((
+                "origin",
+                vec![format!("placed in `{parent}`'s frame through joint(s) {}: {how}", through.join(", "))],
+            ));
+        }
+        placements.push(xyz);
+        // The axis: unit as written, or made unit and said so.
+        let norm = j.axis.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let axis = if norm > 0.0 && norm.is_finite() {
+            let a = j.axis.map(|v| v / norm);
+            let change = a.iter().zip(&j.axis).fold(0.0f64, |d, (x, y)| d.max((x - y).abs()));
+            if change > 0.0 {
+                warnings.push(format!(
+                    "joint `{}` (line {}): its axis {} has length {norm}; made unit, {} (entries change by up to {change:.1e})",
+                    j.name,
+                    j.axis_loc.line,
+                    vec3(j.axis),
+                    vec3(a)
+                ));
+                keys.push(("axis", vec![format!("the URDF's axis {} made unit", vec3(j.axis))]));
+            }
+            a
+        } else {
+            cx.error(j.axis_loc, format!("joint `{}` has a zero axis", j.name));
+            [1.0, 0.0, 0.0]
+        };
+        // The body.
+        let parts: Vec<String> =
+            m.links.iter().map(|(l, mass)| format!("`{l}` {} kg", number(*mass))).collect();
+        let mut body_notes = vec![format!("the body it moves: {}", parts.join(", "))];
+        if !m.locked_inside.is_empty() {
+            let locked: Vec<String> =
+                m.locked_inside.iter().map(|(name, v)| format!("`{name}` at {}", number(*v))).collect();
+            body_notes.push(format!("with joint(s) {} locked", locked.join(", ")));
+        }
+        if !body.verbatim {
+            body_notes.push(
+                "mass, centre of mass and inertia computed: the parts merged (parallel axes), inertias turned into this frame".into(),
+            );
+        }
+        keys.push(("mass", body_notes));
+        let mut inertia = body.inertia;
+        let mut accepted = None;
+        let whose = if m.parts.len() == 1 {
+            format!("link `{}`", m.parts[0].name)
+        } else {
+            format!("the body of joint `{}`", j.name)
+        };
+        let at = m.parts.first().map_or(j.loc, |p| p.inertial.loc);
+        match validate::inertia(inertia, body.mass, body.com) {
+            Err(v) if opts.repair_inertia => {
+                let fixed = validate::nearest_consistent(inertia);
+                let change = fixed
+                    .iter()
+                    .flatten()
+                    .zip(inertia.iter().flatten())
+                    .fold(0.0f64, |d, (a, b)| d.max((a - b).abs()));
+                warnings.push(format!(
+                    "{whose} (line {}): its inertia {v}; repaired (--repair-inertia) to the nearest consistent one, entries changed by up to {change:.3e} kg·m²",
+                    at.line
+                ));
+                keys.push((
+                    "inertia",
+                    vec![format!(
+                        "repaired: the URDF's inertia {} by {:.3e} kg·m²",
+                        short_rule(&v),
+                        v.size()
+                    )],
+                ));
+                inertia = fixed;
+            }
+            Err(v) => {
+                warnings.push(format!(
+                    "{whose} (line {}): its inertia {v}; imported as it is (Pinocchio and MuJoCo take it too), marked `inertia_accepted` in the spec; --repair-inertia writes the nearest consistent one instead",
+                    at.line
+                ));
+                accepted = Some(format!(
+                    "imported as it is from {file}: it breaks {} by {:.3e} kg·m²",
+                    v.rule(),
+                    v.size()
+                ));
+            }
+            Ok(()) => {
+                for p in &m.parts {
+                    if let Err(v) = validate::inertia(p.inertial.inertia, p.inertial.mass, [0.0; 3]) {
+                        info.push(format!(
+                            "link `{}` (line {}): its own inertia {v}; merged into the body of joint `{}`, which is consistent",
+                            p.name, p.inertial.loc.line, j.name
+                        ));
+                    }
+                }
+            }
+        }
+        let limits = match (j.kind, j.limits) {
+            (JointKind::Revolute, Some([lo, hi])) if lo < hi => {
+                Some([Quantity::Number(lo), Quantity::Number(hi)])
+            }
+            (JointKind::Revolute, Some([lo, hi])) => {
+                keys.push((
+                    "limits",
+                    vec![format!(
+                        "<limit lower=\"{}\" upper=\"{}\">: not a range, left out",
+                        number(lo),
+                        number(hi)
+                    )],
+                ));
+                info.push(format!(
+                    "joint `{}`: its <limit> lower {lo} and upper {hi} are not a range; left out",
+                    j.name
+                ));
+                None
+            }
+            _ => None,
+        };
+        let mut end = Vec::new();
+        if let Some([effort, velocity]) = j.effort_velocity {
+            end.push(format!("<limit effort=\"{}\" velocity=\"{}\">", number(effort), number(velocity)));
+        }
+        if let Some([damping, friction]) = j.dynamics {
+            end.push(format!(
+                "<dynamics damping=\"{}\" friction=\"{}\">: recorded, not in the rigid-body outputs",
+                number(damping),
+                number(friction)
+            ));
+            if damping != 0.0 || friction != 0.0 {
+                info.push(format!(
+                    "joint `{}`: <dynamics damping {damping} friction {friction}> recorded as a comment; it enters no rigid-body output",
+                    j.name
+                ));
+            }
+        }
+        if let Some(leader) = &j.mimic {
+            end.push(format!("<mimic joint=\"{leader}\">: imported as an independent joint"));
+        }
+        if i + 1 == n {
+            let through: Vec<String> =
+                chain.rigid_after.iter().map(|f| format!("`{}`", f.joint.name)).collect();
+            let how = if through.is_empty() {
+                String::new()
+            } else {
+                format!(", through joint(s) {}", through.join(", "))
+            };
+            let offset = if opts.foot_offset == [0.0; 3] {
+                String::new()
+            } else {
+                format!(" plus {} in its frame", vec3(opts.foot_offset))
+            };
+            keys.push(("tip", vec![format!("the foot: link `{}`'s origin{offset}{how}", opts.foot)]));
+        }
+        keys.push(("end", end));
+        notes.links.push(before);
+        notes.keys.push(keys);
+        links.push(Link {
+            name: j.name.clone(),
+            rotation,
+            axis,
+            tip: [Quantity::Number(0.0); 3],
+            com: numbers(body.com),
+            mass: Quantity::Number(body.mass),
+            inertia: inertia.map(|r| r.map(Quantity::Number)),
+            inertia_accepted: accepted,
+            spring: None,
+            limits,
+            loc: j.loc,
+        });
+    }
+    // Each joint's place is the previous link's tip; the last link's tip is the foot.
+    for (i, link) in links.iter_mut().enumerate() {
+        link.tip = numbers(placements.get(i + 1).copied().unwrap_or(chain.foot));
+    }
+    for i in 0..n {
+        if bodies[i..].iter().all(|b| b.mass == 0.0 && b.inertia == [[0.0; 3]; 3]) {
+            warnings.push(format!(
+                "joint `{}` moves neither mass nor inertia: the mass matrix is singular there, and forward dynamics is not defined",
+                names[i]
+            ));
+        }
+    }
+    for j in &chain.mimics {
+        info.push(format!(
+            "joint `{}` mimics `{}`: <mimic> is ignored, the kernels take it as an independent joint",
+            j.name,
+            j.mimic.clone().unwrap_or_default()
+        ));
+    }
+    for tag in ["transmission", "gazebo"] {
+        let lines: Vec<String> =
+            robot.ignored.iter().filter(|(t, _)| t == tag).map(|(_, at)| at.line.to_string()).collect();
+        if !lines.is_empty() {
+            info.push(format!(
+                "{} <{tag}> element(s) ignored (they describe no rigid-body property), at line(s) {}",
+                lines.len(),
+                lines.join(", ")
+            ));
+        }
+    }
+    info.extend(robot.notes.iter().cloned());
+    warnings.extend(robot.changed.iter().cloned());
+    let name = opts.name.clone().unwrap_or_else(|| identifier(&format!("{}_{}", robot.name, opts.foot)));
+    let base = match (opts.fixed_base, opts.attitude) {
+        (true, _) => Base::Fixed,
+        (false, a) => Base::Moving(a.unwrap_or(Attitude::default())),
+    };
+    let spec = Spec {
+        path: path.to_path_buf(),
+        name,
+        description: Some(format!(
+            "{}: the chain from `{}` to `{}` ({n} joints), imported from {file}",
+            robot.name, opts.base, opts.foot
+        )),
+        parameters: Vec::new(),
+        expressions: Vec::new(),
+        body: Body {
+            gravity: Gravity::Vector(numbers(opts.gravity)),
+            shoulder: numbers(placements.first().copied().unwrap_or([0.0; 3])),
+            base,
+            declared: base,
+        },
+        links,
+        inputs: Vec::new(),
+        definitions: Vec::new(),
+        outputs: Vec::new(),
+    };
+    Built { spec, notes, warnings, info, moving_mass }
+}
+
+fn short_rule(v: &InertiaViolation) -> String {
+    format!("broke {}", v.rule())
+}
