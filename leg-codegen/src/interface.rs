@@ -659,6 +659,15 @@ impl Standard {
         }
     }
 
+    /// Whether its value is a solve with the mass matrix (forward dynamics and its
+    /// derivatives): its accuracy is H's condition number times f64's.
+    pub fn solves_h(&self) -> bool {
+        matches!(
+            self.id,
+            Id::ForwardDynamics | Id::ForwardDynamicsDq | Id::ForwardDynamicsDqd | Id::ForwardDynamicsDtau
+        )
+    }
+
     /// Its arguments on `base`.
     pub fn args(&self, base: Base) -> Vec<Arg> {
         self.args

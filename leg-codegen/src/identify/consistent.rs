@@ -239,7 +239,8 @@ pub fn nearest(
                     message: format!("link {}'s spec inertials are not physically consistent", k + 1),
                 });
             }
-            for i in [4, 6, 9] {
+            // A massless link (a URDF's dummy between two joints) is given a little mass too.
+            for i in [0, 4, 6, 9] {
                 p[i] += nudge * scale[k * PER_LINK + i];
             }
             nudge *= 10.0;

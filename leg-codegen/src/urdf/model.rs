@@ -170,13 +170,29 @@ impl Robot {
     }
 }
 
-fn loc(doc: &roxmltree::Document, node: roxmltree::Node) -> Loc {
-    let p = doc.text_pos_at(node.range().start);
-    Loc { line: p.row, col: p.col }
+/// Line and column of byte offsets, from the offsets where lines start (roxmltree's own
+/// `text_pos_at` counts from the start of the text at every call: quadratic over a file).
+struct Lines<'t> {
+    text: &'t str,
+    starts: Vec<usize>,
+}
+
+impl<'t> Lines<'t> {
+    fn new(text: &'t str) -> Self {
+        let starts = std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect();
+        Lines { text, starts }
+    }
+
+    fn loc(&self, pos: usize) -> Loc {
+        let line = self.starts.partition_point(|&s| s <= pos).max(1);
+        let start = self.starts[line - 1];
+        let col = self.text.get(start..pos).map_or(0, |t| t.chars().count());
+        Loc { line: line as u32, col: col as u32 + 1 }
+    }
 }
 
 struct Reader<'a, 'd> {
-    doc: &'a roxmltree::Document<'d>,
+    lines: &'a Lines<'d>,
     /// Values changed on reading (flushed to 0), each with its place and size.
     changed: Vec<String>,
     /// Attributes URDF does not define, by element and name, with the lines they are on.
@@ -185,7 +201,7 @@ struct Reader<'a, 'd> {
 
 impl<'d> Reader<'_, 'd> {
     fn at(&self, node: roxmltree::Node) -> Loc {
-        loc(self.doc, node)
+        self.lines.loc(node.range().start)
     }
 
     fn child<'a>(&self, node: roxmltree::Node<'a, 'd>, tag: &str) -> Option<roxmltree::Node<'a, 'd>> {
@@ -410,7 +426,8 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
             return None;
         }
     };
-    let mut r = Reader { doc: &doc, changed: Vec::new(), unknown: Default::default() };
+    let lines = Lines::new(text);
+    let mut r = Reader { lines: &lines, changed: Vec::new(), unknown: Default::default() };
     let root = doc.root_element();
     if !root.has_tag_name("robot") {
         cx.error(r.at(root), format!("a URDF's root element is <robot>, found <{}>", root.tag_name().name()));

@@ -143,6 +143,30 @@ pub fn scale_floor(unit: Option<crate::interface::Unit>, chain: &Chain, ranges: 
         .map_or(1e-300, |n| (SCALE_FLOOR * n).max(1e-300))
 }
 
+/// The condition number of H up to which a solve with it is held to its output's tolerance
+/// as it stands: an LDLᵀ solve in f64 is exact to about 1e-15 cond(H) of its scale (on both
+/// sides, the kernel's and the reference's), so beyond 1e4 the tolerance grows with cond(H).
+/// A leg whose neck or wrist moves point masses on its axes has cond(H) of 1e9 and more.
+pub const FREE_CONDITION: f64 = 1e4;
+
+/// How much a solve with H at `x` is allowed beyond its tolerance: cond(H) / [`FREE_CONDITION`],
+/// at least 1 (∞ when H is singular there).
+pub fn conditioning(chain: &Chain, x: &State) -> f64 {
+    let Some(s) = STANDARD.iter().find(|s| s.id == Id::MassMatrix) else { return 1.0 };
+    let Some(h) = oracle::value(chain, s, x) else { return 1.0 };
+    let n = chain.dof();
+    let m = nalgebra::DMatrix::from_row_slice(n, n, &h);
+    if m.iter().any(|v| !v.is_finite()) {
+        return f64::INFINITY;
+    }
+    match m.try_symmetric_eigen(f64::EPSILON, 10_000) {
+        Some(e) if e.eigenvalues.min() > 0.0 => {
+            (e.eigenvalues.max() / e.eigenvalues.min() / FREE_CONDITION).max(1.0)
+        }
+        _ => f64::INFINITY,
+    }
+}
+
 /// Checks every output of `spec` in `form` (interpreted, baked parameters) against the reference.
 pub fn check(spec: &Spec, form: Form, settings: &Settings) -> Result<Report, Error> {
     let model = crate::compile(spec, ParamMode::Baked, form)?;
@@ -167,9 +191,12 @@ pub fn check(spec: &Spec, form: Form, settings: &Settings) -> Result<Report, Err
             scale_floor(unit, &chain, &ranges)
         })
         .collect();
+    let solving = model.outputs.iter().any(|o| o.standard.is_some_and(|s| s.solves_h()));
     for (k, x) in states.iter().enumerate() {
         let vals = evaluate(&model, x);
+        let conditioning = if solving { conditioning(&chain, x) } else { 1.0 };
         for (j, o) in model.outputs.iter().enumerate() {
+            let factor = if o.standard.is_some_and(|s| s.solves_h()) { conditioning } else { 1.0 };
             let want = match (o.standard, &model.kernel.base_parameters, o.group) {
                 (Some(s), Some(b), _) if s.id == Id::BaseRegressor => {
                     Some(oracle::base_regressor(&chain, x, &b.columns))
@@ -194,7 +221,7 @@ pub fn check(spec: &Spec, form: Form, settings: &Settings) -> Result<Report, Err
             };
             for (e, (g, w)) in vals[j].iter().zip(&want).enumerate() {
                 scale[j] = scale[j].max(w.abs());
-                see((g - w).abs(), e);
+                see((g - w).abs() / factor, e);
             }
             if want.len() != vals[j].len() {
                 see(f64::INFINITY, 0);

@@ -113,21 +113,31 @@ fn regressor(chain: &Chain, x: &State) -> Vec<f64> {
     use crate::mechanics::regressor::{PER_LINK, inertial_parameters, link_inertials};
     let n = chain.dof();
     let still = State { fg: [0.0; 3], ..x.clone() };
-    let base = chain.rnea(&still).tau;
+    let with = |chain: &Chain, k: usize, p: &[f64; PER_LINK]| {
+        let (m, c, i) = link_inertials(p);
+        let mut changed = chain.clone();
+        let link = &mut changed.links[k];
+        (link.mass, link.com) = (m, Vector3::from(c));
+        link.inertia = Matrix3::from_fn(|r, k| i[r][k]);
+        changed
+    };
     let mut cols = Vec::with_capacity(n * PER_LINK);
     for k in 0..n {
         let l = &chain.links[k];
         let ic = std::array::from_fn(|r| std::array::from_fn(|c| l.inertia[(r, c)]));
-        let pi = inertial_parameters(l.mass, l.com.into(), ic);
+        // τ is affine in π, so a column is the same difference from any set: a massless link
+        // (whose first moments cannot change without a mass) is measured from a unit body.
+        let pi = if l.mass == 0.0 {
+            inertial_parameters(1.0, [0.0; 3], [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+        } else {
+            inertial_parameters(l.mass, l.com.into(), ic)
+        };
+        let base_chain = with(chain, k, &pi);
+        let base = base_chain.rnea(&still).tau;
         for p in 0..PER_LINK {
             let mut more = pi;
             more[p] += 1.0;
-            let (m, c, i) = link_inertials(&more);
-            let mut changed = chain.clone();
-            let link = &mut changed.links[k];
-            (link.mass, link.com) = (m, Vector3::from(c));
-            link.inertia = Matrix3::from_fn(|r, k| i[r][k]);
-            let tau = changed.rnea(&still).tau;
+            let tau = with(&base_chain, k, &more).rnea(&still).tau;
             cols.push(tau.iter().zip(&base).map(|(a, b)| a - b).collect::<Vec<f64>>());
         }
     }
