@@ -209,7 +209,7 @@ fn one(l: &Limb) -> Vec<Worst> {
         .collect();
     let n = idx.len();
     let mut loads = model.load_buffer();
-    let mut rng = Rng::new(0x0e_7d_a7a);
+    let mut rng = Rng::new(0x00e7_da7a);
     let mut w = [
         Worst::new(format!("{label}: τ (with a ground force) vs dynibo RNEA"), 1e-12),
         Worst::new(format!("{label}: H vs dynibo CRBA"), 1e-12),
