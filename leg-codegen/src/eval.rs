@@ -113,6 +113,11 @@ impl Evaluator {
         Ok(Evaluator { chain: Chain::from_spec(spec), model, derived, selected, required })
     }
 
+    /// The compiled kernel it evaluates.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
     /// The kernel's base.
     fn base(&self) -> Base {
         self.model.kernel.base

@@ -87,9 +87,14 @@ fn noise_free_data_within_the_papers_structure_give_the_leg_back_with_its_formul
     let truth = Chain::from_spec(&changed_in_structure());
     let spec = wright();
     let base = spec.body.base;
-    let found =
-        identify::identify(&spec, base, &log(&truth, base, 2000, 1, 0.0), &source(), "synthetic.jsonl")
-            .expect("identifies");
+    let found = identify::identify(
+        &spec,
+        &identify::Setup::new(&spec, base).expect("set-up"),
+        &log(&truth, base, 2000, 1, 0.0),
+        &source(),
+        "synthetic.jsonl",
+    )
+    .expect("identifies");
     eprintln!(
         "within the structure: condition {:.1}, residual RMS {:?}, reproduction {:.1e}",
         found.fit.condition, found.fit.rms, found.full.reproduction
@@ -124,9 +129,14 @@ fn noise_free_data_off_the_structure_give_a_derived_form_spec_that_says_why() {
     truth.links[1].inertia[(2, 1)] = -1e-5;
     let spec = wright();
     let base = spec.body.base;
-    let found =
-        identify::identify(&spec, base, &log(&truth, base, 2000, 2, 0.0), &source(), "synthetic.jsonl")
-            .expect("identifies");
+    let found = identify::identify(
+        &spec,
+        &identify::Setup::new(&spec, base).expect("set-up"),
+        &log(&truth, base, 2000, 2, 0.0),
+        &source(),
+        "synthetic.jsonl",
+    )
+    .expect("identifies");
     assert!(!found.spec.kept_formulas);
     eprintln!("off the structure, the written spec says: {:#?}", found.spec.reasons);
     assert!(found.spec.reasons.iter().any(|r| r.contains("centre of mass")), "{:?}", found.spec.reasons);
@@ -141,7 +151,7 @@ fn the_error_falls_as_one_over_the_square_root_of_the_samples() {
     let truth = Chain::from_spec(&changed_in_structure());
     let spec = wright();
     let base = spec.body.base;
-    let problem = identify::Problem::new(&spec, base).expect("problem");
+    let problem = identify::Setup::new(&spec, base).expect("set-up");
     let beta_true = problem.base_parameters.of(&identify::spec_parameters(&changed_in_structure()));
     let scales =
         identify::consistent::beta_scales(&problem.base_parameters, &spec, &identify::spec_parameters(&spec));
@@ -175,19 +185,26 @@ fn a_designed_trajectory_identifies_the_leg_on_a_rig() {
     let t = design(&spec, &Settings { iterations: 150, ..Settings::default() }).expect("designs");
     eprintln!("excitation: condition number {:.1} over one {} s period", t.condition, t.period);
     let lines = t.json_lines(20.0);
-    let samples: Vec<State> =
-        identify::read_samples(&spec, Base::Fixed, &lines.replace('}', ",\"tau\":[0,0,0,0]}"))
-            .expect("the trajectory reads as rig data")
-            .into_iter()
-            .map(|mut x| {
-                x.tau = truth.rnea(&x).tau;
-                x
-            })
-            .collect();
+    let samples: Vec<State> = identify::Setup::new(&spec, Base::Fixed)
+        .expect("set-up")
+        .read_samples(&lines.replace('}', ",\"tau\":[0,0,0,0]}"))
+        .expect("the trajectory reads as rig data")
+        .into_iter()
+        .map(|mut x| {
+            x.tau = truth.rnea(&x).tau;
+            x
+        })
+        .collect();
     // Every sample within the joint limits (the whole circle for this leg).
     assert!(samples.iter().all(|x| x.q.iter().all(|q| q.abs() <= std::f64::consts::PI)));
-    let found =
-        identify::identify(&spec, Base::Fixed, &samples, &source(), "trajectory.jsonl").expect("identifies");
+    let found = identify::identify(
+        &spec,
+        &identify::Setup::new(&spec, Base::Fixed).expect("set-up"),
+        &samples,
+        &source(),
+        "trajectory.jsonl",
+    )
+    .expect("identifies");
     let mut w = Worst::new("rig: written spec vs the changed leg on the rig", 1e-9);
     w.see(prediction_error(&found.spec.text, &truth, Base::Fixed, Form::Derived), 0);
     w.assert();

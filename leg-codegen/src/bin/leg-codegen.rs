@@ -407,9 +407,10 @@ fn identify(a: IdentifyArgs, out: &mut Out) -> Result<bool, Error> {
     let text = leg_codegen::identify::read_log(&a.data)?;
     let spec = leg_codegen::parse_spec(&source, &a.spec)?;
     let base = if a.fixed_base { Base::Fixed } else { spec.body.base };
-    let samples = leg_codegen::identify::read_samples(&spec, base, &text)?;
+    let setup = leg_codegen::identify::Setup::new(&spec, base)?;
+    let samples = setup.read_samples(&text)?;
     let name = a.data.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-    let found = leg_codegen::identify::identify(&spec, base, &samples, &source, &name)?;
+    let found = leg_codegen::identify::identify(&spec, &setup, &samples, &source, &name)?;
     let fit = &found.fit;
     out.line(format!(
         "{} samples, {} base parameters, condition number {:.1} (column-scaled, weighted)",

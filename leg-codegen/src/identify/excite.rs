@@ -9,7 +9,7 @@
 //! best so far: deterministic, and good enough for a condition number (a smooth, cheap and
 //! non-convex objective).
 
-use super::Problem;
+use super::Setup;
 use crate::rng::Rng;
 use crate::validate::sample::State;
 use crate::{Base, Error, Spec};
@@ -171,14 +171,14 @@ fn fit_range(c: &mut [(f64, f64)], w: f64, half: f64) {
 }
 
 /// The condition number of the column-scaled base regressor along `t`.
-fn condition(problem: &Problem, t: &Trajectory, points: usize) -> f64 {
-    let (n, b) = (problem.dof, problem.base_parameters.count());
+fn condition(setup: &Setup, t: &Trajectory, points: usize) -> f64 {
+    let (n, b) = (setup.dof, setup.base_parameters.count());
     let mut w = DMatrix::zeros(points * n, b);
     for k in 0..points {
         let (q, qd, qdd) = t.at(k as f64 * t.period / points as f64);
         let mut x = State::zero(n, Base::Fixed);
         (x.q, x.qd, x.qdd) = (q, qd, qdd);
-        let (yb, _) = problem.rows(&x);
+        let (yb, _) = setup.rows(&x);
         for i in 0..n {
             for c in 0..b {
                 w[(k * n + i, c)] = yb[i * b + c];
@@ -197,10 +197,10 @@ fn condition(problem: &Problem, t: &Trajectory, points: usize) -> f64 {
 /// Designs an exciting trajectory for `spec` on a rig.
 pub fn design(spec: &Spec, settings: &Settings) -> Result<Trajectory, Error> {
     settings.validate()?;
-    let problem = Problem::new(spec, Base::Fixed)?;
+    let setup = Setup::new(spec, Base::Fixed)?;
     let w = 2.0 * std::f64::consts::PI / settings.period;
     let ranges = ranges(spec);
-    let points = (4 * problem.base_parameters.count()).div_ceil(problem.dof).max(60);
+    let points = (4 * setup.base_parameters.count()).div_ceil(setup.dof).max(60);
     let mut rng = Rng::new(settings.seed);
     let build = |coefficients: &[Vec<(f64, f64)>]| Trajectory {
         period: settings.period,
@@ -222,7 +222,7 @@ pub fn design(spec: &Spec, settings: &Settings) -> Result<Trajectory, Error> {
             .collect()
     };
     let mut best = build(&random(&mut rng));
-    best.condition = condition(&problem, &best, points);
+    best.condition = condition(&setup, &best, points);
     let mut best_raw: Vec<Vec<(f64, f64)>> = best.joints.iter().map(|(_, c)| c.clone()).collect();
     let mut step = 0.5;
     for it in 0..settings.iterations {
@@ -236,7 +236,7 @@ pub fn design(spec: &Spec, settings: &Settings) -> Result<Trajectory, Error> {
                 .collect()
         };
         let mut t = build(&raw);
-        t.condition = condition(&problem, &t, points);
+        t.condition = condition(&setup, &t, points);
         if t.condition < best.condition {
             best_raw = t.joints.iter().map(|(_, c)| c.clone()).collect();
             best = t;

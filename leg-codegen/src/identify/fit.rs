@@ -7,7 +7,7 @@
 //! the weighted regressor with its columns scaled to unit length (how evenly the data excite the
 //! parameters, whatever their units).
 
-use super::{Problem, Sample};
+use super::{Sample, Setup};
 use crate::Error;
 use nalgebra::{DMatrix, DVector};
 
@@ -29,12 +29,12 @@ pub struct Fit {
 }
 
 /// The stacked regressor and right-hand side: rows sample by sample, joint by joint.
-fn stack(problem: &Problem, samples: &[Sample]) -> (DMatrix<f64>, DVector<f64>) {
-    let (n, b) = (problem.dof, problem.base_parameters.count());
+fn stack(setup: &Setup, samples: &[Sample]) -> (DMatrix<f64>, DVector<f64>) {
+    let (n, b) = (setup.dof, setup.base_parameters.count());
     let mut w = DMatrix::zeros(samples.len() * n, b);
     let mut y = DVector::zeros(samples.len() * n);
     for (s, x) in samples.iter().enumerate() {
-        let (yb, known) = problem.rows(x);
+        let (yb, known) = setup.rows(x);
         for i in 0..n {
             for c in 0..b {
                 w[(s * n + i, c)] = yb[i * b + c];
@@ -79,9 +79,9 @@ fn solve(w: &DMatrix<f64>, y: &DVector<f64>) -> Result<(DVector<f64>, DVector<f6
     Ok((x, sv))
 }
 
-/// Fits the base parameters of `problem` to `samples`.
-pub fn fit(problem: &Problem, samples: &[Sample]) -> Result<Fit, Error> {
-    let (n, b) = (problem.dof, problem.base_parameters.count());
+/// Fits the base parameters of `setup` to `samples`.
+pub fn fit(setup: &Setup, samples: &[Sample]) -> Result<Fit, Error> {
+    let (n, b) = (setup.dof, setup.base_parameters.count());
     if samples.len() * n < 2 * b {
         return Err(Error::Identification {
             message: format!(
@@ -92,7 +92,7 @@ pub fn fit(problem: &Problem, samples: &[Sample]) -> Result<Fit, Error> {
             ),
         });
     }
-    let (w, y) = stack(problem, samples);
+    let (w, y) = stack(setup, samples);
     if y.iter().all(|v| *v == 0.0) {
         return Err(Error::Identification {
             message: "every logged torque equals the torques no inertial parameter scales (all zero for a leg in the air): the log holds no information on the inertials; check that `tau` was logged".into(),

@@ -16,19 +16,18 @@ pub mod write;
 
 use crate::eval::Evaluator;
 use crate::interface::Form;
-use crate::lower::Model;
 use crate::mechanics::regressor::{BaseParameters, PER_LINK, inertial_parameters};
 use crate::validate::sample::State;
-use crate::{Base, Error, ParamMode, Spec};
+use crate::{Base, Error, Spec};
 
 /// One logged sample: the state (its `tau` the measured total joint torque, as
 /// `inverse_dynamics` defines it).
 pub type Sample = State;
 
-/// A spec's kernel as identification needs it: the base regressor and the known torques on the
-/// data's base.
-pub struct Problem {
-    model: Model,
+/// What identifying one spec's leg on one base needs, compiled once: the base regressor and
+/// the known torques of the derived kernel, and the reader of logged lines.
+pub struct Setup {
+    parser: Evaluator,
     base_regressor: Vec<crate::ir::NodeId>,
     known: Vec<crate::ir::NodeId>,
     /// The chain's base parameters on that base.
@@ -37,30 +36,73 @@ pub struct Problem {
     pub dof: usize,
 }
 
-impl Problem {
-    /// The problem of `spec` on `base` (a rig's data: [`Base::Fixed`]).
-    pub fn new(spec: &Spec, base: Base) -> Result<Problem, Error> {
-        let model = crate::compile(&spec.with_base(base), ParamMode::Baked, Form::Derived)?;
-        let nodes = |name: &str| model.output(name).map(|o| o.value.nodes.clone()).unwrap_or_default();
-        let (base_regressor, known) = (nodes("base_regressor"), nodes("known_torques"));
-        let base_parameters = model.kernel.base_parameters.clone().ok_or_else(|| Error::Format {
-            message: "the derived form found no base parameters (a generator bug)".into(),
-        })?;
+impl Setup {
+    /// The set-up of `spec` on `base` (a rig's data: [`Base::Fixed`]).
+    pub fn new(spec: &Spec, base: Base) -> Result<Setup, Error> {
+        // Lines need the regressor's fields; `fg` (of the known torques) may be left out.
+        let parser =
+            Evaluator::new(&spec.with_base(base), Form::Derived, Some(&["base_regressor".to_string()]))?;
+        let model = parser.model();
+        let nodes = |name: &str| {
+            model
+                .output(name)
+                .map(|o| o.value.nodes.clone())
+                .ok_or_else(|| Error::Internal { message: format!("the derived form has no `{name}`") })
+        };
+        let (base_regressor, known) = (nodes("base_regressor")?, nodes("known_torques")?);
+        let base_parameters =
+            model.kernel.base_parameters.clone().ok_or_else(|| Error::Internal {
+                message: "the derived form found no base parameters".into(),
+            })?;
         let dof = model.kernel.dof;
-        Ok(Problem { model, base_regressor, known, base_parameters, dof })
+        Ok(Setup { parser, base_regressor, known, base_parameters, dof })
     }
 
     /// The base the data come from.
     pub fn base(&self) -> Base {
-        self.model.kernel.base
+        self.parser.model().kernel.base
     }
 
     /// Y_b (n × b, row-major) and the known torques at `x`.
     pub fn rows(&self, x: &State) -> (Vec<f64>, Vec<f64>) {
         let roots: Vec<_> = self.base_regressor.iter().chain(&self.known).copied().collect();
-        let v = self.model.graph.eval(&roots, &|key| x.input(key).unwrap_or(0.0));
+        let v = self.parser.model().graph.eval(&roots, &|key| x.input(key).unwrap_or(0.0));
         let (y, k) = v.split_at(self.base_regressor.len());
         (y.to_vec(), k.to_vec())
+    }
+
+    /// Reads JSON lines of logged samples: the fields `leg-codegen eval` takes for the
+    /// regressor on this base (q, qd, qdd and, on a moving base, the body's), `tau` required,
+    /// `fg` optional (zero: the foot in the air), a time stamp `t` ignored, every value within
+    /// [`limits`]. Every bad line is reported, with its number (the first hundred).
+    pub fn read_samples(&self, text: &str) -> Result<Vec<Sample>, Error> {
+        let mut samples = Vec::new();
+        let mut bad = Vec::new();
+        for (n, line) in text.lines().enumerate() {
+            if line.trim().is_empty() {
+                continue;
+            }
+            let read = crate::eval::object(line).and_then(|obj| {
+                let s = self.parser.state(&obj)?;
+                if !obj.contains_key("tau") {
+                    return Err("no `tau` (the measured joint torques)".to_string());
+                }
+                within_limits(&s)?;
+                Ok(s)
+            });
+            match read {
+                Ok(s) => samples.push(s),
+                Err(e) => bad.push(format!("line {}: {e}", n + 1)),
+            }
+            if bad.len() >= 100 {
+                bad.push(format!("(reading stopped at line {}: more lines may be bad)", n + 1));
+                break;
+            }
+        }
+        if !bad.is_empty() {
+            return Err(Error::Data { problems: bad });
+        }
+        Ok(samples)
     }
 }
 
@@ -96,40 +138,6 @@ pub fn read_log(path: &std::path::Path) -> Result<String, Error> {
     }
     let text = String::from_utf8(bytes).unwrap_or_default();
     Ok(crate::source::without_bom(&text).to_string())
-}
-
-/// Reads JSON lines of logged samples: the fields `leg-codegen eval` takes for the regressor on
-/// `base` (q, qd, qdd and, on a moving base, the body's), `tau` required, `fg` optional (zero:
-/// the foot in the air), a time stamp `t` ignored. Every bad line is reported, with its number.
-pub fn read_samples(spec: &Spec, base: Base, text: &str) -> Result<Vec<Sample>, Error> {
-    let parser = Evaluator::new(&spec.with_base(base), Form::Derived, Some(&["base_regressor".to_string()]))?;
-    let mut samples = Vec::new();
-    let mut bad = Vec::new();
-    for (n, line) in text.lines().enumerate() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let read = crate::eval::object(line).and_then(|obj| {
-            let s = parser.state(&obj)?;
-            if !obj.contains_key("tau") {
-                return Err("no `tau` (the measured joint torques)".to_string());
-            }
-            within_limits(&s)?;
-            Ok(s)
-        });
-        match read {
-            Ok(s) => samples.push(s),
-            Err(e) => bad.push(format!("line {}: {e}", n + 1)),
-        }
-        if bad.len() >= 100 {
-            bad.push(format!("(reading stopped at line {}: more lines may be bad)", n + 1));
-            break;
-        }
-    }
-    if !bad.is_empty() {
-        return Err(Error::Data { problems: bad });
-    }
-    Ok(samples)
 }
 
 /// The largest magnitudes a logged sample may hold, SI units: beyond any robot's, small enough
@@ -198,20 +206,19 @@ pub struct Identified {
     pub base_parameters: BaseParameters,
 }
 
-/// Identifies `spec`'s leg on `base` from `samples`: the base parameters, a physically
+/// Identifies `spec`'s leg on `setup`'s base from `samples`: the base parameters, a physically
 /// consistent full set, and the spec that carries it (`data` names the log in its header).
 pub fn identify(
     spec: &Spec,
-    base: Base,
+    setup: &Setup,
     samples: &[Sample],
     source: &str,
     data: &str,
 ) -> Result<Identified, Error> {
-    let problem = Problem::new(spec, base)?;
-    let fit = fit::fit(&problem, samples)?;
+    let fit = fit::fit(setup, samples)?;
     let prior = spec_parameters(spec);
-    let full = consistent::nearest(&problem.base_parameters, &fit, &prior, spec)?;
-    let count = problem.base_parameters.count();
+    let full = consistent::nearest(&setup.base_parameters, &fit, &prior, spec)?;
+    let count = setup.base_parameters.count();
     if full.chi2.is_nan() || full.chi2 > CHI2_LIMIT * count as f64 {
         return Err(Error::Identification {
             message: format!(
@@ -220,9 +227,9 @@ pub fn identify(
             ),
         });
     }
-    let written = write::spec(spec, source, data, &problem, &fit, &full);
-    verify(spec, &written, &problem, &fit, &full)?;
-    Ok(Identified { fit, full, spec: written, base_parameters: problem.base_parameters })
+    let written = write::spec(spec, source, data, setup, &fit, &full);
+    verify(spec, &written, setup, &fit, &full)?;
+    Ok(Identified { fit, full, spec: written, base_parameters: setup.base_parameters.clone() })
 }
 
 /// The largest χ² per base parameter of the consistent set nearest the fit that identification
@@ -235,7 +242,7 @@ pub const CHI2_LIMIT: f64 = 1e6;
 fn verify(
     spec: &Spec,
     written: &write::Written,
-    problem: &Problem,
+    setup: &Setup,
     fit: &fit::Fit,
     full: &consistent::Consistent,
 ) -> Result<(), Error> {
@@ -245,12 +252,12 @@ fn verify(
         message: format!("the identified values make no valid spec (check the units of `tau`): {e}"),
     })?;
     let pi = spec_parameters(&back);
-    let scales = consistent::beta_scales(&problem.base_parameters, spec, &spec_parameters(spec));
+    let scales = consistent::beta_scales(&setup.base_parameters, spec, &spec_parameters(spec));
     let weight = consistent::chi2_weights(fit, &scales);
-    let (want, got) = (problem.base_parameters.of(&full.pi), problem.base_parameters.of(&pi));
+    let (want, got) = (setup.base_parameters.of(&full.pi), setup.base_parameters.of(&pi));
     let off = want.iter().zip(&got).zip(&scales).map(|((a, b), s)| (a - b).abs() / s).fold(0.0f64, f64::max);
     let chi2: f64 = got.iter().zip(&fit.beta).zip(&weight).map(|((b, t), w)| ((b - t) / w).powi(2)).sum();
-    let count = problem.base_parameters.count() as f64;
+    let count = setup.base_parameters.count() as f64;
     if off > 1e-6 && chi2 > full.chi2 + count + 3.0 * (2.0 * count).sqrt() {
         return Err(Error::Internal {
             message: format!(

@@ -11,7 +11,7 @@
 
 use super::consistent::{self, Consistent};
 use super::fit::Fit;
-use super::{Problem, link};
+use super::{Setup, link};
 use crate::formula::{Ast, AstKind};
 use crate::mechanics::regressor::{PER_LINK, inertial_parameters, link_inertials};
 use crate::spec::{Base, Gravity, Quantity, Rotation, Spec};
@@ -117,14 +117,7 @@ fn slots(spec: &Spec, k: usize, m: f64, c: [f64; 3], ic: [[f64; 3]; 3]) -> Vec<(
 }
 
 /// The spec of `full`, from `spec` (its text `source`), identified from `data`.
-pub fn spec(
-    spec: &Spec,
-    source: &str,
-    data: &str,
-    problem: &Problem,
-    fit: &Fit,
-    full: &Consistent,
-) -> Written {
+pub fn spec(spec: &Spec, source: &str, data: &str, setup: &Setup, fit: &Fit, full: &Consistent) -> Written {
     let n = spec.links.len();
     let mut reasons = Vec::new();
     // The identified inertials, and the same with the spec's numbers put back ("snapped").
@@ -178,13 +171,13 @@ pub fn spec(
     }
     // The structure holds when the snapped set is consistent and still fits the data.
     let chi2 = {
-        let scales = consistent::beta_scales(&problem.base_parameters, spec, &super::spec_parameters(spec));
+        let scales = consistent::beta_scales(&setup.base_parameters, spec, &super::spec_parameters(spec));
         let weight = consistent::chi2_weights(fit, &scales);
-        let b = problem.base_parameters.of(&snapped_pi);
+        let b = setup.base_parameters.of(&snapped_pi);
         b.iter().zip(&fit.beta).zip(&weight).map(|((b, t), w)| ((b - t) / w).powi(2)).sum::<f64>()
     };
     // Keeping the numbers may cost what noise explains: a χ² of about the count more.
-    let count = problem.base_parameters.count() as f64;
+    let count = setup.base_parameters.count() as f64;
     let limit = full.chi2 + count + 3.0 * (2.0 * count).sqrt();
     let consistent_links = (0..n).all(|k| consistent::is_consistent(&link(&snapped_pi, k), 1e-9));
     let structure_fits = chi2 <= limit && consistent_links;
@@ -225,7 +218,7 @@ pub fn spec(
         }
         new_values.insert(*index, v);
     }
-    let header = header(spec, data, problem, fit, full);
+    let header = header(spec, data, setup, fit, full);
     if reasons.is_empty() {
         let text = with_values(source, spec, &new_values);
         let note = "# The identified values keep the spec's structure: only parameter values changed, formulas kept.\n";
@@ -245,9 +238,9 @@ fn short(v: f64) -> String {
     format!("{v:.6e}")
 }
 
-fn header(spec: &Spec, data: &str, problem: &Problem, fit: &Fit, full: &Consistent) -> String {
+fn header(spec: &Spec, data: &str, setup: &Setup, fit: &Fit, full: &Consistent) -> String {
     let mut h = String::new();
-    let base = match problem.base() {
+    let base = match setup.base() {
         Base::Fixed => "a fixed base (a rig)",
         Base::Moving(_) => "the moving base",
     };
@@ -262,8 +255,7 @@ fn header(spec: &Spec, data: &str, problem: &Problem, fit: &Fit, full: &Consiste
         "# Base parameters β = P π, estimate ± standard error (regressor condition number {:.1}):",
         fit.condition
     );
-    for (line, (b, se)) in problem.base_parameters.describe().iter().zip(fit.beta.iter().zip(&fit.std_error))
-    {
+    for (line, (b, se)) in setup.base_parameters.describe().iter().zip(fit.beta.iter().zip(&fit.std_error)) {
         let _ = writeln!(h, "#   {line}: {} ± {:.2e}", short(*b), se);
     }
     let rms: Vec<String> = fit
@@ -278,7 +270,7 @@ fn header(spec: &Spec, data: &str, problem: &Problem, fit: &Fit, full: &Consiste
         h,
         "# The full set is physically consistent (log-Cholesky pseudo-inertia), the nearest to the spec's among the best consistent fits (χ² {:.3e} for {} base parameters).",
         full.chi2,
-        problem.base_parameters.count()
+        setup.base_parameters.count()
     );
     h
 }
