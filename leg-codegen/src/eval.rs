@@ -19,7 +19,7 @@ use crate::lower::{Model, Shape};
 use crate::validate::check::evaluate;
 use crate::validate::reference::Chain;
 use crate::validate::sample::{AttitudeValue, State};
-use crate::{Base, Error, Form, ParamMode, Spec, suggestion};
+use crate::{Base, Error, Form, Options, ParamMode, Spec, suggestion};
 use nalgebra::{Matrix3, Vector3};
 use serde_json::{Map, Value, json};
 use std::collections::BTreeSet;
@@ -51,13 +51,15 @@ fn answered_by_default(o: &crate::lower::Output) -> bool {
 }
 
 impl Evaluator {
-    /// The interpreter of `spec`'s kernel in `form`, answering `outputs` (all outputs that need
-    /// no declared input when `None`). In the paper form, the standard outputs the spec does not
-    /// write come from the derived form.
-    pub fn new(spec: &Spec, form: Form, outputs: Option<&[String]>) -> Result<Evaluator, Error> {
-        let model = crate::compile(spec, ParamMode::Baked, form)?;
-        let derived = match form {
-            Form::Paper => Some(crate::compile(spec, ParamMode::Baked, Form::Derived)?),
+    /// The interpreter of the kernel of `spec` that `kernel` describes (its form and base; with
+    /// baked parameters), answering `outputs` (all outputs that need no declared input when
+    /// `None`). In the paper form, the standard outputs the spec does not write come from the
+    /// derived form.
+    pub fn new(spec: &Spec, kernel: &Options, outputs: Option<&[String]>) -> Result<Evaluator, Error> {
+        let on = |form| Options { params: ParamMode::Baked, form, ..kernel.clone() };
+        let model = crate::compile(spec, &on(kernel.form))?;
+        let derived = match kernel.form {
+            Form::Paper => Some(crate::compile(spec, &on(Form::Derived))?),
             Form::Derived => None,
         };
         // The derived kernel's standard outputs the paper form lacks.

@@ -62,7 +62,9 @@ pub use spec::{Attitude, Base, Spec};
 
 use std::path::{Path, PathBuf};
 
-/// Options of one generated kernel.
+/// What a kernel is generated as, apart from the spec: how parameters enter, which form, on
+/// which base, emitted how. The builder, the macro and the command line all hand one of these
+/// to [`compile`] and [`generate`]; a spec is only what was read.
 #[derive(Debug, Clone, Default)]
 pub struct Options {
     /// Baked (constants folded; the firmware default) or runtime parameters.
@@ -73,6 +75,33 @@ pub struct Options {
     pub base: Option<Base>,
     /// Emission options (the kernel crate's path).
     pub emit: EmitOptions,
+}
+
+impl Options {
+    /// Baked parameters, the paper form, the spec's base.
+    pub fn paper() -> Self {
+        Options::default()
+    }
+
+    /// Baked parameters, the derived form, the spec's base.
+    pub fn derived() -> Self {
+        Options { form: Form::Derived, ..Options::default() }
+    }
+
+    /// The same on `base` (a fixed rig, or another attitude form).
+    pub fn on(self, base: Base) -> Self {
+        Options { base: Some(base), ..self }
+    }
+
+    /// The same with runtime parameters.
+    pub fn runtime(self) -> Self {
+        Options { params: ParamMode::Runtime, ..self }
+    }
+
+    /// The base a kernel of `spec` is generated for: the one asked for, else the spec's.
+    pub fn base_of(&self, spec: &Spec) -> Base {
+        self.base.unwrap_or(spec.body.base)
+    }
 }
 
 /// The base a kernel is to be generated for, from what a user asks: a fixed rig (whatever the
@@ -95,10 +124,10 @@ pub struct Generated {
     pub source: String,
 }
 
-/// Lowers a spec on its declared base and simplifies it: the model both the emitter and the
-/// interpreter use.
-pub fn compile(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error> {
-    let mut model = lower::lower(spec, params, form)?;
+/// Lowers a spec as `opts` say and simplifies it: the model both the emitter and the
+/// interpreter use (`opts.emit` plays no part).
+pub fn compile(spec: &Spec, opts: &Options) -> Result<Model, Error> {
+    let mut model = lower::lower(spec, opts)?;
     let roots: Vec<ir::NodeId> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let (graph, new_roots) = ir::build::expand_angle_sums(&model.graph, &roots);
     let mut it = new_roots.into_iter();
@@ -141,10 +170,7 @@ fn constants_fit(model: &Model, path: &Path) -> Result<(), Error> {
 
 /// The pure core: a spec in, the kernel's items out.
 pub fn generate(spec: &Spec, opts: &Options) -> Result<Generated, Error> {
-    let model = match opts.base {
-        Some(base) => compile(&spec.with_base(base), opts.params, opts.form)?,
-        None => compile(spec, opts.params, opts.form)?,
-    };
+    let model = compile(spec, opts)?;
     let source = emit::items(&model, &opts.emit);
     Ok(Generated { model, source })
 }

@@ -214,7 +214,7 @@ fn inverse_kinematics(line: &str) -> Result<Value, String> {
 fn parser() -> Result<Evaluator, leg_codegen::Error> {
     let spec_path = concat!(env!("CARGO_MANIFEST_DIR"), "/../specs/wright1999.yaml");
     let spec = leg_codegen::load_spec(spec_path.as_ref())?;
-    Evaluator::new(&spec, leg_codegen::Form::Paper, None)
+    Evaluator::new(&spec, &leg_codegen::Options::paper(), None)
 }
 
 fn main() -> std::io::Result<()> {

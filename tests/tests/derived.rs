@@ -98,7 +98,9 @@ fn the_papers_block_structure_emerges_in_the_derived_mass_matrix() {
     // where the physics makes them zero for the off-axis leg.
     let zero_block = |name: &str| {
         let spec = leg_codegen::load_spec(&spec_path(name)).expect("spec loads");
-        let model = leg_codegen::compile(&spec, ParamMode::Baked, Form::Derived).expect("derives");
+        let model =
+            leg_codegen::compile(&spec, &leg_codegen::Options { form: Form::Derived, ..Default::default() })
+                .expect("derives");
         let h = &model.outputs.iter().find(|o| o.name == "mass_matrix").expect("derived H").value.nodes;
         [1, 2, 3, 4, 8, 12].map(|i| model.graph.as_const(h[i]) == Some(0.0))
     };

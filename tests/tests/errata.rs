@@ -322,13 +322,15 @@ fn error_of(results: &[OutputCheck], name: &str) -> f64 {
 fn every_printed_error_fails_and_its_correction_passes() {
     let spec = unequal_links();
     let settings = Settings::new(STATES, 42);
-    let corrected = check(&spec, Form::Paper, &settings).expect("the spec checks").outputs;
+    let corrected = check(&spec, &leg_codegen::Options::paper(), &settings).expect("the spec checks").outputs;
     eprintln!("{:<5} {:<36} {:<18} {:>10} {:>10}", "id", "as printed", "output", "printed", "corrected");
     let mut wrong = Vec::new();
     for &(id, what, def, printed, output) in PRINTED {
         let variant = spec.with_formula(def, printed).unwrap_or_else(|e| panic!("{id} {def}: {e}"));
-        let before =
-            error_of(&check(&variant, Form::Paper, &settings).expect("the variant checks").outputs, output);
+        let before = error_of(
+            &check(&variant, &leg_codegen::Options::paper(), &settings).expect("the variant checks").outputs,
+            output,
+        );
         let after = error_of(&corrected, output);
         eprintln!("{id:<5} {what:<36} {output:<18} {before:>10.2e} {after:>10.2e}");
         if before <= 1e-6 || after > 1e-10 {
@@ -345,8 +347,10 @@ fn forms_correct_as_printed_pass() {
     let mut wrong = Vec::new();
     for &(id, what, def, form, output) in AS_PRINTED {
         let variant = spec.with_formula(def, form).unwrap_or_else(|e| panic!("{id} {def}: {e}"));
-        let e =
-            error_of(&check(&variant, Form::Paper, &settings).expect("the variant checks").outputs, output);
+        let e = error_of(
+            &check(&variant, &leg_codegen::Options::paper(), &settings).expect("the variant checks").outputs,
+            output,
+        );
         eprintln!("{id:<9} {what:<36} {output:<18} {e:>10.2e}");
         if e > 1e-10 {
             wrong.push(format!("{id} {what}: {e:.3e}"));

@@ -89,9 +89,12 @@ impl<'a> syn::visit::Visit<'a> for Hygiene {
 
 /// Parses `yaml` and returns its diagnostics as "line:col: message".
 fn errors(yaml: &str) -> Vec<String> {
-    let err = match parse_spec(yaml, Path::new("bad.yaml"))
-        .and_then(|s| leg_codegen::compile(&s, ParamMode::Baked, leg_codegen::Form::Paper))
-    {
+    let err = match parse_spec(yaml, Path::new("bad.yaml")).and_then(|s| {
+        leg_codegen::compile(
+            &s,
+            &leg_codegen::Options { form: leg_codegen::Form::Paper, ..Default::default() },
+        )
+    }) {
         Ok(_) => return Vec::new(),
         Err(e) => e,
     };
@@ -227,12 +230,20 @@ fn both_forms_of_every_spec_in_specs_match_the_reference_and_each_other() {
         }
         let spec = leg_codegen::load_spec(&path).unwrap_or_else(|e| panic!("{e}"));
         for form in [leg_codegen::Form::Paper, leg_codegen::Form::Derived] {
-            let report = leg_codegen::validate::check::check(&spec, form, &Settings::new(200, 7));
+            let report = leg_codegen::validate::check::check(
+                &spec,
+                &leg_codegen::Options { form, ..Default::default() },
+                &Settings::new(200, 7),
+            );
             for r in report.unwrap_or_else(|e| panic!("{e}")).outputs {
                 assert!(r.passed(&[]), "{} ({form:?}): {} {:?}", path.display(), r.name, r.verdict);
             }
         }
-        let diffs = leg_codegen::validate::check::compare_forms(&spec, &Settings::new(200, 7));
+        let diffs = leg_codegen::validate::check::compare_forms(
+            &spec,
+            &leg_codegen::Options::paper(),
+            &Settings::new(200, 7),
+        );
         for d in diffs.unwrap_or_else(|e| panic!("{e}")) {
             let (entry, diff, state) = d.worst();
             assert!(
@@ -303,7 +314,11 @@ fn jacobian_differentiates_a_formula_by_inputs() {
     // a derivative by a vector that is not inputs is an error that says so.
     // (In place of an unchecked output of the paper's spec.)
     let spec = wright().with_formula("foot_angle", "jacobian(foot_tip, q)").expect("a formula");
-    let model = leg_codegen::compile(&spec, ParamMode::Baked, leg_codegen::Form::Paper).expect("compiles");
+    let model = leg_codegen::compile(
+        &spec,
+        &leg_codegen::Options { form: leg_codegen::Form::Paper, ..Default::default() },
+    )
+    .expect("compiles");
     let (by_q, jac) =
         (model.output("foot_angle").expect("output"), model.output("foot_jacobian").expect("J"));
     assert_eq!(by_q.value.shape, jac.value.shape);
@@ -314,9 +329,12 @@ fn jacobian_differentiates_a_formula_by_inputs() {
     );
     assert!(a.iter().zip(&b).all(|(p, q)| (p - q).abs() < 1e-15), "{a:?} vs {b:?}");
     let err = wright().with_formula("foot_angle", "jacobian(foot_tip, 2 * q)").expect("parses");
-    let msg = leg_codegen::compile(&err, ParamMode::Baked, leg_codegen::Form::Paper)
-        .expect_err("rejected")
-        .to_string();
+    let msg = leg_codegen::compile(
+        &err,
+        &leg_codegen::Options { form: leg_codegen::Form::Paper, ..Default::default() },
+    )
+    .expect_err("rejected")
+    .to_string();
     assert!(msg.contains("`jacobian` takes a scalar or vector and a vector of inputs"), "{msg}");
 }
 

@@ -64,7 +64,9 @@ fn gaussian(rng: &mut Rng) -> f64 {
 fn prediction_error(written: &str, truth: &Chain, base: Base, form: Form) -> f64 {
     let spec = leg_codegen::parse_spec(written, "identified.yaml".as_ref())
         .unwrap_or_else(|e| panic!("{e}\n{written}"));
-    let model = leg_codegen::compile(&spec.with_base(base), ParamMode::Baked, form).expect("compiles");
+    let model =
+        leg_codegen::compile(&spec, &leg_codegen::Options { form: form, ..Default::default() }.on(base))
+            .expect("compiles");
     let tau = &model.output("inverse_dynamics").expect("inverse dynamics").value.nodes;
     let mut worst = 0.0f64;
     for x in random_states(truth, base, &Ranges::for_leg(truth), 1000, 777) {

@@ -111,7 +111,7 @@ fn signatures_depend_on_the_output_the_joint_count_and_the_base_only() {
         assert_eq!(runtime[name], want, "{name}");
     }
     // A fixed base drops the body arguments and only them.
-    let fixed = signatures(&paper.with_base(Base::Fixed), &derived);
+    let fixed = signatures(&paper, &derived.clone().on(Base::Fixed));
     assert_eq!(
         fixed["inverse_dynamics"],
         reference["inverse_dynamics"].replace("body : & Body < T > , ", ""),
@@ -169,7 +169,9 @@ fn a_nan_in_what_a_function_reads_shows_and_nothing_else_matters() {
         let mut x = states(&chain, spec.body.base, 1, 3).remove(0);
         x.declared = leg_tests::declared_inputs(&leg_tests::samples(&Chain::from_spec(&wright()), 1, 3)[0]);
         for form in [Form::Paper, Form::Derived] {
-            let model = leg_codegen::compile(&spec, ParamMode::Baked, form).expect("compiles");
+            let model =
+                leg_codegen::compile(&spec, &leg_codegen::Options { form: form, ..Default::default() })
+                    .expect("compiles");
             let (r, u) = nan_contract(&format!("{name} {form:?}"), &model, &x);
             total = (total.0 + r, total.1 + u);
         }
@@ -253,7 +255,8 @@ fn every_attitude_form_and_the_fixed_base_match_the_reference() {
     for name in ["wright1999", "wright1999_offaxis", "planar3", "quadruped"] {
         let spec = spec(name);
         for base in Attitude::ALL.map(Base::Moving).into_iter().chain([Base::Fixed]) {
-            let report = check(&spec.with_base(base), Form::Derived, &Settings::new(200, 5)).expect("checks");
+            let report = check(&spec, &leg_codegen::Options::derived().on(base), &Settings::new(200, 5))
+                .expect("checks");
             for r in &report.outputs {
                 assert!(r.passed(&[]), "{name} on {base:?}: {} {:?}", r.name, r.verdict);
             }
@@ -303,8 +306,8 @@ fn one_physical_state_gives_the_same_torques_in_every_attitude_form() {
     w.assert();
     // The forms that need no trigonometry do none.
     let ops = |attitude| {
-        let spec = wright().with_base(Base::Moving(attitude));
-        let model = leg_codegen::compile(&spec, ParamMode::Baked, Form::Derived).expect("compiles");
+        let opts = Options::derived().on(Base::Moving(attitude));
+        let model = leg_codegen::compile(&wright(), &opts).expect("compiles");
         let id = model.output("inverse_dynamics").expect("inverse dynamics");
         model.graph.op_counts(&id.value.nodes)
     };
@@ -332,12 +335,13 @@ fn urdf_style_origins_and_a_z_up_world_give_the_same_kernel() {
         leg_codegen::load_spec(format!("{}/{p}", env!("CARGO_MANIFEST_DIR")).as_ref()).expect("loads")
     };
     let by_matrix = Base::Moving(Attitude::RotationMatrix);
-    let down = load("../specs/quadruped.yaml").with_base(by_matrix);
-    let up = load("specs/quadruped_urdf_style.yaml").with_base(by_matrix);
+    let down = load("../specs/quadruped.yaml");
+    let up = load("specs/quadruped_urdf_style.yaml");
     let chain = Chain::from_spec(&down);
+    let opts = Options::derived().on(by_matrix);
     let (a, b) = (
-        leg_codegen::compile(&down, ParamMode::Baked, Form::Derived).expect("compiles"),
-        leg_codegen::compile(&up, ParamMode::Baked, Form::Derived).expect("compiles"),
+        leg_codegen::compile(&down, &opts).expect("compiles"),
+        leg_codegen::compile(&up, &opts).expect("compiles"),
     );
     let names: Vec<&str> = a.outputs.iter().map(|o| o.name.as_str()).collect();
     assert_eq!(names, b.outputs.iter().map(|o| o.name.as_str()).collect::<Vec<_>>());

@@ -77,7 +77,8 @@ fn every_joint_count_from_two_to_seven_checks() {
         let mut spec = full.clone();
         spec.links.truncate(n);
         for base in [Base::default(), Base::Fixed] {
-            let report = check(&spec.with_base(base), Form::Derived, &Settings::new(300, 9)).expect("checks");
+            let report = check(&spec, &leg_codegen::Options::derived().on(base), &Settings::new(300, 9))
+                .expect("checks");
             assert!(!report.outputs.is_empty());
             for r in &report.outputs {
                 assert!(r.passed(&[]), "{n} joints on {base:?}: {} {:?}", r.name, r.verdict);

@@ -108,8 +108,11 @@ fn f32_kernels_match_the_reference() {
 fn compiled_code_matches_the_interpreter() {
     let spec = wright();
     let chain = Chain::from_spec(&spec);
-    let model =
-        leg_codegen::compile(&spec, ParamMode::Baked, leg_codegen::Form::Paper).expect("the spec compiles");
+    let model = leg_codegen::compile(
+        &spec,
+        &leg_codegen::Options { form: leg_codegen::Form::Paper, ..Default::default() },
+    )
+    .expect("the spec compiles");
     let roots: Vec<_> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let mut w = Worst::new("compiled f64 vs interpreter (relative)", 1e-14);
     for (k, x) in samples(&chain, 1000, 13).iter().enumerate() {

@@ -139,7 +139,9 @@ fn every_spec() -> Vec<Spec> {
 #[test]
 fn the_regressor_times_the_parameters_is_inverse_dynamics_on_every_spec() {
     for spec in every_spec() {
-        let model = leg_codegen::compile(&spec, ParamMode::Baked, Form::Derived).expect("derives");
+        let model =
+            leg_codegen::compile(&spec, &leg_codegen::Options { form: Form::Derived, ..Default::default() })
+                .expect("derives");
         let chain = Chain::from_spec(&spec);
         let n = chain.dof();
         let pi = full_parameters(&chain);
@@ -176,10 +178,14 @@ fn base_parameters_of_the_papers_leg() {
     // Link 1 turns about a fixed axis of the body, but the body moves: more of its parameters
     // show than on a rig. On a fixed base the count drops.
     let spec = leg_tests::wright();
-    let moving = leg_codegen::compile(&spec, ParamMode::Baked, Form::Derived).expect("derives");
-    let fixed =
-        leg_codegen::compile(&spec.with_base(leg_codegen::Base::Fixed), ParamMode::Baked, Form::Derived)
+    let moving =
+        leg_codegen::compile(&spec, &leg_codegen::Options { form: Form::Derived, ..Default::default() })
             .expect("derives");
+    let fixed = leg_codegen::compile(
+        &spec,
+        &leg_codegen::Options { form: Form::Derived, ..Default::default() }.on(leg_codegen::Base::Fixed),
+    )
+    .expect("derives");
     let (m, f) = (
         moving.kernel.base_parameters.clone().expect("moving"),
         fixed.kernel.base_parameters.expect("fixed"),

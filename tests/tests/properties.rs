@@ -89,7 +89,9 @@ fn compiled_random_formulas_match_the_interpreter() {
     // they agree to the last bit but for sin_cos against separate sin and cos (an ulp).
     let path = Path::new(concat!(env!("OUT_DIR"), "/random_formulas.yaml"));
     let spec = leg_codegen::load_spec(path).expect("the build script wrote it");
-    let model = leg_codegen::compile(&spec, ParamMode::Baked, Form::Paper).expect("compiles");
+    let model =
+        leg_codegen::compile(&spec, &leg_codegen::Options { form: Form::Paper, ..Default::default() })
+            .expect("compiles");
     let roots = &model.outputs[0].value.nodes;
     let mut rng = leg_codegen::rng::Rng::new(5);
     let mut worst = 0.0f64;

@@ -186,10 +186,13 @@ fn one(l: &Limb) -> Vec<Worst> {
     // The text the command line writes reads back.
     leg_codegen::parse_spec(&imported.yaml, "imported.yaml".as_ref())
         .unwrap_or_else(|e| panic!("{label}: {e}"));
-    let report = check(spec, Form::Derived, &Settings::new(60, 7)).unwrap_or_else(|e| panic!("{label}: {e}"));
+    let report = check(spec, &leg_codegen::Options::derived(), &Settings::new(60, 7))
+        .unwrap_or_else(|e| panic!("{label}: {e}"));
     let failed: Vec<&str> = report.failures(&[]).iter().map(|o| o.name.as_str()).collect();
     assert!(failed.is_empty(), "{label}: check fails on {failed:?}");
-    let kernel = leg_codegen::compile(spec, ParamMode::Baked, Form::Derived).expect("compiles");
+    let kernel =
+        leg_codegen::compile(spec, &leg_codegen::Options { form: Form::Derived, ..Default::default() })
+            .expect("compiles");
     let output = |name: &str| kernel.outputs.iter().position(|o| o.name == name).expect("standard output");
     let (tau_o, h_o, fd_o, foot_o) = (
         output("inverse_dynamics"),

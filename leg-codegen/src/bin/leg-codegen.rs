@@ -71,17 +71,18 @@ fn parse_attitude(s: &str) -> Result<Attitude, String> {
 }
 
 impl Kernel {
-    /// The spec, on the base the options ask for.
     fn load(&self) -> Result<Spec, Error> {
-        let spec = leg_codegen::load_spec(&self.spec)?;
-        Ok(match leg_codegen::requested_base(self.fixed_base, self.attitude) {
-            Some(base) => spec.with_base(base),
-            None => spec,
-        })
+        leg_codegen::load_spec(&self.spec)
     }
 
     fn form(&self) -> Form {
         if self.derived { Form::Derived } else { Form::Paper }
+    }
+
+    /// The kernel the flags ask for, in `form` with `params`.
+    fn options(&self, form: Form, params: ParamMode) -> Options {
+        let base = leg_codegen::requested_base(self.fixed_base, self.attitude);
+        Options { params, form, base, ..Options::default() }
     }
 }
 
@@ -278,7 +279,7 @@ fn write_file(path: &PathBuf, text: &str) -> Result<(), Error> {
 fn generate(a: GenerateArgs, out: &mut Out) -> Result<bool, Error> {
     let spec = a.kernel.load()?;
     let params = if a.runtime { ParamMode::Runtime } else { ParamMode::Baked };
-    let opts = Options { params, form: a.kernel.form(), ..Options::default() };
+    let opts = a.kernel.options(a.kernel.form(), params);
     if a.kernel.form() == Form::Paper && spec.outputs.is_empty() {
         note(format!(
             "note: `{}` writes no formula outputs: its standard outputs come from --derived",
@@ -298,12 +299,12 @@ fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
     let spec = a.kernel.load()?;
     for form in [Form::Paper, Form::Derived] {
         for params in [ParamMode::Baked, ParamMode::Runtime] {
-            leg_codegen::generate(&spec, &Options { params, form, ..Options::default() })?;
+            leg_codegen::generate(&spec, &a.kernel.options(form, params))?;
         }
     }
     let gen_time = t0.elapsed();
     let t1 = Instant::now();
-    let base = match spec.body.base {
+    let base = match a.kernel.options(Form::Paper, ParamMode::Baked).base_of(&spec) {
         Base::Fixed => "fixed base".to_string(),
         Base::Moving(a) => format!("moving base, attitude `{}`", a.name()),
     };
@@ -333,12 +334,17 @@ fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
             out.line(format!("\n{title}: the spec writes no formula outputs"))?;
             continue;
         }
-        let report = leg_codegen::validate::check::check(&spec, form, &settings)?;
+        let report =
+            leg_codegen::validate::check::check(&spec, &a.kernel.options(form, ParamMode::Baked), &settings)?;
         out.line(format!("\n{title} against the Newton–Euler reference"))?;
         let prefix = if form == Form::Derived { "derived " } else { "" };
         table(out, &report, &a.allow_unchecked, &mut failed, prefix)?;
     }
-    let diffs = leg_codegen::validate::check::compare_forms(&spec, &settings)?;
+    let diffs = leg_codegen::validate::check::compare_forms(
+        &spec,
+        &a.kernel.options(Form::Paper, ParamMode::Baked),
+        &settings,
+    )?;
     if !diffs.is_empty() {
         out.line("\npaper form against derived form, entry by entry")?;
         out.line(format!(
@@ -485,7 +491,11 @@ fn eval(a: EvalArgs, out: &mut Out) -> Result<bool, Error> {
     } else {
         a.kernel.form()
     };
-    let evaluator = leg_codegen::eval::Evaluator::new(&spec, form, a.outputs.as_deref())?;
+    let evaluator = leg_codegen::eval::Evaluator::new(
+        &spec,
+        &a.kernel.options(form, ParamMode::Baked),
+        a.outputs.as_deref(),
+    )?;
     let stdin = std::io::stdin();
     let bad = leg_codegen::eval::eval_stream(&evaluator, stdin.lock(), &mut out.0).map_err(|e| {
         // Reading standard input and writing standard output are the stream's only I/O.

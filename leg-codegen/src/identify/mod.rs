@@ -15,10 +15,9 @@ pub mod plot;
 pub mod write;
 
 use crate::eval::Evaluator;
-use crate::interface::Form;
 use crate::mechanics::regressor::{BaseParameters, PER_LINK, inertial_parameters};
 use crate::validate::sample::State;
-use crate::{Base, Error, Spec};
+use crate::{Base, Error, Options, Spec};
 
 /// One logged sample: the state (its `tau` the measured total joint torque, as
 /// `inverse_dynamics` defines it).
@@ -41,7 +40,7 @@ impl Setup {
     pub fn new(spec: &Spec, base: Base) -> Result<Setup, Error> {
         // Lines need the regressor's fields; `fg` (of the known torques) may be left out.
         let parser =
-            Evaluator::new(&spec.with_base(base), Form::Derived, Some(&["base_regressor".to_string()]))?;
+            Evaluator::new(spec, &Options::derived().on(base), Some(&["base_regressor".to_string()]))?;
         let model = parser.model();
         let nodes = |name: &str| {
             model

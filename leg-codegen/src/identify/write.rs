@@ -337,7 +337,7 @@ fn derived_spec(spec: &Spec, pi: &[f64]) -> String {
     if !by_origin[0] {
         let _ = writeln!(o, "  shoulder: {}", triple(spec, &spec.body.shoulder));
     }
-    match spec.body.declared {
+    match spec.body.base {
         Base::Fixed => {
             let _ = writeln!(o, "  base: fixed");
         }

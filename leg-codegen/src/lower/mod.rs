@@ -158,9 +158,9 @@ pub fn camel_case(name: &str) -> String {
 
 /// Lowers every definition and output of `spec` (and, for the derived form, derives the
 /// standard outputs); all errors are reported together.
-pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error> {
+pub fn lower(spec: &Spec, opts: &crate::Options) -> Result<Model, Error> {
     let mut cx = Ctxt::default();
-    let base = spec.body.base;
+    let (params, form, base) = (opts.params, opts.form, opts.base_of(spec));
     let n = spec.dof();
     let mut g = Graph::new();
     let kin = Kinematics::build(&mut g, spec, params, base);
@@ -239,7 +239,7 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
     // On the spec's own base it is strict: an output or name that base cannot have is an error.
     // On another base the options ask for, outputs that base cannot have (standard ones, and
     // the spec's own whose formulas need what it lacks) are left out.
-    let strict = base == spec.body.declared;
+    let strict = base == spec.body.base;
     let mut outputs = Vec::new();
     let mut needed = BTreeSet::new();
     for d in &spec.outputs {
@@ -319,10 +319,43 @@ pub fn lower(spec: &Spec, params: ParamMode, form: Form) -> Result<Model, Error>
             });
         }
     }
-    for (owner, diagnostic) in std::mem::take(&mut low.unavailable_uses) {
-        if strict || needed.contains(&owner) {
-            cx.push(diagnostic);
+    let unavailable: Vec<Diagnostic> = std::mem::take(&mut low.unavailable_uses)
+        .into_iter()
+        .filter(|(owner, _)| strict || needed.contains(owner))
+        .map(|(_, d)| d)
+        .collect();
+    if strict {
+        unavailable.into_iter().for_each(|d| cx.push(d));
+    } else if let Some(first) = unavailable.first() {
+        // On a base the options ask for, the spec's formulas may read what that base lacks
+        // everywhere (the paper's read the body's motion): one error says so, not one per use.
+        let mut names: Vec<String> = Vec::new();
+        for d in &unavailable {
+            if let crate::error::Problem::Formula(FormulaError::Unavailable { name, .. }) = &d.problem {
+                if !names.contains(name) {
+                    names.push(name.clone());
+                }
+            }
         }
+        let shown = names.iter().take(6).map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+        let more = if names.len() > 6 { format!(" and {} more", names.len() - 6) } else { String::new() };
+        let read = match base {
+            Base::Fixed => format!(
+                "the body's attitude or motion ({shown}{more}: {} uses), which a fixed base does not have",
+                unavailable.len()
+            ),
+            Base::Moving(a) => format!(
+                "{shown}{more} ({} uses), which the `{}` attitude form does not give",
+                unavailable.len(),
+                a.name()
+            ),
+        };
+        let hint = if form == Form::Paper {
+            "; the derived form (`--derived`, `form = derived`) derives every standard output for it from the spec's kinematics"
+        } else {
+            ""
+        };
+        cx.error(first.loc, format!("the spec's formulas that this kernel needs read {read}{hint}"));
     }
     cx.finish(&spec.path)?;
     let mut g = low.g;

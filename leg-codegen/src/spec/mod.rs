@@ -157,11 +157,9 @@ pub struct Body {
     /// X0: the shoulder joint relative to the body frame's origin, body components (`shoulder`,
     /// or the first link's `origin.xyz`).
     pub shoulder: [Quantity; 3],
-    /// The base kernels are generated for: the spec's own, or another the generator options
-    /// ask for ([`Spec::with_base`]).
+    /// The base the spec declares (a kernel may be generated for another:
+    /// [`crate::Options::base`]).
     pub base: Base,
-    /// The base the spec declares.
-    pub declared: Base,
 }
 
 /// One link with the revolute joint at its proximal end.
@@ -404,15 +402,5 @@ impl Spec {
         let mut s = self.clone();
         s.parameters.iter_mut().find(|p| p.name == name)?.value = value;
         Some(s)
-    }
-
-    /// A copy on another base (a fixed rig, or another attitude form), as the generator options
-    /// can ask for. Its kernels leave out what that base cannot have (the Euler-rate outputs
-    /// of a quaternion kernel, the body terms of a fixed base) where the spec's own base is
-    /// strict about them.
-    pub fn with_base(&self, base: Base) -> Spec {
-        let mut s = self.clone();
-        s.body.base = base;
-        s
     }
 }

@@ -332,8 +332,7 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Sp
         None => {
             cx.error(root.loc, "the spec has no `body`");
             let base = Base::default();
-            let body =
-                Body { gravity: Gravity::Down(Quantity::Number(0.0)), shoulder: None, base, declared: base };
+            let body = Body { gravity: Gravity::Down(Quantity::Number(0.0)), shoulder: None, base };
             (body, root.loc)
         }
     };
@@ -347,7 +346,7 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Sp
             (Vec::new(), [Quantity::Number(0.0); 3])
         }
     };
-    let body = super::Body { gravity: body.gravity, shoulder, base: body.base, declared: body.declared };
+    let body = super::Body { gravity: body.gravity, shoulder, base: body.base };
     let inputs = top.get("inputs").map(|n| read_inputs(cx, n)).unwrap_or_default();
     let definitions =
         top.get("definitions").map(|n| read_formulas(cx, n, "`definitions`", lines)).unwrap_or_default();
@@ -666,7 +665,6 @@ struct Body {
     gravity: Gravity,
     shoulder: Option<([Quantity; 3], Loc)>,
     base: Base,
-    declared: Base,
 }
 
 fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
@@ -712,7 +710,7 @@ fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
         }
         _ => Base::Moving(attitude.and_then(|(w, _)| Attitude::from_name(&w)).unwrap_or_default()),
     };
-    Body { gravity, shoulder, base, declared: base }
+    Body { gravity, shoulder, base }
 }
 
 fn read_formulas(cx: &mut Ctxt, node: &Node, what: &str, lines: &[Vec<char>]) -> Vec<Definition> {

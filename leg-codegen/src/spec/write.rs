@@ -132,7 +132,7 @@ impl Spec {
         if !by_origin.first().copied().unwrap_or(false) {
             let _ = writeln!(o, "  shoulder: {}", self.vector_text(&self.body.shoulder));
         }
-        match self.body.declared {
+        match self.body.base {
             Base::Fixed => {
                 let _ = writeln!(o, "  base: fixed");
             }

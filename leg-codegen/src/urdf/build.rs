@@ -363,7 +363,6 @@ pub fn spec(
             gravity: Gravity::Vector(numbers(opts.gravity)),
             shoulder: numbers(placements.first().copied().unwrap_or([0.0; 3])),
             base,
-            declared: base,
         },
         links,
         inputs: Vec::new(),

@@ -10,7 +10,7 @@ use super::reference::Chain;
 use super::sample::{Ranges, State, random_states};
 use crate::interface::{Form, Id, ParamMode, STANDARD};
 use crate::lower::Model;
-use crate::{Error, OpCounts, Spec, nearest};
+use crate::{Error, OpCounts, Options, Spec, nearest};
 
 /// How many states, from which seed, in which ranges.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -167,12 +167,14 @@ pub fn conditioning(chain: &Chain, x: &State) -> f64 {
     }
 }
 
-/// Checks every output of `spec` in `form` (interpreted, baked parameters) against the reference.
-pub fn check(spec: &Spec, form: Form, settings: &Settings) -> Result<Report, Error> {
-    let model = crate::compile(spec, ParamMode::Baked, form)?;
+/// Checks every output of the kernel of `spec` that `kernel` describes (its form and base;
+/// interpreted, with baked parameters) against the reference.
+pub fn check(spec: &Spec, kernel: &Options, settings: &Settings) -> Result<Report, Error> {
+    let form = kernel.form;
+    let model = crate::compile(spec, &Options { params: ParamMode::Baked, ..kernel.clone() })?;
     let chain = Chain::from_spec(spec);
     let ranges = settings.ranges.unwrap_or_else(|| Ranges::for_leg(&chain));
-    let states = random_states(&chain, spec.body.base, &ranges, settings.samples, settings.seed);
+    let states = random_states(&chain, kernel.base_of(spec), &ranges, settings.samples, settings.seed);
     // The largest |kernel − reference| of each output so far with its entry and state, and
     // the largest |reference| (at least the floor of its unit).
     let mut worst: Vec<Option<(f64, usize, usize)>> = vec![None; model.outputs.len()];
@@ -299,10 +301,12 @@ impl FormDiff {
     }
 }
 
-/// Compares, entry by entry, every standard output the spec writes by hand with the derived one.
-pub fn compare_forms(spec: &Spec, settings: &Settings) -> Result<Vec<FormDiff>, Error> {
-    let paper = crate::compile(spec, ParamMode::Baked, Form::Paper)?;
-    let derived = crate::compile(spec, ParamMode::Baked, Form::Derived)?;
+/// Compares, entry by entry, every standard output the spec writes by hand with the derived one,
+/// on the base `kernel` asks for (its form and parameter mode play no part).
+pub fn compare_forms(spec: &Spec, kernel: &Options, settings: &Settings) -> Result<Vec<FormDiff>, Error> {
+    let on = |form| Options { params: ParamMode::Baked, form, ..kernel.clone() };
+    let paper = crate::compile(spec, &on(Form::Paper))?;
+    let derived = crate::compile(spec, &on(Form::Derived))?;
     let chain = Chain::from_spec(spec);
     let ranges = settings.ranges.unwrap_or_else(|| Ranges::for_leg(&chain));
     let pairs: Vec<(usize, usize)> = paper
@@ -324,8 +328,9 @@ pub fn compare_forms(spec: &Spec, settings: &Settings) -> Result<Vec<FormDiff>, 
             scale: scale_floor(paper.outputs[i].standard.map(|s| s.unit), &chain, &ranges),
         })
         .collect();
-    for (k, x) in
-        random_states(&chain, spec.body.base, &ranges, settings.samples, settings.seed).iter().enumerate()
+    for (k, x) in random_states(&chain, kernel.base_of(spec), &ranges, settings.samples, settings.seed)
+        .iter()
+        .enumerate()
     {
         let (p, d) = (evaluate(&paper, x), evaluate(&derived, x));
         for (diff, &(i, j)) in diffs.iter_mut().zip(&pairs) {
