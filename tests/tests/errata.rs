@@ -10,7 +10,6 @@
 //! OCR's symbol substitutions) must pass. `cargo test -p leg-tests --test errata -- --nocapture`
 //! prints the figures the sheet quotes.
 
-use leg_codegen::Form;
 use leg_codegen::validate::check::{OutputCheck, Settings, check};
 use leg_tests::wright;
 

@@ -12,7 +12,7 @@ use leg_codegen::identify::{self, Sample};
 use leg_codegen::rng::Rng;
 use leg_codegen::validate::reference::Chain;
 use leg_codegen::validate::sample::{Ranges, State, random_states};
-use leg_codegen::{Base, Form, ParamMode, Spec};
+use leg_codegen::{Base, Form, Spec};
 use leg_tests::{Worst, wright};
 
 /// The paper's leg with its masses, centres of mass and inertias changed, in its structure and
@@ -64,9 +64,8 @@ fn gaussian(rng: &mut Rng) -> f64 {
 fn prediction_error(written: &str, truth: &Chain, base: Base, form: Form) -> f64 {
     let spec = leg_codegen::parse_spec(written, "identified.yaml".as_ref())
         .unwrap_or_else(|e| panic!("{e}\n{written}"));
-    let model =
-        leg_codegen::compile(&spec, &leg_codegen::Options { form: form, ..Default::default() }.on(base))
-            .expect("compiles");
+    let model = leg_codegen::compile(&spec, &leg_codegen::Options { form, ..Default::default() }.on(base))
+        .expect("compiles");
     let tau = &model.output("inverse_dynamics").expect("inverse dynamics").value.nodes;
     let mut worst = 0.0f64;
     for x in random_states(truth, base, &Ranges::for_leg(truth), 1000, 777) {

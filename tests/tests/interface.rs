@@ -169,9 +169,8 @@ fn a_nan_in_what_a_function_reads_shows_and_nothing_else_matters() {
         let mut x = states(&chain, spec.body.base, 1, 3).remove(0);
         x.declared = leg_tests::declared_inputs(&leg_tests::samples(&Chain::from_spec(&wright()), 1, 3)[0]);
         for form in [Form::Paper, Form::Derived] {
-            let model =
-                leg_codegen::compile(&spec, &leg_codegen::Options { form: form, ..Default::default() })
-                    .expect("compiles");
+            let model = leg_codegen::compile(&spec, &leg_codegen::Options { form, ..Default::default() })
+                .expect("compiles");
             let (r, u) = nan_contract(&format!("{name} {form:?}"), &model, &x);
             total = (total.0 + r, total.1 + u);
         }

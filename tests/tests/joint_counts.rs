@@ -10,7 +10,7 @@
 
 use leg_codegen::validate::check::{Settings, check};
 use leg_codegen::validate::reference::Chain;
-use leg_codegen::{Base, Form, load_spec};
+use leg_codegen::{Base, load_spec};
 use leg_kernel::{Euler321, batch};
 use leg_tests::{Outputs, against_reference, flat, samples, typed, vec_of};
 

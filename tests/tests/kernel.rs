@@ -11,7 +11,6 @@
 //! - compiled vs interpreter (f64): 1e-14. The same operations in the same order; only
 //!   `sin_cos` against separate `sin` and `cos` may differ by an ulp.
 
-use leg_codegen::ParamMode;
 use leg_codegen::validate::oracle;
 use leg_codegen::validate::reference::Chain;
 use leg_codegen::validate::sample::State;

@@ -13,7 +13,7 @@
 use leg_codegen::mechanics::regressor::{PER_LINK, inertial_parameters};
 use leg_codegen::validate::reference::Chain;
 use leg_codegen::validate::sample::State;
-use leg_codegen::{Form, ParamMode, Spec};
+use leg_codegen::{Form, Spec};
 use leg_kernel::{Euler321, planar3, quadruped, wright1999_derived};
 use leg_tests::{Outputs, Worst, against_reference, flat, samples, typed};
 

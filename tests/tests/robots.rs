@@ -17,7 +17,7 @@ use leg_codegen::rng::Rng;
 use leg_codegen::urdf::ImportOptions;
 use leg_codegen::validate::check::{Settings, check, evaluate};
 use leg_codegen::validate::sample::State;
-use leg_codegen::{Base, Form, ParamMode};
+use leg_codegen::{Base, Form};
 use leg_tests::Worst;
 use nalgebra::{DMatrix, DVector, Vector3};
 
