@@ -10,7 +10,7 @@ fn evaluator() -> &'static leg_codegen::eval::Evaluator {
         let spec = leg_codegen::parse_spec(include_str!("../../specs/wright1999.yaml"), "wright1999.yaml".as_ref())
             .expect("the paper's spec");
         let outputs = ["inverse_dynamics", "mass_matrix", "forward_dynamics", "foot_position"].map(String::from);
-        leg_codegen::eval::Evaluator::new(&spec, leg_codegen::Form::Derived, Some(&outputs)).expect("an evaluator")
+        leg_codegen::eval::Evaluator::new(&spec, &leg_codegen::Options::derived(), Some(&outputs)).expect("an evaluator")
     })
 }
 

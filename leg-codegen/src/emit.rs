@@ -6,9 +6,11 @@
 //! fixed-size arrays. No loops, no heap, no indexing, no `unsafe`; the body is generic over the
 //! kernel crate's `Scalar`, so f32, f64 and SIMD lanes share it.
 
-use crate::interface::{Arg, Group, entry_names, group_doc};
-use crate::ir::{Graph, InputKey, Node, NodeId};
+use crate::interface::InputKey;
+use crate::interface::{Arg, InputGroup, entry_names, group_doc};
+use crate::ir::{Node, NodeId};
 use crate::lower::{Kernel, Model, Origin, Output, ParamMode, Shape, camel_case};
+use crate::mechanics::Graph;
 use crate::spec::{Attitude, Base};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
@@ -48,9 +50,9 @@ fn usize_lit(n: usize) -> proc_macro2::Literal {
 }
 
 /// The names of the entries of a group, as the generated code binds them.
-fn entries(k: &Kernel, group: Group) -> Vec<String> {
+fn entries(k: &Kernel, group: InputGroup) -> Vec<String> {
     match group {
-        Group::Declared(i) => {
+        InputGroup::Declared(i) => {
             let d = &k.inputs[i as usize];
             if d.size == 1 {
                 vec![d.name.clone()]
@@ -136,8 +138,10 @@ pub fn items(model: &Model, opts: &EmitOptions) -> String {
     }
     if let Base::Moving(a) = k.base {
         let ty = ident(attitude_type(a));
-        let doc =
-            format!(" The body's attitude as this kernel takes it: {}.", group_doc(Group::Attitude, k.base));
+        let doc = format!(
+            " The body's attitude as this kernel takes it: {}.",
+            group_doc(InputGroup::Attitude, k.base)
+        );
         out.extend(quote! {
             #[doc = #doc]
             pub type Attitude<T> = #kc::#ty<T>;
@@ -217,44 +221,48 @@ fn params_struct(k: &Kernel, opts: &EmitOptions) -> TokenStream {
 
 /// An argument's name, Rust type, doc, and for each of its groups the place its entries are
 /// read from (`state.q`, `body.attitude`, …).
-fn arg_parts(k: &Kernel, arg: Arg) -> (String, TokenStream, String, Vec<(Group, String)>) {
-    let doc = |g: Group| group_doc(g, k.base);
+fn arg_parts(k: &Kernel, arg: Arg) -> (String, TokenStream, String, Vec<(InputGroup, String)>) {
+    let doc = |g: InputGroup| group_doc(g, k.base);
     let ty = |arg: Arg| -> TokenStream { arg.rust_type(&k.dof.to_string()).parse().expect("a Rust type") };
-    let one = |g: Group, place: &str| vec![(g, place.to_string())];
+    let one = |g: InputGroup, place: &str| vec![(g, place.to_string())];
     let p = arg.param().to_string();
     match arg {
-        Arg::Positions => (p, ty(arg), doc(Group::Q).into(), one(Group::Q, "*q")),
+        Arg::Positions => (p, ty(arg), doc(InputGroup::Q).into(), one(InputGroup::Q, "*q")),
         Arg::State => (
             p,
             ty(arg),
-            format!("the joint state: {}, and {}", doc(Group::Q), doc(Group::Qd)),
-            vec![(Group::Q, "state.q".into()), (Group::Qd, "state.qd".into())],
+            format!("the joint state: {}, and {}", doc(InputGroup::Q), doc(InputGroup::Qd)),
+            vec![(InputGroup::Q, "state.q".into()), (InputGroup::Qd, "state.qd".into())],
         ),
-        Arg::Accelerations => (p, ty(arg), doc(Group::Qdd).into(), one(Group::Qdd, "*qdd")),
-        Arg::Torques => (p, ty(arg), doc(Group::Tau).into(), one(Group::Tau, "*tau")),
-        Arg::Attitude => (p, ty(arg), doc(Group::Attitude).into(), one(Group::Attitude, "attitude")),
+        Arg::Accelerations => (p, ty(arg), doc(InputGroup::Qdd).into(), one(InputGroup::Qdd, "*qdd")),
+        Arg::Torques => (p, ty(arg), doc(InputGroup::Tau).into(), one(InputGroup::Tau, "*tau")),
+        Arg::Attitude => {
+            (p, ty(arg), doc(InputGroup::Attitude).into(), one(InputGroup::Attitude, "attitude"))
+        }
         Arg::Body => (
             p,
             ty(arg),
             format!(
                 "the body: `attitude`, {}; `omega0`, {}; `alpha0`, {}; `r0dd`, {}",
-                doc(Group::Attitude),
-                doc(Group::Omega0),
-                doc(Group::Alpha0),
-                doc(Group::R0dd)
+                doc(InputGroup::Attitude),
+                doc(InputGroup::Omega0),
+                doc(InputGroup::Alpha0),
+                doc(InputGroup::R0dd)
             ),
             vec![
-                (Group::Attitude, "body.attitude".into()),
-                (Group::Omega0, "body.omega0".into()),
-                (Group::Alpha0, "body.alpha0".into()),
-                (Group::R0dd, "body.r0dd".into()),
+                (InputGroup::Attitude, "body.attitude".into()),
+                (InputGroup::Omega0, "body.omega0".into()),
+                (InputGroup::Alpha0, "body.alpha0".into()),
+                (InputGroup::R0dd, "body.r0dd".into()),
             ],
         ),
-        Arg::GroundForce => (p, ty(arg), doc(Group::Fg).into(), one(Group::Fg, "force.0")),
-        Arg::GroundForceFoot => (p, ty(arg), doc(Group::FgFoot).into(), one(Group::FgFoot, "force.0")),
-        Arg::EulerRates => (p, ty(arg), doc(Group::EulerD).into(), one(Group::EulerD, "rates.0")),
+        Arg::GroundForce => (p, ty(arg), doc(InputGroup::Fg).into(), one(InputGroup::Fg, "force.0")),
+        Arg::GroundForceFoot => {
+            (p, ty(arg), doc(InputGroup::FgFoot).into(), one(InputGroup::FgFoot, "force.0"))
+        }
+        Arg::EulerRates => (p, ty(arg), doc(InputGroup::EulerD).into(), one(InputGroup::EulerD, "rates.0")),
         Arg::EulerAccelerations => {
-            (p, ty(arg), doc(Group::EulerDd).into(), one(Group::EulerDd, "accelerations.0"))
+            (p, ty(arg), doc(InputGroup::EulerDd).into(), one(InputGroup::EulerDd, "accelerations.0"))
         }
         Arg::Declared(i) => {
             let d = &k.inputs[i as usize];
@@ -264,35 +272,37 @@ fn arg_parts(k: &Kernel, arg: Arg) -> (String, TokenStream, String, Vec<(Group, 
                 d.name.clone(),
                 quote! { &#ty<T> },
                 d.doc.clone().unwrap_or_default(),
-                one(Group::Declared(i), &place),
+                one(InputGroup::Declared(i), &place),
             )
         }
     }
 }
 
 /// `let` statements binding the used entries of one group read from `place`.
-fn bind(k: &Kernel, group: Group, place: &str, used: &[InputKey]) -> String {
+fn bind(k: &Kernel, group: InputGroup, place: &str, used: &[InputKey]) -> String {
     let names = entries(k, group);
     let name_of = |i: usize| {
         if used.contains(&InputKey::State(group, i as u8)) { names[i].clone() } else { "_".to_string() }
     };
     match (group, k.base) {
-        (Group::Attitude, Base::Moving(Attitude::Quaternion)) => ["w", "x", "y", "z"]
+        (InputGroup::Attitude, Base::Moving(Attitude::Quaternion)) => ["w", "x", "y", "z"]
             .iter()
             .enumerate()
             .filter(|(i, _)| name_of(*i) != "_")
             .map(|(i, f)| format!("let {} = {place}.{f};", names[i]))
             .collect(),
-        (Group::Attitude, Base::Moving(Attitude::RotationMatrix)) => {
+        (InputGroup::Attitude, Base::Moving(Attitude::RotationMatrix)) => {
             let rows: Vec<String> = (0..3)
                 .map(|r| format!("[{}]", (0..3).map(|c| name_of(r * 3 + c)).collect::<Vec<_>>().join(", ")))
                 .collect();
             format!("let [{}] = {place}.0;", rows.join(", "))
         }
-        (Group::Attitude, _) => {
+        (InputGroup::Attitude, _) => {
             format!("let [{}] = {place}.0;", (0..names.len()).map(name_of).collect::<Vec<_>>().join(", "))
         }
-        (Group::Declared(i), _) if k.inputs[i as usize].size == 1 => format!("let {} = {place};", names[0]),
+        (InputGroup::Declared(i), _) if k.inputs[i as usize].size == 1 => {
+            format!("let {} = {place};", names[0])
+        }
         _ => format!("let [{}] = {place};", (0..names.len()).map(name_of).collect::<Vec<_>>().join(", ")),
     }
 }

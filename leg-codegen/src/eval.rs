@@ -14,7 +14,7 @@
 //! outputs are not finite is answered with `{"line": N, "error": "..."}` naming the field, and
 //! evaluation goes on.
 
-use crate::interface::{Group, group_len, group_name};
+use crate::interface::{InputGroup, group_len, group_name};
 use crate::lower::{Model, Shape};
 use crate::validate::check::evaluate;
 use crate::validate::reference::Chain;
@@ -36,12 +36,12 @@ pub struct Evaluator {
     /// Indices of the selected outputs.
     selected: Vec<usize>,
     /// The groups the selected outputs read.
-    required: BTreeSet<Group>,
+    required: BTreeSet<InputGroup>,
 }
 
 /// The groups a line may leave out, with their default.
-fn defaulted(g: Group) -> bool {
-    matches!(g, Group::Tau | Group::EulerD | Group::EulerDd | Group::FgFoot)
+fn defaulted(g: InputGroup) -> bool {
+    matches!(g, InputGroup::Tau | InputGroup::EulerD | InputGroup::EulerDd | InputGroup::FgFoot)
 }
 
 /// Whether `eval` answers `o` unasked: not a group (it repeats its members), not an output
@@ -103,14 +103,14 @@ impl Evaluator {
             }
         };
         let derived = derived.map(|d| (d, more));
-        let mut required: BTreeSet<Group> =
+        let mut required: BTreeSet<InputGroup> =
             selected.iter().flat_map(|&i| model.outputs[i].args.iter().flat_map(|a| a.groups())).collect();
         if let Some((d, more)) = &derived {
             required.extend(more.iter().flat_map(|&j| d.outputs[j].args.iter().flat_map(|a| a.groups())));
         }
-        if required.contains(&Group::FgFoot) {
+        if required.contains(&InputGroup::FgFoot) {
             // The default F_G turns `fg` into foot components at `q`.
-            required.insert(Group::Q);
+            required.insert(InputGroup::Q);
         }
         Ok(Evaluator { chain: Chain::from_spec(spec), model, derived, selected, required })
     }
@@ -126,17 +126,17 @@ impl Evaluator {
     }
 
     /// The JSON field of a group.
-    fn field(&self, g: Group) -> String {
+    fn field(&self, g: InputGroup) -> String {
         match g {
-            Group::Declared(i) => self.model.kernel.inputs[i as usize].name.clone(),
+            InputGroup::Declared(i) => self.model.kernel.inputs[i as usize].name.clone(),
             g => group_name(g, self.base()).unwrap_or_default().to_string(),
         }
     }
 
     /// Every field this kernel knows.
-    fn groups(&self) -> Vec<Group> {
-        let declared = (0..self.model.kernel.inputs.len()).map(|i| Group::Declared(i as u16));
-        Group::BUILT_IN.into_iter().filter(|g| g.exists(self.base())).chain(declared).collect()
+    fn groups(&self) -> Vec<InputGroup> {
+        let declared = (0..self.model.kernel.inputs.len()).map(|i| InputGroup::Declared(i as u16));
+        InputGroup::BUILT_IN.into_iter().filter(|g| g.exists(self.base())).chain(declared).collect()
     }
 
     /// Parses one line into a state.
@@ -155,11 +155,11 @@ impl Evaluator {
         }
         if let Some(k) = obj.keys().find(|k| !fields.contains(k) && k.as_str() != "t") {
             let forms = crate::Attitude::ALL
-                .map(|a| group_name(Group::Attitude, Base::Moving(a)).unwrap_or_default());
+                .map(|a| group_name(InputGroup::Attitude, Base::Moving(a)).unwrap_or_default());
             return Err(match self.base() {
                 Base::Moving(_) if forms.contains(&k.as_str()) => format!(
                     "field `{k}` is another attitude form: this kernel takes `{}`",
-                    self.field(Group::Attitude)
+                    self.field(InputGroup::Attitude)
                 ),
                 Base::Fixed
                     if forms.contains(&k.as_str())
@@ -175,7 +175,7 @@ impl Evaluator {
         let mut fg_foot_given = false;
         for (&g, field) in groups.iter().zip(&fields) {
             let len = match g {
-                Group::Declared(i) => self.model.kernel.inputs[i as usize].size,
+                InputGroup::Declared(i) => self.model.kernel.inputs[i as usize].size,
                 g => group_len(g, n, self.base()),
             };
             let values = match obj.get(field) {
@@ -187,11 +187,11 @@ impl Evaluator {
             };
             let three = || [values[0], values[1], values[2]];
             match g {
-                Group::Q => s.q = values,
-                Group::Qd => s.qd = values,
-                Group::Qdd => s.qdd = values,
-                Group::Tau => s.tau = values,
-                Group::Attitude => {
+                InputGroup::Q => s.q = values,
+                InputGroup::Qd => s.qd = values,
+                InputGroup::Qdd => s.qdd = values,
+                InputGroup::Tau => s.tau = values,
+                InputGroup::Attitude => {
                     attitude_valid(&values, self.base()).map_err(|e| format!("field `{field}`: {e}"))?;
                     s.attitude = match self.base() {
                         Base::Moving(crate::Attitude::Euler321) => AttitudeValue::Euler(three()),
@@ -207,17 +207,17 @@ impl Evaluator {
                         Base::Fixed => AttitudeValue::Fixed,
                     }
                 }
-                Group::EulerD => s.euler_d = three(),
-                Group::EulerDd => s.euler_dd = three(),
-                Group::Omega0 => s.omega0 = three(),
-                Group::Alpha0 => s.alpha0 = three(),
-                Group::R0dd => s.r0dd = three(),
-                Group::Fg => s.fg = three(),
-                Group::FgFoot => {
+                InputGroup::EulerD => s.euler_d = three(),
+                InputGroup::EulerDd => s.euler_dd = three(),
+                InputGroup::Omega0 => s.omega0 = three(),
+                InputGroup::Alpha0 => s.alpha0 = three(),
+                InputGroup::R0dd => s.r0dd = three(),
+                InputGroup::Fg => s.fg = three(),
+                InputGroup::FgFoot => {
                     s.fg_foot = three();
                     fg_foot_given = true;
                 }
-                Group::Declared(i) => {
+                InputGroup::Declared(i) => {
                     s.declared.resize(i as usize + 1, Vec::new());
                     s.declared[i as usize] = values;
                 }
@@ -401,11 +401,11 @@ pub fn line_text(line: Line, first: bool) -> Result<String, String> {
     Ok(text)
 }
 
-fn numbers(field: &str, v: &Value, g: Group, len: usize, base: Base) -> Result<Vec<f64>, String> {
+fn numbers(field: &str, v: &Value, g: InputGroup, len: usize, base: Base) -> Result<Vec<f64>, String> {
     let number = |x: &Value| {
         x.as_f64().filter(|v| v.is_finite()).ok_or_else(|| format!("field `{field}` holds a non-number: {x}"))
     };
-    if g == Group::Attitude && base == Base::Moving(crate::Attitude::RotationMatrix) {
+    if g == InputGroup::Attitude && base == Base::Moving(crate::Attitude::RotationMatrix) {
         let rows = v
             .as_array()
             .filter(|r| r.len() == 3)

@@ -34,7 +34,7 @@ pub enum Form {
 
 /// A group of kernel inputs: the IR's inputs are entries of these.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Group {
+pub enum InputGroup {
     /// Joint angles q.
     Q,
     /// Joint rates q̇.
@@ -63,101 +63,113 @@ pub enum Group {
     Declared(u16),
 }
 
-impl Group {
+impl InputGroup {
     /// The built-in groups, in argument order.
-    pub const BUILT_IN: [Group; 12] = [
-        Group::Q,
-        Group::Qd,
-        Group::Qdd,
-        Group::Tau,
-        Group::Attitude,
-        Group::EulerD,
-        Group::EulerDd,
-        Group::Omega0,
-        Group::Alpha0,
-        Group::R0dd,
-        Group::Fg,
-        Group::FgFoot,
+    pub const BUILT_IN: [InputGroup; 12] = [
+        InputGroup::Q,
+        InputGroup::Qd,
+        InputGroup::Qdd,
+        InputGroup::Tau,
+        InputGroup::Attitude,
+        InputGroup::EulerD,
+        InputGroup::EulerDd,
+        InputGroup::Omega0,
+        InputGroup::Alpha0,
+        InputGroup::R0dd,
+        InputGroup::Fg,
+        InputGroup::FgFoot,
     ];
 
     /// Whether the group has one entry per joint.
     pub fn per_joint(self) -> bool {
-        matches!(self, Group::Q | Group::Qd | Group::Qdd | Group::Tau)
+        matches!(self, InputGroup::Q | InputGroup::Qd | InputGroup::Qdd | InputGroup::Tau)
     }
 
     /// Whether the kernel has this group at all (Euler rates need Euler angles; a fixed base has
     /// no body inputs).
     pub fn exists(self, base: Base) -> bool {
         match self {
-            Group::Attitude | Group::Omega0 | Group::Alpha0 | Group::R0dd => matches!(base, Base::Moving(_)),
-            Group::EulerD | Group::EulerDd => base == Base::Moving(Attitude::Euler321),
+            InputGroup::Attitude | InputGroup::Omega0 | InputGroup::Alpha0 | InputGroup::R0dd => {
+                matches!(base, Base::Moving(_))
+            }
+            InputGroup::EulerD | InputGroup::EulerDd => base == Base::Moving(Attitude::Euler321),
             _ => true,
         }
     }
 }
 
+/// What an input of a kernel's graph stands for: the IR stores these keys without knowing
+/// them; the interface, the lowering and the evaluators give them their meaning.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum InputKey {
+    /// Entry `index` of an input group.
+    State(InputGroup, u8),
+    /// A link parameter (runtime-parameter kernels), by index into the spec's parameters.
+    Param(u32),
+}
+
 /// The group whose entries are the time derivatives of `group`'s on `base` (q → q̇ → q̈,
 /// Euler angles → rates → accelerations, ω0 → α0); `None` where the rate is not an input.
-pub fn rate(group: Group, base: Base) -> Option<Group> {
+pub fn rate(group: InputGroup, base: Base) -> Option<InputGroup> {
     match group {
-        Group::Q => Some(Group::Qd),
-        Group::Qd => Some(Group::Qdd),
-        Group::Attitude if base == Base::Moving(Attitude::Euler321) => Some(Group::EulerD),
-        Group::EulerD => Some(Group::EulerDd),
-        Group::Omega0 => Some(Group::Alpha0),
+        InputGroup::Q => Some(InputGroup::Qd),
+        InputGroup::Qd => Some(InputGroup::Qdd),
+        InputGroup::Attitude if base == Base::Moving(Attitude::Euler321) => Some(InputGroup::EulerD),
+        InputGroup::EulerD => Some(InputGroup::EulerDd),
+        InputGroup::Omega0 => Some(InputGroup::Alpha0),
         _ => None,
     }
 }
 
 /// The name of a built-in group as a formula vector and a JSON field; `None` for a declared
 /// input (named by its declaration) and for the attitude of a fixed base.
-pub fn group_name(group: Group, base: Base) -> Option<&'static str> {
+pub fn group_name(group: InputGroup, base: Base) -> Option<&'static str> {
     Some(match group {
-        Group::Q => "q",
-        Group::Qd => "qd",
-        Group::Qdd => "qdd",
-        Group::Tau => "tau",
-        Group::Attitude => match base {
+        InputGroup::Q => "q",
+        InputGroup::Qd => "qd",
+        InputGroup::Qdd => "qdd",
+        InputGroup::Tau => "tau",
+        InputGroup::Attitude => match base {
             Base::Moving(Attitude::Euler321) => "euler",
             Base::Moving(Attitude::Quaternion) => "quaternion",
             Base::Moving(Attitude::RotationMatrix) => "rotation",
             Base::Moving(Attitude::Down) => "down",
             Base::Fixed => return None,
         },
-        Group::EulerD => "euler_d",
-        Group::EulerDd => "euler_dd",
-        Group::Omega0 => "omega0",
-        Group::Alpha0 => "alpha0",
-        Group::R0dd => "r0dd",
-        Group::Fg => "fg",
-        Group::FgFoot => "fg_foot",
-        Group::Declared(_) => return None,
+        InputGroup::EulerD => "euler_d",
+        InputGroup::EulerDd => "euler_dd",
+        InputGroup::Omega0 => "omega0",
+        InputGroup::Alpha0 => "alpha0",
+        InputGroup::R0dd => "r0dd",
+        InputGroup::Fg => "fg",
+        InputGroup::FgFoot => "fg_foot",
+        InputGroup::Declared(_) => return None,
     })
 }
 
 /// The number of entries of a built-in group for `n` joints.
-pub fn group_len(group: Group, n: usize, base: Base) -> usize {
+pub fn group_len(group: InputGroup, n: usize, base: Base) -> usize {
     match (group, base) {
         (g, _) if g.per_joint() => n,
-        (Group::Attitude, Base::Moving(Attitude::Quaternion)) => 4,
-        (Group::Attitude, Base::Moving(Attitude::RotationMatrix)) => 9,
+        (InputGroup::Attitude, Base::Moving(Attitude::Quaternion)) => 4,
+        (InputGroup::Attitude, Base::Moving(Attitude::RotationMatrix)) => 9,
         _ => 3,
     }
 }
 
 /// The names of a built-in group's entries, as formulas and the generated code know them.
-pub fn entry_names(group: Group, n: usize, base: Base) -> Vec<String> {
+pub fn entry_names(group: InputGroup, n: usize, base: Base) -> Vec<String> {
     let fixed = |names: &[&str]| names.iter().map(|s| s.to_string()).collect();
     match (group, base) {
-        (Group::Attitude, Base::Moving(Attitude::Euler321)) => fixed(&["phi", "theta", "psi"]),
-        (Group::Attitude, Base::Moving(Attitude::Quaternion)) => {
+        (InputGroup::Attitude, Base::Moving(Attitude::Euler321)) => fixed(&["phi", "theta", "psi"]),
+        (InputGroup::Attitude, Base::Moving(Attitude::Quaternion)) => {
             fixed(&["quat_w", "quat_x", "quat_y", "quat_z"])
         }
-        (Group::Attitude, Base::Moving(Attitude::RotationMatrix)) => {
+        (InputGroup::Attitude, Base::Moving(Attitude::RotationMatrix)) => {
             (1..=3).flat_map(|r| (1..=3).map(move |c| format!("rot_{r}{c}"))).collect()
         }
-        (Group::EulerD, _) => fixed(&["phi_d", "theta_d", "psi_d"]),
-        (Group::EulerDd, _) => fixed(&["phi_dd", "theta_dd", "psi_dd"]),
+        (InputGroup::EulerD, _) => fixed(&["phi_d", "theta_d", "psi_d"]),
+        (InputGroup::EulerDd, _) => fixed(&["phi_dd", "theta_dd", "psi_dd"]),
         (g, _) if g.per_joint() => {
             let name = group_name(g, base).unwrap_or_default();
             (1..=n).map(|i| format!("{name}{i}")).collect()
@@ -170,13 +182,13 @@ pub fn entry_names(group: Group, n: usize, base: Base) -> Vec<String> {
 }
 
 /// What a built-in group is, with its unit, for generated docs and the JSON documentation.
-pub fn group_doc(group: Group, base: Base) -> &'static str {
+pub fn group_doc(group: InputGroup, base: Base) -> &'static str {
     match group {
-        Group::Q => "joint angles q, rad",
-        Group::Qd => "joint rates q̇, rad/s",
-        Group::Qdd => "joint accelerations q̈, rad/s²",
-        Group::Tau => "joint torques τ, N·m",
-        Group::Attitude => match base {
+        InputGroup::Q => "joint angles q, rad",
+        InputGroup::Qd => "joint rates q̇, rad/s",
+        InputGroup::Qdd => "joint accelerations q̈, rad/s²",
+        InputGroup::Tau => "joint torques τ, N·m",
+        InputGroup::Attitude => match base {
             Base::Moving(Attitude::Euler321) => "body Euler angles [φ, θ, ψ] of eq 11 (3-2-1), rad",
             Base::Moving(Attitude::Quaternion) => {
                 "body orientation as a unit quaternion (w, x, y, z), body → world"
@@ -187,14 +199,14 @@ pub fn group_doc(group: Group, base: Base) -> &'static str {
             Base::Moving(Attitude::Down) => "the direction of gravity, a unit vector in body components",
             Base::Fixed => "",
         },
-        Group::EulerD => "Euler-angle rates [φ̇, θ̇, ψ̇], rad/s",
-        Group::EulerDd => "Euler-angle accelerations [φ̈, θ̈, ψ̈], rad/s²",
-        Group::Omega0 => "body angular velocity ω0, body components, rad/s",
-        Group::Alpha0 => "body angular acceleration α0, body components, rad/s²",
-        Group::R0dd => "inertial acceleration of the body frame's origin R̈0, body components, m/s²",
-        Group::Fg => "ground force on the foot tip, body components, N",
-        Group::FgFoot => "ground force on the foot tip F_G, foot-frame components (e41, e42, e43), N",
-        Group::Declared(_) => "",
+        InputGroup::EulerD => "Euler-angle rates [φ̇, θ̇, ψ̇], rad/s",
+        InputGroup::EulerDd => "Euler-angle accelerations [φ̈, θ̈, ψ̈], rad/s²",
+        InputGroup::Omega0 => "body angular velocity ω0, body components, rad/s",
+        InputGroup::Alpha0 => "body angular acceleration α0, body components, rad/s²",
+        InputGroup::R0dd => "inertial acceleration of the body frame's origin R̈0, body components, m/s²",
+        InputGroup::Fg => "ground force on the foot tip, body components, N",
+        InputGroup::FgFoot => "ground force on the foot tip F_G, foot-frame components (e41, e42, e43), N",
+        InputGroup::Declared(_) => "",
     }
 }
 
@@ -227,19 +239,19 @@ pub enum Arg {
 
 impl Arg {
     /// The input groups the argument carries, in the order of its fields.
-    pub fn groups(self) -> Vec<Group> {
+    pub fn groups(self) -> Vec<InputGroup> {
         match self {
-            Arg::Positions => vec![Group::Q],
-            Arg::State => vec![Group::Q, Group::Qd],
-            Arg::Accelerations => vec![Group::Qdd],
-            Arg::Torques => vec![Group::Tau],
-            Arg::Attitude => vec![Group::Attitude],
-            Arg::Body => vec![Group::Attitude, Group::Omega0, Group::Alpha0, Group::R0dd],
-            Arg::GroundForce => vec![Group::Fg],
-            Arg::GroundForceFoot => vec![Group::FgFoot],
-            Arg::EulerRates => vec![Group::EulerD],
-            Arg::EulerAccelerations => vec![Group::EulerDd],
-            Arg::Declared(i) => vec![Group::Declared(i)],
+            Arg::Positions => vec![InputGroup::Q],
+            Arg::State => vec![InputGroup::Q, InputGroup::Qd],
+            Arg::Accelerations => vec![InputGroup::Qdd],
+            Arg::Torques => vec![InputGroup::Tau],
+            Arg::Attitude => vec![InputGroup::Attitude],
+            Arg::Body => vec![InputGroup::Attitude, InputGroup::Omega0, InputGroup::Alpha0, InputGroup::R0dd],
+            Arg::GroundForce => vec![InputGroup::Fg],
+            Arg::GroundForceFoot => vec![InputGroup::FgFoot],
+            Arg::EulerRates => vec![InputGroup::EulerD],
+            Arg::EulerAccelerations => vec![InputGroup::EulerDd],
+            Arg::Declared(i) => vec![InputGroup::Declared(i)],
         }
     }
 
@@ -279,39 +291,41 @@ impl Arg {
     /// values that carry them (q alone, or the joint state when rates are read; the attitude
     /// alone, or the whole body motion when ω0, α0 or R̈0 are read). Used for spec outputs
     /// outside the standard table, from the names their formulas mention.
-    pub fn covering(groups: &[Group]) -> Vec<Arg> {
-        let has = |g: Group| groups.contains(&g);
+    pub fn covering(groups: &[InputGroup]) -> Vec<Arg> {
+        let has = |g: InputGroup| groups.contains(&g);
         let mut args = Vec::new();
-        if has(Group::Qd) {
+        if has(InputGroup::Qd) {
             args.push(Arg::State);
-        } else if has(Group::Q) {
+        } else if has(InputGroup::Q) {
             args.push(Arg::Positions);
         }
-        if has(Group::Qdd) {
+        if has(InputGroup::Qdd) {
             args.push(Arg::Accelerations);
         }
-        if has(Group::Tau) {
+        if has(InputGroup::Tau) {
             args.push(Arg::Torques);
         }
-        if has(Group::Omega0) || has(Group::Alpha0) || has(Group::R0dd) {
+        if has(InputGroup::Omega0) || has(InputGroup::Alpha0) || has(InputGroup::R0dd) {
             args.push(Arg::Body);
-        } else if has(Group::Attitude) {
+        } else if has(InputGroup::Attitude) {
             args.push(Arg::Attitude);
         }
-        if has(Group::Fg) {
+        if has(InputGroup::Fg) {
             args.push(Arg::GroundForce);
         }
-        if has(Group::FgFoot) {
+        if has(InputGroup::FgFoot) {
             args.push(Arg::GroundForceFoot);
         }
-        if has(Group::EulerD) {
+        if has(InputGroup::EulerD) {
             args.push(Arg::EulerRates);
         }
-        if has(Group::EulerDd) {
+        if has(InputGroup::EulerDd) {
             args.push(Arg::EulerAccelerations);
         }
-        let mut declared: Vec<u16> =
-            groups.iter().filter_map(|g| if let Group::Declared(i) = g { Some(*i) } else { None }).collect();
+        let mut declared: Vec<u16> = groups
+            .iter()
+            .filter_map(|g| if let InputGroup::Declared(i) = g { Some(*i) } else { None })
+            .collect();
         declared.sort_unstable();
         declared.dedup();
         args.extend(declared.into_iter().map(Arg::Declared));
@@ -720,7 +734,7 @@ impl OutputGroup {
 
     /// Its arguments on `base`: those of its members, in argument order, each once.
     pub fn args(&self, base: Base) -> Vec<Arg> {
-        let groups: Vec<Group> =
+        let groups: Vec<InputGroup> =
             self.standards().flat_map(|s| s.args(base)).flat_map(|a| a.groups()).collect();
         Arg::covering(&groups)
     }
@@ -753,12 +767,12 @@ mod tests {
 
     #[test]
     fn covering_arguments_are_the_smallest_typed_values() {
-        assert_eq!(Arg::covering(&[Group::Q]), [Arg::Positions]);
-        assert_eq!(Arg::covering(&[Group::Qd]), [Arg::State]);
-        assert_eq!(Arg::covering(&[Group::Attitude, Group::Q]), [Arg::Positions, Arg::Attitude]);
-        assert_eq!(Arg::covering(&[Group::Attitude, Group::Omega0]), [Arg::Body]);
+        assert_eq!(Arg::covering(&[InputGroup::Q]), [Arg::Positions]);
+        assert_eq!(Arg::covering(&[InputGroup::Qd]), [Arg::State]);
+        assert_eq!(Arg::covering(&[InputGroup::Attitude, InputGroup::Q]), [Arg::Positions, Arg::Attitude]);
+        assert_eq!(Arg::covering(&[InputGroup::Attitude, InputGroup::Omega0]), [Arg::Body]);
         assert_eq!(
-            Arg::covering(&[Group::Declared(2), Group::Declared(0)]),
+            Arg::covering(&[InputGroup::Declared(2), InputGroup::Declared(0)]),
             [Arg::Declared(0), Arg::Declared(2)]
         );
     }

@@ -2,8 +2,8 @@
 //! only; the NaN contract each function states; every attitude form and the fixed base against
 //! the reference, and the same physical state through every form.
 
+use leg_codegen::interface::InputKey;
 use leg_codegen::interface::{STANDARD, Standard};
-use leg_codegen::ir::InputKey;
 use leg_codegen::validate::check::{Settings, check};
 use leg_codegen::validate::reference::Chain;
 use leg_codegen::validate::sample::{AttitudeValue, State};

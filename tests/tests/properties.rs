@@ -99,8 +99,8 @@ fn compiled_random_formulas_match_the_interpreter() {
         let q = [rng.sym(3.0), rng.sym(3.0), rng.sym(3.0), rng.sym(3.0)];
         let compiled = random_formulas::random(&q);
         let interpreted = model.graph.eval(roots, &|key| match key {
-            leg_codegen::ir::InputKey::State(_, i) => q[i as usize],
-            leg_codegen::ir::InputKey::Param(_) => unreachable!("baked"),
+            leg_codegen::interface::InputKey::State(_, i) => q[i as usize],
+            leg_codegen::interface::InputKey::Param(_) => unreachable!("baked"),
         });
         assert_eq!(compiled.len(), interpreted.len());
         for (c, i) in compiled.iter().zip(&interpreted) {

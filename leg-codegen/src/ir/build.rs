@@ -7,9 +7,9 @@
 //! [`expand_angle_sums`] then rewrites sin/cos of sums of angles with the sum formulas, so a
 //! kernel calls sin and cos once per joint angle and builds S23, C234 from them.
 
-use super::{Graph, Node, NodeId};
+use super::{Graph, Key, Node, NodeId, NodeMap};
 
-impl Graph {
+impl<K: Key> Graph<K> {
     fn is_const(&self, id: NodeId, v: f64) -> bool {
         self.as_const(id) == Some(v)
     }
@@ -317,38 +317,52 @@ impl Graph {
     }
 }
 
+impl<K: Key> Graph<K> {
+    /// `node`, whose children are nodes of this graph, built through the simplifying
+    /// constructors: the one rebuild every pass that maps a graph node by node uses. An input
+    /// node is stored as it is (its index must be into this graph's input table).
+    pub fn apply(&mut self, node: Node) -> NodeId {
+        match node {
+            Node::Const(bits) => self.constant(f64::from_bits(bits)),
+            Node::Input(_) => self.intern(node),
+            Node::Add(a, b) => self.add(a, b),
+            Node::Sub(a, b) => self.sub(a, b),
+            Node::Mul(a, b) => self.mul(a, b),
+            Node::Div(a, b) => self.div(a, b),
+            Node::Neg(a) => self.neg(a),
+            Node::Sin(a) => self.sin(a),
+            Node::Cos(a) => self.cos(a),
+            Node::Tan(a) => self.tan(a),
+            Node::Asin(a) => self.asin(a),
+            Node::Acos(a) => self.acos(a),
+            Node::Atan2(a, b) => self.atan2(a, b),
+            Node::Sqrt(a) => self.sqrt(a),
+            Node::Abs(a) => self.abs(a),
+        }
+    }
+}
+
 /// Rebuilds the part of `g` reachable from `roots` with sin/cos of sums and differences of
 /// angles expanded by the sum formulas. Dead nodes are dropped; the order stays deterministic.
-pub fn expand_angle_sums(g: &Graph, roots: &[NodeId]) -> (Graph, Vec<NodeId>) {
+pub fn expand_angle_sums<K: Key>(g: &Graph<K>, roots: &[NodeId]) -> (Graph<K>, Vec<NodeId>) {
     let mut out = Graph::new();
     let live = g.reachable(roots);
-    let mut map: Vec<Option<NodeId>> = vec![None; g.nodes().len()];
+    let mut map: NodeMap<NodeId> = NodeMap::new(g.nodes().len());
     let mut trig = SumTrig::default();
     for (i, node) in g.nodes().iter().enumerate() {
         if !live[i] {
             continue;
         }
-        let m = |id: NodeId| map[id.index()].expect("children are mapped before parents");
         let new = match *node {
-            Node::Const(bits) => out.constant(f64::from_bits(bits)),
             Node::Input(k) => out.input(g.inputs()[k as usize]),
-            Node::Add(a, b) => out.add(m(a), m(b)),
-            Node::Sub(a, b) => out.sub(m(a), m(b)),
-            Node::Mul(a, b) => out.mul(m(a), m(b)),
-            Node::Div(a, b) => out.div(m(a), m(b)),
-            Node::Neg(a) => out.neg(m(a)),
-            Node::Sin(a) => trig.of(&mut out, Trig::Sin, m(a)),
-            Node::Cos(a) => trig.of(&mut out, Trig::Cos, m(a)),
-            Node::Tan(a) => out.tan(m(a)),
-            Node::Asin(a) => out.asin(m(a)),
-            Node::Acos(a) => out.acos(m(a)),
-            Node::Atan2(a, b) => out.atan2(m(a), m(b)),
-            Node::Sqrt(a) => out.sqrt(m(a)),
-            Node::Abs(a) => out.abs(m(a)),
+            Node::Sin(a) => trig.of(&mut out, Trig::Sin, map.at(a)),
+            Node::Cos(a) => trig.of(&mut out, Trig::Cos, map.at(a)),
+            other => out.apply(other.map(|c| map.at(c))),
         };
-        map[i] = Some(new);
+        map.insert(NodeId(i as u32), new);
     }
-    let roots = roots.iter().map(|r| map[r.index()].expect("roots are live")).collect();
+    let roots: Vec<NodeId> = roots.iter().map(|&r| map.at(r)).collect();
+    debug_assert_eq!(out.verify(&roots), Ok(()));
     (out, roots)
 }
 
@@ -370,7 +384,7 @@ impl SumTrig {
     /// sin or cos of `angle` in `g`, with sums and differences expanded: sin(x ± y) = sin x cos y
     /// ± cos x sin y, cos(x ± y) = cos x cos y ∓ sin x sin y, the four factors built in that
     /// order (sin x, cos x, sin y, cos y) as a recursive expansion would build them.
-    fn of(&mut self, g: &mut Graph, f: Trig, angle: NodeId) -> NodeId {
+    fn of<K: Key>(&mut self, g: &mut Graph<K>, f: Trig, angle: NodeId) -> NodeId {
         let mut stack: Vec<(Trig, NodeId, usize)> = vec![(f, angle, 0)];
         while let Some(&(f, a, k)) = stack.last() {
             if self.done.contains_key(&(f, a)) {
@@ -420,10 +434,11 @@ impl SumTrig {
 
 #[cfg(test)]
 mod tests {
-    use crate::ir::{Graph, Group, InputKey, Node};
+    use crate::ir::{Graph, Node};
 
-    fn q(g: &mut Graph, i: u8) -> crate::ir::NodeId {
-        g.input(InputKey::State(Group::Q, i))
+    /// Inputs by number: the IR takes any key.
+    fn q(g: &mut Graph<u8>, i: u8) -> crate::ir::NodeId {
+        g.input(i)
     }
 
     #[test]
@@ -484,10 +499,7 @@ mod tests {
         let (h, roots) = super::expand_angle_sums(&g, &[s, k]);
         assert_eq!(h.op_counts(&roots).trig, 3);
         let vals = [0.0, 0.3, -1.2, 2.5];
-        let input = |key: InputKey| match key {
-            InputKey::State(_, i) => vals[i as usize],
-            InputKey::Param(_) => 0.0,
-        };
+        let input = |key: u8| vals[key as usize];
         let got = h.eval(&roots, &input);
         assert!((got[0] - (0.3f64 - 1.2 + 2.5).sin()).abs() < 1e-15);
         assert!((got[1] - (0.3f64 - 1.2).cos()).abs() < 1e-15);

@@ -2,37 +2,39 @@
 //! function), partial derivatives (the `jacobian` function and the derivative outputs), and the
 //! substitution of inputs by expressions.
 //!
-//! For time derivatives the rates of the inputs are inputs themselves: q → q̇ → q̈, Euler angles → their rates →
-//! their accelerations, ω0 → α0; parameters are constant. An expression that depends on any
-//! other input (R̈0, the ground force, τ, a quaternion or matrix attitude, a declared input) has
-//! no derivative here.
+//! For a time derivative the caller says what each input's rate is (another input, as q → q̇,
+//! or nothing, for a constant); an input without a rate ends it with that input.
 
-use crate::ir::{Graph, InputKey, Node, NodeId};
-use crate::spec::Base;
+use super::{Graph, Key, Node, NodeId, NodeMap};
 
-/// The input that is the time derivative of `key` on `base`: `Ok(None)` for a constant.
-fn rate(key: InputKey, base: Base) -> Result<Option<InputKey>, InputKey> {
-    match key {
-        InputKey::Param(_) => Ok(None),
-        InputKey::State(g, i) => {
-            crate::interface::rate(g, base).map(|r| Some(InputKey::State(r, i))).ok_or(key)
-        }
-    }
+/// An input's time derivative, as a time derivative asks for it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rate<K> {
+    /// A constant (a link parameter): its derivative is 0.
+    Zero,
+    /// Another input (q → q̇).
+    Input(K),
+    /// Not known (a ground force, a declared input): no derivative.
+    Unknown,
 }
 
-impl Graph {
-    /// d/dt of `root`, for a kernel on `base` (which says whether the attitude has rates).
-    /// On failure, the input whose rate is unknown.
-    pub fn time_derivative(&mut self, root: NodeId, base: Base) -> Result<NodeId, InputKey> {
-        let d = self.tangent(&[root], &mut |g, key| match rate(key, base)? {
-            Some(r) => Ok(g.input(r)),
-            None => Ok(g.constant(0.0)),
+/// How a forward sweep seeds each input's derivative: a node, or the input that has none.
+pub type Seed<'a, K> = dyn FnMut(&mut Graph<K>, K) -> Result<NodeId, K> + 'a;
+
+impl<K: Key> Graph<K> {
+    /// d/dt of `root`, each input's rate given by `rate`. On failure, the input whose rate is
+    /// unknown.
+    pub fn time_derivative(&mut self, root: NodeId, rate: &dyn Fn(K) -> Rate<K>) -> Result<NodeId, K> {
+        let d = self.tangent(&[root], &mut |g, key| match rate(key) {
+            Rate::Zero => Ok(g.constant(0.0)),
+            Rate::Input(r) => Ok(g.input(r)),
+            Rate::Unknown => Err(key),
         })?;
         Ok(d[0])
     }
 
     /// ∂(roots)/∂(input `wrt`), every other input held fixed.
-    pub fn partial(&mut self, roots: &[NodeId], wrt: InputKey) -> Vec<NodeId> {
+    pub fn partial(&mut self, roots: &[NodeId], wrt: K) -> Vec<NodeId> {
         self.tangent(roots, &mut |g, key| Ok(g.constant(if key == wrt { 1.0 } else { 0.0 })))
             .expect("every input has a seed")
     }
@@ -42,17 +44,14 @@ impl Graph {
     pub fn tangent(
         &mut self,
         roots: &[NodeId],
-        seed: &mut dyn FnMut(&mut Graph, InputKey) -> Result<NodeId, InputKey>,
-    ) -> Result<Vec<NodeId>, InputKey> {
+        seed: &mut Seed<K>,
+    ) -> Result<Vec<NodeId>, K> {
         let Some(last) = roots.iter().map(|r| r.index()).max() else { return Ok(Vec::new()) };
         let live = self.reachable(roots);
-        let mut d: Vec<Option<NodeId>> = vec![None; last + 1];
-        for i in 0..=last {
-            if !live[i] {
-                continue;
-            }
+        let mut d: NodeMap<NodeId> = NodeMap::new(last + 1);
+        for (i, _) in live.iter().enumerate().take(last + 1).filter(|(_, l)| **l) {
             let id = NodeId(i as u32);
-            let dd = |n: NodeId| d[n.index()].expect("children are differentiated first");
+            let dd = |n: NodeId| d.at(n);
             let out = match self.node(id) {
                 Node::Const(_) => self.constant(0.0),
                 Node::Input(k) => seed(self, self.inputs()[k as usize])?,
@@ -110,63 +109,65 @@ impl Graph {
                     self.mul(s, dd(a))
                 }
             };
-            d[i] = Some(out);
+            d.insert(id, out);
         }
-        Ok(roots.iter().map(|r| d[r.index()].expect("roots are live")).collect())
+        let out: Vec<NodeId> = roots.iter().map(|&r| d.at(r)).collect();
+        debug_assert_eq!(self.verify(&out), Ok(()));
+        Ok(out)
     }
 
     /// `roots` with some inputs replaced by other nodes (`with` gives the replacement, `None`
     /// keeps the input), rebuilt through the simplifying constructors.
-    pub fn substitute(&mut self, roots: &[NodeId], with: &dyn Fn(InputKey) -> Option<NodeId>) -> Vec<NodeId> {
+    pub fn substitute(&mut self, roots: &[NodeId], with: &dyn Fn(K) -> Option<NodeId>) -> Vec<NodeId> {
         let Some(last) = roots.iter().map(|r| r.index()).max() else { return Vec::new() };
         let live = self.reachable(roots);
-        let mut map: Vec<Option<NodeId>> = vec![None; last + 1];
-        for i in 0..=last {
-            if !live[i] {
-                continue;
-            }
+        let mut map: NodeMap<NodeId> = NodeMap::new(last + 1);
+        for (i, _) in live.iter().enumerate().take(last + 1).filter(|(_, l)| **l) {
             let id = NodeId(i as u32);
-            let m = |n: NodeId| map[n.index()].expect("children are rebuilt first");
             let out = match self.node(id) {
-                Node::Const(_) => id,
                 Node::Input(k) => with(self.inputs()[k as usize]).unwrap_or(id),
-                Node::Add(a, b) => self.add(m(a), m(b)),
-                Node::Sub(a, b) => self.sub(m(a), m(b)),
-                Node::Mul(a, b) => self.mul(m(a), m(b)),
-                Node::Div(a, b) => self.div(m(a), m(b)),
-                Node::Neg(a) => self.neg(m(a)),
-                Node::Sin(a) => self.sin(m(a)),
-                Node::Cos(a) => self.cos(m(a)),
-                Node::Tan(a) => self.tan(m(a)),
-                Node::Asin(a) => self.asin(m(a)),
-                Node::Acos(a) => self.acos(m(a)),
-                Node::Atan2(a, b) => self.atan2(m(a), m(b)),
-                Node::Sqrt(a) => self.sqrt(m(a)),
-                Node::Abs(a) => self.abs(m(a)),
+                node => self.apply(node.map(|c| map.at(c))),
             };
-            map[i] = Some(out);
+            map.insert(id, out);
         }
-        roots.iter().map(|r| map[r.index()].expect("roots are live")).collect()
+        let out: Vec<NodeId> = roots.iter().map(|&r| map.at(r)).collect();
+        debug_assert_eq!(self.verify(&out), Ok(()));
+        out
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use crate::ir::{Graph, Group, InputKey};
-    use crate::spec::Base;
+    use super::Rate;
+    use crate::ir::Graph;
+
+    /// Inputs of a test graph: q, q̇, and a force without a rate.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+    enum In {
+        Q(u8),
+        Qd(u8),
+        Force,
+    }
+
+    fn rate(k: In) -> Rate<In> {
+        match k {
+            In::Q(i) => Rate::Input(In::Qd(i)),
+            _ => Rate::Unknown,
+        }
+    }
 
     #[test]
     fn chain_rule_through_trig_and_products() {
         let mut g = Graph::new();
-        let q = g.input(InputKey::State(Group::Q, 0));
+        let q = g.input(In::Q(0));
         let s = g.sin(q);
         let f = g.mul(s, q); // q sin q
-        let df = g.time_derivative(f, Base::default()).expect("differentiable");
+        let df = g.time_derivative(f, &rate).expect("differentiable");
         let (qv, qdv) = (0.7f64, -1.3f64);
         let v = g.eval(&[df], &|k| match k {
-            InputKey::State(Group::Q, _) => qv,
-            InputKey::State(Group::Qd, _) => qdv,
-            _ => 0.0,
+            In::Q(_) => qv,
+            In::Qd(_) => qdv,
+            In::Force => 0.0,
         });
         assert!((v[0] - (qv.cos() * qv + qv.sin()) * qdv).abs() < 1e-15);
     }
@@ -174,14 +175,14 @@ mod tests {
     #[test]
     fn partials_and_substitution() {
         let mut g = Graph::new();
-        let (x, y) = (g.input(InputKey::State(Group::Q, 0)), g.input(InputKey::State(Group::Q, 1)));
+        let (x, y) = (g.input(In::Q(0)), g.input(In::Q(1)));
         let xy = g.mul(x, y);
         let f = g.sin(xy); // sin(x y)
-        let d = g.partial(&[f, y], InputKey::State(Group::Q, 0));
-        let at = |g: &Graph, roots: &[crate::ir::NodeId]| {
+        let d = g.partial(&[f, y], In::Q(0));
+        let at = |g: &Graph<In>, roots: &[crate::ir::NodeId]| {
             g.eval(roots, &|k| match k {
-                InputKey::State(Group::Q, 0) => 0.4,
-                InputKey::State(Group::Q, 1) => -1.7,
+                In::Q(0) => 0.4,
+                In::Q(1) => -1.7,
                 _ => 0.0,
             })
         };
@@ -190,18 +191,16 @@ mod tests {
         assert_eq!(g.as_const(d[1]), Some(0.0));
         // y → x²: sin(x³).
         let x2 = g.mul(x, x);
-        let s = g.substitute(&[f], &|k| (k == InputKey::State(Group::Q, 1)).then_some(x2));
+        let s = g.substitute(&[f], &|k| (k == In::Q(1)).then_some(x2));
         assert!((at(&g, &s)[0] - 0.4f64.powi(3).sin()).abs() < 1e-15);
     }
 
     #[test]
     fn an_input_without_a_rate_is_reported() {
         let mut g = Graph::new();
-        let f = g.input(InputKey::State(Group::Fg, 2));
-        assert_eq!(g.time_derivative(f, Base::default()), Err(InputKey::State(Group::Fg, 2)));
-        let a = g.input(InputKey::State(Group::Attitude, 0));
-        let quaternion = Base::Moving(crate::spec::Attitude::Quaternion);
-        assert_eq!(g.time_derivative(a, quaternion), Err(InputKey::State(Group::Attitude, 0)));
-        assert!(g.time_derivative(a, Base::default()).is_ok());
+        let f = g.input(In::Force);
+        assert_eq!(g.time_derivative(f, &rate), Err(In::Force));
+        let q = g.input(In::Q(2));
+        assert!(g.time_derivative(q, &rate).is_ok());
     }
 }

@@ -1,11 +1,11 @@
 //! The interpreter: evaluates a graph in f64 with the kernels' own sine and cosine
 //! (`leg-math`) and `libm` for the rest, as the generated kernels do, so both round alike.
 
-use super::{Graph, InputKey, Node, NodeId};
+use super::{Graph, Key, Node, NodeId};
 
-impl Graph {
+impl<K: Key> Graph<K> {
     /// Evaluates every node up to the largest root, with `input` giving the inputs' values.
-    pub fn eval(&self, roots: &[NodeId], input: &dyn Fn(InputKey) -> f64) -> Vec<f64> {
+    pub fn eval(&self, roots: &[NodeId], input: &dyn Fn(K) -> f64) -> Vec<f64> {
         let end = roots.iter().map(|r| r.index() + 1).max().unwrap_or(0);
         let mut v = vec![0.0f64; end];
         for i in 0..end {

@@ -1,7 +1,7 @@
 //! How much code a set of outputs costs: operation counts, the critical path, and which sines
 //! and cosines pair up into one `sin_cos` call (the emitter pairs them the same way).
 
-use super::{Graph, Node, NodeId};
+use super::{Graph, Key, Node, NodeId};
 use std::collections::BTreeMap;
 
 /// Operation counts of the code that computes a set of outputs.
@@ -61,7 +61,7 @@ impl SinCos {
     }
 }
 
-impl Graph {
+impl<K: Key> Graph<K> {
     /// The sines and cosines among the `live` nodes, by angle.
     pub fn sin_cos(&self, live: &[bool]) -> BTreeMap<NodeId, SinCos> {
         let mut by_angle: BTreeMap<NodeId, SinCos> = BTreeMap::new();

@@ -7,17 +7,25 @@
 //! `eval` and operation counts in `metrics`.
 
 use std::collections::HashMap;
+use std::fmt::Debug;
+use std::hash::Hash;
 
 /// A fixed-seed fast hash (the keys are the generator's own nodes, not adversarial input).
 type Map<K, V> = HashMap<K, V, foldhash::fast::FixedState>;
 
-pub use crate::interface::Group;
+pub use diff::Rate;
 pub use metrics::{OpCounts, SinCos};
 
 pub mod build;
 mod diff;
 mod eval;
 mod metrics;
+
+/// What an input node stands for: the graph stores it in its input table and hands it back to
+/// whoever evaluates, differentiates or emits the graph, but knows nothing of its meaning.
+pub trait Key: Copy + Eq + Hash + Ord + Debug {}
+
+impl<K: Copy + Eq + Hash + Ord + Debug> Key for K {}
 
 /// Index of a node in a [`Graph`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -84,27 +92,110 @@ impl Node {
         };
         a.into_iter().chain(b)
     }
+
+    /// The same operation on other children (`f` of each); a leaf is itself.
+    pub fn map(self, mut f: impl FnMut(NodeId) -> NodeId) -> Node {
+        match self {
+            Node::Const(_) | Node::Input(_) => self,
+            Node::Add(a, b) => Node::Add(f(a), f(b)),
+            Node::Sub(a, b) => Node::Sub(f(a), f(b)),
+            Node::Mul(a, b) => Node::Mul(f(a), f(b)),
+            Node::Div(a, b) => Node::Div(f(a), f(b)),
+            Node::Atan2(a, b) => Node::Atan2(f(a), f(b)),
+            Node::Neg(a) => Node::Neg(f(a)),
+            Node::Sin(a) => Node::Sin(f(a)),
+            Node::Cos(a) => Node::Cos(f(a)),
+            Node::Tan(a) => Node::Tan(f(a)),
+            Node::Asin(a) => Node::Asin(f(a)),
+            Node::Acos(a) => Node::Acos(f(a)),
+            Node::Sqrt(a) => Node::Sqrt(f(a)),
+            Node::Abs(a) => Node::Abs(f(a)),
+        }
+    }
 }
 
-/// What an [`Node::Input`] stands for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum InputKey {
-    /// Entry `index` of an input group.
-    State(Group, u8),
-    /// A link parameter (runtime-parameter kernels), by index into the spec's parameters.
-    Param(u32),
+/// A value per node of a graph, for the nodes that have one: a side table indexed by node id
+/// (cranelift's `SecondaryMap`), so that passes do not index raw vectors by `.index()`.
+#[derive(Debug, Clone)]
+pub struct NodeMap<T> {
+    values: Vec<Option<T>>,
 }
 
-/// A hash-consed expression DAG.
-#[derive(Debug, Clone, Default)]
-pub struct Graph {
+impl<T: Clone> NodeMap<T> {
+    /// A table for the first `len` nodes, all empty.
+    pub fn new(len: usize) -> Self {
+        NodeMap { values: vec![None; len] }
+    }
+}
+
+impl<T> NodeMap<T> {
+    /// The value of `id`, if it has one.
+    pub fn get(&self, id: NodeId) -> Option<&T> {
+        self.values.get(id.index()).and_then(Option::as_ref)
+    }
+
+    /// Sets the value of `id` (the table grows as needed).
+    pub fn insert(&mut self, id: NodeId, value: T) {
+        if id.index() >= self.values.len() {
+            self.values.resize_with(id.index() + 1, || None);
+        }
+        self.values[id.index()] = Some(value);
+    }
+}
+
+impl<T: Copy> NodeMap<T> {
+    /// The value of `id`; a pass that maps children before parents always has it.
+    pub fn at(&self, id: NodeId) -> T {
+        match self.get(id) {
+            Some(v) => *v,
+            None => unreachable!("node {} is mapped before it is used", id.0),
+        }
+    }
+}
+
+/// A hash-consed expression DAG over inputs of key type `K`.
+#[derive(Debug, Clone)]
+pub struct Graph<K> {
     nodes: Vec<Node>,
     memo: Map<Node, NodeId>,
-    inputs: Vec<InputKey>,
-    input_ids: Map<InputKey, u32>,
+    inputs: Vec<K>,
+    input_ids: Map<K, u32>,
 }
 
-impl Graph {
+impl<K> Default for Graph<K> {
+    fn default() -> Self {
+        Graph { nodes: Vec::new(), memo: Map::default(), inputs: Vec::new(), input_ids: Map::default() }
+    }
+}
+
+/// What [`Graph::verify`] found wrong.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Invalid {
+    /// A node reads a node that does not come before it.
+    Operand {
+        /// The node.
+        node: u32,
+        /// The operand.
+        operand: u32,
+    },
+    /// An input node names no entry of the input table.
+    Input {
+        /// The node.
+        node: u32,
+    },
+    /// The hash-consing table and the nodes disagree.
+    Memo {
+        /// The node.
+        node: u32,
+    },
+    /// A root is not a node of the graph.
+    Root {
+        /// The root.
+        root: u32,
+    },
+}
+
+impl<K: Key> Graph<K> {
     /// An empty graph.
     pub fn new() -> Self {
         Self::default()
@@ -120,8 +211,8 @@ impl Graph {
         self.nodes[id.index()]
     }
 
-    /// The input table.
-    pub fn inputs(&self) -> &[InputKey] {
+    /// The input table: what each input node stands for.
+    pub fn inputs(&self) -> &[K] {
         &self.inputs
     }
 
@@ -144,7 +235,7 @@ impl Graph {
     }
 
     /// An input node.
-    pub fn input(&mut self, key: InputKey) -> NodeId {
+    pub fn input(&mut self, key: K) -> NodeId {
         let next = self.inputs.len() as u32;
         let index = *self.input_ids.entry(key).or_insert(next);
         if index == next {
@@ -177,10 +268,10 @@ impl Graph {
         live
     }
 
-    /// The inputs that `roots` depend on, in the input table's order.
-    pub fn used_inputs(&self, roots: &[NodeId]) -> Vec<InputKey> {
+    /// The inputs that `roots` depend on, in the keys' order.
+    pub fn used_inputs(&self, roots: &[NodeId]) -> Vec<K> {
         let live = self.reachable(roots);
-        let mut keys: Vec<InputKey> = self
+        let mut keys: Vec<K> = self
             .nodes
             .iter()
             .zip(&live)
@@ -191,5 +282,29 @@ impl Graph {
             .collect();
         keys.sort();
         keys
+    }
+
+    /// The graph is well formed: every operand defined before its use, every input in the
+    /// table, the hash-consing table in step with the nodes, every root a node. The passes
+    /// check it in debug builds (so in every test) after they run.
+    pub fn verify(&self, roots: &[NodeId]) -> Result<(), Invalid> {
+        for (i, n) in self.nodes.iter().enumerate() {
+            let node = i as u32;
+            if let Some(c) = n.children().find(|c| c.0 >= node) {
+                return Err(Invalid::Operand { node, operand: c.0 });
+            }
+            if let Node::Input(k) = n {
+                if *k as usize >= self.inputs.len() {
+                    return Err(Invalid::Input { node });
+                }
+            }
+            if self.memo.get(n) != Some(&NodeId(node)) {
+                return Err(Invalid::Memo { node });
+            }
+        }
+        match roots.iter().find(|r| r.index() >= self.nodes.len()) {
+            Some(r) => Err(Invalid::Root { root: r.0 }),
+            None => Ok(()),
+        }
     }
 }

@@ -7,8 +7,8 @@ use super::functions::{self, Lowering, function};
 use super::names::Binding;
 use crate::error::{Ctxt, Diagnostic, nearest};
 use crate::formula::{Ast, AstKind, BinOp, DimOp, FormulaError, ListError, Shape};
-use crate::interface::Group;
-use crate::ir::Graph;
+use crate::interface::InputGroup;
+use crate::mechanics::Graph;
 use crate::spec::{Base, Definition, Formula, FormulaValue};
 use std::collections::{BTreeSet, HashMap};
 
@@ -33,7 +33,7 @@ pub(crate) struct Lowerer<'s> {
     done: HashMap<&'s str, Option<Value>>,
     /// The definition or output being lowered.
     current: Option<&'s str>,
-    groups: HashMap<&'s str, BTreeSet<Group>>,
+    groups: HashMap<&'s str, BTreeSet<InputGroup>>,
     /// The graph's nodes up to here have been checked for constants that do not fit f32.
     checked: usize,
     /// Uses of names this kernel lacks, by the definition or output whose formula has them:
@@ -296,7 +296,7 @@ impl<'s> Lowerer<'s> {
 
     /// The input groups a definition's formula mentions, through the names it uses: what its
     /// value can depend on whatever the simplifier later cancels (parameters' values included).
-    pub fn groups(&self, name: &str) -> BTreeSet<Group> {
+    pub fn groups(&self, name: &str) -> BTreeSet<InputGroup> {
         match self.env.get(name) {
             Some(b) => b.groups.clone(),
             None => self.groups.get(name).cloned().unwrap_or_default(),
@@ -305,14 +305,14 @@ impl<'s> Lowerer<'s> {
 
     /// Groups computed in dependency order: a name not computed yet closes a cycle (already
     /// an error) and contributes nothing.
-    fn value_groups(&self, fv: &FormulaValue, out: &mut BTreeSet<Group>) {
+    fn value_groups(&self, fv: &FormulaValue, out: &mut BTreeSet<InputGroup>) {
         match fv {
             FormulaValue::Expr(f) => self.ast_groups(&f.ast, out),
             FormulaValue::List(items, _) => items.iter().for_each(|i| self.value_groups(i, out)),
         }
     }
 
-    fn ast_groups(&self, ast: &Ast, out: &mut BTreeSet<Group>) {
+    fn ast_groups(&self, ast: &Ast, out: &mut BTreeSet<InputGroup>) {
         match &ast.kind {
             AstKind::Num(_) => {}
             AstKind::Var(name) => out.extend(self.groups(name)),
@@ -326,7 +326,7 @@ impl<'s> Lowerer<'s> {
                 let mut inner = BTreeSet::new();
                 args.iter().for_each(|a| self.ast_groups(a, &mut inner));
                 if name == "ddt" {
-                    let rates: Vec<Group> =
+                    let rates: Vec<InputGroup> =
                         inner.iter().filter_map(|&g| crate::interface::rate(g, self.base)).collect();
                     inner.extend(rates);
                 }

@@ -3,8 +3,9 @@
 
 use super::Value;
 use crate::formula::{DimOp, FormulaError, Shape};
+use crate::interface::InputKey;
 use crate::interface::group_name;
-use crate::ir::{Graph, InputKey};
+use crate::mechanics::Graph;
 use crate::mechanics::linalg::{Algebra, ldl, solve_symmetric, transpose};
 use crate::spec::Base;
 
@@ -186,7 +187,7 @@ fn jacobian(g: &mut Graph, _: Base, a: &[Value]) -> Result<Value, FormulaError> 
 fn ddt(g: &mut Graph, base: Base, a: &[Value]) -> Result<Value, FormulaError> {
     let mut nodes = Vec::with_capacity(a[0].nodes.len());
     for &n in &a[0].nodes {
-        nodes.push(g.time_derivative(n, base).map_err(|key| {
+        nodes.push(g.time_derivative(n, &crate::mechanics::rate_on(base)).map_err(|key| {
             let input = match key {
                 InputKey::State(grp, _) => group_name(grp, base).unwrap_or("a declared input"),
                 InputKey::Param(_) => "a parameter",

@@ -16,8 +16,10 @@ pub(crate) use formula::fits_f32;
 
 use crate::error::{Ctxt, Diagnostic, Error};
 use crate::formula::FormulaError;
-use crate::interface::{Arg, GROUPS, Group, OutputGroup, Standard, group_name};
-use crate::ir::{Graph, InputKey, NodeId};
+use crate::interface::InputKey;
+use crate::interface::{Arg, GROUPS, InputGroup, OutputGroup, Standard, group_name};
+use crate::ir::NodeId;
+use crate::mechanics::Graph;
 use crate::mechanics::{derived, kinematics::Kinematics, regressor::BaseParameters};
 use crate::spec::{Base, InputDecl, Parameter, Spec};
 use names::Binding;
@@ -176,7 +178,7 @@ pub fn lower(spec: &Spec, opts: &crate::Options) -> Result<Model, Error> {
     }
     // Parameters and declared inputs, after the built-ins: a name taken by a built-in (of any
     // base) is an error, not a silent shadow.
-    let mut declared: Vec<(String, Value, Option<Group>, crate::error::Loc, &str)> = Vec::new();
+    let mut declared: Vec<(String, Value, Option<InputGroup>, crate::error::Loc, &str)> = Vec::new();
     for (i, p) in spec.parameters.iter().enumerate() {
         let node = crate::mechanics::kinematics::quantity(
             &mut g,
@@ -187,7 +189,7 @@ pub fn lower(spec: &Spec, opts: &crate::Options) -> Result<Model, Error> {
         declared.push((p.name.clone(), Value::scalar(node), None, p.loc, "parameter"));
     }
     for (i, decl) in spec.inputs.iter().enumerate() {
-        let group = Group::Declared(i as u16);
+        let group = InputGroup::Declared(i as u16);
         let nodes: Vec<NodeId> = (0..decl.size).map(|k| g.input(InputKey::State(group, k as u8))).collect();
         if decl.size == 1 {
             declared.push((decl.name.clone(), Value::scalar(nodes[0]), Some(group), decl.loc, "input"));
@@ -262,10 +264,10 @@ pub fn lower(spec: &Spec, opts: &crate::Options) -> Result<Model, Error> {
                     continue;
                 }
                 let args = s.args(base);
-                let allowed: BTreeSet<Group> = args.iter().flat_map(|a| a.groups()).collect();
+                let allowed: BTreeSet<InputGroup> = args.iter().flat_map(|a| a.groups()).collect();
                 if let Some(extra) = groups.iter().find(|g| !allowed.contains(g)) {
                     let name = match extra {
-                        Group::Declared(i) => spec.inputs[*i as usize].name.clone(),
+                        InputGroup::Declared(i) => spec.inputs[*i as usize].name.clone(),
                         g => group_name(*g, base).unwrap_or_default().to_string(),
                     };
                     let signature = args.iter().map(|a| a.param()).collect::<Vec<_>>().join(", ");

@@ -3,8 +3,10 @@
 //! that a spec output's signature follows from the names its formula mentions.
 
 use super::Value;
-use crate::interface::{Group, entry_names, group_len, group_name};
-use crate::ir::{Graph, InputKey, NodeId};
+use crate::interface::InputKey;
+use crate::interface::{InputGroup, entry_names, group_len, group_name};
+use crate::ir::NodeId;
+use crate::mechanics::Graph;
 use crate::mechanics::kinematics::Kinematics;
 use crate::spec::{Attitude, Base};
 use std::collections::{BTreeSet, HashMap};
@@ -15,7 +17,7 @@ pub(crate) struct Binding {
     /// The value.
     pub value: Value,
     /// The groups it reads.
-    pub groups: BTreeSet<Group>,
+    pub groups: BTreeSet<InputGroup>,
 }
 
 /// The built-in names of a kernel, and the names it does not have with the reason.
@@ -28,7 +30,7 @@ pub(crate) struct Builtins {
 }
 
 impl Builtins {
-    fn bind(&mut self, name: impl Into<String>, value: Value, groups: &[Group]) {
+    fn bind(&mut self, name: impl Into<String>, value: Value, groups: &[InputGroup]) {
         self.names.insert(name.into(), Binding { value, groups: groups.iter().copied().collect() });
     }
 
@@ -38,7 +40,7 @@ impl Builtins {
 }
 
 /// The input nodes of a group, in entry order.
-fn nodes(g: &mut Graph, group: Group, len: usize) -> Vec<NodeId> {
+fn nodes(g: &mut Graph, group: InputGroup, len: usize) -> Vec<NodeId> {
     (0..len).map(|i| g.input(InputKey::State(group, i as u8))).collect()
 }
 
@@ -48,7 +50,7 @@ pub(crate) fn builtins(g: &mut Graph, kin: &Kinematics, base: Base) -> Builtins 
     let mut b = Builtins::default();
     // The inputs of every group, under their vector and entry names.
     let euler = Base::Moving(Attitude::Euler321);
-    for group in Group::BUILT_IN {
+    for group in InputGroup::BUILT_IN {
         if !group.exists(base) {
             let reason = match base {
                 Base::Fixed => "a fixed base has no body attitude or motion (body.base: fixed)".to_string(),
@@ -70,7 +72,7 @@ pub(crate) fn builtins(g: &mut Graph, kin: &Kinematics, base: Base) -> Builtins 
             b.bind(name, Value::scalar(node), &[group]);
         }
         let value = match (group, base) {
-            (Group::Attitude, Base::Moving(Attitude::RotationMatrix)) => Value::matrix(3, 3, v),
+            (InputGroup::Attitude, Base::Moving(Attitude::RotationMatrix)) => Value::matrix(3, 3, v),
             _ => Value::vector(v),
         };
         b.bind(group_name(group, base).unwrap_or_default(), value, &[group]);
@@ -85,9 +87,9 @@ pub(crate) fn builtins(g: &mut Graph, kin: &Kinematics, base: Base) -> Builtins 
         };
         {
             let other_base = Base::Moving(other);
-            for name in entry_names(Group::Attitude, n, other_base)
+            for name in entry_names(InputGroup::Attitude, n, other_base)
                 .into_iter()
-                .chain(group_name(Group::Attitude, other_base).map(String::from))
+                .chain(group_name(InputGroup::Attitude, other_base).map(String::from))
             {
                 if !b.names.contains_key(&name) {
                     b.missing(name, &reason);
@@ -95,7 +97,7 @@ pub(crate) fn builtins(g: &mut Graph, kin: &Kinematics, base: Base) -> Builtins 
             }
         }
     }
-    let attitude: &[Group] = if matches!(base, Base::Moving(_)) { &[Group::Attitude] } else { &[] };
+    let attitude: &[InputGroup] = if matches!(base, Base::Moving(_)) { &[InputGroup::Attitude] } else { &[] };
     let body = &kin.body;
     b.bind("pi", Value::scalar(g.constant(std::f64::consts::PI)), &[]);
     b.bind("gravity", Value::scalar(body.gravity), &[]);
@@ -117,7 +119,7 @@ pub(crate) fn builtins(g: &mut Graph, kin: &Kinematics, base: Base) -> Builtins 
         let v = (0..3).map(|i| if i == k { one } else { zero }).collect();
         b.bind(name, Value::vector(v), &[]);
     }
-    let q = [Group::Q];
+    let q = [InputGroup::Q];
     for (idx, l) in kin.links.iter().enumerate() {
         let i = idx + 1;
         b.bind(format!("A{i}{}", i - 1), Value::matrix(3, 3, l.rotation.to_vec()), &q);
@@ -130,7 +132,7 @@ pub(crate) fn builtins(g: &mut Graph, kin: &Kinematics, base: Base) -> Builtins 
         b.bind(format!("x{i}"), Value::vector(l.x.to_vec()), &q);
         b.bind(format!("xc{i}"), Value::vector(l.xc.to_vec()), &q);
         b.bind(format!("z{i}"), Value::vector(l.z.to_vec()), &q);
-        b.bind(format!("Omega{i}"), Value::vector(l.omega.to_vec()), &[Group::Q, Group::Qd]);
+        b.bind(format!("Omega{i}"), Value::vector(l.omega.to_vec()), &[InputGroup::Q, InputGroup::Qd]);
         b.bind(format!("I{i}"), Value::matrix(3, 3, l.inertia.to_vec()), &[]);
         b.bind(format!("mass{i}"), Value::scalar(l.mass), &[]);
     }

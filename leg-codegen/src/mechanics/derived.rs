@@ -10,8 +10,10 @@ use super::linalg::{Algebra, M3, V3, ldl, solve_symmetric, transpose};
 use super::regressor::{BaseParameters, base_parameters};
 use super::rnea::Motion;
 use crate::formula::Shape;
-use crate::interface::{Group, Id, Standard, derived_outputs};
-use crate::ir::{Graph, InputKey, NodeId};
+use crate::interface::InputKey;
+use crate::interface::{Id, InputGroup, Standard, derived_outputs};
+use crate::ir::NodeId;
+use crate::mechanics::Graph;
 use crate::spec::Base;
 
 /// The derived standard outputs of a kernel, and what the derivation found of the chain.
@@ -35,8 +37,9 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
     let zero = g.constant(0.0);
     let one = g.constant(1.0);
     let (zn, z3) = (vec![zero; n], [zero; 3]);
-    let (qd, qdd, tau) = (inputs(g, Group::Qd, n), inputs(g, Group::Qdd, n), inputs(g, Group::Tau, n));
-    let mut three = |grp: Group| {
+    let (qd, qdd, tau) =
+        (inputs(g, InputGroup::Qd, n), inputs(g, InputGroup::Qdd, n), inputs(g, InputGroup::Tau, n));
+    let mut three = |grp: InputGroup| {
         if grp.exists(base) {
             let v = inputs(g, grp, 3);
             [v[0], v[1], v[2]]
@@ -45,7 +48,8 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
         }
     };
     let [omega0, alpha0, r0dd, fg, fg_foot] =
-        [Group::Omega0, Group::Alpha0, Group::R0dd, Group::Fg, Group::FgFoot].map(&mut three);
+        [InputGroup::Omega0, InputGroup::Alpha0, InputGroup::R0dd, InputGroup::Fg, InputGroup::FgFoot]
+            .map(&mut three);
     let chain = kin.chain();
     let foot_from_body = kin.foot_rotation();
     let mut al = Algebra { g };
@@ -98,15 +102,15 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
     let shoulder_force = al.neg(full.root.0);
     let shoulder_torque = al.neg(full.root.1);
     // Derivatives: forward mode through the torques, every other input held.
-    let key = |grp: Group, i: usize| InputKey::State(grp, i as u8);
+    let key = |grp: InputGroup, i: usize| InputKey::State(grp, i as u8);
     let by = |g: &mut Graph, roots: &[NodeId], keys: &[InputKey]| -> Vec<Vec<NodeId>> {
         keys.iter().map(|&k| g.partial(roots, k)).collect()
     };
-    let q_keys: Vec<InputKey> = (0..n).map(|i| key(Group::Q, i)).collect();
-    let qd_keys: Vec<InputKey> = (0..n).map(|i| key(Group::Qd, i)).collect();
+    let q_keys: Vec<InputKey> = (0..n).map(|i| key(InputGroup::Q, i)).collect();
+    let qd_keys: Vec<InputKey> = (0..n).map(|i| key(InputGroup::Qd, i)).collect();
     let id_dq = by(g, &full.tau, &q_keys);
     let id_dqd = by(g, &full.tau, &qd_keys);
-    let body_keys: Vec<InputKey> = [Group::Omega0, Group::Alpha0, Group::R0dd, Group::Fg]
+    let body_keys: Vec<InputKey> = [InputGroup::Omega0, InputGroup::Alpha0, InputGroup::R0dd, InputGroup::Fg]
         .into_iter()
         .filter(|grp| grp.exists(base))
         .flat_map(|grp| (0..3).map(move |i| key(grp, i)))
@@ -117,7 +121,7 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
         cols.iter()
             .map(|c| {
                 let d = g.substitute(c, &|k| match k {
-                    InputKey::State(Group::Qdd, i) => Some(qdd_fd[i as usize]),
+                    InputKey::State(InputGroup::Qdd, i) => Some(qdd_fd[i as usize]),
                     _ => None,
                 });
                 let minus: Vec<NodeId> = d.iter().map(|&x| g.neg(x)).collect();
@@ -212,7 +216,7 @@ fn kinematic(g: &mut Graph, kin: &Kinematics, qd: &[NodeId], base: Base) -> Kine
         .enumerate()
         .map(|(i, l)| match l.spring {
             Some([k, rest, c]) => {
-                let q = g.input(InputKey::State(Group::Q, i as u8));
+                let q = g.input(InputKey::State(InputGroup::Q, i as u8));
                 let stretch = g.sub(q, rest);
                 let (ks, cv) = (g.mul(k, stretch), g.mul(c, qd[i]));
                 let t = g.add(ks, cv);
@@ -236,7 +240,7 @@ fn kinematic(g: &mut Graph, kin: &Kinematics, qd: &[NodeId], base: Base) -> Kine
     for r in 0..3 {
         let mut sum = g.constant(0.0);
         for (c, &rate) in qd.iter().enumerate() {
-            let d = g.time_derivative(jac[r * n + c], base).expect("J depends on q only");
+            let d = g.time_derivative(jac[r * n + c], &super::rate_on(base)).expect("J depends on q only");
             let t = g.mul(d, rate);
             sum = g.add(sum, t);
         }
@@ -261,7 +265,7 @@ fn kinematic(g: &mut Graph, kin: &Kinematics, qd: &[NodeId], base: Base) -> Kine
     // ω0 from Euler rates: [ω0]× = −Ȧ01 A01ᵀ, differentiated symbolically; α0 = dω0/dt.
     let a01dot: Vec<NodeId> = a01
         .iter()
-        .map(|&e| g.time_derivative(e, base).expect("A01 depends on the Euler angles only"))
+        .map(|&e| g.time_derivative(e, &super::rate_on(base)).expect("A01 depends on the Euler angles only"))
         .collect();
     let mut entry = |r: usize, c: usize| {
         let mut s = g.constant(0.0);
@@ -274,7 +278,9 @@ fn kinematic(g: &mut Graph, kin: &Kinematics, qd: &[NodeId], base: Base) -> Kine
     let omega = [entry(2, 1), entry(0, 2), entry(1, 0)];
     let alpha: Vec<NodeId> = omega
         .iter()
-        .map(|&w| g.time_derivative(w, base).expect("ω0 depends on the Euler angles and rates"))
+        .map(|&w| {
+            g.time_derivative(w, &super::rate_on(base)).expect("ω0 depends on the Euler angles and rates")
+        })
         .collect();
     out.euler = Some((omega.to_vec(), alpha));
     out

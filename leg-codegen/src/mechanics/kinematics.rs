@@ -6,8 +6,10 @@
 
 use super::linalg::{Algebra, M3, V3};
 use super::rnea;
-use crate::interface::{Group, ParamMode};
-use crate::ir::{Graph, InputKey, NodeId};
+use crate::interface::InputKey;
+use crate::interface::{InputGroup, ParamMode};
+use crate::ir::NodeId;
+use crate::mechanics::Graph;
 use crate::spec::{Attitude, Base, Gravity, Quantity, Rotation, Spec};
 
 /// The body: attitude, gravity and the shoulder.
@@ -145,7 +147,7 @@ fn fixed_rotation(g: &mut Graph, spec: &Spec, params: ParamMode, rotation: &Rota
 }
 
 /// The nodes of input group `group`, entries `0..len`.
-pub fn inputs(g: &mut Graph, group: Group, len: usize) -> Vec<NodeId> {
+pub fn inputs(g: &mut Graph, group: InputGroup, len: usize) -> Vec<NodeId> {
     (0..len).map(|i| g.input(InputKey::State(group, i as u8))).collect()
 }
 
@@ -182,7 +184,7 @@ impl Kinematics {
                 let mut al = Algebra { g };
                 let mut acc: Option<M3> = None;
                 for (k, axis) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]].into_iter().enumerate() {
-                    let angle = al.g.input(InputKey::State(Group::Attitude, k as u8));
+                    let angle = al.g.input(InputKey::State(InputGroup::Attitude, k as u8));
                     let r = al.passive_rotation(axis, angle);
                     acc = Some(match acc {
                         None => r,
@@ -192,11 +194,11 @@ impl Kinematics {
                 acc
             }
             Base::Moving(Attitude::Quaternion) => {
-                let [w, x, y, z] = [0, 1, 2, 3].map(|i| g.input(InputKey::State(Group::Attitude, i)));
+                let [w, x, y, z] = [0, 1, 2, 3].map(|i| g.input(InputKey::State(InputGroup::Attitude, i)));
                 Some(transposed(quaternion_matrix(g, [w, x, y, z])))
             }
             Base::Moving(Attitude::RotationMatrix) => {
-                let r = inputs(g, Group::Attitude, 9);
+                let r = inputs(g, InputGroup::Attitude, 9);
                 Some(transposed(std::array::from_fn(|i| r[i])))
             }
             Base::Moving(Attitude::Down) => None,
@@ -205,7 +207,7 @@ impl Kinematics {
         let g_body = match (a01, base) {
             (Some(a), _) => Algebra { g }.mul(&a, g_world),
             (None, _) => {
-                let down = inputs(g, Group::Attitude, 3);
+                let down = inputs(g, InputGroup::Attitude, 3);
                 Algebra { g }.scale(gravity, v3(&down))
             }
         };
@@ -214,7 +216,7 @@ impl Kinematics {
         // Eqs 13 and 15: A_{i,i-1}(q) = R_passive(axis_i, q_i) · A_{i,i-1}(0); A_{i,0} chains them.
         let mut links: Vec<Link> = Vec::with_capacity(spec.dof());
         for (idx, link) in spec.links.iter().enumerate() {
-            let angle = g.input(InputKey::State(Group::Q, idx as u8));
+            let angle = g.input(InputKey::State(InputGroup::Q, idx as u8));
             let mut al = Algebra { g };
             let turn = al.passive_rotation(link.axis, angle);
             let fixed = fixed_rotation(g, spec, params, &link.rotation);
@@ -232,7 +234,7 @@ impl Kinematics {
             let x = al.mul(&to_body, tip);
             let xc = al.mul(&to_body, com);
             let z = al.mul(&to_body, axis);
-            let rate = al.g.input(InputKey::State(Group::Qd, idx as u8));
+            let rate = al.g.input(InputKey::State(InputGroup::Qd, idx as u8));
             let omega = al.scale(rate, z);
             let inertia: M3 = std::array::from_fn(|i| q(g, &link.inertia[i / 3][i % 3]));
             let mass = q(g, &link.mass);

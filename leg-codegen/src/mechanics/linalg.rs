@@ -1,7 +1,8 @@
 //! Linear algebra on graph nodes: 3-vectors and 3×3 matrices for the mechanics, dense
 //! row-major products for the formula language, and the unrolled LDLᵀ factorisation.
 
-use crate::ir::{Graph, NodeId};
+use crate::ir::NodeId;
+use crate::mechanics::Graph;
 
 /// A 3-vector of nodes.
 pub type V3 = [NodeId; 3];

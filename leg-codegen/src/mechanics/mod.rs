@@ -7,3 +7,21 @@ pub mod kinematics;
 pub mod linalg;
 pub mod regressor;
 pub mod rnea;
+
+use crate::interface::{InputKey, rate};
+use crate::ir::Rate;
+use crate::spec::Base;
+
+/// A kernel's expression graph: its inputs are the interface's ([`InputKey`]).
+pub type Graph = crate::ir::Graph<InputKey>;
+
+/// An input's time derivative on `base`, as the graph's time derivative takes it: parameters
+/// are constant, q → q̇ → q̈, Euler angles → rates → accelerations, ω0 → α0, and any other
+/// input (R̈0, the ground force, τ, a quaternion or matrix attitude, a declared input) has
+/// none.
+pub fn rate_on(base: Base) -> impl Fn(InputKey) -> Rate<InputKey> {
+    move |key| match key {
+        InputKey::Param(_) => Rate::Zero,
+        InputKey::State(g, i) => rate(g, base).map_or(Rate::Unknown, |r| Rate::Input(InputKey::State(r, i))),
+    }
+}

@@ -10,8 +10,10 @@
 //! are the base regressor, and each other column is a fixed combination of them, which folds
 //! its parameter into the base parameters.
 
-use crate::interface::{Group, group_len};
-use crate::ir::{Graph, InputKey, NodeId};
+use crate::interface::InputKey;
+use crate::interface::{InputGroup, group_len};
+use crate::ir::NodeId;
+use crate::mechanics::Graph;
 use crate::rng::Rng;
 use crate::spec::{Attitude, Base};
 
@@ -126,9 +128,9 @@ fn random_input(
     }
     let v = match key {
         InputKey::Param(i) => params[i as usize],
-        InputKey::State(Group::Attitude, i) => {
+        InputKey::State(InputGroup::Attitude, i) => {
             // All entries of one attitude at once, so that they describe a rotation.
-            let len = group_len(Group::Attitude, 0, base);
+            let len = group_len(InputGroup::Attitude, 0, base);
             let e = [rng.sym(std::f64::consts::PI), rng.sym(1.4), rng.sym(std::f64::consts::PI)];
             let values: Vec<f64> = match base {
                 Base::Moving(Attitude::Euler321) => e.to_vec(),
@@ -146,11 +148,11 @@ fn random_input(
                 Base::Fixed => vec![0.0; len],
             };
             for (k, &x) in values.iter().enumerate() {
-                cache.push((InputKey::State(Group::Attitude, k as u8), x));
+                cache.push((InputKey::State(InputGroup::Attitude, k as u8), x));
             }
             return values[i as usize];
         }
-        InputKey::State(Group::Q, _) => rng.sym(std::f64::consts::PI),
+        InputKey::State(InputGroup::Q, _) => rng.sym(std::f64::consts::PI),
         InputKey::State(_, _) => rng.sym(3.0),
     };
     cache.push((key, v));

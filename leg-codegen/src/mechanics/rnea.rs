@@ -6,7 +6,8 @@
 //! emerges in the code without being assumed.
 
 use super::linalg::{Algebra, M3, V3};
-use crate::ir::{Graph, NodeId};
+use crate::ir::NodeId;
+use crate::mechanics::Graph;
 
 /// One link, in IR nodes.
 #[derive(Debug, Clone)]

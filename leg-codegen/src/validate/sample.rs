@@ -2,8 +2,8 @@
 //! the tests and the benchmarks), the ranges random states are drawn from, and the draw.
 
 use super::reference::Chain;
-use crate::interface::Group;
-use crate::ir::InputKey;
+use crate::interface::InputGroup;
+use crate::interface::InputKey;
 use crate::rng::Rng;
 use crate::spec::{Attitude, Base};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
@@ -154,19 +154,19 @@ impl State {
         };
         let i = i as usize;
         match group {
-            Group::Q => self.q.get(i).copied(),
-            Group::Qd => self.qd.get(i).copied(),
-            Group::Qdd => self.qdd.get(i).copied(),
-            Group::Tau => self.tau.get(i).copied(),
-            Group::Attitude => self.attitude.entries().get(i).copied(),
-            Group::EulerD => self.euler_d.get(i).copied(),
-            Group::EulerDd => self.euler_dd.get(i).copied(),
-            Group::Omega0 => self.omega0.get(i).copied(),
-            Group::Alpha0 => self.alpha0.get(i).copied(),
-            Group::R0dd => self.r0dd.get(i).copied(),
-            Group::Fg => self.fg.get(i).copied(),
-            Group::FgFoot => self.fg_foot.get(i).copied(),
-            Group::Declared(d) => self.declared.get(d as usize).and_then(|v| v.get(i)).copied(),
+            InputGroup::Q => self.q.get(i).copied(),
+            InputGroup::Qd => self.qd.get(i).copied(),
+            InputGroup::Qdd => self.qdd.get(i).copied(),
+            InputGroup::Tau => self.tau.get(i).copied(),
+            InputGroup::Attitude => self.attitude.entries().get(i).copied(),
+            InputGroup::EulerD => self.euler_d.get(i).copied(),
+            InputGroup::EulerDd => self.euler_dd.get(i).copied(),
+            InputGroup::Omega0 => self.omega0.get(i).copied(),
+            InputGroup::Alpha0 => self.alpha0.get(i).copied(),
+            InputGroup::R0dd => self.r0dd.get(i).copied(),
+            InputGroup::Fg => self.fg.get(i).copied(),
+            InputGroup::FgFoot => self.fg_foot.get(i).copied(),
+            InputGroup::Declared(d) => self.declared.get(d as usize).and_then(|v| v.get(i)).copied(),
         }
     }
 
