@@ -41,11 +41,7 @@ impl<K: Key> Graph<K> {
 
     /// The directional derivative of `roots` (forward mode, one sweep for all of them), each
     /// input's own derivative given by `seed`; an error from `seed` ends the sweep.
-    pub fn tangent(
-        &mut self,
-        roots: &[NodeId],
-        seed: &mut Seed<K>,
-    ) -> Result<Vec<NodeId>, K> {
+    pub fn tangent(&mut self, roots: &[NodeId], seed: &mut Seed<K>) -> Result<Vec<NodeId>, K> {
         let Some(last) = roots.iter().map(|r| r.index()).max() else { return Ok(Vec::new()) };
         let live = self.reachable(roots);
         let mut d: NodeMap<NodeId> = NodeMap::new(last + 1);

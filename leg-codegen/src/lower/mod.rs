@@ -159,29 +159,64 @@ pub fn camel_case(name: &str) -> String {
 }
 
 /// Lowers every definition and output of `spec` (and, for the derived form, derives the
-/// standard outputs); all errors are reported together.
+/// standard outputs); all errors are reported together. The phases, in order: the names
+/// reserved (built-ins, parameters, declared inputs), the formulas lowered, the outputs'
+/// signatures checked against the interface, the derived outputs merged in, the output groups
+/// added, the kernel's metadata.
 pub fn lower(spec: &Spec, opts: &crate::Options) -> Result<Model, Error> {
     let mut cx = Ctxt::default();
     let (params, form, base) = (opts.params, opts.form, opts.base_of(spec));
-    let n = spec.dof();
     let mut g = Graph::new();
     let kin = Kinematics::build(&mut g, spec, params, base);
     let builtins = names::builtins(&mut g, &kin, base);
-    let mut env = builtins.names;
+    let env = reserve_names(&mut cx, &mut g, spec, params, builtins.names, &builtins.unavailable);
+    let mut low = formula::Lowerer::new(
+        g,
+        base,
+        env,
+        builtins.unavailable,
+        spec.definitions.iter().chain(&spec.outputs),
+    );
+    low.lower_all(&mut cx);
+    let outputs = formula_outputs(&mut cx, &mut low, spec, form, base);
+    cx.finish(&spec.path)?;
+    let mut g = low.g;
+    let (mut outputs, base_parameters) = match form {
+        Form::Derived => {
+            let values: Vec<f64> = spec.parameters.iter().map(|p| p.value).collect();
+            let derived = derived::derive(&mut g, &kin, base, &values);
+            (merge_derived(derived.outputs, outputs, base), Some(derived.base_parameters))
+        }
+        Form::Paper => (outputs, None),
+    };
+    add_groups(&mut outputs, base);
+    let kernel = metadata(spec, params, form, base, base_parameters);
+    Ok(Model { graph: g, outputs, kernel })
+}
+
+/// The first phase: every name formulas may use, bound. Parameters and declared inputs come
+/// after the built-ins, so that a name taken by a built-in (of any base) is an error, not a
+/// silent shadow; names the generated code uses for itself are refused too.
+fn reserve_names(
+    cx: &mut Ctxt,
+    g: &mut Graph,
+    spec: &Spec,
+    params: ParamMode,
+    mut env: std::collections::HashMap<String, Binding>,
+    unavailable: &std::collections::HashMap<String, String>,
+) -> std::collections::HashMap<String, Binding> {
     let taken = |env: &std::collections::HashMap<String, Binding>, name: &str| {
-        env.contains_key(name) || builtins.unavailable.contains_key(name)
+        env.contains_key(name) || unavailable.contains_key(name)
     };
     for d in spec.definitions.iter().chain(&spec.outputs) {
         if taken(&env, &d.name) {
             cx.error(d.loc, format!("`{}` is a built-in name and cannot be redefined", d.name));
         }
     }
-    // Parameters and declared inputs, after the built-ins: a name taken by a built-in (of any
-    // base) is an error, not a silent shadow.
     let mut declared: Vec<(String, Value, Option<InputGroup>, crate::error::Loc, &str)> = Vec::new();
     for (i, p) in spec.parameters.iter().enumerate() {
         let node = crate::mechanics::kinematics::quantity(
-            &mut g,
+            g,
             spec,
             params,
             &crate::spec::Quantity::Param { index: i, negate: false },
@@ -195,13 +230,8 @@ pub fn lower(spec: &Spec, opts: &crate::Options) -> Result<Model, Error> {
             declared.push((decl.name.clone(), Value::scalar(nodes[0]), Some(group), decl.loc, "input"));
         } else {
             for (k, &node) in nodes.iter().enumerate() {
-                declared.push((
-                    format!("{}_{}", decl.name, k + 1),
-                    Value::scalar(node),
-                    Some(group),
-                    decl.loc,
-                    "input",
-                ));
+                let name = format!("{}_{}", decl.name, k + 1);
+                declared.push((name, Value::scalar(node), Some(group), decl.loc, "input"));
             }
             declared.push((decl.name.clone(), Value::vector(nodes), Some(group), decl.loc, "input"));
         }
@@ -230,76 +260,55 @@ pub fn lower(spec: &Spec, opts: &crate::Options) -> Result<Model, Error> {
             env.insert(name, Binding { value, groups: group.into_iter().collect() });
         }
     }
-    let mut low = formula::Lowerer::new(
-        g,
-        base,
-        env,
-        builtins.unavailable,
-        spec.definitions.iter().chain(&spec.outputs),
-    );
-    low.lower_all(&mut cx);
-    // On the spec's own base it is strict: an output or name that base cannot have is an error.
-    // On another base the options ask for, outputs that base cannot have (standard ones, and
-    // the spec's own whose formulas need what it lacks) are left out.
+    env
+}
+
+/// The spec's outputs, lowered, each with its signature: a standard output's is the
+/// interface's (its formula may read nothing else, and must have its shape), another's covers
+/// the groups its formula mentions. On the spec's own base this is strict: an output or name
+/// that base cannot have is an error. On another base the options ask for, outputs that base
+/// cannot have (standard ones, and the spec's own whose formulas need what it lacks) are left
+/// out, and the uses of what it lacks by the outputs kept are one error.
+fn formula_outputs(
+    cx: &mut Ctxt,
+    low: &mut formula::Lowerer,
+    spec: &Spec,
+    form: Form,
+    base: Base,
+) -> Vec<Output> {
     let strict = base == spec.body.base;
     let mut outputs = Vec::new();
     let mut needed = BTreeSet::new();
     for d in &spec.outputs {
         let value = low.value(&d.name);
-        let groups = low.groups(&d.name);
         let standard = Standard::get(&d.name);
         let args = match standard {
+            Some(s) if !s.available(base) => {
+                if strict {
+                    cx.error(
+                        d.loc,
+                        format!(
+                            "`{}` is a standard output this kernel does not have: {}",
+                            d.name,
+                            s.unavailable_because()
+                        ),
+                    );
+                }
+                continue;
+            }
             Some(s) => {
-                if !s.available(base) {
-                    if strict {
-                        cx.error(
-                            d.loc,
-                            format!(
-                                "`{}` is a standard output this kernel does not have: {}",
-                                d.name,
-                                s.unavailable_because()
-                            ),
-                        );
-                    }
-                    continue;
-                }
-                let args = s.args(base);
-                let allowed: BTreeSet<InputGroup> = args.iter().flat_map(|a| a.groups()).collect();
-                if let Some(extra) = groups.iter().find(|g| !allowed.contains(g)) {
-                    let name = match extra {
-                        InputGroup::Declared(i) => spec.inputs[*i as usize].name.clone(),
-                        g => group_name(*g, base).unwrap_or_default().to_string(),
-                    };
-                    let signature = args.iter().map(|a| a.param()).collect::<Vec<_>>().join(", ");
-                    let e = FormulaError::Undeclared { output: d.name.clone(), signature, name };
-                    cx.push(Diagnostic {
-                        loc: d.loc,
-                        problem: crate::error::Problem::Formula(e),
-                        formula: None,
-                    });
-                }
-                if let (Some(v), Some(expected)) = (&value, s.shape.shape(n)) {
-                    if v.shape != expected {
-                        let e =
-                            FormulaError::OutputShape { output: d.name.clone(), expected, found: v.shape };
-                        cx.push(Diagnostic {
-                            loc: d.loc,
-                            problem: crate::error::Problem::Formula(e),
-                            formula: None,
-                        });
-                    }
-                }
-                args
+                check_signature(cx, low, spec, d, s, value.as_ref(), base);
+                s.args(base)
             }
             None => {
-                // Another base than the spec's: an output of the spec's own that needs what this
-                // base lacks is left out, as a standard output would be.
+                // An output of the spec's own that needs what this base lacks is left out, as
+                // a standard output would be.
                 let mut deps = BTreeSet::new();
                 low.needs(&d.name, &mut deps);
                 if !strict && low.unavailable_uses.iter().any(|(owner, _)| deps.contains(owner)) {
                     continue;
                 }
-                Arg::covering(&groups.into_iter().collect::<Vec<_>>())
+                Arg::covering(&low.groups(&d.name).into_iter().collect::<Vec<_>>())
             }
         };
         // In the derived form the derivation replaces a derivable output's formula.
@@ -329,64 +338,103 @@ pub fn lower(spec: &Spec, opts: &crate::Options) -> Result<Model, Error> {
     if strict {
         unavailable.into_iter().for_each(|d| cx.push(d));
     } else if let Some(first) = unavailable.first() {
-        // On a base the options ask for, the spec's formulas may read what that base lacks
-        // everywhere (the paper's read the body's motion): one error says so, not one per use.
-        let mut names: Vec<String> = Vec::new();
-        for d in &unavailable {
-            if let crate::error::Problem::Formula(FormulaError::Unavailable { name, .. }) = &d.problem {
-                if !names.contains(name) {
-                    names.push(name.clone());
-                }
+        cx.error(first.loc, lacking(&unavailable, form, base));
+    }
+    outputs
+}
+
+/// A standard output's formula reads only its declared arguments and has its declared shape.
+fn check_signature(
+    cx: &mut Ctxt,
+    low: &mut formula::Lowerer,
+    spec: &Spec,
+    d: &crate::spec::Definition,
+    s: &Standard,
+    value: Option<&Value>,
+    base: Base,
+) {
+    let args = s.args(base);
+    let allowed: BTreeSet<InputGroup> = args.iter().flat_map(|a| a.groups()).collect();
+    if let Some(extra) = low.groups(&d.name).iter().find(|g| !allowed.contains(g)) {
+        let name = match extra {
+            InputGroup::Declared(i) => spec.inputs[*i as usize].name.clone(),
+            g => group_name(*g, base).unwrap_or_default().to_string(),
+        };
+        let signature = args.iter().map(|a| a.param()).collect::<Vec<_>>().join(", ");
+        let e = FormulaError::Undeclared { output: d.name.clone(), signature, name };
+        cx.push(Diagnostic { loc: d.loc, problem: crate::error::Problem::Formula(e), formula: None });
+    }
+    if let (Some(v), Some(expected)) = (value, s.shape.shape(spec.dof())) {
+        if v.shape != expected {
+            let e = FormulaError::OutputShape { output: d.name.clone(), expected, found: v.shape };
+            cx.push(Diagnostic { loc: d.loc, problem: crate::error::Problem::Formula(e), formula: None });
+        }
+    }
+}
+
+/// The one error for the uses, by the formulas a kernel on another base keeps, of what that
+/// base lacks (the paper's formulas read the body's motion everywhere): what they read, and
+/// what serves that base.
+fn lacking(unavailable: &[Diagnostic], form: Form, base: Base) -> String {
+    let mut names: Vec<String> = Vec::new();
+    for d in unavailable {
+        if let crate::error::Problem::Formula(FormulaError::Unavailable { name, .. }) = &d.problem {
+            if !names.contains(name) {
+                names.push(name.clone());
             }
         }
-        let shown = names.iter().take(6).map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
-        let more = if names.len() > 6 { format!(" and {} more", names.len() - 6) } else { String::new() };
-        let read = match base {
-            Base::Fixed => format!(
-                "the body's attitude or motion ({shown}{more}: {} uses), which a fixed base does not have",
-                unavailable.len()
-            ),
-            Base::Moving(a) => format!(
+    }
+    let shown = names.iter().take(6).map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+    let more = if names.len() > 6 { format!(" and {} more", names.len() - 6) } else { String::new() };
+    let read = match base {
+        Base::Fixed => format!(
+            "the body's attitude or motion ({shown}{more}: {} uses), which a fixed base does not have",
+            unavailable.len()
+        ),
+        Base::Moving(a) => {
+            format!(
                 "{shown}{more} ({} uses), which the `{}` attitude form does not give",
                 unavailable.len(),
                 a.name()
-            ),
-        };
-        let hint = if form == Form::Paper {
-            "; the derived form (`--derived`, `form = derived`) derives every standard output for it from the spec's kinematics"
-        } else {
-            ""
-        };
-        cx.error(first.loc, format!("the spec's formulas that this kernel needs read {read}{hint}"));
-    }
-    cx.finish(&spec.path)?;
-    let mut g = low.g;
-    let mut base_parameters = None;
-    if form == Form::Derived {
-        let values: Vec<f64> = spec.parameters.iter().map(|p| p.value).collect();
-        let derived = derived::derive(&mut g, &kin, base, &values);
-        let mut all: Vec<Output> = derived
-            .outputs
-            .into_iter()
-            .map(|(s, shape, nodes)| Output {
-                name: s.name.to_string(),
-                standard: Some(s),
-                args: s.args(base),
-                eq: None,
-                doc: None,
-                unchecked: None,
-                origin: Origin::Derived,
-                value: Value { shape, nodes },
-                group: None,
-                loc: None,
-            })
-            .collect();
-        base_parameters = Some(derived.base_parameters);
-        let derived: Vec<String> = all.iter().map(|o| o.name.clone()).collect();
-        all.extend(outputs.into_iter().filter(|o| !derived.contains(&o.name)));
-        outputs = all;
-    }
-    // Each output group whose members the kernel has: one more function from their nodes.
+            )
+        }
+    };
+    let hint = if form == Form::Paper {
+        "; the derived form (`--derived`, `form = derived`) derives every standard output for it from the spec's kinematics"
+    } else {
+        ""
+    };
+    format!("the spec's formulas that this kernel needs read {read}{hint}")
+}
+
+/// The derived outputs first (in the interface table's order), then the spec's others.
+fn merge_derived(
+    derived: Vec<(&'static Standard, Shape, Vec<NodeId>)>,
+    formulas: Vec<Output>,
+    base: Base,
+) -> Vec<Output> {
+    let mut all: Vec<Output> = derived
+        .into_iter()
+        .map(|(s, shape, nodes)| Output {
+            name: s.name.to_string(),
+            standard: Some(s),
+            args: s.args(base),
+            eq: None,
+            doc: None,
+            unchecked: None,
+            origin: Origin::Derived,
+            value: Value { shape, nodes },
+            group: None,
+            loc: None,
+        })
+        .collect();
+    let names: Vec<String> = all.iter().map(|o| o.name.clone()).collect();
+    all.extend(formulas.into_iter().filter(|o| !names.contains(&o.name)));
+    all
+}
+
+/// For each output group whose members the kernel has: one more function from their nodes.
+fn add_groups(outputs: &mut Vec<Output>, base: Base) {
     for grp in GROUPS {
         let members: Option<Vec<&Output>> = grp
             .standards()
@@ -407,17 +455,26 @@ pub fn lower(spec: &Spec, opts: &crate::Options) -> Result<Model, Error> {
             doc: None,
             unchecked: None,
             origin,
-            value: Value { shape: crate::formula::Shape::Vector(nodes.len()), nodes },
+            value: Value { shape: Shape::Vector(nodes.len()), nodes },
             group: Some(grp),
             loc: None,
         });
     }
-    let file = spec.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-    let kernel = Kernel {
+}
+
+/// What the emitter needs of the spec besides the outputs.
+fn metadata(
+    spec: &Spec,
+    params: ParamMode,
+    form: Form,
+    base: Base,
+    base_parameters: Option<BaseParameters>,
+) -> Kernel {
+    Kernel {
         name: spec.name.clone(),
-        file,
+        file: spec.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(),
         description: spec.description.clone(),
-        dof: n,
+        dof: spec.dof(),
         base,
         params,
         form,
@@ -429,6 +486,5 @@ pub fn lower(spec: &Spec, opts: &crate::Options) -> Result<Model, Error> {
             .map(|l| l.limits.map(|[lo, hi]| [spec.value(&lo), spec.value(&hi)]))
             .collect(),
         base_parameters,
-    };
-    Ok(Model { graph: g, outputs, kernel })
+    }
 }

@@ -8,9 +8,9 @@
 use super::ImportOptions;
 use super::chain::{Chain, Moving};
 use super::geometry::{self, M3, V3};
-use super::model::{JointKind, Robot};
+use super::model::{Joint, JointKind, Robot};
 use crate::error::Ctxt;
-use crate::spec::validate::{self, InertiaViolation};
+use crate::spec::validate;
 use crate::spec::write::{Notes, number};
 use crate::spec::{Attitude, Base, Body, Gravity, Link, Quantity, Rotation, Spec};
 use std::path::Path;
@@ -78,6 +78,13 @@ fn inertials(m: &Moving) -> Inertials {
     Inertials { mass, com, inertia, verbatim }
 }
 
+/// What the import tells its user, gathered as it goes.
+#[derive(Default)]
+struct Told {
+    warnings: Vec<String>,
+    info: Vec<String>,
+}
+
 /// The spec of `chain`, from the URDF at `path` (file name `file`), imported with `opts`.
 pub fn spec(
     cx: &mut Ctxt,
@@ -87,34 +94,29 @@ pub fn spec(
     path: &Path,
     file: &str,
 ) -> Built {
-    let (mut warnings, mut info) = (Vec::new(), Vec::new());
+    let mut told = Told::default();
     let mut notes = Notes::default();
     let n = chain.joints.len();
     let names: Vec<&str> = chain.joints.iter().map(|m| m.joint.name.as_str()).collect();
     let bodies: Vec<Inertials> = chain.joints.iter().map(inertials).collect();
     let moving_mass: f64 = bodies.iter().map(|b| b.mass).sum();
-    notes.header = vec![
-        format!(
-            "Imported by leg-codegen from {file} (robot `{}`): the chain from link `{}` to link `{}`.",
-            robot.name, opts.base, opts.foot
-        ),
-        "The URDF stays the source: regenerate rather than edit, with".into(),
-        format!("  {}", opts.command(file)),
-        format!(
-            "Frames are the URDF's: the body frame is link `{}`'s (R̈0 is the acceleration of its origin),",
-            opts.base
-        ),
-        format!("gravity is {} in it at identity attitude, and q1..q{n} are the joints", vec3(opts.gravity)),
-        format!("{} in this order. Moving mass {} kg.", names.join(", "), number(moving_mass)),
-        "Numbers are the URDF's own; a value computed from several (a placement through fixed joints,".into(),
-        "merged bodies, an inertia turned into the link frame) says so.".into(),
-    ];
+    notes.header = header(robot, opts, file, &names, moving_mass);
     let mut links = Vec::new();
     let mut placements: Vec<V3> = Vec::new();
     for (i, (m, body)) in chain.joints.iter().zip(&bodies).enumerate() {
         let j = m.joint;
         let parent = if i == 0 { opts.base.as_str() } else { chain.joints[i - 1].joint.child.as_str() };
-        let before = vec![format!(
+        let mut keys: Vec<(&'static str, Vec<String>)> = Vec::new();
+        let (xyz, rotation) = placement(m, parent, &mut keys);
+        placements.push(xyz);
+        let axis = axis(cx, j, &mut told, &mut keys);
+        let (inertia, inertia_accepted) = body_inertia(m, body, opts, file, &mut told, &mut keys);
+        let limits = limits(j, &mut told, &mut keys);
+        if i + 1 == n {
+            keys.push(("tip", vec![foot_note(chain, opts)]));
+        }
+        keys.push(("end", recorded(j, &mut told)));
+        notes.links.push(vec![format!(
             "q{}: joint `{}` ({}), from `{}` to `{}`, URDF line {}",
             i + 1,
             j.name,
@@ -122,182 +124,7 @@ pub fn spec(
             j.parent,
             j.child,
             j.loc.line
-        )];
-        let mut keys: Vec<(&'static str, Vec<String>)> = Vec::new();
-        // The placement: the joint's own origin, exactly, unless fixed joints before it turn it.
-        let turned_before = m.rigid_before.iter().any(|r| r.pose.rotation != geometry::IDENTITY);
-        let (xyz, rotation) = if m.rigid_before.is_empty() {
-            (j.origin.xyz, Rotation::Rpy(numbers(j.origin.rpy)))
-        } else if !turned_before {
-            (m.placement.position, Rotation::Rpy(numbers(j.origin.rpy)))
-        } else {
-            (m.placement.position, Rotation::Matrix(geometry::transpose(&m.placement.rotation)))
-        };
-        if !m.rigid_before.is_empty() {
-            let through: Vec<String> = m
-                .rigid_before
-                .iter()
-                .map(|r| match r.locked {
-                    Some(v) => format!("`{}` (locked at {})", r.joint.name, number(v)),
-                    None => format!("`{}`", r.joint.name),
-                })
-                .collect();
-            let how = if turned_before {
-                "xyz and the rotation composed"
-            } else {
-                "xyz composed (they do not turn), rpy the joint's own"
-            };
-            keys.push((
-                "origin",
-                vec![format!("placed in `{parent}`'s frame through joint(s) {}: {how}", through.join(", "))],
-            ));
-        }
-        placements.push(xyz);
-        // The axis: unit as written, or made unit and said so.
-        let norm = j.axis.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let axis = if norm > 0.0 && norm.is_finite() {
-            let a = j.axis.map(|v| v / norm);
-            let change = a.iter().zip(&j.axis).fold(0.0f64, |d, (x, y)| d.max((x - y).abs()));
-            if change > 0.0 {
-                warnings.push(format!(
-                    "joint `{}` (line {}): its axis {} has length {norm}; made unit, {} (entries change by up to {change:.1e})",
-                    j.name,
-                    j.axis_loc.line,
-                    vec3(j.axis),
-                    vec3(a)
-                ));
-                keys.push(("axis", vec![format!("the URDF's axis {} made unit", vec3(j.axis))]));
-            }
-            a
-        } else {
-            cx.error(j.axis_loc, format!("joint `{}` has a zero axis", j.name));
-            [1.0, 0.0, 0.0]
-        };
-        // The body.
-        let parts: Vec<String> =
-            m.links.iter().map(|(l, mass)| format!("`{l}` {} kg", number(*mass))).collect();
-        let mut body_notes = vec![format!("the body it moves: {}", parts.join(", "))];
-        if !m.locked_inside.is_empty() {
-            let locked: Vec<String> =
-                m.locked_inside.iter().map(|(name, v)| format!("`{name}` at {}", number(*v))).collect();
-            body_notes.push(format!("with joint(s) {} locked", locked.join(", ")));
-        }
-        if !body.verbatim {
-            body_notes.push(
-                "mass, centre of mass and inertia computed: the parts merged (parallel axes), inertias turned into this frame".into(),
-            );
-        }
-        keys.push(("mass", body_notes));
-        let mut inertia = body.inertia;
-        let mut accepted = None;
-        let whose = if m.parts.len() == 1 {
-            format!("link `{}`", m.parts[0].name)
-        } else {
-            format!("the body of joint `{}`", j.name)
-        };
-        let at = m.parts.first().map_or(j.loc, |p| p.inertial.loc);
-        match validate::inertia(inertia, body.mass, body.com) {
-            Err(v) if opts.repair_inertia => {
-                let fixed = validate::nearest_consistent(inertia);
-                let change = fixed
-                    .iter()
-                    .flatten()
-                    .zip(inertia.iter().flatten())
-                    .fold(0.0f64, |d, (a, b)| d.max((a - b).abs()));
-                warnings.push(format!(
-                    "{whose} (line {}): its inertia {v}; repaired (--repair-inertia) to the nearest consistent one, entries changed by up to {change:.3e} kg·m²",
-                    at.line
-                ));
-                keys.push((
-                    "inertia",
-                    vec![format!(
-                        "repaired: the URDF's inertia {} by {:.3e} kg·m²",
-                        short_rule(&v),
-                        v.size()
-                    )],
-                ));
-                inertia = fixed;
-            }
-            Err(v) => {
-                warnings.push(format!(
-                    "{whose} (line {}): its inertia {v}; imported as it is (Pinocchio and MuJoCo take it too), marked `inertia_accepted` in the spec; --repair-inertia writes the nearest consistent one instead",
-                    at.line
-                ));
-                accepted = Some(format!(
-                    "imported as it is from {file}: it breaks {} by {:.3e} kg·m²",
-                    v.rule(),
-                    v.size()
-                ));
-            }
-            Ok(()) => {
-                for p in &m.parts {
-                    if let Err(v) = validate::inertia(p.inertial.inertia, p.inertial.mass, [0.0; 3]) {
-                        info.push(format!(
-                            "link `{}` (line {}): its own inertia {v}; merged into the body of joint `{}`, which is consistent",
-                            p.name, p.inertial.loc.line, j.name
-                        ));
-                    }
-                }
-            }
-        }
-        let limits = match (j.kind, j.limits) {
-            (JointKind::Revolute, Some([lo, hi])) if lo < hi => {
-                Some([Quantity::Number(lo), Quantity::Number(hi)])
-            }
-            (JointKind::Revolute, Some([lo, hi])) => {
-                keys.push((
-                    "limits",
-                    vec![format!(
-                        "<limit lower=\"{}\" upper=\"{}\">: not a range, left out",
-                        number(lo),
-                        number(hi)
-                    )],
-                ));
-                info.push(format!(
-                    "joint `{}`: its <limit> lower {lo} and upper {hi} are not a range; left out",
-                    j.name
-                ));
-                None
-            }
-            _ => None,
-        };
-        let mut end = Vec::new();
-        if let Some([effort, velocity]) = j.effort_velocity {
-            end.push(format!("<limit effort=\"{}\" velocity=\"{}\">", number(effort), number(velocity)));
-        }
-        if let Some([damping, friction]) = j.dynamics {
-            end.push(format!(
-                "<dynamics damping=\"{}\" friction=\"{}\">: recorded, not in the rigid-body outputs",
-                number(damping),
-                number(friction)
-            ));
-            if damping != 0.0 || friction != 0.0 {
-                info.push(format!(
-                    "joint `{}`: <dynamics damping {damping} friction {friction}> recorded as a comment; it enters no rigid-body output",
-                    j.name
-                ));
-            }
-        }
-        if let Some(leader) = &j.mimic {
-            end.push(format!("<mimic joint=\"{leader}\">: imported as an independent joint"));
-        }
-        if i + 1 == n {
-            let through: Vec<String> =
-                chain.rigid_after.iter().map(|f| format!("`{}`", f.joint.name)).collect();
-            let how = if through.is_empty() {
-                String::new()
-            } else {
-                format!(", through joint(s) {}", through.join(", "))
-            };
-            let offset = if opts.foot_offset == [0.0; 3] {
-                String::new()
-            } else {
-                format!(" plus {} in its frame", vec3(opts.foot_offset))
-            };
-            keys.push(("tip", vec![format!("the foot: link `{}`'s origin{offset}{how}", opts.foot)]));
-        }
-        keys.push(("end", end));
-        notes.links.push(before);
+        )]);
         notes.keys.push(keys);
         links.push(Link {
             name: j.name.clone(),
@@ -307,7 +134,7 @@ pub fn spec(
             com: numbers(body.com),
             mass: Quantity::Number(body.mass),
             inertia: inertia.map(|r| r.map(Quantity::Number)),
-            inertia_accepted: accepted,
+            inertia_accepted,
             spring: None,
             limits,
             loc: j.loc,
@@ -319,32 +146,13 @@ pub fn spec(
     }
     for i in 0..n {
         if bodies[i..].iter().all(|b| b.mass == 0.0 && b.inertia == [[0.0; 3]; 3]) {
-            warnings.push(format!(
+            told.warnings.push(format!(
                 "joint `{}` moves neither mass nor inertia: the mass matrix is singular there, and forward dynamics is not defined",
                 names[i]
             ));
         }
     }
-    for j in &chain.mimics {
-        info.push(format!(
-            "joint `{}` mimics `{}`: <mimic> is ignored, the kernels take it as an independent joint",
-            j.name,
-            j.mimic.clone().unwrap_or_default()
-        ));
-    }
-    for tag in ["transmission", "gazebo"] {
-        let lines: Vec<String> =
-            robot.ignored.iter().filter(|(t, _)| t == tag).map(|(_, at)| at.line.to_string()).collect();
-        if !lines.is_empty() {
-            info.push(format!(
-                "{} <{tag}> element(s) ignored (they describe no rigid-body property), at line(s) {}",
-                lines.len(),
-                lines.join(", ")
-            ));
-        }
-    }
-    info.extend(robot.notes.iter().cloned());
-    warnings.extend(robot.changed.iter().cloned());
+    ignored(robot, chain, &mut told);
     let name = opts.name.clone().unwrap_or_else(|| identifier(&format!("{}_{}", robot.name, opts.foot)));
     let base = match (opts.fixed_base, opts.attitude) {
         (true, _) => Base::Fixed,
@@ -369,9 +177,234 @@ pub fn spec(
         definitions: Vec::new(),
         outputs: Vec::new(),
     };
-    Built { spec, notes, warnings, info, moving_mass }
+    Built { spec, notes, warnings: told.warnings, info: told.info, moving_mass }
 }
 
-fn short_rule(v: &InertiaViolation) -> String {
-    format!("broke {}", v.rule())
+/// The comment at the top of an imported spec.
+fn header(robot: &Robot, opts: &ImportOptions, file: &str, names: &[&str], moving_mass: f64) -> Vec<String> {
+    let n = names.len();
+    vec![
+        format!(
+            "Imported by leg-codegen from {file} (robot `{}`): the chain from link `{}` to link `{}`.",
+            robot.name, opts.base, opts.foot
+        ),
+        "The URDF stays the source: regenerate rather than edit, with".into(),
+        format!("  {}", opts.command(file)),
+        format!(
+            "Frames are the URDF's: the body frame is link `{}`'s (R̈0 is the acceleration of its origin),",
+            opts.base
+        ),
+        format!("gravity is {} in it at identity attitude, and q1..q{n} are the joints", vec3(opts.gravity)),
+        format!("{} in this order. Moving mass {} kg.", names.join(", "), number(moving_mass)),
+        "Numbers are the URDF's own; a value computed from several (a placement through fixed joints,".into(),
+        "merged bodies, an inertia turned into the link frame) says so.".into(),
+    ]
+}
+
+/// A joint's placement in the previous body's frame: its own origin, exactly, unless rigid
+/// joints before it move or turn it (then xyz is composed, and a turn is the composed matrix,
+/// not an rpy recovered from it).
+fn placement(m: &Moving, parent: &str, keys: &mut Vec<(&'static str, Vec<String>)>) -> (V3, Rotation) {
+    let j = m.joint;
+    let turned = m.rigid_before.iter().any(|r| r.pose.rotation != geometry::IDENTITY);
+    let placed = match (m.rigid_before.is_empty(), turned) {
+        (true, _) => (j.origin.xyz, Rotation::Rpy(numbers(j.origin.rpy))),
+        (false, false) => (m.placement.position, Rotation::Rpy(numbers(j.origin.rpy))),
+        (false, true) => (m.placement.position, Rotation::Matrix(geometry::transpose(&m.placement.rotation))),
+    };
+    if !m.rigid_before.is_empty() {
+        let through: Vec<String> = m
+            .rigid_before
+            .iter()
+            .map(|r| match r.locked {
+                Some(v) => format!("`{}` (locked at {})", r.joint.name, number(v)),
+                None => format!("`{}`", r.joint.name),
+            })
+            .collect();
+        let how = if turned {
+            "xyz and the rotation composed"
+        } else {
+            "xyz composed (they do not turn), rpy the joint's own"
+        };
+        keys.push((
+            "origin",
+            vec![format!("placed in `{parent}`'s frame through joint(s) {}: {how}", through.join(", "))],
+        ));
+    }
+    placed
+}
+
+/// The joint's axis: unit as written, or made unit and said so with the change.
+fn axis(cx: &mut Ctxt, j: &Joint, told: &mut Told, keys: &mut Vec<(&'static str, Vec<String>)>) -> V3 {
+    let norm = j.axis.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !(norm > 0.0 && norm.is_finite()) {
+        cx.error(j.axis_loc, format!("joint `{}` has a zero axis", j.name));
+        return [1.0, 0.0, 0.0];
+    }
+    let a = j.axis.map(|v| v / norm);
+    let change = a.iter().zip(&j.axis).fold(0.0f64, |d, (x, y)| d.max((x - y).abs()));
+    if change > 0.0 {
+        told.warnings.push(format!(
+            "joint `{}` (line {}): its axis {} has length {norm}; made unit, {} (entries change by up to {change:.1e})",
+            j.name,
+            j.axis_loc.line,
+            vec3(j.axis),
+            vec3(a)
+        ));
+        keys.push(("axis", vec![format!("the URDF's axis {} made unit", vec3(j.axis))]));
+    }
+    a
+}
+
+/// The body's inertia as the spec holds it, judged on its own scale: consistent, or imported
+/// as it is and marked accepted, or repaired; and the comments on how the body was had.
+fn body_inertia(
+    m: &Moving,
+    body: &Inertials,
+    opts: &ImportOptions,
+    file: &str,
+    told: &mut Told,
+    keys: &mut Vec<(&'static str, Vec<String>)>,
+) -> (M3, Option<String>) {
+    let j = m.joint;
+    let parts: Vec<String> = m.links.iter().map(|(l, mass)| format!("`{l}` {} kg", number(*mass))).collect();
+    let mut body_notes = vec![format!("the body it moves: {}", parts.join(", "))];
+    if !m.locked_inside.is_empty() {
+        let locked: Vec<String> =
+            m.locked_inside.iter().map(|(name, v)| format!("`{name}` at {}", number(*v))).collect();
+        body_notes.push(format!("with joint(s) {} locked", locked.join(", ")));
+    }
+    if !body.verbatim {
+        body_notes.push(
+            "mass, centre of mass and inertia computed: the parts merged (parallel axes), inertias turned into this frame".into(),
+        );
+    }
+    keys.push(("mass", body_notes));
+    let whose = match m.parts.as_slice() {
+        [one] => format!("link `{}`", one.name),
+        _ => format!("the body of joint `{}`", j.name),
+    };
+    let at = m.parts.first().map_or(j.loc, |p| p.inertial.loc);
+    match validate::inertia(body.inertia, body.mass, body.com) {
+        Err(v) if opts.repair_inertia => {
+            let fixed = validate::nearest_consistent(body.inertia);
+            let change = fixed
+                .iter()
+                .flatten()
+                .zip(body.inertia.iter().flatten())
+                .fold(0.0f64, |d, (a, b)| d.max((a - b).abs()));
+            told.warnings.push(format!(
+                "{whose} (line {}): its inertia {v}; repaired (--repair-inertia) to the nearest consistent one, entries changed by up to {change:.3e} kg·m²",
+                at.line
+            ));
+            keys.push((
+                "inertia",
+                vec![format!("repaired: the URDF's inertia broke {} by {:.3e} kg·m²", v.rule(), v.size())],
+            ));
+            (fixed, None)
+        }
+        Err(v) => {
+            told.warnings.push(format!(
+                "{whose} (line {}): its inertia {v}; imported as it is (Pinocchio and MuJoCo take it too), marked `inertia_accepted` in the spec; --repair-inertia writes the nearest consistent one instead",
+                at.line
+            ));
+            let why =
+                format!("imported as it is from {file}: it breaks {} by {:.3e} kg·m²", v.rule(), v.size());
+            (body.inertia, Some(why))
+        }
+        Ok(()) => {
+            for p in &m.parts {
+                if let Err(v) = validate::inertia(p.inertial.inertia, p.inertial.mass, [0.0; 3]) {
+                    told.info.push(format!(
+                        "link `{}` (line {}): its own inertia {v}; merged into the body of joint `{}`, which is consistent",
+                        p.name, p.inertial.loc.line, j.name
+                    ));
+                }
+            }
+            (body.inertia, None)
+        }
+    }
+}
+
+/// A revolute joint's `<limit>` as a range, if it is one.
+fn limits(j: &Joint, told: &mut Told, keys: &mut Vec<(&'static str, Vec<String>)>) -> Option<[Quantity; 2]> {
+    match (j.kind, j.limits) {
+        (JointKind::Revolute, Some([lo, hi])) if lo < hi => {
+            Some([Quantity::Number(lo), Quantity::Number(hi)])
+        }
+        (JointKind::Revolute, Some([lo, hi])) => {
+            let text =
+                format!("<limit lower=\"{}\" upper=\"{}\">: not a range, left out", number(lo), number(hi));
+            keys.push(("limits", vec![text]));
+            told.info.push(format!(
+                "joint `{}`: its <limit> lower {lo} and upper {hi} are not a range; left out",
+                j.name
+            ));
+            None
+        }
+        _ => None,
+    }
+}
+
+/// Where the foot point comes from.
+fn foot_note(chain: &Chain, opts: &ImportOptions) -> String {
+    let through: Vec<String> = chain.rigid_after.iter().map(|f| format!("`{}`", f.joint.name)).collect();
+    let how =
+        if through.is_empty() { String::new() } else { format!(", through joint(s) {}", through.join(", ")) };
+    let offset = if opts.foot_offset == [0.0; 3] {
+        String::new()
+    } else {
+        format!(" plus {} in its frame", vec3(opts.foot_offset))
+    };
+    format!("the foot: link `{}`'s origin{offset}{how}", opts.foot)
+}
+
+/// What a joint's URDF holds that no rigid-body output uses, as comments.
+fn recorded(j: &Joint, told: &mut Told) -> Vec<String> {
+    let mut end = Vec::new();
+    if let Some([effort, velocity]) = j.effort_velocity {
+        end.push(format!("<limit effort=\"{}\" velocity=\"{}\">", number(effort), number(velocity)));
+    }
+    if let Some([damping, friction]) = j.dynamics {
+        end.push(format!(
+            "<dynamics damping=\"{}\" friction=\"{}\">: recorded, not in the rigid-body outputs",
+            number(damping),
+            number(friction)
+        ));
+        if damping != 0.0 || friction != 0.0 {
+            told.info.push(format!(
+                "joint `{}`: <dynamics damping {damping} friction {friction}> recorded as a comment; it enters no rigid-body output",
+                j.name
+            ));
+        }
+    }
+    if let Some(leader) = &j.mimic {
+        end.push(format!("<mimic joint=\"{leader}\">: imported as an independent joint"));
+    }
+    end
+}
+
+/// The notes on what the import ignored: mimic constraints, elements and attributes that
+/// describe no rigid-body property; and the values the reader changed.
+fn ignored(robot: &Robot, chain: &Chain, told: &mut Told) {
+    for j in &chain.mimics {
+        told.info.push(format!(
+            "joint `{}` mimics `{}`: <mimic> is ignored, the kernels take it as an independent joint",
+            j.name,
+            j.mimic.clone().unwrap_or_default()
+        ));
+    }
+    for tag in ["transmission", "gazebo"] {
+        let lines: Vec<String> =
+            robot.ignored.iter().filter(|(t, _)| t == tag).map(|(_, at)| at.line.to_string()).collect();
+        if !lines.is_empty() {
+            told.info.push(format!(
+                "{} <{tag}> element(s) ignored (they describe no rigid-body property), at line(s) {}",
+                lines.len(),
+                lines.join(", ")
+            ));
+        }
+    }
+    told.info.extend(robot.notes.iter().cloned());
+    told.warnings.extend(robot.changed.iter().cloned());
 }

@@ -1,0 +1,296 @@
+//! One generated function, planned once from the lowered model and the interface, for every
+//! writer (Rust now, C next): its arguments and the entries each binds, the statements in
+//! dependency order with sin/cos pairs scheduled, what it returns, and its documentation. A
+//! writer only spells the plan in its language.
+
+use crate::interface::{Arg, InputGroup, InputKey, OutputGroup, entry_names, group_doc};
+use crate::ir::{Node, NodeId, NodeMap, OpCounts};
+use crate::lower::{Kernel, Model, Origin, Output, ParamMode, Shape};
+use crate::mechanics::Graph;
+
+/// Where one group of an argument's entries is, structurally: the writer spells the path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Place {
+    /// The argument is the group's array (`q`, `qdd`, `tau`).
+    Whole,
+    /// A field of the argument (`state.q`, `body.omega0`), by name.
+    Field(&'static str),
+    /// The argument's one wrapped value (`GroundForce(f)`, a declared input).
+    Inner,
+}
+
+/// One group an argument carries, and which of its entries the function reads.
+#[derive(Debug, Clone)]
+pub(crate) struct Read {
+    /// The group.
+    pub group: InputGroup,
+    /// Where it is in the argument.
+    pub place: Place,
+    /// Per entry, its binding name if the function reads it.
+    pub entries: Vec<Option<String>>,
+}
+
+/// One argument of a function.
+#[derive(Debug, Clone)]
+pub(crate) struct ArgPlan {
+    /// Its typed kind.
+    pub arg: Arg,
+    /// Its parameter name.
+    pub name: String,
+    /// What it is, with units.
+    pub doc: String,
+    /// The groups it carries that the function reads (none: the argument is unread).
+    pub reads: Vec<Read>,
+}
+
+/// What holds a node's value in the function body.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Name {
+    /// The temporary of that node.
+    Temp(NodeId),
+    /// An input's binding, by index into the graph's input table.
+    Input(u32),
+}
+
+/// One assignment of the function body.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Statement {
+    /// `t = <node>`.
+    One(NodeId),
+    /// `(sin, cos) = sin_cos(angle)`.
+    SinCos(NodeId, NodeId, NodeId),
+}
+
+impl Statement {
+    /// How many temporaries it defines.
+    pub fn width(&self) -> usize {
+        match self {
+            Statement::SinCos(..) => 2,
+            Statement::One(_) => 1,
+        }
+    }
+}
+
+/// What a function returns.
+#[derive(Debug, Clone)]
+pub(crate) enum Returns {
+    /// A value: a scalar, a vector or a matrix (rows of `Shape::rows`), its width named by the
+    /// kernel's `BASE_PARAMETERS` for the base regressor.
+    Value { shape: Shape, nodes: Vec<NodeId>, width_is_base_parameters: bool },
+    /// An output group's struct, one field per member.
+    Group { group: &'static OutputGroup, fields: Vec<(&'static str, Shape, Vec<NodeId>)> },
+}
+
+/// A function, planned.
+pub(crate) struct Plan<'m> {
+    /// The function's name.
+    pub name: &'m str,
+    /// Its documentation, line by line (the meaning, the form and equation, the op counts;
+    /// the writer adds the arguments and the inputs read in its own syntax).
+    pub doc: Vec<String>,
+    /// Whether it takes the runtime parameters first.
+    pub params: bool,
+    /// Its arguments, in order.
+    pub args: Vec<ArgPlan>,
+    /// The parameters the body reads from the runtime parameters, by name.
+    pub params_read: Vec<String>,
+    /// The assignments, in dependency order.
+    pub statements: Vec<Statement>,
+    /// What holds each live node's value.
+    pub names: NodeMap<Name>,
+    /// The binding name of each graph input.
+    pub input_names: Vec<String>,
+    /// The return value.
+    pub returns: Returns,
+    /// The state inputs it reads, by binding name, in the interface's order.
+    pub inputs_read: Vec<String>,
+}
+
+/// The binding names of a group's entries.
+pub(crate) fn entries(k: &Kernel, group: InputGroup) -> Vec<String> {
+    match group {
+        InputGroup::Declared(i) => {
+            let d = &k.inputs[i as usize];
+            if d.size == 1 {
+                vec![d.name.clone()]
+            } else {
+                (1..=d.size).map(|j| format!("{}_{j}", d.name)).collect()
+            }
+        }
+        g => entry_names(g, k.dof, k.base),
+    }
+}
+
+/// The binding name of an input.
+pub(crate) fn input_name(k: &Kernel, key: InputKey) -> String {
+    match key {
+        InputKey::State(g, i) => entries(k, g)[i as usize].clone(),
+        InputKey::Param(p) => k.parameters[p as usize].name.clone(),
+    }
+}
+
+/// An argument's name, doc, and where each of its groups is.
+pub(crate) fn arg_layout(k: &Kernel, arg: Arg) -> (String, String, Vec<(InputGroup, Place)>) {
+    use InputGroup as G;
+    let doc = |g: InputGroup| group_doc(g, k.base);
+    let one = |g: InputGroup, place: Place| vec![(g, place)];
+    let p = arg.param().to_string();
+    match arg {
+        Arg::Positions => (p, doc(G::Q).into(), one(G::Q, Place::Whole)),
+        Arg::State => (
+            p,
+            format!("the joint state: {}, and {}", doc(G::Q), doc(G::Qd)),
+            vec![(G::Q, Place::Field("q")), (G::Qd, Place::Field("qd"))],
+        ),
+        Arg::Accelerations => (p, doc(G::Qdd).into(), one(G::Qdd, Place::Whole)),
+        Arg::Torques => (p, doc(G::Tau).into(), one(G::Tau, Place::Whole)),
+        Arg::Attitude => (p, doc(G::Attitude).into(), one(G::Attitude, Place::Inner)),
+        Arg::Body => (
+            p,
+            format!(
+                "the body: `attitude`, {}; `omega0`, {}; `alpha0`, {}; `r0dd`, {}",
+                doc(G::Attitude),
+                doc(G::Omega0),
+                doc(G::Alpha0),
+                doc(G::R0dd)
+            ),
+            vec![
+                (G::Attitude, Place::Field("attitude")),
+                (G::Omega0, Place::Field("omega0")),
+                (G::Alpha0, Place::Field("alpha0")),
+                (G::R0dd, Place::Field("r0dd")),
+            ],
+        ),
+        Arg::GroundForce => (p, doc(G::Fg).into(), one(G::Fg, Place::Inner)),
+        Arg::GroundForceFoot => (p, doc(G::FgFoot).into(), one(G::FgFoot, Place::Inner)),
+        Arg::EulerRates => (p, doc(G::EulerD).into(), one(G::EulerD, Place::Inner)),
+        Arg::EulerAccelerations => (p, doc(G::EulerDd).into(), one(G::EulerDd, Place::Inner)),
+        Arg::Declared(i) => {
+            let d = &k.inputs[i as usize];
+            (d.name.clone(), d.doc.clone().unwrap_or_default(), one(G::Declared(i), Place::Inner))
+        }
+    }
+}
+
+/// The plan of `output`'s function.
+pub(crate) fn plan<'m>(model: &'m Model, output: &'m Output) -> Plan<'m> {
+    let k = &model.kernel;
+    let g: &Graph = &model.graph;
+    let roots = &output.value.nodes;
+    let live = g.reachable(roots);
+    let used = g.used_inputs(roots);
+    let args = output
+        .args
+        .iter()
+        .map(|&arg| {
+            let (name, doc, places) = arg_layout(k, arg);
+            let reads = places
+                .into_iter()
+                .filter(|(group, _)| {
+                    used.iter().any(|key| matches!(key, InputKey::State(gr, _) if gr == group))
+                })
+                .map(|(group, place)| {
+                    let entries = entries(k, group)
+                        .into_iter()
+                        .enumerate()
+                        .map(|(i, n)| used.contains(&InputKey::State(group, i as u8)).then_some(n))
+                        .collect();
+                    Read { group, place, entries }
+                })
+                .collect();
+            ArgPlan { arg, name, doc, reads }
+        })
+        .collect();
+    let params_read =
+        used.iter().filter(|key| matches!(key, InputKey::Param(_))).map(|&key| input_name(k, key)).collect();
+    // sin and cos of the same angle become one `sin_cos`.
+    let pairs = g.sin_cos(&live);
+    let mut names: NodeMap<Name> = NodeMap::new(g.nodes().len());
+    let mut statements = Vec::new();
+    for (i, node) in g.nodes().iter().enumerate() {
+        if !live[i] {
+            continue;
+        }
+        let id = NodeId(i as u32);
+        match *node {
+            Node::Input(key) => names.insert(id, Name::Input(key)),
+            Node::Sin(a) | Node::Cos(a) if pairs[&a].paired().is_some() => {
+                if let Some((s, c)) = pairs[&a].paired().filter(|(s, c)| id == *s.min(c)) {
+                    statements.push(Statement::SinCos(s, c, a));
+                    names.insert(s, Name::Temp(s));
+                    names.insert(c, Name::Temp(c));
+                }
+            }
+            _ => {
+                statements.push(Statement::One(id));
+                names.insert(id, Name::Temp(id));
+            }
+        }
+    }
+    let returns = match output.group {
+        Some(grp) => {
+            let mut at = 0;
+            let fields = grp
+                .standards()
+                .zip(grp.fields)
+                .map(|(s, &f)| {
+                    let shape = s.shape.shape(k.dof).unwrap_or(Shape::Vector(0));
+                    let part = roots.get(at..at + shape.len()).unwrap_or(&[]).to_vec();
+                    at += shape.len();
+                    (f, shape, part)
+                })
+                .collect();
+            Returns::Group { group: grp, fields }
+        }
+        None => Returns::Value {
+            shape: output.value.shape,
+            nodes: roots.clone(),
+            width_is_base_parameters: output
+                .standard
+                .is_some_and(|s| s.id == crate::interface::Id::BaseRegressor),
+        },
+    };
+    let counts = g.op_counts(roots);
+    let inputs_read =
+        used.iter().filter(|key| matches!(key, InputKey::State(..))).map(|&key| input_name(k, key)).collect();
+    Plan {
+        name: &output.name,
+        doc: doc(k, output, &counts),
+        params: k.params == ParamMode::Runtime,
+        args,
+        params_read,
+        statements,
+        names,
+        input_names: g.inputs().iter().map(|&key| input_name(k, key)).collect(),
+        returns,
+        inputs_read,
+    }
+}
+
+/// A function's documentation: what it is, where its value comes from, its cost.
+fn doc(k: &Kernel, output: &Output, counts: &OpCounts) -> Vec<String> {
+    let mut doc = Vec::new();
+    match (output.group, output.standard, &output.doc) {
+        (Some(g), _, _) => doc.push(g.doc.to_string()),
+        (None, Some(s), _) => doc.push(s.doc.to_string()),
+        (None, None, Some(d)) => doc.push(d.clone()),
+        (None, None, None) => doc.push(format!("The `{}` output of the spec.", output.name)),
+    }
+    doc.push(String::new());
+    let eq = output.eq.as_ref().map(|e| format!(" (eq {e})")).unwrap_or_default();
+    match (output.origin, output.standard) {
+        (Origin::Derived, _) => {
+            doc.push("Derived form: from the spec's kinematics by symbolic Newton–Euler.".into())
+        }
+        (Origin::Formula, Some(_)) => {
+            doc.push(format!("Paper form: the spec's formula{eq}."));
+            if let Some(d) = &output.doc {
+                doc.push(d.clone());
+            }
+        }
+        (Origin::Formula, None) if !eq.is_empty() => doc.push(format!("The spec's formula{eq}.")),
+        (Origin::Formula, None) => {}
+    }
+    doc.push(format!("Generated from `{}` by leg-codegen: {counts}.", k.name));
+    doc
+}
