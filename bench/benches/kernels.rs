@@ -163,8 +163,7 @@ fn benches(c: &mut Criterion) {
     });
     g.bench_function("reference (nalgebra, H and bias, Cholesky)", |b| {
         b.iter(cycle(&full, |x| {
-            let bias =
-                chain.rnea(&leg_codegen::validate::sample::State { qdd: vec![0.0; 4], ..x.clone() }).tau;
+            let bias = chain.rnea(&leg_codegen::state::State { qdd: vec![0.0; 4], ..x.clone() }).tau;
             let rhs = nalgebra::DVector::from_iterator(4, x.tau.iter().zip(&bias).map(|(t, b)| t - b));
             black_box(chain.mass_matrix(&x.q).cholesky().map(|c| c.solve(&rhs)));
         }))

@@ -3,8 +3,8 @@
 
 use dynibo::{Frame, Robot};
 use k::InverseKinematicsSolver;
+use leg_codegen::state::State;
 use leg_codegen::validate::reference::Chain;
-use leg_codegen::validate::sample::State;
 use leg_kernel::ik::{self, Baked, Branch, FootOrientation};
 use leg_kernel::{Euler321, wright1999 as paper};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};

@@ -16,9 +16,9 @@
 
 use crate::interface::{InputGroup, group_len, group_name};
 use crate::lower::{Model, Shape};
+use crate::state::{AttitudeValue, State};
 use crate::validate::check::evaluate;
 use crate::validate::reference::Chain;
-use crate::validate::sample::{AttitudeValue, State};
 use crate::{Base, Error, Form, Options, ParamMode, Spec, suggestion};
 use nalgebra::{Matrix3, Vector3};
 use serde_json::{Map, Value, json};

@@ -42,6 +42,8 @@ pub mod mechanics;
 pub mod rng;
 mod source;
 pub mod spec;
+#[cfg(feature = "reference")]
+pub mod state;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 #[cfg(feature = "reference")]

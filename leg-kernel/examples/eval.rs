@@ -18,7 +18,7 @@
 //! `branches`, each allowed branch's miss.
 
 use leg_codegen::eval::{Evaluator, add_aliases};
-use leg_codegen::validate::sample::State;
+use leg_codegen::state::State;
 use leg_kernel::ik::{self, Allowed, Azimuth, Baked, Branch, FootOrientation, IkError, Knee, Reach};
 use leg_kernel::wright1999 as k;
 use serde_json::{Map, Value, json};
@@ -248,8 +248,8 @@ fn main() -> std::io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use leg_codegen::state::AttitudeValue;
     use leg_codegen::validate::reference::Chain;
-    use leg_codegen::validate::sample::AttitudeValue;
     use leg_codegen::validate::sample::{Ranges, random_states};
 
     fn line(s: &State) -> String {

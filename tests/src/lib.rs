@@ -3,9 +3,10 @@
 //! residual each test sees (printed with `--nocapture`, so that a closing note can quote them).
 
 use leg_codegen::interface::Standard;
+use leg_codegen::state::{AttitudeValue, State};
 use leg_codegen::validate::oracle;
 use leg_codegen::validate::reference::{Chain, Kinematics};
-use leg_codegen::validate::sample::{AttitudeValue, Ranges, State, random_states};
+use leg_codegen::validate::sample::{Ranges, random_states};
 use leg_codegen::{Base, Spec};
 use leg_kernel::{
     BodyMotion, Down, Euler321, EulerAccelerations, EulerRates, GroundForce, GroundForceFoot, JointState,

@@ -6,8 +6,8 @@
 //! signature is the interface's, not what the simplifier left.
 
 use leg_codegen::Form;
+use leg_codegen::state::State;
 use leg_codegen::validate::reference::Chain;
-use leg_codegen::validate::sample::State;
 use leg_kernel::{Euler321, planar3, quadruped, wright1999_derived, wright1999_offaxis};
 use leg_tests::{
     Outputs, against_reference, edge_samples, flat, rounded_to_f32, samples, spec_path, typed, vec_of,

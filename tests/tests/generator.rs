@@ -319,8 +319,10 @@ fn jacobian_differentiates_a_formula_by_inputs() {
         &leg_codegen::Options { form: leg_codegen::Form::Paper, ..Default::default() },
     )
     .expect("compiles");
-    let (by_q, jac) =
-        (model.output("foot_angle").expect("output"), model.output("foot_jacobian").expect("J"));
+    let (by_q, jac) = (
+        model.output("foot_angle").expect("output"),
+        model.standard(leg_codegen::interface::Id::FootJacobian).expect("J"),
+    );
     assert_eq!(by_q.value.shape, jac.value.shape);
     let x = leg_tests::samples(&leg_codegen::validate::reference::Chain::from_spec(&spec), 1, 9).remove(0);
     let (a, b) = (

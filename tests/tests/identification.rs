@@ -10,8 +10,9 @@
 
 use leg_codegen::identify::{self, Sample};
 use leg_codegen::rng::Rng;
+use leg_codegen::state::State;
 use leg_codegen::validate::reference::Chain;
-use leg_codegen::validate::sample::{Ranges, State, random_states};
+use leg_codegen::validate::sample::{Ranges, random_states};
 use leg_codegen::{Base, Form, Spec};
 use leg_tests::{Worst, wright};
 
@@ -66,7 +67,8 @@ fn prediction_error(written: &str, truth: &Chain, base: Base, form: Form) -> f64
         .unwrap_or_else(|e| panic!("{e}\n{written}"));
     let model = leg_codegen::compile(&spec, &leg_codegen::Options { form, ..Default::default() }.on(base))
         .expect("compiles");
-    let tau = &model.output("inverse_dynamics").expect("inverse dynamics").value.nodes;
+    let tau =
+        &model.standard(leg_codegen::interface::Id::InverseDynamics).expect("inverse dynamics").value.nodes;
     let mut worst = 0.0f64;
     for x in random_states(truth, base, &Ranges::for_leg(truth), 1000, 777) {
         let got = model.graph.eval(tau, &|k| x.input(k).unwrap_or(0.0));

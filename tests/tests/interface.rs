@@ -4,9 +4,9 @@
 
 use leg_codegen::interface::InputKey;
 use leg_codegen::interface::{STANDARD, Standard};
+use leg_codegen::state::{AttitudeValue, State};
 use leg_codegen::validate::check::{Settings, check};
 use leg_codegen::validate::reference::Chain;
-use leg_codegen::validate::sample::{AttitudeValue, State};
 use leg_codegen::{Attitude, Base, Form, Options, ParamMode, Spec};
 use leg_kernel::{Down, Euler321, Quaternion, RotationMatrix};
 use leg_tests::{
@@ -307,7 +307,7 @@ fn one_physical_state_gives_the_same_torques_in_every_attitude_form() {
     let ops = |attitude| {
         let opts = Options::derived().on(Base::Moving(attitude));
         let model = leg_codegen::compile(&wright(), &opts).expect("compiles");
-        let id = model.output("inverse_dynamics").expect("inverse dynamics");
+        let id = model.standard(leg_codegen::interface::Id::InverseDynamics).expect("inverse dynamics");
         model.graph.op_counts(&id.value.nodes)
     };
     let (e, q, m, d) = (

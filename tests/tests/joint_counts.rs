@@ -21,7 +21,7 @@ fn seven_joints() -> leg_codegen::Spec {
     load_spec(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn outputs(x: &leg_codegen::validate::sample::State) -> Outputs {
+fn outputs(x: &leg_codegen::state::State) -> Outputs {
     use seven as k;
     let a = typed::<f64, 7, Euler321<f64>>(x);
     vec![

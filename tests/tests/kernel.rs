@@ -11,9 +11,9 @@
 //! - compiled vs interpreter (f64): 1e-14. The same operations in the same order; only
 //!   `sin_cos` against separate `sin` and `cos` may differ by an ulp.
 
+use leg_codegen::state::State;
 use leg_codegen::validate::oracle;
 use leg_codegen::validate::reference::Chain;
-use leg_codegen::validate::sample::State;
 use leg_kernel::{Euler321, wright1999, wright1999_runtime};
 use leg_tests::{
     Outputs, Worst, against_reference, control_entries, edge_samples, flat, rounded_to_f32, samples, typed,

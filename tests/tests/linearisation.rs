@@ -11,8 +11,8 @@
 //!   (two f64 evaluations of the same torques by different sums).
 
 use leg_codegen::mechanics::regressor::{PER_LINK, inertial_parameters};
+use leg_codegen::state::State;
 use leg_codegen::validate::reference::Chain;
-use leg_codegen::validate::sample::State;
 use leg_codegen::{Form, Spec};
 use leg_kernel::{Euler321, planar3, quadruped, wright1999_derived};
 use leg_tests::{Outputs, Worst, against_reference, flat, samples, typed};
@@ -198,7 +198,7 @@ fn base_parameters_of_the_papers_leg() {
     // Every full-set column is either a base column or folded into some base parameter's map,
     // or does not show in the torques at all (its regressor column is zero).
     let x: State = samples(&Chain::from_spec(&spec), 1, 66).remove(0);
-    let y = &moving.output("regressor").expect("regressor").value.nodes;
+    let y = &moving.standard(leg_codegen::interface::Id::Regressor).expect("regressor").value.nodes;
     let v = moving.graph.eval(y, &|key| x.input(key).unwrap_or(0.0));
     for c in 0..40 {
         let mapped = m.map.iter().any(|terms| terms.iter().any(|&(col, _)| col == c));

@@ -2,8 +2,8 @@
 //! the recursion with something computed another way, over 1,000 seeded random states.
 
 use leg_codegen::Base;
+use leg_codegen::state::State;
 use leg_codegen::validate::reference::{Chain, ChainLink};
-use leg_codegen::validate::sample::State;
 use leg_tests::{Worst, kinetic_energy, samples, scale, wright};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 

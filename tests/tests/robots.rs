@@ -13,11 +13,12 @@
 //! (two f64 recursions on the same numbers: measured below 1e-12, most below 1e-14).
 
 use dynibo::{IndexedLoad, Robot, Wrench};
+use leg_codegen::Base;
+use leg_codegen::interface::Id;
 use leg_codegen::rng::Rng;
+use leg_codegen::state::State;
 use leg_codegen::urdf::ImportOptions;
 use leg_codegen::validate::check::{Settings, check, evaluate};
-use leg_codegen::validate::sample::State;
-use leg_codegen::{Base, Form};
 use leg_tests::Worst;
 use nalgebra::{DMatrix, DVector, Vector3};
 
@@ -190,15 +191,16 @@ fn one(l: &Limb) -> Vec<Worst> {
         .unwrap_or_else(|e| panic!("{label}: {e}"));
     let failed: Vec<&str> = report.failures(&[]).iter().map(|o| o.name.as_str()).collect();
     assert!(failed.is_empty(), "{label}: check fails on {failed:?}");
-    let kernel =
-        leg_codegen::compile(spec, &leg_codegen::Options { form: Form::Derived, ..Default::default() })
-            .expect("compiles");
-    let output = |name: &str| kernel.outputs.iter().position(|o| o.name == name).expect("standard output");
+    let kernel = leg_codegen::compile(spec, &leg_codegen::Options::derived()).expect("compiles");
+    let output = |id: Id| {
+        let o = kernel.standard(id).expect("a standard output");
+        kernel.outputs.iter().position(|p| std::ptr::eq(p, o)).expect("listed")
+    };
     let (tau_o, h_o, fd_o, foot_o) = (
-        output("inverse_dynamics"),
-        output("mass_matrix"),
-        output("forward_dynamics"),
-        output("foot_position"),
+        output(Id::InverseDynamics),
+        output(Id::MassMatrix),
+        output(Id::ForwardDynamics),
+        output(Id::FootPosition),
     );
     // The chain's joints in dynibo's generalized vector, by name (the spec's links carry them).
     let idx: Vec<usize> = spec

@@ -81,7 +81,7 @@ pub(crate) fn items(model: &Model, opts: &EmitOptions) -> String {
             pub type #ty<T> = #kc::#ty<T, #dof>;
         });
     }
-    if let (Some(b), Some(_)) = (&k.base_parameters, model.output("base_regressor")) {
+    if let (Some(b), Some(_)) = (&k.base_parameters, model.standard(crate::interface::Id::BaseRegressor)) {
         let count = usize_lit(b.count());
         let head = format!(
             " The number of base parameters of the `{}` leg on this kernel's base: the combinations β = P π of the {} inertial parameters (m, m·c, I about the joint per link) that its torques determine, the columns of `base_regressor`. The chain's structure fixes them, not the parameters' values{}:",

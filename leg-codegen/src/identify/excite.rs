@@ -11,7 +11,7 @@
 
 use super::Setup;
 use crate::rng::Rng;
-use crate::validate::sample::State;
+use crate::state::State;
 use crate::{Base, Error, Spec};
 use nalgebra::DMatrix;
 

@@ -15,8 +15,9 @@ pub mod plot;
 pub mod write;
 
 use crate::eval::Evaluator;
+use crate::interface::Id;
 use crate::mechanics::regressor::{BaseParameters, PER_LINK, inertial_parameters};
-use crate::validate::sample::State;
+use crate::state::State;
 use crate::{Base, Error, Options, Spec};
 
 /// One logged sample: the state (its `tau` the measured total joint torque, as
@@ -42,13 +43,13 @@ impl Setup {
         let parser =
             Evaluator::new(spec, &Options::derived().on(base), Some(&["base_regressor".to_string()]))?;
         let model = parser.model();
-        let nodes = |name: &str| {
+        let nodes = |id: Id| {
             model
-                .output(name)
+                .standard(id)
                 .map(|o| o.value.nodes.clone())
-                .ok_or_else(|| Error::Internal { message: format!("the derived form has no `{name}`") })
+                .ok_or_else(|| Error::Internal { message: format!("the derived form has no {id:?}") })
         };
-        let (base_regressor, known) = (nodes("base_regressor")?, nodes("known_torques")?);
+        let (base_regressor, known) = (nodes(Id::BaseRegressor)?, nodes(Id::KnownTorques)?);
         let base_parameters =
             model.kernel.base_parameters.clone().ok_or_else(|| Error::Internal {
                 message: "the derived form found no base parameters".into(),

@@ -14,6 +14,7 @@ use super::fit::Fit;
 use super::{Setup, link};
 use crate::formula::{Ast, AstKind};
 use crate::mechanics::regressor::{PER_LINK, inertial_parameters, link_inertials};
+use crate::spec::write::{Notes, Placement, number};
 use crate::spec::{Base, Gravity, Quantity, Rotation, Spec};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -29,25 +30,15 @@ pub struct Written {
     pub reasons: Vec<String>,
 }
 
-/// A number as the shortest text that reads back as the same f64.
-fn num(v: f64) -> String {
-    let v = if v == 0.0 { 0.0 } else { v };
-    format!("{v:?}")
-}
-
-/// A quantity as spec text.
+/// A quantity as spec text, for messages.
 fn quantity(spec: &Spec, q: &Quantity) -> String {
     match q {
-        Quantity::Number(v) => num(*v),
+        Quantity::Number(v) => number(*v),
         Quantity::Param { index, negate } => {
             format!("{}{}", if *negate { "-" } else { "" }, spec.parameters[*index].name)
         }
         Quantity::Expr(i) => format!("\"{}\"", spec.expressions[*i as usize]),
     }
-}
-
-fn triple(spec: &Spec, v: &[Quantity; 3]) -> String {
-    format!("[{}, {}, {}]", quantity(spec, &v[0]), quantity(spec, &v[1]), quantity(spec, &v[2]))
 }
 
 /// The names an expression mentions.
@@ -140,7 +131,7 @@ pub fn spec(spec: &Spec, source: &str, data: &str, setup: &Setup, fit: &Fit, ful
                         reasons.push(format!(
                             "{what} is identified as {} where the spec writes {}",
                             short(v),
-                            num(x)
+                            number(x)
                         ));
                     }
                     x
@@ -155,7 +146,7 @@ pub fn spec(spec: &Spec, source: &str, data: &str, setup: &Setup, fit: &Fit, ful
                         reasons.push(format!(
                             "{what} is written as a formula ({}) of value {}, identified {}",
                             quantity(spec, &q),
-                            num(x),
+                            number(x),
                             short(v)
                         ));
                     }
@@ -212,7 +203,7 @@ pub fn spec(spec: &Spec, source: &str, data: &str, setup: &Setup, fit: &Fit, ful
         if kin.contains(index) && (v - old).abs() > 1e-9 * old.abs().max(1e-12) {
             reasons.push(format!(
                 "parameter `{name}` is also a kinematic quantity (it would change from {} to {})",
-                num(old),
+                number(old),
                 short(v)
             ));
         }
@@ -277,111 +268,49 @@ fn header(spec: &Spec, data: &str, setup: &Setup, fit: &Fit, full: &Consistent) 
 
 /// `source` with the values of parameters `values` replaced, on their own lines.
 fn with_values(source: &str, spec: &Spec, values: &BTreeMap<usize, f64>) -> String {
-    let mut lines: Vec<String> = source.lines().map(String::from).collect();
-    for (&index, &v) in values {
-        let p = &spec.parameters[index];
-        let Some(line) = lines.get_mut(p.loc.line as usize - 1) else { continue };
-        let start = (p.loc.col as usize).saturating_sub(1).min(line.len());
-        let rest = &line[start..];
-        // `name: { value: X, …` or `name: X`.
-        let at = match rest.find("value:") {
-            Some(i) => start + i + "value:".len(),
-            None => match rest.find(':') {
-                Some(i) => start + i + 1,
-                None => continue,
-            },
-        };
-        let tail = &line[at..];
-        let lead = tail.len() - tail.trim_start().len();
-        let from = at + lead;
-        let len = line[from..].find([',', '}', ' ', '#']).unwrap_or(line.len() - from);
-        line.replace_range(from..from + len, &num(v));
-    }
-    let mut text = lines.join("\n");
-    text.push('\n');
-    text
+    let edits: Vec<(crate::error::Loc, String)> =
+        values.iter().map(|(&index, &v)| (spec.parameters[index].value_loc, number(v))).collect();
+    crate::spec::write::edit_scalars(source, &edits)
 }
 
-/// A derived-form spec: `spec`'s kinematics, the inertials of `pi` as numbers, no formulas.
+/// A derived-form spec: `spec`'s kinematics, the inertials of `pi` as numbers, no formulas,
+/// and the parameters the kinematics still read; written by the one spec writer.
 fn derived_spec(spec: &Spec, pi: &[f64]) -> String {
-    let mut o = String::new();
-    let _ = writeln!(o, "name: {}", spec.name);
-    if let Some(d) = &spec.description {
-        let _ = writeln!(o, "description: \"{} (identified, derived form)\"", d.replace('"', "'"));
-    }
-    // The parameters the kinematics still read.
     let mut used = Vec::new();
     for q in kinematic_quantities(spec) {
         reads(spec, &q, &mut used);
     }
     used.sort_unstable();
     used.dedup();
-    if !used.is_empty() {
-        let _ = writeln!(o, "\nparameters:");
-        for i in used {
-            let p = &spec.parameters[i];
-            let unit = p.unit.as_ref().map(|u| format!(", unit: \"{u}\"")).unwrap_or_default();
-            let _ = writeln!(o, "  {}: {{ value: {}{unit} }}", p.name, num(p.value));
+    let renumber = |q: Quantity| match q {
+        Quantity::Param { index, negate } => {
+            Quantity::Param { index: used.iter().position(|&u| u == index).unwrap_or(index), negate }
         }
-    }
-    let _ = writeln!(o, "\nbody:");
-    match &spec.body.gravity {
-        Gravity::Down(g) => {
-            let _ = writeln!(o, "  gravity: {}", quantity(spec, g));
-        }
-        Gravity::Vector(v) => {
-            let _ = writeln!(o, "  gravity: {}", triple(spec, v));
-        }
-    }
-    let by_origin: Vec<bool> = spec.links.iter().map(|l| matches!(l.rotation, Rotation::Rpy(_))).collect();
-    if !by_origin[0] {
-        let _ = writeln!(o, "  shoulder: {}", triple(spec, &spec.body.shoulder));
-    }
-    match spec.body.base {
-        Base::Fixed => {
-            let _ = writeln!(o, "  base: fixed");
-        }
-        Base::Moving(a) => {
-            let _ = writeln!(o, "  attitude: {}", a.name());
-        }
-    }
-    let _ = writeln!(o, "\nlinks:");
-    for (k, l) in spec.links.iter().enumerate() {
+        q => q,
+    };
+    let mut out = spec.clone();
+    out.description = spec.description.as_ref().map(|d| format!("{d} (identified, derived form)"));
+    out.parameters = used.iter().map(|&i| spec.parameters[i].clone()).collect();
+    out.body.shoulder = spec.body.shoulder.map(renumber);
+    out.body.gravity = match spec.body.gravity {
+        Gravity::Down(g) => Gravity::Down(renumber(g)),
+        Gravity::Vector(v) => Gravity::Vector(v.map(renumber)),
+    };
+    for (k, l) in out.links.iter_mut().enumerate() {
         let (m, c, ic) = link_inertials(&link(pi, k));
-        let _ = writeln!(o, "  - name: \"{}\"", l.name);
-        match &l.rotation {
-            Rotation::Rpy(r) => {
-                let xyz = if k == 0 { &spec.body.shoulder } else { &spec.links[k - 1].tip };
-                let _ = writeln!(o, "    origin: {{ xyz: {}, rpy: {} }}", triple(spec, xyz), triple(spec, r));
-            }
-            Rotation::Matrix(a) => {
-                let rows: Vec<String> =
-                    a.iter().map(|r| format!("[{}, {}, {}]", num(r[0]), num(r[1]), num(r[2]))).collect();
-                let _ = writeln!(o, "    rotation: [{}]", rows.join(", "));
-            }
+        l.tip = l.tip.map(renumber);
+        if let Rotation::Rpy(r) = &mut l.rotation {
+            *r = r.map(renumber);
         }
-        let _ = writeln!(o, "    axis: [{}, {}, {}]", num(l.axis[0]), num(l.axis[1]), num(l.axis[2]));
-        if k + 1 == spec.links.len() || !by_origin[k + 1] {
-            let _ = writeln!(o, "    tip: {}", triple(spec, &l.tip));
+        if let Some(sp) = &mut l.spring {
+            (sp.stiffness, sp.rest_angle, sp.damping) =
+                (renumber(sp.stiffness), renumber(sp.rest_angle), renumber(sp.damping));
         }
-        let _ = writeln!(o, "    mass: {}", num(m));
-        let _ = writeln!(o, "    com: [{}, {}, {}]", num(c[0]), num(c[1]), num(c[2]));
-        let _ = writeln!(o, "    inertia:");
-        for r in ic {
-            let _ = writeln!(o, "      - [{}, {}, {}]", num(r[0]), num(r[1]), num(r[2]));
-        }
-        if let Some(s) = &l.spring {
-            let _ = writeln!(
-                o,
-                "    spring: {{ stiffness: {}, rest_angle: {}, damping: {} }}",
-                quantity(spec, &s.stiffness),
-                quantity(spec, &s.rest_angle),
-                quantity(spec, &s.damping)
-            );
-        }
-        if let Some([lo, hi]) = &l.limits {
-            let _ = writeln!(o, "    limits: [{}, {}]", quantity(spec, lo), quantity(spec, hi));
-        }
+        l.limits = l.limits.map(|lim| lim.map(renumber));
+        (l.mass, l.com) = (Quantity::Number(m), c.map(Quantity::Number));
+        l.inertia = ic.map(|r| r.map(Quantity::Number));
+        l.inertia_accepted = None;
     }
-    o
+    (out.inputs, out.definitions, out.outputs) = (Vec::new(), Vec::new(), Vec::new());
+    out.to_yaml(Placement::Tips, &Notes::default())
 }

@@ -121,9 +121,14 @@ pub struct Model {
 }
 
 impl Model {
-    /// The output called `name`.
+    /// The output called `name` (a spec's own outputs are known by their names).
     pub fn output(&self, name: &str) -> Option<&Output> {
         self.outputs.iter().find(|o| o.name == name)
+    }
+
+    /// The standard output `id`, if the kernel has it.
+    pub fn standard(&self, id: crate::interface::Id) -> Option<&Output> {
+        self.outputs.iter().find(|o| o.group.is_none() && o.standard.is_some_and(|s| s.id == id))
     }
 }
 

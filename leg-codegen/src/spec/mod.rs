@@ -54,6 +54,8 @@ pub struct Parameter {
     pub doc: Option<String>,
     /// Where it is defined.
     pub loc: Loc,
+    /// Where its value is written (the scalar a located edit replaces).
+    pub value_loc: Loc,
 }
 
 /// A number in the kinematic section: a literal, a (possibly negated) parameter, or a formula

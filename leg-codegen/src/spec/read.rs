@@ -127,6 +127,16 @@ fn scalar_text<'n>(cx: &mut Ctxt, node: &'n Node, what: &str) -> Option<&'n str>
     }
 }
 
+/// Where a scalar's text starts (after the quote of a quoted one).
+fn scalar_start(node: &Node) -> Loc {
+    match &node.kind {
+        Kind::Scalar { style: Style::SingleQuoted | Style::DoubleQuoted, .. } => {
+            Loc { col: node.loc.col + 1, ..node.loc }
+        }
+        _ => node.loc,
+    }
+}
+
 fn number(cx: &mut Ctxt, node: &Node, what: &str) -> Option<f64> {
     let text = scalar_text(cx, node, what)?;
     match text.trim().parse::<f64>() {
@@ -383,7 +393,7 @@ fn read_parameters(cx: &mut Ctxt, node: &Node) -> Vec<Parameter> {
             Kind::Map(_) => {
                 let e = entries(cx, v, &what, PARAM_KEYS);
                 let value = match e.get("value") {
-                    Some(n) => number(cx, n, &what),
+                    Some(n) => number(cx, n, &what).map(|x| (x, scalar_start(n))),
                     None => {
                         cx.error(v.loc, format!("{what} has no `value`"));
                         None
@@ -392,10 +402,10 @@ fn read_parameters(cx: &mut Ctxt, node: &Node) -> Vec<Parameter> {
                 let text = |k: &str| e.get(k).and_then(|n| n.as_scalar()).map(str::to_string);
                 (value, text("unit"), text("doc"))
             }
-            _ => (number(cx, v, &what), None, None),
+            _ => (number(cx, v, &what).map(|x| (x, scalar_start(v))), None, None),
         };
-        if let Some(value) = value {
-            out.push(Parameter { name: name.to_string(), value, unit, doc, loc: key.loc });
+        if let Some((value, value_loc)) = value {
+            out.push(Parameter { name: name.to_string(), value, unit, doc, loc: key.loc, value_loc });
         }
     }
     out

@@ -244,6 +244,26 @@ impl Spec {
     }
 }
 
+/// `source` with each scalar that starts at an edit's place replaced by its text: the one
+/// located edit of a spec's own file (identification writes new parameter values into the
+/// user's spec this way, keeping everything else, comments included). A scalar ends at a
+/// blank, a `,`, a `}`, a `]`, a `#` or the line's end.
+pub fn edit_scalars(source: &str, edits: &[(crate::error::Loc, String)]) -> String {
+    let mut lines: Vec<String> = source.lines().map(String::from).collect();
+    let mut sorted: Vec<&(crate::error::Loc, String)> = edits.iter().collect();
+    // Right to left within a line, so that earlier columns stay where they are.
+    sorted.sort_by_key(|e| std::cmp::Reverse(e.0));
+    for (at, text) in sorted {
+        let Some(line) = lines.get_mut((at.line as usize).wrapping_sub(1)) else { continue };
+        let Some((from, _)) = line.char_indices().nth((at.col as usize).saturating_sub(1)) else { continue };
+        let len = line[from..].find([' ', ',', '}', ']', '#', '"', '\'']).unwrap_or(line.len() - from);
+        line.replace_range(from..from + len, text);
+    }
+    let mut text = lines.join("\n");
+    text.push('\n');
+    text
+}
+
 /// A formula value in flow style: a quoted formula, or a list of them.
 fn formula_value(v: &FormulaValue) -> String {
     match v {

@@ -7,9 +7,10 @@
 
 use super::oracle;
 use super::reference::Chain;
-use super::sample::{Ranges, State, random_states};
+use super::sample::{Ranges, random_states};
 use crate::interface::{Form, Id, ParamMode, STANDARD};
 use crate::lower::Model;
+use crate::state::State;
 use crate::{Error, OpCounts, Options, Spec, nearest};
 
 /// How many states, from which seed, in which ranges.

@@ -2,8 +2,8 @@
 //! state alone, with the sign conventions of docs/spec.md ("Standard outputs").
 
 use super::reference::Chain;
-use super::sample::{State, body_rotation};
 use crate::interface::{Id, Standard};
+use crate::state::{State, body_rotation};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 /// The ten products of joint rates of B's velocity vector for a 4-joint leg, and in general

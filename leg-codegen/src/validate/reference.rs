@@ -11,8 +11,8 @@
 //! torques), each part being the recursion with only its input switched on; in the paper's
 //! notation the last two are −A F_G and −d.
 
-use super::sample::State;
 use crate::spec::Spec;
+use crate::state::State;
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Unit, Vector3};
 
 /// One link of a chain, with the joint at its proximal end.
