@@ -2,7 +2,7 @@
 //! conversion of a [`State`] into a kernel's typed arguments, and a recorder of the largest
 //! residual each test sees (printed with `--nocapture`, so that a closing note can quote them).
 
-use leg_codegen::interface::Standard;
+use leg_codegen::interface::{OutputGroup, Standard};
 use leg_codegen::state::{AttitudeValue, State};
 use leg_codegen::validate::oracle;
 use leg_codegen::validate::reference::{Chain, Kinematics};
@@ -319,10 +319,18 @@ pub fn vec_of<T: Copy + Into<f64>, const N: usize>(v: [T; N]) -> Vec<f64> {
     v.iter().map(|&a| a.into()).collect()
 }
 
-/// Compares `call` with the reference over `xs`, one recorder per output; outputs that are not
-/// standard (the inverse-kinematics pieces, the foot angle) are checked elsewhere by round trips
-/// and left out here. Each output is held to `tol` or its own tolerance from the interface table,
-/// whichever is larger (the reference's finite differences set the floor for the Euler rates).
+/// The paper's outputs that are not standard, so have no reference here: each is checked by
+/// its own test (the foot angle, the IK target and the IK pieces, by round trips through the
+/// kinematics in tests/kinematics.rs). Any other name that is neither a standard output nor an
+/// output group is a failure, not a skip: a typo in a list of outputs would otherwise drop that
+/// output from the comparison unseen.
+pub const CHECKED_ELSEWHERE: &[&str] =
+    &["foot_angle", "ik_target", "ik_azimuth", "ik_wrist", "ik_hip", "ik_reach"];
+
+/// Compares `call` with the reference over `xs`, one recorder per output; outputs named in
+/// [`CHECKED_ELSEWHERE`] are left out, and an output that is neither standard nor listed there
+/// fails. Each output is held to `tol` or its own tolerance from the interface table, whichever
+/// is larger (the reference's finite differences set the floor for the Euler rates).
 pub fn against_reference(
     chain: &Chain,
     xs: &[State],
@@ -331,17 +339,35 @@ pub fn against_reference(
     call: impl Fn(&State) -> Outputs,
 ) {
     let first = call(&xs[0]);
-    let standard: Vec<Option<&Standard>> = first.iter().map(|(name, _)| Standard::get(name)).collect();
+    // A group's reference is its members' one after the other, held to their largest tolerance.
+    let members = |name: &str| -> Option<Vec<&'static Standard>> {
+        match (Standard::get(name), OutputGroup::get(name)) {
+            (Some(s), _) => Some(vec![s]),
+            (None, Some(g)) => Some(g.standards().collect()),
+            (None, None) => None,
+        }
+    };
+    let standard: Vec<Option<Vec<&Standard>>> = first.iter().map(|(name, _)| members(name)).collect();
+    let unknown: Vec<&str> = first
+        .iter()
+        .zip(&standard)
+        .filter(|((name, _), s)| s.is_none() && !CHECKED_ELSEWHERE.contains(name))
+        .map(|((name, _), _)| *name)
+        .collect();
+    assert!(unknown.is_empty(), "{label}: {unknown:?} are not standard outputs, nor checked elsewhere");
     let mut scales = vec![1e-300f64; first.len()];
     let mut rows = Vec::with_capacity(xs.len());
     for x in xs {
         let got = call(x);
         let mut row = Vec::new();
         for (j, (_, vals)) in got.into_iter().enumerate() {
-            let want = match standard[j] {
-                Some(s) => {
-                    oracle::value(chain, s, x).unwrap_or_else(|| panic!("{}: no reference value", s.name))
-                }
+            let want = match &standard[j] {
+                Some(parts) => parts
+                    .iter()
+                    .flat_map(|s| {
+                        oracle::value(chain, s, x).unwrap_or_else(|| panic!("{}: no reference value", s.name))
+                    })
+                    .collect(),
                 None => vals.clone(),
             };
             scales[j] = want.iter().fold(scales[j], |m, v| m.max(v.abs()));
@@ -351,8 +377,8 @@ pub fn against_reference(
     }
     let mut failed = Vec::new();
     for (j, (name, _)) in first.iter().enumerate() {
-        let Some(s) = standard[j] else { continue };
-        let tol = tol.max(s.tolerance.0);
+        let Some(parts) = &standard[j] else { continue };
+        let tol = parts.iter().fold(tol, |t, s| t.max(s.tolerance.0));
         let mut w = Worst::new(format!("{label} {name}"), tol);
         if *name == "forward_dynamics" && tol >= 1e-6 {
             // Backward error (tests/kernel.rs): the torques the kernel's q̈ needs, against τ.

@@ -378,3 +378,77 @@ fn urdf_style_origins_and_a_z_up_world_give_the_same_kernel() {
         .collect();
     assert!(failed.is_empty(), "outputs that differ: {failed:?}");
 }
+
+/// The struct expressions `Type { field: value, … }` in `file` built for `ty`, as field lists.
+fn struct_literals(file: &syn::File, ty: &str) -> Vec<Vec<String>> {
+    struct Find<'a> {
+        ty: &'a str,
+        found: Vec<Vec<String>>,
+    }
+    impl<'ast> syn::visit::Visit<'ast> for Find<'_> {
+        fn visit_expr_struct(&mut self, e: &'ast syn::ExprStruct) {
+            if e.path.segments.last().is_some_and(|s| s.ident == self.ty) {
+                let fields = e
+                    .fields
+                    .iter()
+                    .map(|f| match &f.member {
+                        syn::Member::Named(i) => i.to_string(),
+                        syn::Member::Unnamed(i) => i.index.to_string(),
+                    })
+                    .collect();
+                self.found.push(fields);
+            }
+            syn::visit::visit_expr_struct(self, e);
+        }
+    }
+    let mut find = Find { ty, found: Vec::new() };
+    syn::visit::visit_file(&mut find, file);
+    find.found
+}
+
+#[test]
+fn output_groups_agree_with_the_kernel_crates_structs_field_by_field() {
+    // The interface's table names each group's struct and fields; leg-kernel defines the
+    // structs (output.rs) and packs them into lanes (batch.rs). Each must have the group's
+    // fields in order, each of its member's shape, and every packing must move every field.
+    let read = |p: &str| {
+        let text = std::fs::read_to_string(format!("{}/../leg-kernel/src/{p}", env!("CARGO_MANIFEST_DIR")))
+            .expect("leg-kernel source");
+        syn::parse_file(&text).expect("parses")
+    };
+    let (output, batch) = (read("output.rs"), read("batch.rs"));
+    for group in leg_codegen::interface::GROUPS {
+        let def = output
+            .items
+            .iter()
+            .find_map(|i| match i {
+                syn::Item::Struct(s) if s.ident == group.kernel_type => Some(s),
+                _ => None,
+            })
+            .unwrap_or_else(|| panic!("leg-kernel has no struct `{}`", group.kernel_type));
+        let fields: Vec<(String, String)> = def
+            .fields
+            .iter()
+            .map(|f| {
+                let name = f.ident.as_ref().map(|i| i.to_string()).unwrap_or_default();
+                (name, f.ty.to_token_stream().to_string().replace(' ', ""))
+            })
+            .collect();
+        let want: Vec<(String, String)> = group
+            .standards()
+            .zip(group.fields)
+            .map(|(s, f)| (f.to_string(), s.shape.rust_type().replace(' ', "")))
+            .collect();
+        assert_eq!(fields, want, "`{}`'s fields and their shapes", group.kernel_type);
+        // Every struct literal of the type (Default, gather, lane) names every field, in order.
+        let names: Vec<String> = want.iter().map(|(n, _)| n.clone()).collect();
+        let literals: Vec<Vec<String>> = struct_literals(&output, group.kernel_type)
+            .into_iter()
+            .chain(struct_literals(&batch, group.kernel_type))
+            .collect();
+        assert_eq!(literals.len(), 3, "`{}`: Default, gather and lane", group.kernel_type);
+        for l in literals {
+            assert_eq!(l, names, "`{}`: a struct literal misses or reorders a field", group.kernel_type);
+        }
+    }
+}

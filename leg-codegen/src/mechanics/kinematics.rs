@@ -245,23 +245,9 @@ impl Kinematics {
         Kinematics { body, links }
     }
 
-    /// The chain for the Newton–Euler recursion: each joint placed where the previous link's tip
-    /// (or, for the first, the shoulder) is.
-    pub fn chain(&self) -> rnea::Chain {
-        let links = self
-            .links
-            .iter()
-            .enumerate()
-            .map(|(i, l)| rnea::Link {
-                rotation: l.rotation,
-                axis: l.axis,
-                origin: if i == 0 { self.body.shoulder } else { self.links[i - 1].tip },
-                com: l.com,
-                mass: l.mass,
-                inertia: l.inertia,
-            })
-            .collect();
-        rnea::Chain { links, tip: self.links.last().map_or(self.body.shoulder, |l| l.tip) }
+    /// The chain for the Newton–Euler recursion.
+    pub fn chain(&self) -> rnea::Chain<'_> {
+        rnea::Chain { links: &self.links, shoulder: self.body.shoulder }
     }
 
     /// A_{n,0}: body components → the foot (last link) frame's.

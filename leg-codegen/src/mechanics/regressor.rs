@@ -17,8 +17,9 @@ use crate::mechanics::Graph;
 use crate::rng::Rng;
 use crate::spec::{Attitude, Base};
 
-/// The inertial parameters of one link.
-pub const PER_LINK: usize = super::rnea::INERTIAL_PARAMETERS;
+/// The ten inertial parameters of a link, in the order of the regressor's columns: m, the
+/// first moments m·c, and the inertia about the joint's origin (Ixx, Ixy, Iyy, Ixz, Iyz, Izz).
+pub const PER_LINK: usize = 10;
 
 /// The parameters' names in a link, in column order.
 pub const NAMES: [&str; PER_LINK] = ["m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz"];

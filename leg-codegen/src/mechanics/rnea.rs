@@ -5,34 +5,32 @@
 //! the simplifier folds away, so structure (H's zero block, the sparsity of the rotations)
 //! emerges in the code without being assumed.
 
-use super::linalg::{Algebra, M3, V3};
+use super::kinematics::Link;
+use super::linalg::{Algebra, V3};
+use super::regressor::PER_LINK;
 use crate::ir::NodeId;
 use crate::mechanics::Graph;
 
-/// One link, in IR nodes.
-#[derive(Debug, Clone)]
-pub struct Link {
-    /// A_{i,i-1}(q_i): previous frame's components → this frame's.
-    pub rotation: M3,
-    /// The joint axis, this frame.
-    pub axis: V3,
-    /// Where this joint sits in the previous frame (X0 in body components for link 1).
-    pub origin: V3,
-    /// The centre of mass, this frame.
-    pub com: V3,
-    /// The mass.
-    pub mass: NodeId,
-    /// The inertia about the centre of mass, this frame.
-    pub inertia: M3,
+/// The chain as the recursion reads it: the kinematics' links, each joint placed where the
+/// previous link's tip (or, for the first, the shoulder) is.
+#[derive(Debug, Clone, Copy)]
+pub struct Chain<'k> {
+    /// The links from the shoulder out.
+    pub links: &'k [Link],
+    /// X0: the first joint in body components.
+    pub shoulder: V3,
 }
 
-/// The chain, and the tip of the last link in its frame.
-#[derive(Debug, Clone)]
-pub struct Chain {
-    /// The links from the shoulder out.
-    pub links: Vec<Link>,
+impl Chain<'_> {
+    /// Where joint `i` sits in the previous frame (X0 in body components for the first).
+    fn origin(&self, i: usize) -> V3 {
+        if i == 0 { self.shoulder } else { self.links[i - 1].tip }
+    }
+
     /// The foot tip in the last link's frame.
-    pub tip: V3,
+    fn tip(&self) -> V3 {
+        self.links.last().map_or(self.shoulder, |l| l.tip)
+    }
 }
 
 /// What moves: every field is a node, constant zero when that input is off.
@@ -75,14 +73,10 @@ pub struct LinkMotion {
     pub a: V3,
 }
 
-/// The ten inertial parameters of a link, in the order of the regressor's columns: m, the
-/// first moments m·c, and the inertia about the joint's origin (Ixx, Ixy, Iyy, Ixz, Iyz, Izz).
-pub const INERTIAL_PARAMETERS: usize = 10;
-
 /// The (row, column) of each inertia parameter's entries, Ixx … Izz.
 const INERTIA_ENTRIES: [(usize, usize); 6] = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
 
-impl Chain {
+impl Chain<'_> {
     /// The forward pass: each link's motion, from the body out.
     pub fn forward(&self, g: &mut Graph, m: &Motion) -> Vec<LinkMotion> {
         let mut al = Algebra { g };
@@ -93,7 +87,7 @@ impl Chain {
         let mut out = Vec::with_capacity(self.links.len());
         for (i, link) in self.links.iter().enumerate() {
             // The previous link's motion carried to this joint's origin.
-            let a_prev = al.carried(acc, w, wd, link.origin);
+            let a_prev = al.carried(acc, w, wd, self.origin(i));
             // Rotate into this link's frame.
             let w_in = al.mul(&link.rotation, w);
             let wd_in = al.mul(&link.rotation, wd);
@@ -134,7 +128,7 @@ impl Chain {
         // pushes on the tip: the "next link" applies −F there.
         let mut f_next = al.neg(m.tip_force);
         let mut n_next = al.zero();
-        let mut next_origin = self.tip;
+        let mut next_origin = self.tip();
         let mut tau = vec![al.g.constant(0.0); n];
         let mut wrenches = vec![(al.zero(), al.zero()); n];
         for i in (0..n).rev() {
@@ -151,13 +145,13 @@ impl Chain {
             // Into the previous frame for the next step.
             f_next = al.mul_t(&link.rotation, f);
             n_next = al.mul_t(&link.rotation, nn);
-            next_origin = link.origin;
+            next_origin = self.origin(i);
         }
         Pass { tau, root: (f_next, n_next), wrenches }
     }
 
     /// The inertial-parameter regressor: for link k and parameter p
-    /// ([`INERTIAL_PARAMETERS`] per link, in link k's frame), the joint torques of the motion
+    /// ([`PER_LINK`] per link, in link k's frame), the joint torques of the motion
     /// `m` with that parameter 1 and every other 0, column k·10 + p. In the (m, m·c, I about
     /// the joint) parameters the link's wrench about its joint is linear: f = m a + ω̇ × h +
     /// ω × (ω × h), n = I ω̇ + ω × I ω + h × a. The ground force is not in it (it scales with
@@ -166,7 +160,7 @@ impl Chain {
         let n = self.links.len();
         let motion = self.forward(g, m);
         let mut al = Algebra { g };
-        let mut columns = Vec::with_capacity(n * INERTIAL_PARAMETERS);
+        let mut columns = Vec::with_capacity(n * PER_LINK);
         for (k, lm) in motion.iter().enumerate() {
             let zero = al.zero();
             let unit = |al: &mut Algebra, j: usize| {
@@ -199,7 +193,7 @@ impl Chain {
                     let next = &self.links[i + 1];
                     f = al.mul_t(&next.rotation, f);
                     let turned = al.mul_t(&next.rotation, nn);
-                    let rf = al.cross(next.origin, f);
+                    let rf = al.cross(self.origin(i + 1), f);
                     nn = al.add(turned, rf);
                     tau[i] = al.dot(self.links[i].axis, nn);
                 }
