@@ -2,6 +2,7 @@
 //! its line and column, by one renderer that the CLI, `build.rs` and the macro all use.
 
 use crate::formula::FormulaError;
+use crate::problem::{Kernel, Naming, Physics, Schema, Syntax, Urdf};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -20,38 +21,76 @@ pub struct Loc {
 pub enum Problem {
     /// A formula's problem.
     Formula(FormulaError),
-    /// A problem of the spec's structure or physics (a missing key, a negative mass, ...).
-    Spec(String),
+    /// The text cannot be read at all (not UTF-8, too large, malformed YAML or XML).
+    Syntax(Syntax),
+    /// The spec's structure is not the schema's (a missing key, a value of the wrong kind).
+    Schema(Schema),
+    /// A value breaks a physical rule (a negative mass, an inertia no rigid body has).
+    Physics(Physics),
+    /// A URDF's content, or the chain asked of it.
+    Urdf(Urdf),
+    /// A name formulas or the generated code cannot have.
+    Naming(Naming),
+    /// What the kernel asked for cannot have.
+    Kernel(Kernel),
+}
+
+macro_rules! problem_from {
+    ($($t:ident),*) => {$(
+        impl From<$t> for Problem {
+            fn from(p: $t) -> Problem {
+                Problem::$t(p)
+            }
+        }
+    )*};
+}
+problem_from!(Syntax, Schema, Physics, Urdf, Naming, Kernel);
+
+impl From<FormulaError> for Problem {
+    fn from(e: FormulaError) -> Problem {
+        Problem::Formula(e)
+    }
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Problem::Formula(e) => e.fmt(f),
+            Problem::Syntax(e) => e.fmt(f),
+            Problem::Schema(e) => e.fmt(f),
+            Problem::Physics(e) => e.fmt(f),
+            Problem::Urdf(e) => e.fmt(f),
+            Problem::Naming(e) => e.fmt(f),
+            Problem::Kernel(e) => e.fmt(f),
+        }
+    }
 }
 
 /// One problem found in a spec, with where it is and the formula it concerns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostic {
-    /// Where in the YAML file.
+    /// Where in the file.
     pub loc: Loc,
-    /// What is wrong.
-    pub problem: Problem,
+    /// What is wrong (boxed: diagnostics are rare, and results that carry one stay small).
+    pub problem: Box<Problem>,
     /// The formula text concerned, if any.
     pub formula: Option<String>,
 }
 
 impl Diagnostic {
-    /// A diagnostic of the spec's structure or physics.
-    pub fn new(loc: Loc, message: impl Into<String>) -> Self {
-        Diagnostic { loc, problem: Problem::Spec(message.into()), formula: None }
+    /// A diagnostic at `loc`.
+    pub fn new(loc: Loc, problem: impl Into<Problem>) -> Self {
+        Diagnostic { loc, problem: Box::new(problem.into()), formula: None }
     }
 
     /// A formula's diagnostic, at the offending node's position, quoting the formula.
     pub fn formula(loc: Loc, error: FormulaError, text: &str) -> Self {
-        Diagnostic { loc, problem: Problem::Formula(error), formula: Some(text.to_string()) }
+        Diagnostic { loc, problem: Box::new(Problem::Formula(error)), formula: Some(text.to_string()) }
     }
 
     /// What is wrong, in a sentence.
     pub fn message(&self) -> String {
-        match &self.problem {
-            Problem::Formula(e) => e.to_string(),
-            Problem::Spec(m) => m.clone(),
-        }
+        self.problem.to_string()
     }
 
     /// `file:line:col: message`, and the formula on a second line when there is one.
@@ -195,9 +234,9 @@ pub struct Ctxt {
 }
 
 impl Ctxt {
-    /// Records a problem of the spec's structure or physics.
-    pub fn error(&mut self, loc: Loc, message: impl Into<String>) {
-        self.diagnostics.push(Diagnostic::new(loc, message));
+    /// Records a problem at `loc`.
+    pub fn error(&mut self, loc: Loc, problem: impl Into<Problem>) {
+        self.diagnostics.push(Diagnostic::new(loc, problem));
     }
 
     /// Records a prepared diagnostic.

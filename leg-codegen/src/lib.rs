@@ -39,6 +39,7 @@ pub mod interface;
 pub mod ir;
 pub mod lower;
 pub mod mechanics;
+pub mod problem;
 pub mod rng;
 mod source;
 pub mod spec;
@@ -160,10 +161,7 @@ fn constants_fit(model: &Model, path: &Path) -> Result<(), Error> {
             };
             cx.error(
                 o.loc.unwrap_or(Loc { line: 1, col: 1 }),
-                format!(
-                    "output `{}` needs the constant {value:e} ({what}), which is not finite or is beyond f32's range (3.4e38): kernels run in f32 as well as f64",
-                    o.name
-                ),
+                problem::Kernel::Constant { output: o.name.clone(), value, from: what },
             );
         }
     }

@@ -2,6 +2,7 @@
 //! and a leading byte-order mark dropped (an editor's, not part of the first key).
 
 use crate::error::{Diagnostic, Loc};
+use crate::problem::Syntax;
 use std::path::Path;
 
 /// The largest spec, URDF or log file read, bytes: far beyond any robot's (the largest URDF
@@ -24,8 +25,8 @@ pub fn read(path: &Path) -> Result<String, TextError> {
     let mut bytes = Vec::new();
     file.take(MAX_FILE + 1).read_to_end(&mut bytes).map_err(TextError::Io)?;
     if bytes.len() as u64 > MAX_FILE {
-        let msg = format!("the file is larger than {} MiB, the largest input read", MAX_FILE >> 20);
-        return Err(TextError::Bad(Diagnostic::new(Loc { line: 1, col: 1 }, msg)));
+        let problem = Syntax::TooLarge { limit_mib: MAX_FILE >> 20 };
+        return Err(TextError::Bad(Diagnostic::new(Loc { line: 1, col: 1 }, problem)));
     }
     decode(bytes).map_err(TextError::Bad)
 }
@@ -45,8 +46,7 @@ pub fn decode(bytes: Vec<u8>) -> Result<String, Diagnostic> {
             let good = std::str::from_utf8(&bytes[..at]).unwrap_or_default();
             let line = good.matches('\n').count() as u32 + 1;
             let col = good.rsplit('\n').next().map_or(0, |l| l.chars().count()) as u32 + 1;
-            let msg = format!("not UTF-8 text: byte 0x{:02x} here is not valid UTF-8", bytes[at]);
-            Err(Diagnostic::new(Loc { line, col }, msg))
+            Err(Diagnostic::new(Loc { line, col }, Syntax::NotUtf8 { byte: bytes[at] }))
         }
     }
 }

@@ -402,3 +402,75 @@ fn the_docs_list_the_interface_as_it_is() {
         "docs/spec.md's standard outputs differ from the interface; re-bless with LEG_CODEGEN_BLESS=1\n{want}"
     );
 }
+
+/// The first problem of `yaml` compiled in the paper form on `opts`' base.
+fn first_problem(yaml: &str, opts: &leg_codegen::Options) -> leg_codegen::Problem {
+    let err = parse_spec(yaml, Path::new("bad.yaml"))
+        .and_then(|s| leg_codegen::compile(&s, opts))
+        .expect_err("the spec is refused");
+    let first = err.diagnostics().first().expect("a located problem");
+    (*first.problem).clone()
+}
+
+#[test]
+fn problems_are_typed_values_a_caller_can_match() {
+    use leg_codegen::Problem;
+    use leg_codegen::problem::{Kernel, Physics, Schema};
+    let paper = leg_codegen::Options { form: leg_codegen::Form::Paper, ..Default::default() };
+    let p = first_problem(&BASE.replace("    inertia:", "    intertia:"), &paper);
+    assert!(matches!(&p, Problem::Schema(Schema::Missing { key: "inertia", .. })), "{p:?}");
+    let p = first_problem(&BASE.replace("mass: m", "mass: -1"), &paper);
+    assert!(matches!(&p, Problem::Physics(Physics::Negative { .. })), "{p:?}");
+    let p = first_problem(&BASE.replace("gravity: 9.81", "gravity: 9.81e9"), &paper);
+    assert!(matches!(&p, Problem::Physics(Physics::Magnitude { unit: "m/s²", .. })), "{p:?}");
+    // The paper's formulas read the body's motion, which a fixed base lacks: one problem that
+    // lists what they read.
+    let yaml = std::fs::read_to_string(spec_path("wright1999.yaml")).expect("spec");
+    let p = first_problem(&yaml, &paper.on(leg_codegen::Base::Fixed));
+    match &p {
+        Problem::Kernel(Kernel::Lacking { names, paper: true, .. }) => assert!(!names.is_empty()),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn urdf_problems_are_typed_values() {
+    use leg_codegen::Problem;
+    use leg_codegen::problem::Urdf;
+    use leg_codegen::urdf::{ImportOptions, import_str};
+    let link = |n: &str| {
+        format!(
+            "<link name=\"{n}\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial></link>"
+        )
+    };
+    let joint = |n: &str, p: &str, c: &str| {
+        format!(
+            "<joint name=\"{n}\" type=\"revolute\"><parent link=\"{p}\"/><child link=\"{c}\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>"
+        )
+    };
+    // A second moving joint leaves the hip's body: a branch a serial chain cannot hold.
+    let urdf = format!(
+        "<robot name=\"r\">{}{}{}{}{}{}</robot>",
+        link("base"),
+        link("thigh"),
+        link("shin"),
+        link("tail"),
+        joint("hip", "base", "thigh") + &joint("knee", "thigh", "shin"),
+        joint("wag", "thigh", "tail")
+    );
+    let opts = ImportOptions::new("base", "shin");
+    let err = import_str(&urdf, Path::new("r.urdf"), &opts).expect_err("refused");
+    let first = err.diagnostics().first().expect("located");
+    match &*first.problem {
+        Problem::Urdf(Urdf::Branch { joint, body_of, .. }) => {
+            assert_eq!((joint.as_str(), body_of.as_str()), ("wag", "hip"))
+        }
+        other => panic!("{other:?}"),
+    }
+    let opts = ImportOptions { foot: "shinn".into(), ..opts };
+    let err = import_str(&urdf, Path::new("r.urdf"), &opts).expect_err("refused");
+    match &*err.diagnostics()[0].problem {
+        Problem::Urdf(Urdf::UnknownLink { role: "foot", suggestion: Some(s), .. }) => assert_eq!(s, "shin"),
+        other => panic!("{other:?}"),
+    }
+}

@@ -5,9 +5,11 @@
 //! Nothing here knows the spec or the IR: [`crate::lower`] gives formulas their meaning.
 
 mod error;
+mod parameters;
 mod parse;
 
 pub use error::{DimOp, FormulaError, ListError};
+pub use parameters::{Scalars, fold};
 pub use parse::{MAX_DEPTH, f32_range, parse_formula};
 
 /// Where a node is in its formula's text: char offsets, `start..end`.

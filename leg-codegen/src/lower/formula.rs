@@ -116,7 +116,7 @@ impl<'s> Lowerer<'s> {
                 match stack_values(vals.into_iter().collect::<Option<Vec<_>>>()?) {
                     Ok(v) => Some(v),
                     Err(e) => {
-                        cx.push(Diagnostic::new(*loc, e.to_string()));
+                        cx.push(Diagnostic::new(*loc, e));
                         None
                     }
                 }

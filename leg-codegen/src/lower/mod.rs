@@ -21,6 +21,7 @@ use crate::interface::{Arg, GROUPS, InputGroup, OutputGroup, Standard, group_nam
 use crate::ir::NodeId;
 use crate::mechanics::Graph;
 use crate::mechanics::{derived, kinematics::Kinematics, regressor::BaseParameters};
+use crate::problem::{self, Naming};
 use crate::spec::{Base, InputDecl, Parameter, Spec};
 use names::Binding;
 use std::collections::BTreeSet;
@@ -215,10 +216,10 @@ fn reserve_names(
     };
     for d in spec.definitions.iter().chain(&spec.outputs) {
         if taken(&env, &d.name) {
-            cx.error(d.loc, format!("`{}` is a built-in name and cannot be redefined", d.name));
+            cx.error(d.loc, Naming::Builtin { name: d.name.clone() });
         }
     }
-    let mut declared: Vec<(String, Value, Option<InputGroup>, crate::error::Loc, &str)> = Vec::new();
+    let mut declared: Vec<(String, Value, Option<InputGroup>, crate::error::Loc, &'static str)> = Vec::new();
     for (i, p) in spec.parameters.iter().enumerate() {
         let node = crate::mechanics::kinematics::quantity(
             g,
@@ -242,25 +243,16 @@ fn reserve_names(
         }
         let ty = camel_case(&decl.name);
         if TYPE_NAMES.contains(&ty.as_str()) {
-            cx.error(
-                decl.loc,
-                format!("input `{}` would be the type `{ty}`, which every kernel has: rename it", decl.name),
-            );
+            cx.error(decl.loc, Naming::TypeName { input: decl.name.clone(), ty });
         }
     }
     for (name, value, group, loc, what) in declared {
         let reserved = ARGUMENT_NAMES.contains(&name.as_str())
             || (name.len() > 1 && name.starts_with('t') && name[1..].bytes().all(|b| b.is_ascii_digit()));
         if taken(&env, &name) {
-            cx.error(
-                loc,
-                format!("{what} `{name}` has the name of a built-in (docs/spec.md lists them): rename it"),
-            );
+            cx.error(loc, Naming::Shadows { what, name });
         } else if reserved {
-            cx.error(
-                loc,
-                format!("{what} `{name}` has a name the generated code uses for itself: rename it"),
-            );
+            cx.error(loc, Naming::Reserved { what, name });
         } else {
             env.insert(name, Binding { value, groups: group.into_iter().collect() });
         }
@@ -292,11 +284,10 @@ fn formula_outputs(
                 if strict {
                     cx.error(
                         d.loc,
-                        format!(
-                            "`{}` is a standard output this kernel does not have: {}",
-                            d.name,
-                            s.unavailable_because()
-                        ),
+                        problem::Kernel::Unavailable {
+                            output: d.name.clone(),
+                            because: s.unavailable_because(),
+                        },
                     );
                 }
                 continue;
@@ -367,12 +358,12 @@ fn check_signature(
         };
         let signature = args.iter().map(|a| a.param()).collect::<Vec<_>>().join(", ");
         let e = FormulaError::Undeclared { output: d.name.clone(), signature, name };
-        cx.push(Diagnostic { loc: d.loc, problem: crate::error::Problem::Formula(e), formula: None });
+        cx.error(d.loc, e);
     }
     if let (Some(v), Some(expected)) = (value, s.shape.shape(spec.dof())) {
         if v.shape != expected {
             let e = FormulaError::OutputShape { output: d.name.clone(), expected, found: v.shape };
-            cx.push(Diagnostic { loc: d.loc, problem: crate::error::Problem::Formula(e), formula: None });
+            cx.error(d.loc, e);
         }
     }
 }
@@ -380,36 +371,16 @@ fn check_signature(
 /// The one error for the uses, by the formulas a kernel on another base keeps, of what that
 /// base lacks (the paper's formulas read the body's motion everywhere): what they read, and
 /// what serves that base.
-fn lacking(unavailable: &[Diagnostic], form: Form, base: Base) -> String {
+fn lacking(unavailable: &[Diagnostic], form: Form, base: Base) -> problem::Kernel {
     let mut names: Vec<String> = Vec::new();
     for d in unavailable {
-        if let crate::error::Problem::Formula(FormulaError::Unavailable { name, .. }) = &d.problem {
+        if let crate::error::Problem::Formula(FormulaError::Unavailable { name, .. }) = &*d.problem {
             if !names.contains(name) {
                 names.push(name.clone());
             }
         }
     }
-    let shown = names.iter().take(6).map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
-    let more = if names.len() > 6 { format!(" and {} more", names.len() - 6) } else { String::new() };
-    let read = match base {
-        Base::Fixed => format!(
-            "the body's attitude or motion ({shown}{more}: {} uses), which a fixed base does not have",
-            unavailable.len()
-        ),
-        Base::Moving(a) => {
-            format!(
-                "{shown}{more} ({} uses), which the `{}` attitude form does not give",
-                unavailable.len(),
-                a.name()
-            )
-        }
-    };
-    let hint = if form == Form::Paper {
-        "; the derived form (`--derived`, `form = derived`) derives every standard output for it from the spec's kinematics"
-    } else {
-        ""
-    };
-    format!("the spec's formulas that this kernel needs read {read}{hint}")
+    problem::Kernel::Lacking { names, uses: unavailable.len(), base, paper: form == Form::Paper }
 }
 
 /// The derived outputs first (in the interface table's order), then the spec's others.

@@ -80,45 +80,60 @@ pub fn quantity(g: &mut Graph, spec: &Spec, params: ParamMode, q: &Quantity) -> 
     }
 }
 
-/// A formula of parameters as nodes (the reader accepted it: only parameters, numbers, `pi`,
-/// arithmetic and scalar functions), evaluated as `spec::constant` evaluates it.
+/// A formula of parameters as nodes: the parameters inputs (the reader accepted it, so every
+/// name is a parameter or `pi` and every call a scalar function).
 fn expression(g: &mut Graph, spec: &Spec, ast: &crate::formula::Ast) -> NodeId {
-    use crate::formula::{AstKind as K, BinOp};
-    match &ast.kind {
-        K::Num(v) => g.constant(*v),
-        K::Var(n) => match spec.parameters.iter().position(|p| &p.name == n) {
-            Some(i) => g.input(InputKey::Param(i as u32)),
-            None => g.constant(std::f64::consts::PI),
-        },
-        K::Neg(a) => {
-            let x = expression(g, spec, a);
-            g.neg(x)
+    let mut nodes = Nodes { g, spec };
+    crate::formula::fold(ast, &mut nodes).unwrap_or_else(|_| nodes.g.constant(f64::NAN))
+}
+
+/// Formulas of parameters folded into a kernel's graph.
+struct Nodes<'a> {
+    g: &'a mut Graph,
+    spec: &'a Spec,
+}
+
+impl crate::formula::Scalars for Nodes<'_> {
+    type Value = NodeId;
+
+    fn number(&mut self, v: f64) -> NodeId {
+        self.g.constant(v)
+    }
+
+    fn name(&mut self, n: &str) -> Result<NodeId, crate::formula::FormulaError> {
+        Ok(match self.spec.parameters.iter().position(|p| p.name == n) {
+            Some(i) => self.g.input(InputKey::Param(i as u32)),
+            None => self.g.constant(std::f64::consts::PI),
+        })
+    }
+
+    fn neg(&mut self, a: NodeId) -> NodeId {
+        self.g.neg(a)
+    }
+
+    fn binary(&mut self, op: crate::formula::BinOp, x: NodeId, y: NodeId) -> NodeId {
+        use crate::formula::BinOp;
+        match op {
+            BinOp::Add => self.g.add(x, y),
+            BinOp::Sub => self.g.sub(x, y),
+            BinOp::Mul => self.g.mul(x, y),
+            BinOp::Div => self.g.div(x, y),
         }
-        K::Bin(op, a, b) => {
-            let (x, y) = (expression(g, spec, a), expression(g, spec, b));
-            match op {
-                BinOp::Add => g.add(x, y),
-                BinOp::Sub => g.sub(x, y),
-                BinOp::Mul => g.mul(x, y),
-                BinOp::Div => g.div(x, y),
-            }
-        }
-        K::Call(name, args) => {
-            let v: Vec<NodeId> = args.iter().map(|a| expression(g, spec, a)).collect();
-            match (name.as_str(), v.as_slice()) {
-                ("sin", [x]) => g.sin(*x),
-                ("cos", [x]) => g.cos(*x),
-                ("tan", [x]) => g.tan(*x),
-                ("asin", [x]) => g.asin(*x),
-                ("acos", [x]) => g.acos(*x),
-                ("sqrt", [x]) => g.sqrt(*x),
-                ("abs", [x]) => g.abs(*x),
-                ("atan2", [y, x]) => g.atan2(*y, *x),
-                // The reader evaluated it: no other call reaches here.
-                _ => g.constant(f64::NAN),
-            }
-        }
-        K::List(_) => g.constant(f64::NAN),
+    }
+
+    fn call(&mut self, name: &str, args: &[NodeId]) -> Option<NodeId> {
+        let g = &mut *self.g;
+        Some(match (name, args) {
+            ("sin", [x]) => g.sin(*x),
+            ("cos", [x]) => g.cos(*x),
+            ("tan", [x]) => g.tan(*x),
+            ("asin", [x]) => g.asin(*x),
+            ("acos", [x]) => g.acos(*x),
+            ("sqrt", [x]) => g.sqrt(*x),
+            ("abs", [x]) => g.abs(*x),
+            ("atan2", [y, x]) => g.atan2(*y, *x),
+            _ => return None,
+        })
     }
 }
 

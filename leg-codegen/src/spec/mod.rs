@@ -293,45 +293,60 @@ impl Quantity {
 /// formula into their graph ([`crate::mechanics::kinematics::quantity`]): baked, it folds to
 /// this number.
 pub fn constant(ast: &Ast, parameters: &[Parameter]) -> Result<f64, FormulaError> {
-    use crate::formula::{AstKind as K, BinOp};
-    let f = |a: &Ast| constant(a, parameters);
-    Ok(match &ast.kind {
-        K::Num(v) => *v,
-        K::Var(n) if n == "pi" => std::f64::consts::PI,
-        K::Var(n) => match parameters.iter().find(|p| &p.name == n) {
-            Some(p) => p.value,
+    crate::formula::fold(ast, &mut Numbers(parameters))
+}
+
+/// Formulas of parameters folded into numbers, with `libm`.
+struct Numbers<'a>(&'a [Parameter]);
+
+impl crate::formula::Scalars for Numbers<'_> {
+    type Value = f64;
+
+    fn number(&mut self, v: f64) -> f64 {
+        v
+    }
+
+    fn name(&mut self, n: &str) -> Result<f64, FormulaError> {
+        if n == "pi" {
+            return Ok(std::f64::consts::PI);
+        }
+        match self.0.iter().find(|p| p.name == n) {
+            Some(p) => Ok(p.value),
             None => {
-                let names = parameters.iter().map(|p| p.name.as_str()).chain(["pi"]);
+                let names = self.0.iter().map(|p| p.name.as_str()).chain(["pi"]);
                 let suggestion = crate::error::nearest(n, names).map(String::from);
-                return Err(FormulaError::UnknownName { name: n.clone(), suggestion });
-            }
-        },
-        K::Neg(a) => -f(a)?,
-        K::Bin(op, a, b) => {
-            let (x, y) = (f(a)?, f(b)?);
-            match op {
-                BinOp::Add => x + y,
-                BinOp::Sub => x - y,
-                BinOp::Mul => x * y,
-                BinOp::Div => x / y,
+                Err(FormulaError::UnknownName { name: n.to_string(), suggestion })
             }
         }
-        K::Call(name, args) => {
-            let vals = args.iter().map(f).collect::<Result<Vec<f64>, _>>()?;
-            match (name.as_str(), vals.as_slice()) {
-                ("sin", [x]) => libm::sin(*x),
-                ("cos", [x]) => libm::cos(*x),
-                ("tan", [x]) => libm::tan(*x),
-                ("asin", [x]) => libm::asin(*x),
-                ("acos", [x]) => libm::acos(*x),
-                ("sqrt", [x]) => libm::sqrt(*x),
-                ("abs", [x]) => libm::fabs(*x),
-                ("atan2", [y, x]) => libm::atan2(*y, *x),
-                _ => return Err(FormulaError::Unsupported),
-            }
+    }
+
+    fn neg(&mut self, a: f64) -> f64 {
+        -a
+    }
+
+    fn binary(&mut self, op: crate::formula::BinOp, x: f64, y: f64) -> f64 {
+        use crate::formula::BinOp;
+        match op {
+            BinOp::Add => x + y,
+            BinOp::Sub => x - y,
+            BinOp::Mul => x * y,
+            BinOp::Div => x / y,
         }
-        K::List(_) => return Err(FormulaError::Unsupported),
-    })
+    }
+
+    fn call(&mut self, name: &str, args: &[f64]) -> Option<f64> {
+        Some(match (name, args) {
+            ("sin", [x]) => libm::sin(*x),
+            ("cos", [x]) => libm::cos(*x),
+            ("tan", [x]) => libm::tan(*x),
+            ("asin", [x]) => libm::asin(*x),
+            ("acos", [x]) => libm::acos(*x),
+            ("sqrt", [x]) => libm::sqrt(*x),
+            ("abs", [x]) => libm::fabs(*x),
+            ("atan2", [y, x]) => libm::atan2(*y, *x),
+            _ => return None,
+        })
+    }
 }
 
 /// Rz(yaw)·Ry(pitch)·Rx(roll): the frame URDF's `rpy` turns to, its axes as columns.

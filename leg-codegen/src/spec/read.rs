@@ -7,8 +7,9 @@
 use super::validate::{self, limits};
 use super::yaml::{self, Kind, Node, Style};
 use super::*;
-use crate::error::{Ctxt, Diagnostic, Error, Loc, suggestion};
+use crate::error::{Ctxt, Diagnostic, Error, Loc, nearest};
 use crate::formula::{f32_range, parse_formula};
+use crate::problem::{Physics, Schema};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -63,23 +64,24 @@ const FORMULA_KEYS: &[&str] = &["value", "eq", "doc", "unchecked"];
 fn entries<'n>(cx: &mut Ctxt, node: &'n Node, what: &str, known: &[&str]) -> HashMap<&'n str, &'n Node> {
     let mut out = HashMap::new();
     let Kind::Map(items) = &node.kind else {
-        cx.error(node.loc, format!("{what} must be a mapping, found a {}", node.shape()));
+        cx.error(
+            node.loc,
+            Schema::Kind { what: what.into(), expected: "a mapping".into(), found: node.shape() },
+        );
         return out;
     };
     for (k, v) in items {
         let Some(key) = k.as_scalar() else {
-            cx.error(k.loc, format!("keys of {what} must be plain names"));
+            cx.error(k.loc, Schema::KeyNotPlain { what: what.into() });
             continue;
         };
         if !known.contains(&key) {
-            cx.error(
-                k.loc,
-                format!("unknown key `{key}` in {what}{}", suggestion(key, known.iter().copied())),
-            );
+            let suggestion = nearest(key, known.iter().copied()).map(String::from);
+            cx.error(k.loc, Schema::Unknown { what: what.into(), key: key.into(), suggestion });
             continue;
         }
         if out.insert(key, v).is_some() {
-            cx.error(k.loc, format!("duplicate key `{key}` in {what}"));
+            cx.error(k.loc, Schema::Duplicate { what: what.into(), key: key.into(), first: None });
         }
     }
     out
@@ -88,22 +90,28 @@ fn entries<'n>(cx: &mut Ctxt, node: &'n Node, what: &str, known: &[&str]) -> Has
 /// The entries of a mapping whose keys are user-chosen names, with duplicates reported.
 fn named_entries<'n>(cx: &mut Ctxt, node: &'n Node, what: &str) -> Vec<(&'n str, &'n Node, &'n Node)> {
     let Kind::Map(items) = &node.kind else {
-        cx.error(node.loc, format!("{what} must be a mapping of names, found a {}", node.shape()));
+        cx.error(
+            node.loc,
+            Schema::Kind { what: what.into(), expected: "a mapping of names".into(), found: node.shape() },
+        );
         return Vec::new();
     };
     let mut seen: HashMap<&str, Loc> = HashMap::new();
     let mut out = Vec::new();
     for (k, v) in items {
         let Some(name) = k.as_scalar() else {
-            cx.error(k.loc, format!("names in {what} must be plain scalars"));
+            cx.error(k.loc, Schema::KeyNotPlain { what: what.into() });
             continue;
         };
         if !is_identifier(name) {
-            cx.error(k.loc, format!("`{name}` in {what} is not a valid name (letters, digits, `_`)"));
+            cx.error(k.loc, Schema::Name { what: what.into(), name: name.into() });
             continue;
         }
         if let Some(first) = seen.insert(name, k.loc) {
-            cx.error(k.loc, format!("duplicate key `{name}` in {what} (first at line {})", first.line));
+            cx.error(
+                k.loc,
+                Schema::Duplicate { what: what.into(), key: name.into(), first: Some(first.line) },
+            );
             continue;
         }
         out.push((name, k, v));
@@ -121,7 +129,10 @@ fn scalar_text<'n>(cx: &mut Ctxt, node: &'n Node, what: &str) -> Option<&'n str>
     match node.as_scalar() {
         Some(t) => Some(t),
         None => {
-            cx.error(node.loc, format!("{what} must be a scalar, found a {}", node.shape()));
+            cx.error(
+                node.loc,
+                Schema::Kind { what: what.into(), expected: "a scalar".into(), found: node.shape() },
+            );
             None
         }
     }
@@ -141,16 +152,16 @@ fn number(cx: &mut Ctxt, node: &Node, what: &str) -> Option<f64> {
     let text = scalar_text(cx, node, what)?;
     match text.trim().parse::<f64>() {
         Ok(v) if v.is_finite() && !f32_range(v) => {
-            cx.error(node.loc, format!("{what}: `{text}` is outside f32's range (0, or magnitudes from 1.2e-38 to 3.4e38): kernels run in f32 as well as f64"));
+            cx.error(node.loc, Schema::OutsideF32 { what: what.into(), text: text.into() });
             None
         }
         Ok(v) if v.is_finite() => Some(v),
         Ok(_) => {
-            cx.error(node.loc, format!("{what} is not finite: `{text}`"));
+            cx.error(node.loc, Schema::NotFinite { what: what.into(), text: text.into() });
             None
         }
         Err(_) => {
-            cx.error(node.loc, format!("{what} must be a number, found `{text}`"));
+            cx.error(node.loc, Schema::Number { what: what.into(), text: text.into() });
             None
         }
     }
@@ -160,11 +171,14 @@ fn list<'n>(cx: &mut Ctxt, node: &'n Node, what: &str, len: usize) -> Option<&'n
     match &node.kind {
         Kind::Seq(items) if items.len() == len => Some(items),
         Kind::Seq(items) => {
-            cx.error(node.loc, format!("{what} must have {len} entries, found {}", items.len()));
+            cx.error(node.loc, Schema::Length { what: what.into(), expected: len, found: items.len() });
             None
         }
         _ => {
-            cx.error(node.loc, format!("{what} must be a list of {len}, found a {}", node.shape()));
+            cx.error(
+                node.loc,
+                Schema::Kind { what: what.into(), expected: format!("a list of {len}"), found: node.shape() },
+            );
             None
         }
     }
@@ -193,16 +207,24 @@ impl Reader<'_> {
     }
 
     /// At most `max` in magnitude (one of [`validate::limits`]).
-    fn within(&self, cx: &mut Ctxt, node: &Node, q: &Quantity, what: &str, max: f64, unit: &str) {
-        if let Err(msg) = validate::magnitude(self.value(q), max, unit) {
+    fn within(&self, cx: &mut Ctxt, node: &Node, q: &Quantity, what: &str, max: f64, unit: &'static str) {
+        let value = self.value(q);
+        if !validate::within(value, max) {
             let text = node.as_scalar().unwrap_or("").trim();
             let named = if matches!(q, Quantity::Number(_)) { String::new() } else { format!(" (`{text}`)") };
-            cx.error(node.loc, format!("{what}{named}: {msg}"));
+            cx.error(node.loc, Physics::Magnitude { what: format!("{what}{named}"), value, max, unit });
         }
     }
 
     /// A 3-vector of quantities, each within `max`.
-    fn bounded_vector(&self, cx: &mut Ctxt, node: &Node, what: &str, max: f64, unit: &str) -> [Quantity; 3] {
+    fn bounded_vector(
+        &self,
+        cx: &mut Ctxt,
+        node: &Node,
+        what: &str,
+        max: f64,
+        unit: &'static str,
+    ) -> [Quantity; 3] {
         let v = self.vector(cx, node, what);
         if let Kind::Seq(items) = &node.kind {
             for (item, q) in items.iter().zip(&v) {
@@ -212,9 +234,9 @@ impl Reader<'_> {
         v
     }
 
-    fn non_negative(&self, cx: &mut Ctxt, node: &Node, q: &Quantity, what: &str, rule: &str) {
+    fn non_negative(&self, cx: &mut Ctxt, node: &Node, q: &Quantity, what: &str, rule: &'static str) {
         if self.value(q) < 0.0 {
-            cx.error(node.loc, format!("{what}: {} is negative ({rule})", self.describe(node, q)));
+            cx.error(node.loc, Physics::Negative { what: what.into(), value: self.describe(node, q), rule });
         }
     }
 
@@ -232,9 +254,9 @@ impl Reader<'_> {
                 return Quantity::Number(v);
             }
             if v.is_finite() {
-                cx.error(node.loc, format!("{what}: `{t}` is outside f32's range (0, or magnitudes from 1.2e-38 to 3.4e38): kernels run in f32 as well as f64"));
+                cx.error(node.loc, Schema::OutsideF32 { what: what.into(), text: t.into() });
             } else {
-                cx.error(node.loc, format!("{what} is not finite: `{t}`"));
+                cx.error(node.loc, Schema::NotFinite { what: what.into(), text: t.into() });
             }
             return UNRESOLVED;
         }
@@ -256,16 +278,19 @@ impl Reader<'_> {
                 Quantity::Expr(exprs.len() as u32 - 1)
             }
             Some((Ok(v), _)) => {
-                cx.error(node.loc, format!("{what}: `{t}` is {v}, not a finite number"));
+                cx.error(node.loc, Schema::QuantityValue { what: what.into(), text: t.into(), value: v });
                 UNRESOLVED
             }
             Some((Err(e), _)) => {
-                cx.error(node.loc, format!("{what}: `{t}` is not a formula of parameters: {e}"));
+                cx.error(
+                    node.loc,
+                    Schema::QuantityFormula { what: what.into(), text: t.into(), why: e.to_string() },
+                );
                 UNRESOLVED
             }
             None => {
-                let hint = suggestion(name, self.params.iter().map(|p| p.name.as_str()));
-                cx.error(node.loc, format!("{what}: `{t}` is neither a number nor a parameter{hint}"));
+                let suggestion = nearest(name, self.params.iter().map(|p| p.name.as_str())).map(String::from);
+                cx.error(node.loc, Schema::Quantity { what: what.into(), text: t.into(), suggestion });
                 UNRESOLVED
             }
         }
@@ -324,13 +349,13 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Sp
         Some(n) => match scalar_text(cx, n, "`name`") {
             Some(t) if is_identifier(t) => t.to_string(),
             Some(t) => {
-                cx.error(n.loc, format!("`name` must be a Rust identifier, found `{t}`"));
+                cx.error(n.loc, Schema::SpecName { name: t.into() });
                 String::new()
             }
             None => String::new(),
         },
         None => {
-            cx.error(root.loc, "the spec has no `name`");
+            cx.error(root.loc, Schema::Missing { what: "the spec".into(), key: "name" });
             String::new()
         }
     };
@@ -340,7 +365,7 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Sp
     let (mut body, body_loc) = match top.get("body") {
         Some(n) => (read_body(cx, &reader, n), n.loc),
         None => {
-            cx.error(root.loc, "the spec has no `body`");
+            cx.error(root.loc, Schema::Missing { what: "the spec".into(), key: "body" });
             let base = Base::default();
             let body = Body { gravity: Gravity::Down(Quantity::Number(0.0)), shoulder: None, base };
             (body, root.loc)
@@ -352,7 +377,7 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Sp
             place_joints(cx, written, body.shoulder.take(), body_loc)
         }
         None => {
-            cx.error(root.loc, "the spec has no `links`");
+            cx.error(root.loc, Schema::Missing { what: "the spec".into(), key: "links" });
             (Vec::new(), [Quantity::Number(0.0); 3])
         }
     };
@@ -367,7 +392,7 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Sp
     let names = names.chain(definitions.iter().chain(&outputs).map(|d| (d.name.as_str(), d.loc)));
     for (n, loc) in names {
         if let Some(at) = first.insert(n, loc) {
-            cx.error(loc, format!("`{n}` is defined twice (first at line {})", at.line));
+            cx.error(loc, Schema::DefinedTwice { name: n.into(), first: at.line });
         }
     }
     let expressions = reader.exprs.into_inner();
@@ -395,7 +420,7 @@ fn read_parameters(cx: &mut Ctxt, node: &Node) -> Vec<Parameter> {
                 let value = match e.get("value") {
                     Some(n) => number(cx, n, &what).map(|x| (x, scalar_start(n))),
                     None => {
-                        cx.error(v.loc, format!("{what} has no `value`"));
+                        cx.error(v.loc, Schema::Missing { what: what.clone(), key: "value" });
                         None
                     }
                 };
@@ -427,9 +452,7 @@ fn read_inputs(cx: &mut Ctxt, node: &Node) -> Vec<InputDecl> {
             Some(s) if (1.0..=64.0).contains(&s) && s.fract() == 0.0 => {
                 out.push(InputDecl { name: name.to_string(), size: s as usize, doc, loc: key.loc });
             }
-            Some(s) => {
-                cx.error(v.loc, format!("{what}: the size must be a whole number from 1 to 64, found {s}"))
-            }
+            Some(s) => cx.error(v.loc, Schema::InputSize { what: what.clone(), found: s }),
             None => {}
         }
     }
@@ -465,23 +488,14 @@ fn place_joints(
         match (w.origin, before) {
             (Some((xyz, _)), None) if i == 0 => x0 = Some(xyz),
             (Some((xyz, _)), None) => tips[i - 1] = Some(xyz),
-            (Some((_, at)), Some(_)) => cx.error(
-                at,
-                format!("link {}'s `origin` places its joint, and so does {before_loc}: keep one", i + 1),
-            ),
-            (None, None) if i == 0 => cx.error(
-                body_loc,
-                "`body` has no `shoulder`, and link 1 has no `origin` to place the first joint",
-            ),
-            (None, None) => cx.error(
-                written[i - 1].link.loc,
-                format!("link {i} has no `tip`, and link {} has no `origin` to place its joint", i + 1),
-            ),
+            (Some((_, at)), Some(_)) => cx.error(at, Schema::PlacedTwice { link: i + 1, other: before_loc }),
+            (None, None) if i == 0 => cx.error(body_loc, Schema::NoShoulder),
+            (None, None) => cx.error(written[i - 1].link.loc, Schema::Unplaced { link: i }),
             (None, Some(_)) => {}
         }
     }
     if let Some(last) = written.last().filter(|w| w.tip.is_none()) {
-        cx.error(last.link.loc, format!("link {n} has no `tip`: the last link's tip is the foot point"));
+        cx.error(last.link.loc, Schema::NoFoot { link: n });
     }
     let links =
         written.into_iter().zip(tips).map(|(w, tip)| Link { tip: tip.unwrap_or(zero), ..w.link }).collect();
@@ -490,31 +504,27 @@ fn place_joints(
 
 fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
     let Kind::Seq(items) = &node.kind else {
-        cx.error(node.loc, format!("`links` must be a list, found a {}", node.shape()));
+        cx.error(
+            node.loc,
+            Schema::Kind { what: "`links`".into(), expected: "a list".into(), found: node.shape() },
+        );
         return Vec::new();
     };
     if items.is_empty() {
-        cx.error(node.loc, "`links` is empty: a leg needs at least one joint");
+        cx.error(node.loc, Schema::NoLinks);
     }
     if items.len() > limits::JOINTS {
-        cx.error(
-            node.loc,
-            format!(
-                "`links` has {} links: at most {} are supported (docs/contract.md, \"Limits\": the derivation's cost grows with the square of the joints)",
-                items.len(),
-                limits::JOINTS
-            ),
-        );
+        cx.error(node.loc, Schema::TooManyLinks { count: items.len(), limit: limits::JOINTS });
         return Vec::new();
     }
     let mut out = Vec::new();
     for (i, item) in items.iter().enumerate() {
         let what = format!("link {}", i + 1);
         let e = entries(cx, item, &what, LINK_KEYS);
-        let mut need = |key: &str| {
+        let mut need = |key: &'static str| {
             let n = e.get(key).copied();
             if n.is_none() {
-                cx.error(item.loc, format!("{what} has no `{key}`"));
+                cx.error(item.loc, Schema::Missing { what: what.clone(), key });
             }
             n
         };
@@ -533,13 +543,13 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
                     .unwrap_or([Quantity::Number(0.0); 3])
             };
             if !o.contains_key("xyz") {
-                cx.error(n.loc, format!("{what} has no `xyz`"));
+                cx.error(n.loc, Schema::Missing { what: what.clone(), key: "xyz" });
             }
             (v(cx, "xyz"), o.contains_key("rpy").then(|| v(cx, "rpy")), n.loc)
         });
         let rotation = match (e.get("rotation"), &origin) {
             (Some(n), Some((_, Some(_), _))) => {
-                cx.error(n.loc, format!("{what} has both `rotation` and `origin.rpy`: keep one"));
+                cx.error(n.loc, Schema::RotatedTwice { what: what.clone() });
                 Rotation::Matrix([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
             }
             (Some(n), _) => Rotation::Matrix(read_rotation(cx, n, &format!("{what} `rotation`"))),
@@ -572,13 +582,10 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
             let (m, c) = (reader.value(&mass), com.map(|q| reader.value(&q)));
             match (validate::inertia(values, m, c), accepted) {
                 (Err(v @ validate::InertiaViolation::Asymmetric { .. }), _) | (Err(v), None) => {
-                    cx.error(n.loc, format!("{what} `inertia` {v}"))
+                    cx.error(n.loc, Physics::Inertia { what: format!("{what} `inertia`"), violation: v })
                 }
                 (Err(_), Some(_)) => {}
-                (Ok(()), Some((_, at))) => cx.error(
-                    at,
-                    format!("{what} has `inertia_accepted`, but its inertia is physically consistent: drop the key"),
-                ),
+                (Ok(()), Some((_, at))) => cx.error(at, Physics::NeedlessAcceptance { what: what.clone() }),
                 (Ok(()), None) => {}
             }
         }
@@ -586,10 +593,10 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
         let spring = e.get("spring").map(|n| {
             let what = format!("{what} `spring`");
             let s = entries(cx, n, &what, SPRING_KEYS);
-            let mut q = |key: &str| match s.get(key) {
+            let mut q = |key: &'static str| match s.get(key) {
                 Some(v) => reader.quantity(cx, v, &format!("{what} `{key}`")),
                 None => {
-                    cx.error(n.loc, format!("{what} has no `{key}`"));
+                    cx.error(n.loc, Schema::Missing { what: what.clone(), key });
                     z()
                 }
             };
@@ -627,7 +634,7 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
             }
             let (lo, hi) = (reader.value(&lim[0]), reader.value(&lim[1]));
             if lo >= hi {
-                cx.error(n.loc, format!("{what}: the lower limit {lo} must be below the upper limit {hi}"));
+                cx.error(n.loc, Physics::Limits { what: what.clone(), lower: lo, upper: hi });
             }
             lim
         });
@@ -656,16 +663,16 @@ fn read_rotation(cx: &mut Ctxt, node: &Node, what: &str) -> [[f64; 3]; 3] {
             m[r] = numbers3(cx, row, what);
         }
     }
-    if let Err(msg) = validate::rotation(m) {
-        cx.error(node.loc, format!("{what} {msg}"));
+    if let Err((orthonormality, det)) = validate::rotation(m) {
+        cx.error(node.loc, Physics::Rotation { what: what.into(), orthonormality, det });
     }
     m
 }
 
 fn read_axis(cx: &mut Ctxt, node: &Node, what: &str) -> [f64; 3] {
     let a = numbers3(cx, node, what);
-    if let Err(msg) = validate::unit_axis(a) {
-        cx.error(node.loc, format!("{what} {msg}"));
+    if let Err(length) = validate::unit_axis(a) {
+        cx.error(node.loc, Physics::Axis { what: what.into(), length });
     }
     a
 }
@@ -691,21 +698,22 @@ fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
             Gravity::Down(q)
         }
         None => {
-            cx.error(n.loc, "`body` has no `gravity`");
+            cx.error(n.loc, Schema::Missing { what: "`body`".into(), key: "gravity" });
             Gravity::Down(Quantity::Number(0.0))
         }
     };
     let shoulder = b
         .get("shoulder")
         .map(|s| (reader.bounded_vector(cx, s, "`body.shoulder`", limits::LENGTH, "m"), s.loc));
-    let word = |cx: &mut Ctxt, key: &str, known: &[&str]| {
+    let word = |cx: &mut Ctxt, key: &str, known: &[&'static str]| {
         let node = b.get(key)?;
         let text = scalar_text(cx, node, &format!("`body.{key}`"))?;
         if known.contains(&text) {
             Some((text.to_string(), node.loc))
         } else {
-            let hint = suggestion(text, known.iter().copied());
-            cx.error(node.loc, format!("`body.{key}` is one of {}, found `{text}`{hint}", known.join(", ")));
+            let suggestion = nearest(text, known.iter().copied()).map(String::from);
+            let (what, found) = (format!("`body.{key}`"), text.to_string());
+            cx.error(node.loc, Schema::Choice { what, options: known.to_vec(), found, suggestion });
             None
         }
     };
@@ -714,7 +722,7 @@ fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
     let base = match word(cx, "base", &["moving", "fixed"]) {
         Some((w, _)) if w == "fixed" => {
             if let Some((_, at)) = attitude {
-                cx.error(at, "a fixed base has no attitude: its frame is the world (drop `body.attitude`)");
+                cx.error(at, Schema::FixedAttitude);
             }
             Base::Fixed
         }
@@ -731,12 +739,12 @@ fn read_formulas(cx: &mut Ctxt, node: &Node, what: &str, lines: &[Vec<char>]) ->
                 let e = entries(cx, v, &format!("`{name}`"), FORMULA_KEYS);
                 let text = |k: &str| e.get(k).and_then(|n| n.as_scalar()).map(str::to_string);
                 if let Some(u) = e.get("unchecked").filter(|_| what == "`definitions`") {
-                    cx.error(u.loc, format!("`unchecked` is for outputs (`check` validates outputs), not for the definition `{name}`"));
+                    cx.error(u.loc, Schema::UncheckedDefinition { name: name.into() });
                 }
                 match e.get("value") {
                     Some(n) => (*n, text("eq"), text("doc"), text("unchecked")),
                     None => {
-                        cx.error(v.loc, format!("`{name}` has no `value`"));
+                        cx.error(v.loc, Schema::Missing { what: format!("`{name}`"), key: "value" });
                         continue;
                     }
                 }
@@ -755,7 +763,7 @@ fn read_formula_value(cx: &mut Ctxt, node: &Node, lines: &[Vec<char>]) -> Formul
             FormulaValue::List(items.iter().map(|i| read_formula_value(cx, i, lines)).collect(), node.loc)
         }
         Kind::Map(_) => {
-            cx.error(node.loc, "a formula must be a string or a list, found a mapping");
+            cx.error(node.loc, Schema::FormulaMapping);
             FormulaValue::List(Vec::new(), node.loc)
         }
         Kind::Scalar { text, style } => {

@@ -22,14 +22,10 @@ pub mod limits {
     pub const JOINTS: usize = 12;
 }
 
-/// A quantity's magnitude must not exceed `max` (one of [`limits`]).
-pub fn magnitude(v: f64, max: f64, unit: &str) -> Result<(), String> {
-    if v.abs() > max {
-        return Err(format!(
-            "{v:e} {unit} is beyond the largest magnitude a spec may hold, {max:e} {unit} (docs/contract.md, \"Limits\"): check the units"
-        ));
-    }
-    Ok(())
+/// A quantity's magnitude must not exceed `max` (one of [`limits`]). NaN passes: it stands
+/// for a value already reported as unreadable, which needs no second error.
+pub fn within(v: f64, max: f64) -> bool {
+    v.is_nan() || v.abs() <= max
 }
 
 /// The eigenvalues of a symmetric 3×3 matrix, ascending (the trigonometric method).
@@ -223,7 +219,8 @@ fn jacobi(mut a: [[f64; 3]; 3]) -> ([f64; 3], [[f64; 3]; 3]) {
 }
 
 /// A_{i,i-1}(0) must be a proper rotation: orthonormal rows, determinant +1.
-pub fn rotation(m: [[f64; 3]; 3]) -> Result<(), String> {
+/// On failure, the orthonormality error and the determinant.
+pub fn rotation(m: [[f64; 3]; 3]) -> Result<(), (f64, f64)> {
     let mut worst = 0.0f64;
     for i in 0..3 {
         for j in 0..3 {
@@ -235,18 +232,17 @@ pub fn rotation(m: [[f64; 3]; 3]) -> Result<(), String> {
         - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
         + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
     if worst > 1e-9 || (det - 1.0).abs() > 1e-9 {
-        return Err(format!(
-            "is not a rotation matrix (orthonormality error {worst:.3e}, determinant {det})"
-        ));
+        return Err((worst, det));
     }
     Ok(())
 }
 
 /// A joint axis must be a unit vector.
-pub fn unit_axis(a: [f64; 3]) -> Result<(), String> {
+/// On failure, its length.
+pub fn unit_axis(a: [f64; 3]) -> Result<(), f64> {
     let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
     if (n - 1.0).abs() > 1e-12 {
-        return Err(format!("must be a unit vector, its length is {n}"));
+        return Err(n);
     }
     Ok(())
 }

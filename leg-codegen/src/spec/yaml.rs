@@ -5,6 +5,7 @@
 //! `yaml-rust2`'s marked event stream into this small tree instead.
 
 use crate::error::{Diagnostic, Loc};
+use crate::problem::Syntax;
 use yaml_rust2::parser::{Event, MarkedEventReceiver, Parser};
 use yaml_rust2::scanner::Marker;
 pub use yaml_rust2::scanner::TScalarStyle as Style;
@@ -85,10 +86,7 @@ impl Builder {
                 if self.root.is_none() {
                     self.root = Some(node);
                 } else if self.error.is_none() {
-                    self.error = Some(Diagnostic::new(
-                        node.loc,
-                        "a spec file holds one YAML document; found a second one",
-                    ));
+                    self.error = Some(Diagnostic::new(node.loc, Syntax::SecondDocument));
                 }
             }
         }
@@ -118,10 +116,7 @@ impl MarkedEventReceiver for Builder {
             }
             Event::Alias(_) => {
                 if self.error.is_none() {
-                    self.error = Some(Diagnostic::new(
-                        at,
-                        "YAML aliases (*name) are not supported in specs; write the value out",
-                    ));
+                    self.error = Some(Diagnostic::new(at, Syntax::Alias));
                 }
                 self.push_node(Node {
                     loc: at,
@@ -143,12 +138,12 @@ pub fn parse(source: &str) -> Result<Node, Diagnostic> {
     let mut parser = Parser::new_from_str(source);
     if let Err(e) = parser.load(&mut builder, true) {
         let m = e.marker();
-        return Err(Diagnostic::new(loc(*m), format!("malformed YAML: {}", e.info())));
+        return Err(Diagnostic::new(loc(*m), Syntax::Yaml(e.info().to_string())));
     }
     if let Some(e) = builder.error {
         return Err(e);
     }
-    builder.root.ok_or_else(|| Diagnostic::new(Loc { line: 1, col: 1 }, "the spec file is empty"))
+    builder.root.ok_or_else(|| Diagnostic::new(Loc { line: 1, col: 1 }, Syntax::Empty))
 }
 
 #[cfg(test)]

@@ -238,7 +238,7 @@ fn placement(m: &Moving, parent: &str, keys: &mut Vec<(&'static str, Vec<String>
 fn axis(cx: &mut Ctxt, j: &Joint, told: &mut Told, keys: &mut Vec<(&'static str, Vec<String>)>) -> V3 {
     let norm = j.axis.iter().map(|v| v * v).sum::<f64>().sqrt();
     if !(norm > 0.0 && norm.is_finite()) {
-        cx.error(j.axis_loc, format!("joint `{}` has a zero axis", j.name));
+        cx.error(j.axis_loc, crate::problem::Urdf::ZeroAxis { joint: j.name.clone() });
         return [1.0, 0.0, 0.0];
     }
     let a = j.axis.map(|v| v / norm);

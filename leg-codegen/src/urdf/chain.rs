@@ -6,6 +6,7 @@
 use super::geometry::{self, Pose, V3};
 use super::model::{Inertial, Joint, JointKind, Robot};
 use crate::error::{Ctxt, nearest};
+use crate::problem::Urdf;
 use std::collections::{HashMap, HashSet};
 
 /// Which joints are locked (taken as fixed at a value), as Pinocchio's `buildReducedModel`
@@ -103,16 +104,17 @@ pub fn chain<'r>(
     let mut known = true;
     for (what, name) in [("base", base), ("foot", foot)] {
         if robot.link(name).is_none() {
-            let hint = nearest(name, names()).map(|n| format!(" (did you mean `{n}`?)")).unwrap_or_default();
-            cx.error(robot.loc, format!("the {what} link `{name}` is not a link of the URDF{hint}"));
+            let suggestion = nearest(name, names()).map(str::to_string);
+            cx.error(robot.loc, Urdf::UnknownLink { role: what, name: name.to_string(), suggestion });
             known = false;
         }
     }
     let joint_names: HashSet<&str> = robot.joints.iter().map(|j| j.name.as_str()).collect();
     for (name, _) in &locks.joints {
         if !joint_names.contains(name.as_str()) {
-            let hint = crate::error::suggestion(name, joint_names.iter().copied());
-            cx.error(robot.loc, format!("`--lock {name}`: the URDF has no joint `{name}`{hint}"));
+            // The URDF's order, so that the suggestion does not depend on a hash.
+            let suggestion = nearest(name, robot.joints.iter().map(|j| j.name.as_str())).map(str::to_string);
+            cx.error(robot.loc, Urdf::UnknownLock { name: name.clone(), suggestion });
             known = false;
         }
     }
@@ -133,9 +135,7 @@ pub fn chain<'r>(
             _ => {
                 cx.error(
                     robot.loc,
-                    format!(
-                        "no path from the base link `{base}` down to the foot link `{foot}`: going up from the foot ends at `{at}`, the URDF's root, without passing `{base}` (the base must be an ancestor of the foot)"
-                    ),
+                    Urdf::NoPath { base: base.to_string(), foot: foot.to_string(), root: at.to_string() },
                 );
                 return None;
             }
@@ -155,12 +155,12 @@ pub fn chain<'r>(
         if rigid_value(j).is_none() && !j.kind.turns() {
             cx.error(
                 j.loc,
-                format!(
-                    "joint `{}` between `{base}` and `{foot}` is {}: a leg's kernels take revolute and continuous joints (fixed ones are merged; lock it with `--lock {}`)",
-                    j.name,
-                    j.kind.name(),
-                    j.name
-                ),
+                Urdf::JointKind {
+                    joint: j.name.clone(),
+                    kind: j.kind.name(),
+                    base: base.to_string(),
+                    foot: foot.to_string(),
+                },
             );
         }
     }
@@ -170,7 +170,7 @@ pub fn chain<'r>(
         if value != 0.0
             && !matches!(j.kind, JointKind::Revolute | JointKind::Continuous | JointKind::Prismatic)
         {
-            cx.error(j.loc, format!("joint `{}` is {}: it can be locked at 0 only", j.name, j.kind.name()));
+            cx.error(j.loc, Urdf::LockValue { joint: j.name.clone(), kind: j.kind.name() });
         }
     }
     let moving_indices: Vec<usize> = path
@@ -180,10 +180,7 @@ pub fn chain<'r>(
         .map(|(i, _)| i)
         .collect();
     if moving_indices.is_empty() {
-        cx.error(
-            robot.loc,
-            format!("the path from `{base}` to `{foot}` has no revolute or continuous joint"),
-        );
+        cx.error(robot.loc, Urdf::NoJoint { base: base.to_string(), foot: foot.to_string() });
         return None;
     }
     let rigid = |j: &'r Joint| -> Rigid<'r> {
@@ -230,15 +227,12 @@ pub fn chain<'r>(
                     None if Some(b.name.as_str()) == next => {}
                     None => cx.error(
                         b.loc,
-                        format!(
-                            "joint `{}` ({}) branches off the chain at link `{}`, on the body that joint `{}` moves: a leg's kernels model one serial chain; lock it (`--lock {}` at 0, `--lock {}=VALUE`, or `--lock` alone for every branch), or choose a foot beyond it",
-                            b.name,
-                            b.kind.name(),
-                            b.parent,
-                            j.name,
-                            b.name,
-                            b.name
-                        ),
+                        Urdf::Branch {
+                            joint: b.name.clone(),
+                            kind: b.kind.name(),
+                            parent: b.parent.clone(),
+                            body_of: j.name.clone(),
+                        },
                     ),
                 }
             }
@@ -264,10 +258,11 @@ pub fn chain<'r>(
     if joints.iter().all(|m| m.parts.iter().all(|p| p.inertial.mass <= 0.0)) {
         cx.error(
             robot.loc,
-            format!(
-                "the chain from `{base}` to `{foot}` has no mass: none of its links ({}) has an <inertial> with a mass",
-                joints.iter().flat_map(|m| m.links.iter().map(|(n, _)| format!("`{n}`"))).collect::<Vec<_>>().join(", ")
-            ),
+            Urdf::NoMass {
+                base: base.to_string(),
+                foot: foot.to_string(),
+                links: joints.iter().flat_map(|m| m.links.iter().map(|(n, _)| n.to_string())).collect(),
+            },
         );
     }
     let foot = if rigid_after.is_empty() { offset } else { foot_pose.point(offset) };

@@ -4,6 +4,7 @@
 
 use super::geometry::{M3, Pose, V3};
 use crate::error::{Ctxt, Loc};
+use crate::problem::{Physics, Syntax, Urdf};
 use crate::spec::validate::{self, limits};
 use std::collections::HashMap;
 
@@ -237,7 +238,12 @@ impl<'d> Reader<'_, 'd> {
             let what = if N == 1 { "a finite number".to_string() } else { format!("{N} finite numbers") };
             cx.error(
                 self.at(node),
-                format!("<{}> `{attr}` must be {what}, found \"{}\"", node.tag_name().name(), brief(text)),
+                Urdf::Numbers {
+                    tag: node.tag_name().name().to_string(),
+                    attr: attr.to_string(),
+                    expected: what,
+                    found: brief(text),
+                },
             );
             return None;
         }
@@ -262,26 +268,33 @@ impl<'d> Reader<'_, 'd> {
         &mut self,
         cx: &mut Ctxt,
         node: roxmltree::Node,
-        attr: &str,
+        attr: &'static str,
         known: &[&str],
     ) -> Option<[f64; N]> {
         if node.attribute(attr).is_none() {
             let near = node.attributes().map(|a| a.name()).filter(|a| !known.contains(a));
-            let hint = crate::error::nearest(attr, near)
-                .map(|n| format!(" (is `{n}` a misspelling of it?)"))
-                .unwrap_or_default();
-            cx.error(self.at(node), format!("<{}> has no `{attr}`{hint}", node.tag_name().name()));
+            let misspelt = crate::error::nearest(attr, near).map(str::to_string);
+            cx.error(
+                self.at(node),
+                Urdf::MissingAttribute { tag: node.tag_name().name().to_string(), attr, misspelt },
+            );
             return None;
         }
         self.numbers(cx, node, attr)
     }
 
     /// A value within a spec's limit, else an error at `node`.
-    fn bounded(&self, cx: &mut Ctxt, node: roxmltree::Node, what: &str, v: &[f64], max: f64, unit: &str) {
-        if let Some(bad) = v.iter().find(|x| x.abs() > max) {
-            if let Err(msg) = validate::magnitude(*bad, max, unit) {
-                cx.error(self.at(node), format!("{what}: {msg}"));
-            }
+    fn bounded(
+        &self,
+        cx: &mut Ctxt,
+        node: roxmltree::Node,
+        what: &str,
+        v: &[f64],
+        max: f64,
+        unit: &'static str,
+    ) {
+        if let Some(&value) = v.iter().find(|&&x| !validate::within(x, max)) {
+            cx.error(self.at(node), Physics::Magnitude { what: what.to_string(), value, max, unit });
         }
     }
 
@@ -304,13 +317,13 @@ impl<'d> Reader<'_, 'd> {
                     self.known_attributes(m, &["value"]);
                     let v = self.required::<1>(cx, m, "value", &["value"]).map_or(0.0, |[v]| v);
                     if v < 0.0 {
-                        cx.error(self.at(m), format!("link `{name}` has a negative mass {v}"));
+                        cx.error(self.at(m), Physics::NegativeMass { link: name.to_string(), mass: v });
                     }
                     self.bounded(cx, m, &format!("link `{name}`'s mass"), &[v], limits::MASS, "kg");
                     v
                 }
                 None => {
-                    cx.error(self.at(i), format!("{what} has no <mass>"));
+                    cx.error(self.at(i), Urdf::MissingElement { what: what.clone(), element: "mass" });
                     0.0
                 }
             };
@@ -332,10 +345,7 @@ impl<'d> Reader<'_, 'd> {
                     m
                 }
                 None => {
-                    cx.error(
-                        self.at(i),
-                        format!("{what} has no <inertia> (URDF requires one; write zeros for a point mass)"),
-                    );
+                    cx.error(self.at(i), Urdf::MissingElement { what: what.clone(), element: "inertia" });
                     [[0.0; 3]; 3]
                 }
             };
@@ -350,20 +360,20 @@ impl<'d> Reader<'_, 'd> {
             Some(t) => match JointKind::from_name(t) {
                 Some(k) => k,
                 None => {
-                    let hint = crate::error::suggestion(t, JointKind::NAMES);
-                    cx.error(at, format!("joint `{name}` has an unknown type `{}`{hint}", brief(t)));
+                    let suggestion = crate::error::nearest(t, JointKind::NAMES).map(str::to_string);
+                    cx.error(at, Urdf::UnknownType { joint: name.to_string(), found: brief(t), suggestion });
                     return None;
                 }
             },
             None => {
-                cx.error(at, format!("joint `{name}` has no `type`"));
+                cx.error(at, Urdf::NoType { joint: name.to_string() });
                 return None;
             }
         };
-        let mut end = |tag: &str| match self.child(node, tag).and_then(|c| c.attribute("link")) {
+        let mut end = |tag: &'static str| match self.child(node, tag).and_then(|c| c.attribute("link")) {
             Some(l) => Some(l.to_string()),
             None => {
-                cx.error(at, format!("joint `{name}` has no <{tag} link=\"...\">"));
+                cx.error(at, Urdf::NoEnd { joint: name.to_string(), end: tag });
                 None
             }
         };
@@ -422,7 +432,7 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
         Ok(doc) => doc,
         Err(e) => {
             let p = e.pos();
-            cx.error(Loc { line: p.row, col: p.col }, format!("malformed XML: {e}"));
+            cx.error(Loc { line: p.row, col: p.col }, Syntax::Xml(e.to_string()));
             return None;
         }
     };
@@ -430,7 +440,7 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
     let mut r = Reader { lines: &lines, changed: Vec::new(), unknown: Default::default() };
     let root = doc.root_element();
     if !root.has_tag_name("robot") {
-        cx.error(r.at(root), format!("a URDF's root element is <robot>, found <{}>", root.tag_name().name()));
+        cx.error(r.at(root), Urdf::Root { found: root.tag_name().name().to_string() });
         return None;
     }
     let mut robot = Robot {
@@ -449,14 +459,15 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
     for node in root.children().filter(|n| n.is_element()) {
         let name = node.attribute("name").unwrap_or_default();
         match node.tag_name().name() {
-            tag @ ("link" | "joint") if name.is_empty() => {
-                cx.error(r.at(node), format!("a <{tag}> has no `name`"))
+            "link" | "joint" if name.is_empty() => {
+                let tag = if node.has_tag_name("link") { "link" } else { "joint" };
+                cx.error(r.at(node), Urdf::Nameless { tag })
             }
             "link" => {
                 let link = r.link(cx, node, name);
                 if let Some(&first) = robot.link_index.get(name) {
                     let line = robot.links[first].loc.line;
-                    cx.error(r.at(node), format!("link `{name}` is defined twice (first at line {line})"));
+                    cx.error(r.at(node), Urdf::Twice { what: "link", name: name.to_string(), first: line });
                 } else {
                     robot.link_index.insert(name.to_string(), robot.links.len());
                 }
@@ -465,7 +476,7 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
             "joint" => {
                 if let Some(first) = joint_names.insert(name.to_string(), r.at(node)) {
                     let line = first.line;
-                    cx.error(r.at(node), format!("joint `{name}` is defined twice (first at line {line})"));
+                    cx.error(r.at(node), Urdf::Twice { what: "joint", name: name.to_string(), first: line });
                 }
                 if let Some(j) = r.joint(cx, node, name) {
                     robot.joints.push(j);
@@ -478,20 +489,21 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
     for (i, j) in robot.joints.iter().enumerate() {
         for (end, link) in [("parent", &j.parent), ("child", &j.child)] {
             if !robot.link_index.contains_key(link) {
-                let hint = crate::error::suggestion(link, robot.links.iter().map(|l| l.name.as_str()));
+                let suggestion = crate::error::nearest(link, robot.links.iter().map(|l| l.name.as_str()))
+                    .map(str::to_string);
                 cx.error(
                     j.loc,
-                    format!("joint `{}`'s {end} `{link}` is not a link of the URDF{hint}", j.name),
+                    Urdf::NoSuchLink { joint: j.name.clone(), end, link: link.clone(), suggestion },
                 );
             }
         }
         match robot.joint_of_child.get(&j.child) {
             Some(&first) => cx.error(
                 j.loc,
-                format!(
-                    "link `{}` is the child of joints `{}` and `{}`: a URDF is a tree",
-                    j.child, robot.joints[first].name, j.name
-                ),
+                Urdf::NotATree {
+                    link: j.child.clone(),
+                    joints: (robot.joints[first].name.clone(), j.name.clone()),
+                },
             ),
             None => {
                 robot.joint_of_child.insert(j.child.clone(), i);

@@ -1,0 +1,778 @@
+//! What can be wrong with an input, by cause: one variant per cause (bindgen's way), each
+//! printed as the sentence a user reads. A [`crate::Diagnostic`] places one of these at a
+//! line and column; formulas have their own ([`crate::formula::FormulaError`]).
+
+use crate::spec::Base;
+use crate::spec::validate::InertiaViolation;
+use std::fmt;
+
+/// The text cannot be read at all.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Syntax {
+    /// Not UTF-8 at this place.
+    NotUtf8 {
+        /// The first bad byte.
+        byte: u8,
+    },
+    /// Larger than the largest input read.
+    TooLarge {
+        /// The limit, MiB.
+        limit_mib: u64,
+    },
+    /// The YAML does not parse (the parser's message).
+    Yaml(String),
+    /// The XML does not parse (the parser's message).
+    Xml(String),
+    /// A spec file with nothing in it.
+    Empty,
+    /// A second YAML document.
+    SecondDocument,
+    /// A YAML alias.
+    Alias,
+}
+
+impl fmt::Display for Syntax {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Syntax::NotUtf8 { byte } => {
+                write!(f, "not UTF-8 text: byte 0x{byte:02x} here is not valid UTF-8")
+            }
+            Syntax::TooLarge { limit_mib } => {
+                write!(f, "the file is larger than {limit_mib} MiB, the largest input read")
+            }
+            Syntax::Yaml(m) => write!(f, "malformed YAML: {m}"),
+            Syntax::Xml(m) => write!(f, "malformed XML: {m}"),
+            Syntax::Empty => write!(f, "the spec file is empty"),
+            Syntax::SecondDocument => write!(f, "a spec file holds one YAML document; found a second one"),
+            Syntax::Alias => {
+                write!(f, "YAML aliases (*name) are not supported in specs; write the value out")
+            }
+        }
+    }
+}
+
+/// The spec's structure is not what the schema asks for. `what` names the place (`link 2
+/// `mass``, `` `body` ``).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Schema {
+    /// A required key is absent.
+    Missing {
+        /// Where.
+        what: String,
+        /// The key.
+        key: &'static str,
+    },
+    /// A key the schema does not have.
+    Unknown {
+        /// Where.
+        what: String,
+        /// The key.
+        key: String,
+        /// The nearest known key.
+        suggestion: Option<String>,
+    },
+    /// A key given twice.
+    Duplicate {
+        /// Where.
+        what: String,
+        /// The key.
+        key: String,
+        /// The line of the first.
+        first: Option<u32>,
+    },
+    /// A value of the wrong kind.
+    Kind {
+        /// What it is.
+        what: String,
+        /// What it must be (`a mapping`, `a list of 3`).
+        expected: String,
+        /// What it is (`a scalar`).
+        found: &'static str,
+    },
+    /// A list of the wrong length.
+    Length {
+        /// What it is.
+        what: String,
+        /// The length it must have.
+        expected: usize,
+        /// The length it has.
+        found: usize,
+    },
+    /// Not a number.
+    Number {
+        /// What it is.
+        what: String,
+        /// The text.
+        text: String,
+    },
+    /// A number that is not finite.
+    NotFinite {
+        /// What it is.
+        what: String,
+        /// The text.
+        text: String,
+    },
+    /// A number outside f32's normal range.
+    OutsideF32 {
+        /// What it is.
+        what: String,
+        /// The text.
+        text: String,
+    },
+    /// A quantity that is neither a number, a parameter nor a formula of parameters.
+    Quantity {
+        /// What it is.
+        what: String,
+        /// The text.
+        text: String,
+        /// The nearest parameter.
+        suggestion: Option<String>,
+    },
+    /// A formula of parameters that does not evaluate (its message).
+    QuantityFormula {
+        /// What it is.
+        what: String,
+        /// The text.
+        text: String,
+        /// Why.
+        why: String,
+    },
+    /// A formula of parameters whose value is not finite.
+    QuantityValue {
+        /// What it is.
+        what: String,
+        /// The text.
+        text: String,
+        /// Its value.
+        value: f64,
+    },
+    /// One of a set of words.
+    Choice {
+        /// What it is.
+        what: String,
+        /// The words.
+        options: Vec<&'static str>,
+        /// What is written.
+        found: String,
+        /// The nearest word.
+        suggestion: Option<String>,
+    },
+    /// A name that is not an identifier where one must be.
+    Name {
+        /// Where.
+        what: String,
+        /// The name.
+        name: String,
+    },
+    /// `name` is not a Rust identifier.
+    SpecName {
+        /// The name.
+        name: String,
+    },
+    /// Keys of a mapping that must be plain names.
+    KeyNotPlain {
+        /// Where.
+        what: String,
+    },
+    /// A name defined twice (parameters, inputs, definitions and outputs share one space).
+    DefinedTwice {
+        /// The name.
+        name: String,
+        /// The line of the first.
+        first: u32,
+    },
+    /// A formula given as a mapping.
+    FormulaMapping,
+    /// `unchecked` on a definition.
+    UncheckedDefinition {
+        /// The definition.
+        name: String,
+    },
+    /// An input's size that is not 1 to 64.
+    InputSize {
+        /// Where.
+        what: String,
+        /// The size written.
+        found: f64,
+    },
+    /// `links` is empty.
+    NoLinks,
+    /// More links than supported.
+    TooManyLinks {
+        /// How many.
+        count: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// A link placed both by its `origin` and by the one before it.
+    PlacedTwice {
+        /// The link, from 1.
+        link: usize,
+        /// What else places it.
+        other: String,
+    },
+    /// The first joint placed by nothing.
+    NoShoulder,
+    /// A joint placed by nothing.
+    Unplaced {
+        /// The link before it, from 1.
+        link: usize,
+    },
+    /// The last link without a `tip`.
+    NoFoot {
+        /// The last link, from 1.
+        link: usize,
+    },
+    /// Both `rotation` and `origin.rpy`.
+    RotatedTwice {
+        /// Where.
+        what: String,
+    },
+    /// An attitude on a fixed base.
+    FixedAttitude,
+}
+
+impl fmt::Display for Schema {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let hint = |f: &mut fmt::Formatter<'_>, s: &Option<String>| match s {
+            Some(s) => write!(f, " (did you mean `{s}`?)"),
+            None => Ok(()),
+        };
+        match self {
+            Schema::Missing { what, key } => write!(f, "{what} has no `{key}`"),
+            Schema::Unknown { what, key, suggestion } => {
+                write!(f, "unknown key `{key}` in {what}")?;
+                hint(f, suggestion)
+            }
+            Schema::Duplicate { what, key, first } => {
+                write!(f, "duplicate key `{key}` in {what}")?;
+                match first {
+                    Some(line) => write!(f, " (first at line {line})"),
+                    None => Ok(()),
+                }
+            }
+            Schema::Kind { what, expected, found } => write!(f, "{what} must be {expected}, found a {found}"),
+            Schema::Length { what, expected, found } => {
+                write!(f, "{what} must have {expected} entries, found {found}")
+            }
+            Schema::Number { what, text } => write!(f, "{what} must be a number, found `{text}`"),
+            Schema::NotFinite { what, text } => write!(f, "{what} is not finite: `{text}`"),
+            Schema::OutsideF32 { what, text } => write!(
+                f,
+                "{what}: `{text}` is outside f32's range (0, or magnitudes from 1.2e-38 to 3.4e38): kernels run in f32 as well as f64"
+            ),
+            Schema::Quantity { what, text, suggestion } => {
+                write!(f, "{what}: `{text}` is neither a number nor a parameter")?;
+                hint(f, suggestion)
+            }
+            Schema::QuantityFormula { what, text, why } => {
+                write!(f, "{what}: `{text}` is not a formula of parameters: {why}")
+            }
+            Schema::QuantityValue { what, text, value } => {
+                write!(f, "{what}: `{text}` is {value}, not a finite number")
+            }
+            Schema::Choice { what, options, found, suggestion } => {
+                write!(f, "{what} is one of {}, found `{found}`", options.join(", "))?;
+                hint(f, suggestion)
+            }
+            Schema::Name { what, name } => {
+                write!(f, "`{name}` in {what} is not a valid name (letters, digits, `_`)")
+            }
+            Schema::SpecName { name } => write!(f, "`name` must be a Rust identifier, found `{name}`"),
+            Schema::KeyNotPlain { what } => write!(f, "keys of {what} must be plain names"),
+            Schema::DefinedTwice { name, first } => {
+                write!(f, "`{name}` is defined twice (first at line {first})")
+            }
+            Schema::FormulaMapping => write!(f, "a formula must be a string or a list, found a mapping"),
+            Schema::UncheckedDefinition { name } => write!(
+                f,
+                "`unchecked` is for outputs (`check` validates outputs), not for the definition `{name}`"
+            ),
+            Schema::InputSize { what, found } => {
+                write!(f, "{what}: the size must be a whole number from 1 to 64, found {found}")
+            }
+            Schema::NoLinks => write!(f, "`links` is empty: a leg needs at least one joint"),
+            Schema::TooManyLinks { count, limit } => write!(
+                f,
+                "`links` has {count} links: at most {limit} are supported (docs/contract.md, \"Limits\": the derivation's cost grows with the square of the joints)"
+            ),
+            Schema::PlacedTwice { link, other } => {
+                write!(f, "link {link}'s `origin` places its joint, and so does {other}: keep one")
+            }
+            Schema::NoShoulder => {
+                write!(f, "`body` has no `shoulder`, and link 1 has no `origin` to place the first joint")
+            }
+            Schema::Unplaced { link } => {
+                write!(
+                    f,
+                    "link {link} has no `tip`, and link {} has no `origin` to place its joint",
+                    link + 1
+                )
+            }
+            Schema::NoFoot { link } => {
+                write!(f, "link {link} has no `tip`: the last link's tip is the foot point")
+            }
+            Schema::RotatedTwice { what } => {
+                write!(f, "{what} has both `rotation` and `origin.rpy`: keep one")
+            }
+            Schema::FixedAttitude => {
+                write!(f, "a fixed base has no attitude: its frame is the world (drop `body.attitude`)")
+            }
+        }
+    }
+}
+
+/// A physical rule a value breaks.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Physics {
+    /// A value that must not be negative.
+    Negative {
+        /// What it is.
+        what: String,
+        /// How it reads (`m2 = -1.5`).
+        value: String,
+        /// The rule.
+        rule: &'static str,
+    },
+    /// Beyond the largest magnitude a spec may hold.
+    Magnitude {
+        /// What it is (with its text, if a formula or parameter).
+        what: String,
+        /// The value.
+        value: f64,
+        /// The limit.
+        max: f64,
+        /// Its unit.
+        unit: &'static str,
+    },
+    /// An inertia no rigid body has.
+    Inertia {
+        /// Whose.
+        what: String,
+        /// The rule broken.
+        violation: InertiaViolation,
+    },
+    /// `inertia_accepted` on a consistent inertia.
+    NeedlessAcceptance {
+        /// The link.
+        what: String,
+    },
+    /// A matrix that is not a rotation.
+    Rotation {
+        /// What it is.
+        what: String,
+        /// The largest |A Aᵀ − 1| entry.
+        orthonormality: f64,
+        /// The determinant.
+        det: f64,
+    },
+    /// An axis that is not a unit vector.
+    Axis {
+        /// What it is.
+        what: String,
+        /// Its length.
+        length: f64,
+    },
+    /// Joint limits that are not a range.
+    Limits {
+        /// What they are.
+        what: String,
+        /// The lower limit.
+        lower: f64,
+        /// The upper limit.
+        upper: f64,
+    },
+    /// A negative mass in a URDF.
+    NegativeMass {
+        /// The link.
+        link: String,
+        /// The mass.
+        mass: f64,
+    },
+}
+
+impl fmt::Display for Physics {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Physics::Negative { what, value, rule } => write!(f, "{what}: {value} is negative ({rule})"),
+            Physics::Magnitude { what, value, max, unit } => write!(
+                f,
+                "{what}: {value:e} {unit} is beyond the largest magnitude a spec may hold, {max:e} {unit} (docs/contract.md, \"Limits\"): check the units"
+            ),
+            Physics::Inertia { what, violation } => write!(f, "{what} {violation}"),
+            Physics::NeedlessAcceptance { what } => write!(
+                f,
+                "{what} has `inertia_accepted`, but its inertia is physically consistent: drop the key"
+            ),
+            Physics::Rotation { what, orthonormality, det } => write!(
+                f,
+                "{what} is not a rotation matrix (orthonormality error {orthonormality:.3e}, determinant {det})"
+            ),
+            Physics::Axis { what, length } => {
+                write!(f, "{what} must be a unit vector, its length is {length}")
+            }
+            Physics::Limits { what, lower, upper } => {
+                write!(f, "{what}: the lower limit {lower} must be below the upper limit {upper}")
+            }
+            Physics::NegativeMass { link, mass } => write!(f, "link `{link}` has a negative mass {mass}"),
+        }
+    }
+}
+
+/// What a URDF holds, or the chain asked of it, that cannot be imported.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Urdf {
+    /// The root element is not `<robot>`.
+    Root {
+        /// The root's tag.
+        found: String,
+    },
+    /// An element without its `name`.
+    Nameless {
+        /// The tag.
+        tag: &'static str,
+    },
+    /// A link or joint defined twice.
+    Twice {
+        /// `link` or `joint`.
+        what: &'static str,
+        /// The name.
+        name: String,
+        /// The line of the first.
+        first: u32,
+    },
+    /// An attribute that is not the numbers it must be.
+    Numbers {
+        /// The element.
+        tag: String,
+        /// The attribute.
+        attr: String,
+        /// `a finite number`, `3 finite numbers`.
+        expected: String,
+        /// The text.
+        found: String,
+    },
+    /// A required attribute missing.
+    MissingAttribute {
+        /// The element.
+        tag: String,
+        /// The attribute.
+        attr: &'static str,
+        /// A present attribute that may be its misspelling.
+        misspelt: Option<String>,
+    },
+    /// A required child element missing.
+    MissingElement {
+        /// Where (`link `x`'s <inertial>`).
+        what: String,
+        /// The element.
+        element: &'static str,
+    },
+    /// A joint without `type`.
+    NoType {
+        /// The joint.
+        joint: String,
+    },
+    /// A joint type URDF does not have.
+    UnknownType {
+        /// The joint.
+        joint: String,
+        /// The type written.
+        found: String,
+        /// The nearest type.
+        suggestion: Option<String>,
+    },
+    /// A joint without its parent or child link.
+    NoEnd {
+        /// The joint.
+        joint: String,
+        /// `parent` or `child`.
+        end: &'static str,
+    },
+    /// A joint's link that the URDF does not have.
+    NoSuchLink {
+        /// The joint.
+        joint: String,
+        /// `parent` or `child`.
+        end: &'static str,
+        /// The link.
+        link: String,
+        /// The nearest link.
+        suggestion: Option<String>,
+    },
+    /// A link that is the child of two joints.
+    NotATree {
+        /// The link.
+        link: String,
+        /// The joints.
+        joints: (String, String),
+    },
+    /// The base or foot link asked for is not in the URDF.
+    UnknownLink {
+        /// `base` or `foot`.
+        role: &'static str,
+        /// The name.
+        name: String,
+        /// The nearest link.
+        suggestion: Option<String>,
+    },
+    /// A joint to lock that the URDF does not have.
+    UnknownLock {
+        /// The name.
+        name: String,
+        /// The nearest joint.
+        suggestion: Option<String>,
+    },
+    /// No path from base down to foot.
+    NoPath {
+        /// The base.
+        base: String,
+        /// The foot.
+        foot: String,
+        /// Where going up from the foot ends.
+        root: String,
+    },
+    /// A joint on the chain the kernels cannot take.
+    JointKind {
+        /// The joint.
+        joint: String,
+        /// Its kind.
+        kind: &'static str,
+        /// The base.
+        base: String,
+        /// The foot.
+        foot: String,
+    },
+    /// A joint locked at a value its kind cannot take.
+    LockValue {
+        /// The joint.
+        joint: String,
+        /// Its kind.
+        kind: &'static str,
+    },
+    /// No revolute or continuous joint on the path.
+    NoJoint {
+        /// The base.
+        base: String,
+        /// The foot.
+        foot: String,
+    },
+    /// A moving joint branching off a body of the chain.
+    Branch {
+        /// The joint.
+        joint: String,
+        /// Its kind.
+        kind: &'static str,
+        /// The link it hangs from.
+        parent: String,
+        /// The chain joint whose body that is.
+        body_of: String,
+    },
+    /// A chain without mass.
+    NoMass {
+        /// The base.
+        base: String,
+        /// The foot.
+        foot: String,
+        /// The chain's links.
+        links: Vec<String>,
+    },
+    /// A joint with a zero axis.
+    ZeroAxis {
+        /// The joint.
+        joint: String,
+    },
+}
+
+impl fmt::Display for Urdf {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let hint =
+            |s: &Option<String>| s.as_ref().map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+        match self {
+            Urdf::Root { found } => write!(f, "a URDF's root element is <robot>, found <{found}>"),
+            Urdf::Nameless { tag } => write!(f, "a <{tag}> has no `name`"),
+            Urdf::Twice { what, name, first } => {
+                write!(f, "{what} `{name}` is defined twice (first at line {first})")
+            }
+            Urdf::Numbers { tag, attr, expected, found } => {
+                write!(f, "<{tag}> `{attr}` must be {expected}, found \"{found}\"")
+            }
+            Urdf::MissingAttribute { tag, attr, misspelt } => {
+                write!(f, "<{tag}> has no `{attr}`")?;
+                match misspelt {
+                    Some(m) => write!(f, " (is `{m}` a misspelling of it?)"),
+                    None => Ok(()),
+                }
+            }
+            Urdf::MissingElement { what, element } if *element == "inertia" => {
+                write!(f, "{what} has no <inertia> (URDF requires one; write zeros for a point mass)")
+            }
+            Urdf::MissingElement { what, element } => write!(f, "{what} has no <{element}>"),
+            Urdf::NoType { joint } => write!(f, "joint `{joint}` has no `type`"),
+            Urdf::UnknownType { joint, found, suggestion } => {
+                write!(f, "joint `{joint}` has an unknown type `{found}`{}", hint(suggestion))
+            }
+            Urdf::NoEnd { joint, end } => write!(f, "joint `{joint}` has no <{end} link=\"...\">"),
+            Urdf::NoSuchLink { joint, end, link, suggestion } => {
+                write!(f, "joint `{joint}`'s {end} `{link}` is not a link of the URDF{}", hint(suggestion))
+            }
+            Urdf::NotATree { link, joints: (a, b) } => {
+                write!(f, "link `{link}` is the child of joints `{a}` and `{b}`: a URDF is a tree")
+            }
+            Urdf::UnknownLink { role, name, suggestion } => {
+                write!(f, "the {role} link `{name}` is not a link of the URDF{}", hint(suggestion))
+            }
+            Urdf::UnknownLock { name, suggestion } => {
+                write!(f, "`--lock {name}`: the URDF has no joint `{name}`{}", hint(suggestion))
+            }
+            Urdf::NoPath { base, foot, root } => write!(
+                f,
+                "no path from the base link `{base}` down to the foot link `{foot}`: going up from the foot ends at `{root}`, the URDF's root, without passing `{base}` (the base must be an ancestor of the foot)"
+            ),
+            Urdf::JointKind { joint, kind, base, foot } => write!(
+                f,
+                "joint `{joint}` between `{base}` and `{foot}` is {kind}: a leg's kernels take revolute and continuous joints (fixed ones are merged; lock it with `--lock {joint}`)"
+            ),
+            Urdf::LockValue { joint, kind } => {
+                write!(f, "joint `{joint}` is {kind}: it can be locked at 0 only")
+            }
+            Urdf::NoJoint { base, foot } => {
+                write!(f, "the path from `{base}` to `{foot}` has no revolute or continuous joint")
+            }
+            Urdf::Branch { joint, kind, parent, body_of } => write!(
+                f,
+                "joint `{joint}` ({kind}) branches off the chain at link `{parent}`, on the body that joint `{body_of}` moves: a leg's kernels model one serial chain; lock it (`--lock {joint}` at 0, `--lock {joint}=VALUE`, or `--lock` alone for every branch), or choose a foot beyond it"
+            ),
+            Urdf::NoMass { base, foot, links } => write!(
+                f,
+                "the chain from `{base}` to `{foot}` has no mass: none of its links ({}) has an <inertial> with a mass",
+                links.iter().map(|l| format!("`{l}`")).collect::<Vec<_>>().join(", ")
+            ),
+            Urdf::ZeroAxis { joint } => write!(f, "joint `{joint}` has a zero axis"),
+        }
+    }
+}
+
+/// A name formulas or the generated code cannot have.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Naming {
+    /// A definition or output named as a built-in.
+    Builtin {
+        /// The name.
+        name: String,
+    },
+    /// A parameter or input named as a built-in.
+    Shadows {
+        /// `parameter` or `input`.
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// A name the generated code uses for itself.
+    Reserved {
+        /// `parameter` or `input`.
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// An input whose type name every kernel has.
+    TypeName {
+        /// The input.
+        input: String,
+        /// Its type's name.
+        ty: String,
+    },
+}
+
+impl fmt::Display for Naming {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Naming::Builtin { name } => write!(f, "`{name}` is a built-in name and cannot be redefined"),
+            Naming::Shadows { what, name } => {
+                write!(f, "{what} `{name}` has the name of a built-in (docs/spec.md lists them): rename it")
+            }
+            Naming::Reserved { what, name } => {
+                write!(f, "{what} `{name}` has a name the generated code uses for itself: rename it")
+            }
+            Naming::TypeName { input, ty } => {
+                write!(f, "input `{input}` would be the type `{ty}`, which every kernel has: rename it")
+            }
+        }
+    }
+}
+
+/// What a kernel asked of a spec cannot have.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Kernel {
+    /// A standard output the kernel's base does not have.
+    Unavailable {
+        /// The output.
+        output: String,
+        /// Why.
+        because: &'static str,
+    },
+    /// The spec's formulas that the kernel needs read what the kernel's base lacks.
+    Lacking {
+        /// The names read, each once, in the order first read.
+        names: Vec<String>,
+        /// How many reads in all.
+        uses: usize,
+        /// The kernel's base.
+        base: Base,
+        /// Whether the kernel is of the paper form (the derived form would serve).
+        paper: bool,
+    },
+    /// A constant not finite or beyond f32's range, in an output.
+    Constant {
+        /// The output.
+        output: String,
+        /// The constant.
+        value: f64,
+        /// Where it comes from.
+        from: &'static str,
+    },
+}
+
+impl fmt::Display for Kernel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Kernel::Unavailable { output, because } => {
+                write!(f, "`{output}` is a standard output this kernel does not have: {because}")
+            }
+            Kernel::Lacking { names, uses, base, paper } => {
+                let shown = names.iter().take(6).map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+                let more =
+                    if names.len() > 6 { format!(" and {} more", names.len() - 6) } else { String::new() };
+                write!(f, "the spec's formulas that this kernel needs read ")?;
+                match base {
+                    Base::Fixed => write!(
+                        f,
+                        "the body's attitude or motion ({shown}{more}: {uses} uses), which a fixed base does not have"
+                    )?,
+                    Base::Moving(a) => write!(
+                        f,
+                        "{shown}{more} ({uses} uses), which the `{}` attitude form does not give",
+                        a.name()
+                    )?,
+                }
+                if *paper {
+                    write!(
+                        f,
+                        "; the derived form (`--derived`, `form = derived`) derives every standard output for it from the spec's kinematics"
+                    )?;
+                }
+                Ok(())
+            }
+            Kernel::Constant { output, value, from } => write!(
+                f,
+                "output `{output}` needs the constant {value:e} ({from}), which is not finite or is beyond f32's range (3.4e38): kernels run in f32 as well as f64"
+            ),
+        }
+    }
+}
