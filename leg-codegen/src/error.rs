@@ -2,7 +2,7 @@
 //! its line and column, by one renderer that the CLI, `build.rs` and the macro all use.
 
 use crate::formula::FormulaError;
-use crate::problem::{Kernel, Naming, Physics, Schema, Syntax, Urdf};
+use crate::problem::{DataProblem, Kernel, Naming, Physics, Schema, Syntax, Urdf};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -118,6 +118,14 @@ pub enum Error {
         /// Why.
         source: std::io::Error,
     },
+    /// A stream (standard input or output, or the reader and writer given to
+    /// [`crate::eval::eval_stream`]) could not be read or written.
+    Stream {
+        /// Which.
+        stream: Stream,
+        /// Why.
+        source: std::io::Error,
+    },
     /// The spec has one or more problems; all of them are listed, in file order.
     Spec {
         /// The spec file.
@@ -143,10 +151,12 @@ pub enum Error {
         /// What went wrong.
         message: String,
     },
-    /// Lines of logged data that cannot be read; each is listed with its line number.
+    /// Logged data that cannot be read: every bad line, with its number and field.
     Data {
-        /// `line N: what is wrong`, for every bad line.
-        problems: Vec<String>,
+        /// What is wrong, line by line (or with the log as a whole).
+        problems: Vec<DataProblem>,
+        /// The line reading stopped at, when there were too many bad ones to go on.
+        stopped_at: Option<usize>,
     },
     /// The data cannot identify the leg (too few samples, too little excitation, no consistent
     /// parameter set), with what to do.
@@ -184,6 +194,10 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Io { path, source } => write!(f, "cannot read or write {}: {source}", path.display()),
+            Error::Stream { stream: Stream::Input, source } => write!(f, "cannot read the input: {source}"),
+            Error::Stream { stream: Stream::Output, source } => {
+                write!(f, "cannot write the output: {source}")
+            }
             Error::Spec { path, diagnostics } | Error::Urdf { path, diagnostics } => {
                 let n = diagnostics.len();
                 write!(f, "{n} error{} in {}", if n == 1 { "" } else { "s" }, path.display())?;
@@ -196,12 +210,19 @@ impl fmt::Display for Error {
             Error::Internal { message } => {
                 write!(f, "internal error (a bug of leg-codegen, please report it with the input): {message}")
             }
-            Error::Data { problems } => {
-                let lines = problems.iter().filter(|p| p.starts_with("line ")).count();
-                let more = if lines < problems.len() { " (at least)" } else { "" };
-                write!(f, "{lines} bad line{} of data{more}", if lines == 1 { "" } else { "s" })?;
+            Error::Data { problems, stopped_at } => {
+                let lines = problems.iter().filter(|p| p.line.is_some()).count();
+                if lines == 0 {
+                    write!(f, "the data cannot be read")?;
+                } else {
+                    let more = if stopped_at.is_some() { " (at least)" } else { "" };
+                    write!(f, "{lines} bad line{} of data{more}", if lines == 1 { "" } else { "s" })?;
+                }
                 for p in problems {
                     write!(f, "\n{p}")?;
+                }
+                if let Some(n) = stopped_at {
+                    write!(f, "\n(reading stopped at line {n}: more lines may be bad)")?;
                 }
                 Ok(())
             }
@@ -221,16 +242,37 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
-            Error::Io { source, .. } => Some(source),
+            Error::Io { source, .. } | Error::Stream { source, .. } => Some(source),
             _ => None,
         }
     }
 }
 
-/// Collects diagnostics while a spec is read, as serde's `Ctxt` does.
+/// A stream of [`Error::Stream`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stream {
+    /// What is read: standard input for the command line.
+    Input,
+    /// What is written: standard output for the command line.
+    Output,
+}
+
+/// Collects diagnostics while a spec is read, as serde's `Ctxt` does; it must be ended with
+/// [`Ctxt::finish`] or [`Ctxt::finish_urdf`] (dropping it unended, and so losing what it
+/// holds, fails a debug build's assertion).
 #[derive(Debug, Default)]
 pub struct Ctxt {
     diagnostics: Vec<Diagnostic>,
+    finished: bool,
+}
+
+impl Drop for Ctxt {
+    fn drop(&mut self) {
+        debug_assert!(
+            self.finished || std::thread::panicking(),
+            "a Ctxt was dropped without finish: its problems would be lost"
+        );
+    }
 }
 
 impl Ctxt {
@@ -251,22 +293,28 @@ impl Ctxt {
 
     /// Ends collection: the diagnostics in file order, or `Ok(())`.
     pub fn finish(mut self, path: &Path) -> Result<(), Error> {
-        if self.diagnostics.is_empty() {
-            return Ok(());
+        match self.sorted() {
+            None => Ok(()),
+            Some(diagnostics) => Err(Error::Spec { path: path.to_path_buf(), diagnostics }),
         }
-        self.diagnostics.sort_by_key(|d| d.loc);
-        self.diagnostics.dedup();
-        Err(Error::Spec { path: path.to_path_buf(), diagnostics: self.diagnostics })
     }
 
-    /// Ends collection of a URDF's problems: the error with them, in file order.
-    pub fn finish_urdf(mut self, path: &Path) -> Error {
-        self.diagnostics.sort_by_key(|d| d.loc);
-        self.diagnostics.dedup();
-        if self.diagnostics.is_empty() {
-            return Error::Internal { message: "a URDF was refused without a reason".into() };
+    /// Ends collection of a URDF's problems: the URDF's error with them, in file order, or
+    /// `Ok(())`.
+    pub fn finish_urdf(mut self, path: &Path) -> Result<(), Error> {
+        match self.sorted() {
+            None => Ok(()),
+            Some(diagnostics) => Err(Error::Urdf { path: path.to_path_buf(), diagnostics }),
         }
-        Error::Urdf { path: path.to_path_buf(), diagnostics: self.diagnostics }
+    }
+
+    /// The diagnostics in file order, once each; `None` if there are none.
+    fn sorted(&mut self) -> Option<Vec<Diagnostic>> {
+        self.finished = true;
+        let mut all = std::mem::take(&mut self.diagnostics);
+        all.sort_by_key(|d| d.loc);
+        all.dedup();
+        (!all.is_empty()).then_some(all)
     }
 }
 

@@ -16,10 +16,11 @@
 
 use crate::interface::{InputGroup, group_len, group_name};
 use crate::lower::{Model, Shape};
+use crate::problem::{Data, DataProblem};
 use crate::state::{AttitudeValue, State};
 use crate::validate::check::evaluate;
 use crate::validate::reference::Chain;
-use crate::{Base, Error, Form, Options, ParamMode, Spec, suggestion};
+use crate::{Base, Error, Form, Options, ParamMode, Spec, nearest};
 use nalgebra::{Matrix3, Vector3};
 use serde_json::{Map, Value, json};
 use std::collections::BTreeSet;
@@ -140,35 +141,37 @@ impl Evaluator {
     }
 
     /// Parses one line into a state.
-    pub fn parse(&self, line: &str) -> Result<State, String> {
+    pub fn parse(&self, line: &str) -> Result<State, DataProblem> {
         let obj = object(line)?;
         self.state(&obj)
     }
 
     /// The state a line's fields give.
-    pub fn state(&self, obj: &Map<String, Value>) -> Result<State, String> {
+    pub fn state(&self, obj: &Map<String, Value>) -> Result<State, DataProblem> {
         let groups = self.groups();
         let fields: Vec<String> = groups.iter().map(|&g| self.field(g)).collect();
         // `t`, a log's time stamp, is not an input of any kernel.
         if let Some(t) = obj.get("t").filter(|t| !t.as_f64().is_some_and(f64::is_finite)) {
-            return Err(format!("field `t` (the time stamp) must be a number, found {}", brief(t)));
+            return Err(Data::TimeStamp { found: brief(t) }.of("t"));
         }
         if let Some(k) = obj.keys().find(|k| !fields.contains(k) && k.as_str() != "t") {
             let forms = crate::Attitude::ALL
                 .map(|a| group_name(InputGroup::Attitude, Base::Moving(a)).unwrap_or_default());
-            return Err(match self.base() {
-                Base::Moving(_) if forms.contains(&k.as_str()) => format!(
-                    "field `{k}` is another attitude form: this kernel takes `{}`",
-                    self.field(InputGroup::Attitude)
-                ),
+            let kind = match self.base() {
+                Base::Moving(_) if forms.contains(&k.as_str()) => {
+                    Data::OtherAttitude { takes: self.field(InputGroup::Attitude) }
+                }
                 Base::Fixed
                     if forms.contains(&k.as_str())
                         || ["omega0", "alpha0", "r0dd", "euler_d", "euler_dd"].contains(&k.as_str()) =>
                 {
-                    format!("field `{k}`: a fixed-base kernel takes no body attitude or motion")
+                    Data::FixedBody
                 }
-                _ => format!("unknown field `{k}`{}", suggestion(k, fields.iter().map(String::as_str))),
-            });
+                _ => Data::Unknown {
+                    suggestion: nearest(k, fields.iter().map(String::as_str)).map(str::to_string),
+                },
+            };
+            return Err(kind.of(k.as_str()));
         }
         let n = self.model.kernel.dof;
         let mut s = State::zero(n, self.base());
@@ -181,7 +184,7 @@ impl Evaluator {
             let values = match obj.get(field) {
                 Some(v) => numbers(field, v, g, len, self.base())?,
                 None if self.required.contains(&g) && !defaulted(g) => {
-                    return Err(format!("field `{field}` is missing"));
+                    return Err(Data::Missing.of(field.as_str()));
                 }
                 None => continue,
             };
@@ -192,7 +195,7 @@ impl Evaluator {
                 InputGroup::Qdd => s.qdd = values,
                 InputGroup::Tau => s.tau = values,
                 InputGroup::Attitude => {
-                    attitude_valid(&values, self.base()).map_err(|e| format!("field `{field}`: {e}"))?;
+                    attitude_valid(&values, self.base()).map_err(|e| e.of(field.as_str()))?;
                     s.attitude = match self.base() {
                         Base::Moving(crate::Attitude::Euler321) => AttitudeValue::Euler(three()),
                         Base::Moving(crate::Attitude::Quaternion) => {
@@ -233,7 +236,7 @@ impl Evaluator {
     /// The answer to one state: every selected output by name, and the aliases; an error
     /// naming the first output that is not finite (JSON has no ∞ or NaN, and such a value
     /// means the state is outside what f64 can compute, not an answer).
-    pub fn answer(&self, s: &State) -> Result<Map<String, Value>, String> {
+    pub fn answer(&self, s: &State) -> Result<Map<String, Value>, DataProblem> {
         let mut out = Map::new();
         let vals = evaluate(&self.model, s);
         let own = self.selected.iter().map(|&i| (&self.model.outputs[i], &vals[i]));
@@ -246,11 +249,8 @@ impl Evaluator {
             _ => Vec::new(),
         };
         for (o, v) in own.chain(extra) {
-            if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
-                return Err(format!(
-                    "output `{}` is {bad} at this state: an input is too large for f64 (or, for forward dynamics, the mass matrix is singular there)",
-                    o.name
-                ));
+            if let Some(&value) = v.iter().find(|x| !x.is_finite()) {
+                return Err(Data::NotFinite { output: o.name.clone(), value }.into());
             }
             out.insert(o.name.clone(), shaped(o.value.shape, v));
         }
@@ -271,23 +271,20 @@ pub const ATTITUDE_TOLERANCE: f64 = 1e-6;
 
 /// A quaternion must have unit length, a matrix be a proper rotation, a gravity direction be a
 /// unit vector (to [`ATTITUDE_TOLERANCE`]): the kernels take them as they are.
-fn attitude_valid(v: &[f64], base: Base) -> Result<(), String> {
+fn attitude_valid(v: &[f64], base: Base) -> Result<(), Data> {
     let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let tol = ATTITUDE_TOLERANCE;
+    let tolerance = ATTITUDE_TOLERANCE;
     match base {
         Base::Moving(crate::Attitude::Quaternion) | Base::Moving(crate::Attitude::Down)
-            if (norm(v) - 1.0).abs() > tol =>
+            if (norm(v) - 1.0).abs() > tolerance =>
         {
-            Err(format!("its length is {:e}, not 1 (to {tol:e}): give a unit vector", norm(v)))
+            Err(Data::NotUnit { length: norm(v), tolerance })
         }
         Base::Moving(crate::Attitude::RotationMatrix) => {
             let m = Matrix3::from_row_slice(v);
             let worst = (m * m.transpose() - Matrix3::identity()).amax();
-            if worst > tol || m.determinant() < 0.0 {
-                return Err(format!(
-                    "not a rotation matrix: M Mᵀ differs from the identity by {worst:e}, det M = {:e} (to {tol:e})",
-                    m.determinant()
-                ));
+            if worst > tolerance || m.determinant() < 0.0 {
+                return Err(Data::NotRotation { worst, det: m.determinant(), tolerance });
             }
             Ok(())
         }
@@ -297,10 +294,11 @@ fn attitude_valid(v: &[f64], base: Base) -> Result<(), String> {
 
 /// A line's JSON object; a key given twice is an error (JSON leaves it to the reader, and
 /// taking either value silently would answer for a state the line may not mean).
-pub fn object(line: &str) -> Result<Map<String, Value>, String> {
+pub fn object(line: &str) -> Result<Map<String, Value>, DataProblem> {
     use serde::de::{Deserializer as _, Error as _, MapAccess, Visitor};
-    struct Strict;
-    impl<'de> Visitor<'de> for Strict {
+    /// Records the key given twice, which ends the parse.
+    struct Strict<'a>(&'a mut Option<String>);
+    impl<'de> Visitor<'de> for Strict<'_> {
         type Value = Map<String, Value>;
         fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
             f.write_str("a JSON object")
@@ -309,7 +307,8 @@ pub fn object(line: &str) -> Result<Map<String, Value>, String> {
             let mut out = Map::new();
             while let Some(key) = map.next_key::<String>()? {
                 if out.contains_key(&key) {
-                    return Err(A::Error::custom(format!("field `{key}` is given twice")));
+                    *self.0 = Some(key);
+                    return Err(A::Error::custom("a field given twice"));
                 }
                 let value: Value = map.next_value()?;
                 out.insert(key, value);
@@ -317,13 +316,16 @@ pub fn object(line: &str) -> Result<Map<String, Value>, String> {
             Ok(out)
         }
     }
+    // serde_json places errors "at line 1 column N" of the one line it was given.
+    let not_json =
+        |e: serde_json::Error| Data::NotJson(e.to_string().replace(" at line 1 column ", " at column "));
+    let mut twice = None;
     let mut de = serde_json::Deserializer::from_str(line);
-    let obj = de.deserialize_any(Strict).map_err(|e| {
-        // serde_json places errors "at line 1 column N" of the one line it was given.
-        let text = e.to_string().replace(" at line 1 column ", " at column ");
-        if text.starts_with("field `") { text } else { format!("not a JSON object: {text}") }
+    let obj = de.deserialize_any(Strict(&mut twice)).map_err(|e| match twice.take() {
+        Some(key) => Data::Twice.of(key),
+        None => not_json(e).into(),
     })?;
-    de.end().map_err(|e| format!("not a JSON object: {e}"))?;
+    de.end().map_err(|e| DataProblem::from(not_json(e)))?;
     Ok(obj)
 }
 
@@ -376,47 +378,38 @@ pub fn next_line(input: &mut impl BufRead) -> std::io::Result<Option<Line>> {
 }
 
 /// A line's text, or what is wrong with it as a line (too long, not UTF-8, blank).
-pub fn line_text(line: Line, first: bool) -> Result<String, String> {
+pub fn line_text(line: Line, first: bool) -> Result<String, Data> {
     let bytes = match line {
-        Line::TooLong(n) => {
-            return Err(format!("the line is {n} bytes long, over the limit of {MAX_LINE}"));
-        }
+        Line::TooLong(bytes) => return Err(Data::TooLong { bytes, limit: MAX_LINE }),
         Line::Bytes(b) => b,
     };
     let text = match String::from_utf8(bytes) {
         Ok(t) => t,
         Err(e) => {
             let at = e.utf8_error().valid_up_to();
-            return Err(format!(
-                "not UTF-8: byte {} (0x{:02x}) is not valid UTF-8",
-                at + 1,
-                e.as_bytes()[at]
-            ));
+            return Err(Data::NotUtf8 { at: at + 1, byte: e.as_bytes()[at] });
         }
     };
     let text = if first { crate::source::without_bom(&text).to_string() } else { text };
     if text.trim().is_empty() {
-        return Err("the line is blank: every line is one state".into());
+        return Err(Data::Blank);
     }
     Ok(text)
 }
 
-fn numbers(field: &str, v: &Value, g: InputGroup, len: usize, base: Base) -> Result<Vec<f64>, String> {
+fn numbers(field: &str, v: &Value, g: InputGroup, len: usize, base: Base) -> Result<Vec<f64>, DataProblem> {
+    numbers_of(v, g, len, base).map_err(|kind| kind.of(field))
+}
+
+fn numbers_of(v: &Value, g: InputGroup, len: usize, base: Base) -> Result<Vec<f64>, Data> {
     let number = |x: &Value| {
-        x.as_f64().filter(|v| v.is_finite()).ok_or_else(|| format!("field `{field}` holds a non-number: {x}"))
+        x.as_f64().filter(|v| v.is_finite()).ok_or_else(|| Data::NotNumber { found: x.to_string() })
     };
     if g == InputGroup::Attitude && base == Base::Moving(crate::Attitude::RotationMatrix) {
-        let rows = v
-            .as_array()
-            .filter(|r| r.len() == 3)
-            .ok_or_else(|| format!("field `{field}` must be 3 rows of 3 numbers"))?;
+        let rows = v.as_array().filter(|r| r.len() == 3).ok_or(Data::Rows)?;
         let mut out = Vec::with_capacity(9);
         for r in rows {
-            let r = r
-                .as_array()
-                .filter(|r| r.len() == 3)
-                .ok_or_else(|| format!("field `{field}` must be 3 rows of 3 numbers"))?;
-            for x in r {
+            for x in r.as_array().filter(|r| r.len() == 3).ok_or(Data::Rows)? {
                 out.push(number(x)?);
             }
         }
@@ -425,9 +418,9 @@ fn numbers(field: &str, v: &Value, g: InputGroup, len: usize, base: Base) -> Res
     if len == 1 && !v.is_array() {
         return Ok(vec![number(v)?]);
     }
-    let items = v.as_array().ok_or_else(|| format!("field `{field}` must be an array of {len} numbers"))?;
+    let items = v.as_array().ok_or(Data::NotArray { len })?;
     if items.len() != len {
-        return Err(format!("field `{field}` must have {len} numbers, found {}", items.len()));
+        return Err(Data::Length { expected: len, found: items.len() });
     }
     items.iter().map(number).collect()
 }
@@ -450,29 +443,42 @@ pub fn add_aliases(out: &mut Map<String, Value>) {
     }
 }
 
+/// The answer to a line that has a problem: `{"line": N, "error": "..."}`, and `"field"` when
+/// one field is to blame.
+pub fn error_line(line: usize, p: &DataProblem) -> Value {
+    let mut out = json!({ "line": line, "error": p.message() });
+    if let Some(field) = &p.field {
+        out["field"] = json!(field);
+    }
+    out
+}
+
 /// Answers every line of `input` with `evaluator`, one output line per input line in order;
 /// returns the number of lines answered with an error.
 pub fn eval_stream(
     evaluator: &Evaluator,
     mut input: impl BufRead,
     mut output: impl Write,
-) -> Result<usize, std::io::Error> {
+) -> Result<usize, Error> {
+    let read = |source| Error::Stream { stream: crate::Stream::Input, source };
+    let write = |source| Error::Stream { stream: crate::Stream::Output, source };
     let mut bad = 0;
     let mut k = 0;
-    while let Some(line) = next_line(&mut input)? {
+    while let Some(line) = next_line(&mut input).map_err(read)? {
         k += 1;
         let reply = line_text(line, k == 1)
+            .map_err(DataProblem::from)
             .and_then(|text| evaluator.parse(&text))
             .and_then(|s| evaluator.answer(&s));
         let reply = match reply {
             Ok(obj) => Value::Object(obj),
-            Err(msg) => {
+            Err(p) => {
                 bad += 1;
-                json!({ "line": k, "error": msg })
+                error_line(k, &p)
             }
         };
-        writeln!(output, "{reply}")?;
+        writeln!(output, "{reply}").map_err(write)?;
     }
-    output.flush()?;
+    output.flush().map_err(write)?;
     Ok(bad)
 }

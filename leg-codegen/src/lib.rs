@@ -56,7 +56,7 @@ pub mod eval;
 pub mod identify;
 
 pub use emit::EmitOptions;
-pub use error::{Ctxt, Diagnostic, Error, Loc, Problem, nearest, suggestion};
+pub use error::{Ctxt, Diagnostic, Error, Loc, Problem, Stream, nearest, suggestion};
 pub use interface::{Form, ParamMode};
 pub use ir::OpCounts;
 pub use lower::{Model, Shape};
@@ -368,12 +368,9 @@ impl Builder {
         let text = generate_file(spec, &self.opts)?;
         let dir = match &self.out_dir {
             Some(d) => d.clone(),
-            None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or_else(|| Error::Io {
-                path: PathBuf::from("OUT_DIR"),
-                source: std::io::Error::new(
-                    std::io::ErrorKind::NotFound,
-                    "OUT_DIR is not set: call from build.rs or set out_dir",
-                ),
+            None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or_else(|| Error::Option {
+                option: "out_dir",
+                message: "not given, and OUT_DIR is not set: call from build.rs or give out_dir".into(),
             })?,
         };
         let path = dir.join(self.file_name.clone().unwrap_or_else(|| format!("{}.rs", spec.name)));

@@ -776,3 +776,201 @@ impl fmt::Display for Kernel {
         }
     }
 }
+
+/// What is wrong with data: a line of states for `eval`, a logged sample for `identify`, or
+/// the log as a whole. `line` and `field` say where; the kind says what.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DataProblem {
+    /// The line, from 1 (`None` for the data as a whole).
+    pub line: Option<usize>,
+    /// The JSON field concerned, if one is.
+    pub field: Option<String>,
+    /// What is wrong.
+    pub kind: Data,
+}
+
+/// What is wrong with a line (or a log) of data; see [`DataProblem`] for where.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Data {
+    /// The log is larger than the largest input read.
+    TooLarge {
+        /// The limit, MiB.
+        limit_mib: u64,
+    },
+    /// A line longer than the longest read.
+    TooLong {
+        /// Its length, bytes.
+        bytes: usize,
+        /// The limit, bytes.
+        limit: usize,
+    },
+    /// Not UTF-8.
+    NotUtf8 {
+        /// The bad byte's position in the line, from 1.
+        at: usize,
+        /// The byte.
+        byte: u8,
+    },
+    /// A blank line.
+    Blank,
+    /// Not a JSON object (the parser's message).
+    NotJson(String),
+    /// The field given twice.
+    Twice,
+    /// A field no kernel input has.
+    Unknown {
+        /// The nearest field the kernel takes.
+        suggestion: Option<String>,
+    },
+    /// Another attitude form than the kernel's.
+    OtherAttitude {
+        /// The form the kernel takes.
+        takes: String,
+    },
+    /// The body's attitude or motion, given to a fixed-base kernel.
+    FixedBody,
+    /// A field the selected outputs read, absent.
+    Missing,
+    /// The time stamp `t` is not a number.
+    TimeStamp {
+        /// What it is, cut short.
+        found: String,
+    },
+    /// An entry that is not a finite number.
+    NotNumber {
+        /// What it is.
+        found: String,
+    },
+    /// A rotation matrix not given as 3 rows of 3.
+    Rows,
+    /// Not an array.
+    NotArray {
+        /// The numbers it must hold.
+        len: usize,
+    },
+    /// An array of the wrong length.
+    Length {
+        /// The numbers it must hold.
+        expected: usize,
+        /// The numbers it holds.
+        found: usize,
+    },
+    /// A quaternion or direction that is not a unit vector.
+    NotUnit {
+        /// Its length.
+        length: f64,
+        /// The tolerance.
+        tolerance: f64,
+    },
+    /// A matrix that is not a rotation.
+    NotRotation {
+        /// The largest |M Mᵀ − 1| entry.
+        worst: f64,
+        /// det M.
+        det: f64,
+        /// The tolerance.
+        tolerance: f64,
+    },
+    /// A logged sample without the measured torques.
+    NoTorque,
+    /// An entry beyond the largest a log may hold.
+    Magnitude {
+        /// The entry, from 1.
+        entry: usize,
+        /// Its value.
+        value: f64,
+        /// The limit.
+        max: f64,
+        /// The unit.
+        unit: &'static str,
+    },
+    /// An output that is not finite at the line's state.
+    NotFinite {
+        /// The output.
+        output: String,
+        /// Its first non-finite entry.
+        value: f64,
+    },
+}
+
+impl Data {
+    /// This problem, of `field`.
+    pub fn of(self, field: impl Into<String>) -> DataProblem {
+        DataProblem { line: None, field: Some(field.into()), kind: self }
+    }
+}
+
+impl From<Data> for DataProblem {
+    fn from(kind: Data) -> DataProblem {
+        DataProblem { line: None, field: None, kind }
+    }
+}
+
+impl DataProblem {
+    /// The same problem, at `line`.
+    pub fn at(self, line: usize) -> DataProblem {
+        DataProblem { line: Some(line), ..self }
+    }
+
+    /// What is wrong, without the line (which `eval` gives as its own key).
+    pub fn message(&self) -> String {
+        let field = self.field.as_deref().unwrap_or("?");
+        match &self.kind {
+            Data::TooLarge { limit_mib } => {
+                format!("the log is larger than {limit_mib} MiB, the largest input read")
+            }
+            Data::TooLong { bytes, limit } => {
+                format!("the line is {bytes} bytes long, over the limit of {limit}")
+            }
+            Data::NotUtf8 { at, byte } => format!("not UTF-8: byte {at} (0x{byte:02x}) is not valid UTF-8"),
+            Data::Blank => "the line is blank: every line is one state".into(),
+            Data::NotJson(m) => format!("not a JSON object: {m}"),
+            Data::Twice => format!("field `{field}` is given twice"),
+            Data::Unknown { suggestion } => {
+                let hint = suggestion.as_ref().map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+                format!("unknown field `{field}`{hint}")
+            }
+            Data::OtherAttitude { takes } => {
+                format!("field `{field}` is another attitude form: this kernel takes `{takes}`")
+            }
+            Data::FixedBody => {
+                format!("field `{field}`: a fixed-base kernel takes no body attitude or motion")
+            }
+            Data::Missing => format!("field `{field}` is missing"),
+            Data::TimeStamp { found } => {
+                format!("field `{field}` (the time stamp) must be a number, found {found}")
+            }
+            Data::NotNumber { found } => format!("field `{field}` holds a non-number: {found}"),
+            Data::Rows => format!("field `{field}` must be 3 rows of 3 numbers"),
+            Data::NotArray { len } => format!("field `{field}` must be an array of {len} numbers"),
+            Data::Length { expected, found } => {
+                format!("field `{field}` must have {expected} numbers, found {found}")
+            }
+            Data::NotUnit { length, tolerance } => {
+                format!(
+                    "field `{field}`: its length is {length:e}, not 1 (to {tolerance:e}): give a unit vector"
+                )
+            }
+            Data::NotRotation { worst, det, tolerance } => format!(
+                "field `{field}`: not a rotation matrix: M Mᵀ differs from the identity by {worst:e}, det M = {det:e} (to {tolerance:e})"
+            ),
+            Data::NoTorque => "no `tau` (the measured joint torques)".into(),
+            Data::Magnitude { entry, value, max, unit } => format!(
+                "`{field}` entry {entry} is {value:e} {unit}, beyond the largest a log may hold ({max:e} {unit}): check the units"
+            ),
+            Data::NotFinite { output, value } => format!(
+                "output `{output}` is {value} at this state: an input is too large for f64 (or, for forward dynamics, the mass matrix is singular there)"
+            ),
+        }
+    }
+}
+
+impl fmt::Display for DataProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(n) => write!(f, "line {n}: {}", self.message()),
+            None => f.write_str(&self.message()),
+        }
+    }
+}

@@ -167,7 +167,7 @@ fn class_1_extreme_values_and_closed_outputs_do_not_panic() {
     if let Ok(full) = std::fs::File::create("/dev/full") {
         let out = bin().args(["generate", &spec]).stdout(full).output().expect("runs");
         let err = refused(&out);
-        assert!(err.contains("<standard output>") && err.contains("No space left"), "{err}");
+        assert!(err.contains("cannot write standard output: No space left"), "{err}");
     }
 }
 

@@ -230,7 +230,7 @@ fn main() -> std::io::Result<()> {
         let answer = if line.contains("\"target\"") || line.contains("\"foothold\"") {
             inverse_kinematics(&line)
         } else {
-            parser.parse(&line).map(|s| Value::Object(evaluate(&s)))
+            parser.parse(&line).map(|s| Value::Object(evaluate(&s))).map_err(|p| p.message())
         };
         let reply = answer.unwrap_or_else(|e| {
             bad += 1;
@@ -357,7 +357,7 @@ mod tests {
         for (l, want) in input.iter().zip(&interp) {
             let got = match interpreter.parse(l) {
                 Ok(s) => Value::Object(evaluate(&s)),
-                Err(e) => json!({ "error": e }),
+                Err(e) => json!({ "error": e.message() }),
             };
             let (Some(g), Some(w)) = (got.as_object(), want.as_object()) else { panic!("objects") };
             if w.contains_key("error") {

@@ -264,7 +264,7 @@ impl Out {
 }
 
 fn stdout_error(source: std::io::Error) -> Error {
-    Error::Io { path: PathBuf::from("<standard output>"), source }
+    Error::Stream { stream: leg_codegen::Stream::Output, source }
 }
 
 /// A note on standard error; a closed standard error loses the note, nothing else.
@@ -497,14 +497,7 @@ fn eval(a: EvalArgs, out: &mut Out) -> Result<bool, Error> {
         a.outputs.as_deref(),
     )?;
     let stdin = std::io::stdin();
-    let bad = leg_codegen::eval::eval_stream(&evaluator, stdin.lock(), &mut out.0).map_err(|e| {
-        // Reading standard input and writing standard output are the stream's only I/O.
-        if e.kind() == std::io::ErrorKind::InvalidData {
-            Error::Io { path: PathBuf::from("<standard input>"), source: e }
-        } else {
-            stdout_error(e)
-        }
-    })?;
+    let bad = leg_codegen::eval::eval_stream(&evaluator, stdin.lock(), &mut out.0)?;
     if bad > 0 {
         note(format!("{bad} line(s) answered with an error"));
     }
@@ -584,7 +577,20 @@ fn main() -> ExitCode {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::FAILURE,
         // The reader of standard output stopped reading (`… | head`): what it wanted, it has.
-        Err(Error::Io { source, .. }) if source.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(Error::Stream { stream: leg_codegen::Stream::Output, source })
+            if source.kind() == std::io::ErrorKind::BrokenPipe =>
+        {
+            ExitCode::SUCCESS
+        }
+        // The command line's streams are standard input and output.
+        Err(Error::Stream { stream, source }) => {
+            let (verb, name) = match stream {
+                leg_codegen::Stream::Input => ("read", "standard input"),
+                leg_codegen::Stream::Output => ("write", "standard output"),
+            };
+            note(format!("error: cannot {verb} {name}: {source}"));
+            ExitCode::FAILURE
+        }
         Err(e) => {
             note(format!("error: {e}"));
             ExitCode::FAILURE

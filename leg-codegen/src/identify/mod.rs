@@ -17,6 +17,7 @@ pub mod write;
 use crate::eval::Evaluator;
 use crate::interface::Id;
 use crate::mechanics::regressor::{BaseParameters, PER_LINK, inertial_parameters};
+use crate::problem::{Data, DataProblem};
 use crate::state::State;
 use crate::{Base, Error, Options, Spec};
 
@@ -85,22 +86,21 @@ impl Setup {
             let read = crate::eval::object(line).and_then(|obj| {
                 let s = self.parser.state(&obj)?;
                 if !obj.contains_key("tau") {
-                    return Err("no `tau` (the measured joint torques)".to_string());
+                    return Err(Data::NoTorque.of("tau"));
                 }
                 within_limits(&s)?;
                 Ok(s)
             });
             match read {
                 Ok(s) => samples.push(s),
-                Err(e) => bad.push(format!("line {}: {e}", n + 1)),
+                Err(e) => bad.push(e.at(n + 1)),
             }
             if bad.len() >= 100 {
-                bad.push(format!("(reading stopped at line {}: more lines may be bad)", n + 1));
-                break;
+                return Err(Error::Data { problems: bad, stopped_at: Some(n + 1) });
             }
         }
         if !bad.is_empty() {
-            return Err(Error::Data { problems: bad });
+            return Err(Error::Data { problems: bad, stopped_at: None });
         }
         Ok(samples)
     }
@@ -120,21 +120,22 @@ pub fn read_log(path: &std::path::Path) -> Result<String, Error> {
     if bytes.len() as u64 > crate::source::MAX_FILE {
         let limit = crate::source::MAX_FILE >> 20;
         return Err(Error::Data {
-            problems: vec![format!("the log is larger than {limit} MiB, the largest input read")],
+            problems: vec![Data::TooLarge { limit_mib: limit }.into()],
+            stopped_at: None,
         });
     }
-    let bad: Vec<String> = bytes
+    let bad: Vec<DataProblem> = bytes
         .split(|&b| b == b'\n')
         .enumerate()
         .filter_map(|(i, line)| {
             std::str::from_utf8(line).err().map(|e| {
                 let at = e.valid_up_to();
-                format!("line {}: not UTF-8: byte {} (0x{:02x}) is not valid UTF-8", i + 1, at + 1, line[at])
+                DataProblem::from(Data::NotUtf8 { at: at + 1, byte: line[at] }).at(i + 1)
             })
         })
         .collect();
     if !bad.is_empty() {
-        return Err(Error::Data { problems: bad });
+        return Err(Error::Data { problems: bad, stopped_at: None });
     }
     let text = String::from_utf8(bytes).unwrap_or_default();
     Ok(crate::source::without_bom(&text).to_string())
@@ -156,7 +157,7 @@ pub mod limits {
 }
 
 /// A sample's values within [`limits`].
-fn within_limits(s: &Sample) -> Result<(), String> {
+fn within_limits(s: &Sample) -> Result<(), DataProblem> {
     let fields: [(&str, &[f64], f64, &str); 11] = [
         ("q", &s.q, limits::ANGLE, "rad"),
         ("qd", &s.qd, limits::RATE, "rad/s"),
@@ -171,11 +172,8 @@ fn within_limits(s: &Sample) -> Result<(), String> {
         ("euler_dd", &s.euler_dd, limits::ACCELERATION, "rad/s²"),
     ];
     for (field, values, max, unit) in fields {
-        if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| v.abs() > max) {
-            return Err(format!(
-                "`{field}` entry {} is {v:e} {unit}, beyond the largest a log may hold ({max:e} {unit}): check the units",
-                i + 1
-            ));
+        if let Some((i, &value)) = values.iter().enumerate().find(|(_, v)| v.abs() > max) {
+            return Err(Data::Magnitude { entry: i + 1, value, max, unit }.of(field));
         }
     }
     Ok(())

@@ -184,14 +184,16 @@ pub fn import_str(text: &str, path: &Path, opts: &ImportOptions) -> Result<Impor
         }
         _ => None,
     };
-    let (Some(robot), Some(chain)) = (&robot, chain.filter(|_| cx.is_empty())) else {
-        return Err(cx.finish_urdf(path));
-    };
     let file = path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-    let built = build::spec(&mut cx, robot, &chain, opts, path, &file);
-    if !cx.is_empty() {
-        return Err(cx.finish_urdf(path));
-    }
+    let built = match (&robot, chain) {
+        (Some(robot), Some(chain)) if cx.is_empty() => {
+            Some(build::spec(&mut cx, robot, &chain, opts, path, &file))
+        }
+        _ => None,
+    };
+    cx.finish_urdf(path)?;
+    let built =
+        built.ok_or_else(|| Error::Internal { message: "a URDF was refused without a reason".into() })?;
     let yaml = built.spec.to_yaml(Placement::Origins, &built.notes);
     // The text must read back as the spec it was written from: one reader, one set of rules.
     let back = crate::parse_spec(&yaml, &path.with_extension("imported.yaml"))
