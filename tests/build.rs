@@ -12,7 +12,7 @@ fn main() {
     let long = spec.with_parameter("L3", 0.42).expect("the spec has L3");
     leg_codegen::Builder::from_spec(long)
         .file_name("wright1999_long_shank.rs")
-        .generate()
+        .write()
         .unwrap_or_else(|e| panic!("{e}"));
 
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
@@ -20,7 +20,7 @@ fn main() {
     let path = out.join("random_formulas.yaml");
     std::fs::write(&path, &yaml).expect("OUT_DIR is writable");
     let spec = leg_codegen::parse_spec(&yaml, &path).unwrap_or_else(|e| panic!("{e}"));
-    leg_codegen::Builder::from_spec(spec).generate().unwrap_or_else(|e| panic!("{e}"));
+    leg_codegen::Builder::from_spec(spec).write().unwrap_or_else(|e| panic!("{e}"));
     println!("cargo:rerun-if-changed=src/random_formulas.rs");
 }
 

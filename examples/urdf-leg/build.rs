@@ -11,7 +11,7 @@ fn main() {
     let mut leg = ImportOptions::new("trunk", "fl_foot");
     leg.foot_offset = [0.0, 0.0, -0.02];
     leg.name = Some("front_left".into());
-    if let Err(e) = Builder::from_urdf("robot.urdf", leg).generate() {
+    if let Err(e) = Builder::from_urdf("robot.urdf", leg).write() {
         // Every error with its file, line and column, then fail the build.
         eprintln!("{e}");
         std::process::exit(1);

@@ -261,7 +261,7 @@ pub enum Stream {
 /// [`Ctxt::finish`] or [`Ctxt::finish_urdf`] (dropping it unended, and so losing what it
 /// holds, fails a debug build's assertion).
 #[derive(Debug, Default)]
-pub struct Ctxt {
+pub(crate) struct Ctxt {
     diagnostics: Vec<Diagnostic>,
     finished: bool,
 }
@@ -287,6 +287,7 @@ impl Ctxt {
     }
 
     /// Whether nothing was recorded.
+    #[cfg(feature = "urdf")]
     pub fn is_empty(&self) -> bool {
         self.diagnostics.is_empty()
     }
@@ -301,6 +302,7 @@ impl Ctxt {
 
     /// Ends collection of a URDF's problems: the URDF's error with them, in file order, or
     /// `Ok(())`.
+    #[cfg(feature = "urdf")]
     pub fn finish_urdf(mut self, path: &Path) -> Result<(), Error> {
         match self.sorted() {
             None => Ok(()),
@@ -335,7 +337,7 @@ fn distance(a: &str, b: &str) -> usize {
 }
 
 /// The nearest candidate to `name`, if it is near enough to be a likely typo.
-pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub(crate) fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(2);
     candidates
         .into_iter()
@@ -347,11 +349,6 @@ pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         .filter(|(d, _, _)| *d <= limit)
         .min()
         .map(|(_, _, c)| c)
-}
-
-/// " (did you mean `x`?)" or nothing.
-pub fn suggestion<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
-    nearest(name, candidates).map(|c| format!(" (did you mean `{c}`?)")).unwrap_or_default()
 }
 
 #[cfg(test)]

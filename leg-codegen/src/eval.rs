@@ -14,13 +14,14 @@
 //! outputs are not finite is answered with `{"line": N, "error": "..."}` naming the field, and
 //! evaluation goes on.
 
+use crate::error::nearest;
 use crate::interface::{InputGroup, group_len, group_name};
 use crate::lower::{Model, Shape};
 use crate::problem::{Data, DataProblem};
 use crate::state::{AttitudeValue, State};
 use crate::validate::check::evaluate;
 use crate::validate::reference::Chain;
-use crate::{Base, Error, Form, Options, ParamMode, Spec, nearest};
+use crate::{Base, Error, Form, Options, ParamMode, Spec};
 use nalgebra::{Matrix3, Vector3};
 use serde_json::{Map, Value, json};
 use std::collections::BTreeSet;

@@ -10,28 +10,6 @@
 use crate::formula::Shape;
 use crate::spec::{Attitude, Base};
 
-/// How link parameters enter a kernel.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
-pub enum ParamMode {
-    /// Folded into constants at generation time (the firmware default).
-    #[default]
-    Baked,
-    /// Read at run time from a generated `Params<T>` struct, the first argument of every
-    /// function.
-    Runtime,
-}
-
-/// Where a kernel's standard outputs come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
-pub enum Form {
-    /// The spec's formulas (for the paper's leg: the paper's equations, corrected).
-    #[default]
-    Paper,
-    /// Derived by symbolic Newton–Euler from the spec's kinematics alone
-    /// ([`crate::mechanics::derived`]); the spec's other outputs are kept.
-    Derived,
-}
-
 /// A group of kernel inputs: the IR's inputs are entries of these.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum InputGroup {

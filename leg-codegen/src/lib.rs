@@ -5,8 +5,8 @@
 //! The pipeline, one module each: `urdf` (a robot's URDF → a spec, optional) → [`spec`]
 //! (YAML → typed spec, with the physics rules) →
 //! [`formula`] (the formula language) → [`interface`] (the declared standard outputs and their
-//! typed arguments) → [`ir`] (the expression graph) → [`mechanics`] (kinematics and the
-//! Newton–Euler derivation on the graph) → [`lower`] (spec → one graph of outputs) → emit
+//! typed arguments) → `ir` (the expression graph) → `mechanics` (kinematics and the
+//! Newton–Euler derivation on the graph) → `lower` (spec → one graph of outputs) → emit
 //! (Rust source) → [`validate`] (the numeric reference and `check`).
 //!
 //! The layers, as in prost-build:
@@ -24,11 +24,24 @@
 //! leg_codegen::Builder::new("specs/wright1999.yaml")
 //!     .params(leg_codegen::ParamMode::Baked)
 //!     .form(leg_codegen::Form::Derived)
-//!     .generate()
+//!     .write()
 //!     .expect("leg spec");
 //! // and in its src/lib.rs:
 //! // pub mod leg { include!(concat!(env!("OUT_DIR"), "/wright1999.rs")); }
 //! ```
+//!
+//! # Stable API
+//! What a user of the crate may rely on, and what keeps its meaning across releases: the items
+//! at the crate root ([`generate`], [`generate_file`], [`compile`], [`expand`], [`Builder`],
+//! [`Input`], [`Options`], [`Form`], [`ParamMode`], [`Base`], [`Attitude`], [`Spec`],
+//! [`load_spec`], [`parse_spec`], [`Error`], [`Diagnostic`], [`Loc`], [`Problem`], [`Stream`],
+//! [`Model`] and its outputs' names and shapes, [`EmitOptions`], [`OpCounts`]); the modules [`problem`] (every cause of an
+//! error, matchable), [`spec`] (the spec as read and written), [`interface`] (the table of
+//! standard outputs and their typed arguments), [`formula`] (the formula language and its
+//! errors), `urdf`, [`validate`] (`check` and the numeric reference), [`state`], `eval` and
+//! `identify`. The modules `ir`, `lower`, `mechanics` and `rng` are public only for the
+//! project's own tests and benchmarks: they are hidden from these docs and change without
+//! notice.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
@@ -36,10 +49,14 @@ mod emit;
 mod error;
 pub mod formula;
 pub mod interface;
+#[doc(hidden)]
 pub mod ir;
+#[doc(hidden)]
 pub mod lower;
+#[doc(hidden)]
 pub mod mechanics;
 pub mod problem;
+#[doc(hidden)]
 pub mod rng;
 mod source;
 pub mod spec;
@@ -56,14 +73,36 @@ pub mod eval;
 pub mod identify;
 
 pub use emit::EmitOptions;
-pub use error::{Ctxt, Diagnostic, Error, Loc, Problem, Stream, nearest, suggestion};
-pub use interface::{Form, ParamMode};
+pub(crate) use error::Ctxt;
+pub use error::{Diagnostic, Error, Loc, Problem, Stream};
 pub use ir::OpCounts;
 pub use lower::{Model, Shape};
 pub use spec::read::{load_spec, parse_spec};
 pub use spec::{Attitude, Base, Spec};
 
 use std::path::{Path, PathBuf};
+
+/// How link parameters enter a kernel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum ParamMode {
+    /// Folded into constants at generation time (the firmware default).
+    #[default]
+    Baked,
+    /// Read at run time from a generated `Params<T>` struct, the first argument of every
+    /// function.
+    Runtime,
+}
+
+/// Where a kernel's standard outputs come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum Form {
+    /// The spec's formulas (for the paper's leg: the paper's equations, corrected).
+    #[default]
+    Paper,
+    /// Derived by symbolic Newton–Euler from the spec's kinematics alone
+    /// ([`crate::mechanics::derived`]); the spec's other outputs are kept.
+    Derived,
+}
 
 /// What a kernel is generated as, apart from the spec: how parameters enter, which form, on
 /// which base, emitted how. The builder, the macro and the command line all hand one of these
@@ -355,7 +394,7 @@ impl Builder {
 
     /// Generates the kernel, writes it if its content changed, prints `cargo:rerun-if-changed`
     /// for a spec file, and returns the path written.
-    pub fn generate(&self) -> Result<PathBuf, Error> {
+    pub fn write(&self) -> Result<PathBuf, Error> {
         let loaded;
         let spec = match &self.source {
             Source::File(input) => {

@@ -1,6 +1,9 @@
 //! A deterministic random number generator (SplitMix64), so that every run of `check`, the
 //! tests and the benchmarks sees the same states. The one copy: the build script of the test
 //! crate and the fuzz seeds use it too.
+//!
+//! Not part of the stable API (see the crate docs): the project's own tests and benchmarks
+//! read it, and it changes without notice.
 
 /// SplitMix64.
 #[derive(Debug, Clone)]

@@ -43,7 +43,7 @@ const C6: f64 = f64::from_bits(0xBDA8_FAE9_BE88_38D4);
 /// |x| ≤ 1e5 rad: k = the integer nearest x/(π/2); one round of fdlibm's "medium" reduction,
 /// y0 + y1 = x − k (P1 + P1T) with x − k P1 exact (Sterbenz), good to 85 bits; where that
 /// cancelled more than 16 bits (x within 2^-16 |x| of a multiple of π/2, rare) the two finer
-/// rounds of fdlibm ([`near_a_multiple_of_half_pi`]); then fdlibm's minimax polynomials on the
+/// rounds of fdlibm (`near_a_multiple_of_half_pi`); then fdlibm's minimax polynomials on the
 /// remainder rounded to one double (fdlibm also carries its tail y1 through the polynomials;
 /// dropping it costs up to half an ulp more): ≤ 2 ulp, as tested against a double-double
 /// reference (`tests/tests/trig.rs`: 1.53 ulp found, libm 0.77 on the same arguments). Beyond
@@ -155,7 +155,7 @@ const TO_INT: f64 = 6_755_399_441_055_744.0;
 /// by π/4 with π/4 split in three parts (Cody–Waite), then minimax polynomials on [−π/4, π/4]:
 /// ≤ 2 ulp, or ≤ 2^-26 absolute near a zero of sin or cos, tested on every f32 from 2^-12 to
 /// 8192 rad (`tests/tests/trig.rs`). Beyond, out of line, the exact remainder by integer
-/// arithmetic against 256 bits of 2/π ([`remainder_large32`]), so that the same holds for every
+/// arithmetic against 256 bits of 2/π (`remainder_large32`), so that the same holds for every
 /// finite f32; NaN and ±∞ give NaN.
 pub fn sincos32(x: f32) -> (f32, f32) {
     let ax = libm::fabsf(x);

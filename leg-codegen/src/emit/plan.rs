@@ -3,9 +3,10 @@
 //! dependency order with sin/cos pairs scheduled, what it returns, and its documentation. A
 //! writer only spells the plan in its language.
 
+use crate::ParamMode;
 use crate::interface::{Arg, InputGroup, InputKey, OutputGroup, entry_names, group_doc};
 use crate::ir::{Node, NodeId, NodeMap, OpCounts};
-use crate::lower::{Kernel, Model, Origin, Output, ParamMode, Shape};
+use crate::lower::{Kernel, Model, Origin, Output, Shape};
 use crate::mechanics::Graph;
 
 /// Where one group of an argument's entries is, structurally: the writer spells the path.

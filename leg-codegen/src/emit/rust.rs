@@ -9,9 +9,10 @@
 
 use super::EmitOptions;
 use super::plan::{self, Name, Place, Plan, Read, Returns, Statement};
+use crate::ParamMode;
 use crate::interface::{Arg, InputGroup, group_doc};
 use crate::ir::{Node, NodeId};
-use crate::lower::{Kernel, Model, ParamMode, Shape, camel_case};
+use crate::lower::{Kernel, Model, Shape, camel_case};
 use crate::spec::{Attitude, Base};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;

@@ -49,7 +49,7 @@ fn stack(setup: &Setup, samples: &[Sample]) -> (DMatrix<f64>, DVector<f64>) {
 /// holding an ∞ or NaN never does.
 const SVD_SWEEPS: usize = 10_000;
 
-/// The SVD of a matrix of finite entries, within [`SVD_SWEEPS`]; `None` otherwise.
+/// The SVD of a matrix of finite entries, within 10,000 sweeps; `None` otherwise.
 pub fn svd(w: DMatrix<f64>, vectors: bool) -> Option<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
     if w.iter().any(|v| !v.is_finite()) {
         return None;

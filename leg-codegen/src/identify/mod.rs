@@ -4,7 +4,7 @@
 //! generator's `base_regressor` and `known_torques`), so logged torques give β by weighted least
 //! squares ([`fit`]). The full set π is then chosen physically consistent by construction (the
 //! log-Cholesky parametrisation of each link's pseudo-inertia) and nearest the spec's current
-//! values among those that reproduce β ([`consistent`]). [`write`] turns it into a spec that
+//! values among those that reproduce β ([`consistent`]). [`write`](mod@write) turns it into a spec that
 //! regenerates a kernel; [`excite`] designs a trajectory that excites every base parameter,
 //! and [`plot`] draws measured against predicted torques.
 

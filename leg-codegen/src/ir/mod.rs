@@ -1,5 +1,8 @@
 //! The expression IR: a hash-consed DAG of scalar operations.
 //!
+//! Not part of the stable API (see the crate docs): the project's own tests and benchmarks
+//! read it, and it changes without notice.
+//!
 //! Nodes live in a `Vec` with children before parents, so index order is a valid evaluation
 //! order; an identical node is stored once (the memo table), which is the common-subexpression
 //! elimination. Constants are keyed by `f64::to_bits`. The simplifying constructors

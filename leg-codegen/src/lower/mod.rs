@@ -1,8 +1,11 @@
 //! Lowering a spec into one graph of outputs, each with its declared signature.
 //!
+//! Not part of the stable API (see the crate docs): the project's own tests and benchmarks
+//! read it, and it changes without notice.
+//!
 //! The kernel's inputs and kinematics are built first ([`crate::mechanics::kinematics`]), the
-//! built-in names are views of them ([`names`]), the spec's formulas are lowered against those
-//! ([`formula`]), and for the derived form the standard outputs come from the derivation
+//! built-in names are views of them (`names`), the spec's formulas are lowered against those
+//! (`formula`), and for the derived form the standard outputs come from the derivation
 //! instead ([`crate::mechanics::derived`]). Every output gets its arguments from the interface
 //! table if it is standard, or from the input groups its formula mentions otherwise.
 
@@ -11,7 +14,7 @@ mod functions;
 mod names;
 
 pub use crate::formula::Shape;
-pub use crate::interface::{Form, ParamMode};
+use crate::{Form, ParamMode};
 pub(crate) use formula::fits_f32;
 
 use crate::error::{Ctxt, Diagnostic, Error};
@@ -154,7 +157,7 @@ pub(crate) const TYPE_NAMES: &[&str] = &[
 ];
 
 /// The Rust type name of a declared input: `target_foot_angle` → `TargetFootAngle`.
-pub fn camel_case(name: &str) -> String {
+pub(crate) fn camel_case(name: &str) -> String {
     name.split('_')
         .filter(|w| !w.is_empty())
         .map(|w| {

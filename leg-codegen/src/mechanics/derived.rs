@@ -57,12 +57,12 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
     let no_gravity = al.neg(kin.body.g_body);
     let fg_tip = al.mul(&foot_from_body, fg);
     let (fg_tip_push, fg_foot_push) = (al.neg(fg_tip), al.neg(fg_foot));
-    let motion = |qd: &[NodeId], qdd: &[NodeId], w: V3, wd: V3, base: V3, f: V3| Motion {
+    let motion = |qd: &[NodeId], qdd: &[NodeId], w: V3, wd: V3, r0dd_minus_g: V3, f: V3| Motion {
         qd: qd.to_vec(),
         qdd: qdd.to_vec(),
         omega0: w,
         alpha0: wd,
-        base,
+        r0dd_minus_g,
         tip_force: f,
     };
     let full = chain.rnea(g, &motion(&qd, &qdd, omega0, alpha0, base_acc, fg_tip));

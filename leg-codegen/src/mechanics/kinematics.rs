@@ -6,15 +6,16 @@
 
 use super::linalg::{Algebra, M3, V3};
 use super::rnea;
+use crate::ParamMode;
+use crate::interface::InputGroup;
 use crate::interface::InputKey;
-use crate::interface::{InputGroup, ParamMode};
 use crate::ir::NodeId;
 use crate::mechanics::Graph;
 use crate::spec::{Attitude, Base, Gravity, Quantity, Rotation, Spec};
 
 /// The body: attitude, gravity and the shoulder.
 #[derive(Debug, Clone)]
-pub struct Body {
+pub struct BodyNodes {
     /// A01 of eq 11: world components → body components (`None` when the attitude is only the
     /// direction of gravity).
     pub a01: Option<M3>,
@@ -30,7 +31,7 @@ pub struct Body {
 
 /// One link: its joint, frame, geometry and inertia.
 #[derive(Debug, Clone)]
-pub struct Link {
+pub struct LinkNodes {
     /// A_{i,i-1}(q_i): the previous frame's components → this frame's.
     pub rotation: M3,
     /// A_{i,0}: body components → this frame's.
@@ -61,9 +62,9 @@ pub struct Link {
 #[derive(Debug, Clone)]
 pub struct Kinematics {
     /// The body.
-    pub body: Body,
+    pub body: BodyNodes,
     /// The links from the shoulder out.
-    pub links: Vec<Link>,
+    pub links: Vec<LinkNodes>,
 }
 
 /// A spec quantity as a node: a constant when baked, a parameter input (or a formula of
@@ -226,10 +227,10 @@ impl Kinematics {
                 Algebra { g }.scale(gravity, v3(&down))
             }
         };
-        let body = Body { a01, e3, gravity, g_body, shoulder };
+        let body = BodyNodes { a01, e3, gravity, g_body, shoulder };
 
         // Eqs 13 and 15: A_{i,i-1}(q) = R_passive(axis_i, q_i) · A_{i,i-1}(0); A_{i,0} chains them.
-        let mut links: Vec<Link> = Vec::with_capacity(spec.dof());
+        let mut links: Vec<LinkNodes> = Vec::with_capacity(spec.dof());
         for (idx, link) in spec.links.iter().enumerate() {
             let angle = g.input(InputKey::State(InputGroup::Q, idx as u8));
             let mut al = Algebra { g };
@@ -255,14 +256,27 @@ impl Kinematics {
             let mass = q(g, &link.mass);
             let spring =
                 link.spring.as_ref().map(|s| [s.stiffness, s.rest_angle, s.damping].map(|x| q(g, &x)));
-            links.push(Link { rotation, to_link, axis, tip, com, mass, inertia, x, xc, z, omega, spring });
+            links.push(LinkNodes {
+                rotation,
+                to_link,
+                axis,
+                tip,
+                com,
+                mass,
+                inertia,
+                x,
+                xc,
+                z,
+                omega,
+                spring,
+            });
         }
         Kinematics { body, links }
     }
 
     /// The chain for the Newton–Euler recursion.
-    pub fn chain(&self) -> rnea::Chain<'_> {
-        rnea::Chain { links: &self.links, shoulder: self.body.shoulder }
+    pub fn chain(&self) -> rnea::Geometry<'_> {
+        rnea::Geometry { links: &self.links, shoulder: self.body.shoulder }
     }
 
     /// A_{n,0}: body components → the foot (last link) frame's.

@@ -1,6 +1,9 @@
 //! Symbolic mechanics on the IR: the chain's kinematics as typed nodes, vector algebra and the
 //! unrolled factorisation, the Newton–Euler recursion and its inertial-parameter regressor, the
 //! base parameters, and the derived form built from them.
+//!
+//! Not part of the stable API (see the crate docs): the project's own tests and benchmarks
+//! read it, and it changes without notice.
 
 pub mod derived;
 pub mod kinematics;

@@ -5,7 +5,7 @@
 //! the simplifier folds away, so structure (H's zero block, the sparsity of the rotations)
 //! emerges in the code without being assumed.
 
-use super::kinematics::Link;
+use super::kinematics::LinkNodes;
 use super::linalg::{Algebra, V3};
 use super::regressor::PER_LINK;
 use crate::ir::NodeId;
@@ -14,14 +14,14 @@ use crate::mechanics::Graph;
 /// The chain as the recursion reads it: the kinematics' links, each joint placed where the
 /// previous link's tip (or, for the first, the shoulder) is.
 #[derive(Debug, Clone, Copy)]
-pub struct Chain<'k> {
+pub struct Geometry<'k> {
     /// The links from the shoulder out.
-    pub links: &'k [Link],
+    pub links: &'k [LinkNodes],
     /// X0: the first joint in body components.
     pub shoulder: V3,
 }
 
-impl Chain<'_> {
+impl Geometry<'_> {
     /// Where joint `i` sits in the previous frame (X0 in body components for the first).
     fn origin(&self, i: usize) -> V3 {
         if i == 0 { self.shoulder } else { self.links[i - 1].tip }
@@ -45,7 +45,7 @@ pub struct Motion {
     /// Body angular acceleration, body components.
     pub alpha0: V3,
     /// Acceleration of the body frame's origin minus gravity, body components.
-    pub base: V3,
+    pub r0dd_minus_g: V3,
     /// External force on the foot tip, in the last link's frame.
     pub tip_force: V3,
 }
@@ -76,14 +76,14 @@ pub struct LinkMotion {
 /// The (row, column) of each inertia parameter's entries, Ixx … Izz.
 const INERTIA_ENTRIES: [(usize, usize); 6] = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
 
-impl Chain<'_> {
+impl Geometry<'_> {
     /// The forward pass: each link's motion, from the body out.
     pub fn forward(&self, g: &mut Graph, m: &Motion) -> Vec<LinkMotion> {
         let mut al = Algebra { g };
         // Frame 0 is the body: its angular velocity and acceleration, and the acceleration
         // (minus gravity) of the point where the next joint sits, all before rotating.
         let (mut w, mut wd) = (m.omega0, m.alpha0);
-        let mut acc = m.base;
+        let mut acc = m.r0dd_minus_g;
         let mut out = Vec::with_capacity(self.links.len());
         for (i, link) in self.links.iter().enumerate() {
             // The previous link's motion carried to this joint's origin.

@@ -3,7 +3,7 @@
 //!
 //! The schema is documented for users in `docs/spec.md`; this module defines it: [`read`]
 //! builds a [`Spec`] from YAML (schema errors), [`validate`] holds the physics rules it applies
-//! on the way (masses, inertias, rotations), and [`write`] is the one writer, whose text
+//! on the way (masses, inertias, rotations), and [`write`](mod@write) is the one writer, whose text
 //! `read` reads back to the same spec.
 
 use crate::error::Loc;
@@ -350,7 +350,7 @@ impl crate::formula::Scalars for Numbers<'_> {
 }
 
 /// Rz(yaw)·Ry(pitch)·Rx(roll): the frame URDF's `rpy` turns to, its axes as columns.
-pub fn rpy_matrix([r, p, y]: [f64; 3]) -> [[f64; 3]; 3] {
+pub(crate) fn rpy_matrix([r, p, y]: [f64; 3]) -> [[f64; 3]; 3] {
     let (sr, cr, sp, cp, sy, cy) =
         (libm::sin(r), libm::cos(r), libm::sin(p), libm::cos(p), libm::sin(y), libm::cos(y));
     [

@@ -1,7 +1,7 @@
 //! Reading a spec: the marked YAML tree into [`Spec`], with the physics rules of
 //! [`super::validate`] applied to each entry and every formula parsed.
 //!
-//! Every problem is recorded in a [`Ctxt`] and reading goes on, so that one run reports all of
+//! Every problem is recorded in the error collector and reading goes on, so that one run reports all of
 //! a spec's errors, each with its line and column.
 
 use super::validate::{self, limits};
@@ -367,7 +367,7 @@ fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Sp
         None => {
             cx.error(root.loc, Schema::Missing { what: "the spec".into(), key: "body" });
             let base = Base::default();
-            let body = Body { gravity: Gravity::Down(Quantity::Number(0.0)), shoulder: None, base };
+            let body = WrittenBody { gravity: Gravity::Down(Quantity::Number(0.0)), shoulder: None, base };
             (body, root.loc)
         }
     };
@@ -678,13 +678,13 @@ fn read_axis(cx: &mut Ctxt, node: &Node, what: &str) -> [f64; 3] {
 }
 
 /// The body as written: the shoulder may come from the first link's `origin` instead.
-struct Body {
+struct WrittenBody {
     gravity: Gravity,
     shoulder: Option<([Quantity; 3], Loc)>,
     base: Base,
 }
 
-fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
+fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> WrittenBody {
     let b = entries(cx, n, "`body`", BODY_KEYS);
     let gravity = match b.get("gravity") {
         Some(g) if matches!(g.kind, Kind::Seq(_)) => {
@@ -728,7 +728,7 @@ fn read_body(cx: &mut Ctxt, reader: &Reader, n: &Node) -> Body {
         }
         _ => Base::Moving(attitude.and_then(|(w, _)| Attitude::from_name(&w)).unwrap_or_default()),
     };
-    Body { gravity, shoulder, base }
+    WrittenBody { gravity, shoulder, base }
 }
 
 fn read_formulas(cx: &mut Ctxt, node: &Node, what: &str, lines: &[Vec<char>]) -> Vec<Definition> {

@@ -29,7 +29,7 @@ pub fn within(v: f64, max: f64) -> bool {
 }
 
 /// The eigenvalues of a symmetric 3×3 matrix, ascending (the trigonometric method).
-pub fn symmetric_eigenvalues(a: [[f64; 3]; 3]) -> [f64; 3] {
+pub(crate) fn symmetric_eigenvalues(a: [[f64; 3]; 3]) -> [f64; 3] {
     let p1 = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
     let mut e = if p1 == 0.0 {
         [a[0][0], a[1][1], a[2][2]]

@@ -6,7 +6,7 @@
 //! it, said so in a comment, and, where it changes a written value, reported with its size.
 
 use super::ImportOptions;
-use super::chain::{Chain, Moving};
+use super::chain::{Moving, Serial};
 use super::geometry::{self, M3, V3};
 use super::model::{Joint, JointKind, Robot};
 use crate::error::Ctxt;
@@ -89,7 +89,7 @@ struct Told {
 pub fn spec(
     cx: &mut Ctxt,
     robot: &Robot,
-    chain: &Chain,
+    chain: &Serial,
     opts: &ImportOptions,
     path: &Path,
     file: &str,
@@ -347,7 +347,7 @@ fn limits(j: &Joint, told: &mut Told, keys: &mut Vec<(&'static str, Vec<String>)
 }
 
 /// Where the foot point comes from.
-fn foot_note(chain: &Chain, opts: &ImportOptions) -> String {
+fn foot_note(chain: &Serial, opts: &ImportOptions) -> String {
     let through: Vec<String> = chain.rigid_after.iter().map(|f| format!("`{}`", f.joint.name)).collect();
     let how =
         if through.is_empty() { String::new() } else { format!(", through joint(s) {}", through.join(", ")) };
@@ -386,7 +386,7 @@ fn recorded(j: &Joint, told: &mut Told) -> Vec<String> {
 
 /// The notes on what the import ignored: mimic constraints, elements and attributes that
 /// describe no rigid-body property; and the values the reader changed.
-fn ignored(robot: &Robot, chain: &Chain, told: &mut Told) {
+fn ignored(robot: &Robot, chain: &Serial, told: &mut Told) {
     for j in &chain.mimics {
         told.info.push(format!(
             "joint `{}` mimics `{}`: <mimic> is ignored, the kernels take it as an independent joint",

@@ -62,7 +62,7 @@ pub struct Moving<'r> {
 
 /// The chain.
 #[derive(Debug, Clone)]
-pub struct Chain<'r> {
+pub struct Serial<'r> {
     /// The moving joints from the base out.
     pub joints: Vec<Moving<'r>>,
     /// The foot point in the last body's frame.
@@ -99,7 +99,7 @@ pub fn chain<'r>(
     foot: &str,
     offset: V3,
     locks: &Locks,
-) -> Option<Chain<'r>> {
+) -> Option<Serial<'r>> {
     let names = || robot.links.iter().map(|l| l.name.as_str());
     let mut known = true;
     for (what, name) in [("base", base), ("foot", foot)] {
@@ -266,5 +266,5 @@ pub fn chain<'r>(
         );
     }
     let foot = if rigid_after.is_empty() { offset } else { foot_pose.point(offset) };
-    Some(Chain { joints, foot, rigid_after, mimics })
+    Some(Serial { joints, foot, rigid_after, mimics })
 }

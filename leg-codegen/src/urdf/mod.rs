@@ -9,7 +9,7 @@
 //! warning, or repaired on request. The body frame is the base link's and gravity is written in
 //! it (`[0, 0, -9.81]` unless told otherwise). docs/spec.md, "From URDF", has the conventions.
 //!
-//! The import builds a [`Spec`] ([`build`]) that the one spec writer turns into text, and every
+//! The import builds a [`Spec`] (`build`) that the one spec writer turns into text, and every
 //! problem is reported at its line of the URDF.
 
 mod build;

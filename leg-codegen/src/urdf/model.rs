@@ -214,7 +214,9 @@ impl<'d> Reader<'_, 'd> {
     fn known_attributes(&mut self, node: roxmltree::Node, known: &[&str]) {
         for a in node.attributes() {
             if !known.contains(&a.name()) {
-                let hint = crate::error::suggestion(a.name(), known.iter().copied());
+                let hint = crate::error::nearest(a.name(), known.iter().copied())
+                    .map(|n| format!(" (did you mean `{n}`?)"))
+                    .unwrap_or_default();
                 let key = (node.tag_name().name().to_string(), format!("`{}`{hint}", a.name()));
                 let line = self.at(node).line;
                 self.unknown.entry(key).or_default().push(line);

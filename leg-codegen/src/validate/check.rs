@@ -8,10 +8,12 @@
 use super::oracle;
 use super::reference::Chain;
 use super::sample::{Ranges, random_states};
-use crate::interface::{Form, Id, ParamMode, STANDARD};
+use crate::error::nearest;
+use crate::interface::{Id, STANDARD};
 use crate::lower::Model;
 use crate::state::State;
-use crate::{Error, OpCounts, Options, Spec, nearest};
+use crate::{Error, OpCounts, Options, Spec};
+use crate::{Form, ParamMode};
 
 /// How many states, from which seed, in which ranges.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,5 +1,5 @@
 //! Validation: the one state type and its random draw ([`sample`]), the numeric reference
-//! ([`reference`]), the reference value of each standard output ([`oracle`]), and `check`,
+//! ([`reference`](mod@reference)), the reference value of each standard output ([`oracle`]), and `check`,
 //! which compares kernels against it ([`check`]).
 
 pub mod check;
