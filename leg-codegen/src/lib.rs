@@ -256,8 +256,8 @@ thread_local! {
 }
 
 /// [`load_spec`], but a file read again with the same text is not parsed again: a crate that
-/// expands one spec into several kernels (paper, runtime parameters, derived) parses it once,
-/// which was a third of the generator's time for the paper's three.
+/// expands one spec into several kernels (paper, runtime parameters, derived) parses it once
+/// (parsing it three times would be a third of the generator's time for the paper's three).
 fn load_spec_cached(path: &Path) -> Result<Spec, Error> {
     let text = spec::read::read_source(path)?;
     let hit = LAST_SPEC.with_borrow(|last| match last {

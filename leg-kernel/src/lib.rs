@@ -21,8 +21,10 @@
 //! [`batch`] evaluates a kernel over slices of states, with the `simd` feature on SIMD lanes.
 //!
 //! Contracts: no generated function can panic (straight-line IEEE arithmetic; the firmware build
-//! in CI proves that no panic machinery is linked) or allocate. NaN or infinite inputs give NaN
-//! or infinite outputs; [`ik`] and [`checked`] turn them into errors.
+//! in CI proves that no panic machinery is linked) or allocate. A NaN in an input entry a
+//! function reads (its doc lists them) gives a NaN in its result; infinities propagate as IEEE
+//! says, which is not always to an infinity (atan2(∞, 1) = π/2). [`ik`] and [`checked`] are the
+//! calls that can fail, and return `Result`.
 //!
 //! Every generated function is straight-line code, generic over [`Scalar`] (f32, f64 and, with
 //! the `simd` feature, SIMD lanes), whose arguments are the typed values of [`input`]: the

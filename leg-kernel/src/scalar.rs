@@ -2,8 +2,11 @@
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-/// The arithmetic a generated kernel body needs. Implemented for `f32` and `f64` with `libm`
-/// (no `std`); a SIMD lane type can implement it to run the same body on several states.
+/// The arithmetic a generated kernel body needs. Implemented for `f32` and `f64` without `std`:
+/// sine and cosine (one call for both, reduced correctly for every argument) and f32's square
+/// root (the FPU's instruction on a Cortex-M4F) from `leg-math`, the rest from `libm`; a SIMD
+/// lane type can implement it to run the same body on several
+/// states.
 pub trait Scalar:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
 {

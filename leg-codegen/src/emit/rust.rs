@@ -281,9 +281,9 @@ fn function(model: &Model, plan: &Plan, opts: &EmitOptions) -> String {
     }
 
     // The statements are written as text, which rustc (or syn, for the formatted file) lexes
-    // once: building them token by token, cloning each operand's tokens into every use, was
-    // most of the generator's time; writing each straight into one buffer avoids a string per
-    // node as well.
+    // once: building them token by token, cloning each operand's tokens into every use, would
+    // be most of the generator's time; writing each straight into one buffer avoids a string
+    // per node as well.
     let write_name = |text: &mut String, id: NodeId| {
         match plan.names.at(id) {
             Name::Temp(t) => write!(text, "t{}", t.0),

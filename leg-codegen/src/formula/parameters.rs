@@ -1,6 +1,7 @@
 //! Formulas of parameters (a kinematic quantity written `pi / 2` or `thigh / 2`), walked once
-//! for every target: a number (the spec's value of a quantity, with libm, as the kernels and
-//! the simplifier compute) or a node of a kernel's graph (a runtime parameter's formula).
+//! for every target: a number (the spec's value of a quantity, with libm, as the simplifier
+//! folds a baked kernel's constants) or a node of a kernel's graph (a runtime parameter's
+//! formula).
 
 use super::{Ast, AstKind, BinOp, FormulaError};
 

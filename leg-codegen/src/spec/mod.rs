@@ -289,7 +289,7 @@ impl Quantity {
 }
 
 /// The value of a formula of parameters and numbers (a kinematic quantity written as a
-/// formula), with `libm` as the kernels and the simplifier compute. The kernels build the same
+/// formula), with `libm`, as the simplifier folds a baked kernel's constants. The kernels build the same
 /// formula into their graph ([`crate::mechanics::kinematics::quantity`]): baked, it folds to
 /// this number.
 pub fn constant(ast: &Ast, parameters: &[Parameter]) -> Result<f64, FormulaError> {

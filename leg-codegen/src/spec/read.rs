@@ -268,7 +268,7 @@ impl Reader<'_> {
             return Quantity::Param { index, negate };
         }
         // A formula of parameters (`pi / 2`, `2 * L1`): a plain name that is not a parameter
-        // is a typo, and said so as before.
+        // is a typo, and said so with the nearest parameter.
         let simple_name = name.chars().all(|c| c.is_alphanumeric() || c == '_');
         let formula = if simple_name { None } else { parse_formula(t).ok() };
         match formula.map(|ast| (super::constant(&ast, self.params), ast)) {
