@@ -13,6 +13,7 @@ use crate::ParamMode;
 use crate::interface::{Arg, InputGroup, group_doc};
 use crate::ir::{Node, NodeId};
 use crate::lower::{Kernel, Model, Shape, camel_case};
+use crate::mechanics::Graph;
 use crate::spec::{Attitude, Base};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
@@ -254,9 +255,28 @@ fn chunks(statements: &[Statement]) -> impl Iterator<Item = &[Statement]> {
 }
 
 fn function(model: &Model, plan: &Plan, opts: &EmitOptions) -> String {
-    let k = &model.kernel;
-    let g = &model.graph;
     let kc = &opts.kernel_crate;
+    let (args, binds, arg_docs) = arguments(&model.kernel, plan);
+    let text = statements(&model.graph, plan);
+    let (ret_ty, ret) = returned(plan);
+    let doc = docs(plan, arg_docs).into_iter().map(|line| {
+        let line = format!(" {line}");
+        quote! { #[doc = #line] }
+    });
+    let fname = ident(plan.name);
+    let signature = quote! {
+        #(#doc)*
+        #[allow(non_snake_case, clippy::all)]
+        #[inline]
+        #[must_use]
+        pub fn #fname<T: #kc::Scalar>(#(#args),*) -> #ret_ty
+    };
+    format!("{signature} {{ {binds} {text} {ret} }}")
+}
+
+/// The parameters of the signature, the `let`s that bind the entries each one's value reads,
+/// and each one's line of the docs.
+fn arguments(k: &Kernel, plan: &Plan) -> (Vec<TokenStream>, String, Vec<String>) {
     let mut args = Vec::new();
     let mut binds = String::new();
     let mut arg_docs = Vec::new();
@@ -279,60 +299,92 @@ fn function(model: &Model, plan: &Plan, opts: &EmitOptions) -> String {
     for n in &plan.params_read {
         binds.push_str(&format!("let {n} = p.{n};"));
     }
+    (args, binds, arg_docs)
+}
 
-    // The statements are written as text, which rustc (or syn, for the formatted file) lexes
-    // once: building them token by token, cloning each operand's tokens into every use, would
-    // be most of the generator's time; writing each straight into one buffer avoids a string
-    // per node as well.
-    let write_name = |text: &mut String, id: NodeId| {
-        match plan.names.at(id) {
-            Name::Temp(t) => write!(text, "t{}", t.0),
-            Name::Input(key) => text.write_str(&plan.input_names[key as usize]),
+/// The body's statements, as text: rustc (or syn, for the formatted file) lexes it once.
+/// Building them token by token, cloning each operand's tokens into every use, would be most
+/// of the generator's time; writing each straight into one buffer avoids a string per node as
+/// well.
+///
+/// Temporaries are declared 64 at a time and assigned once each. One `let` per temporary would
+/// nest one lexical scope per statement, and LLVM's debug-info emission recurses through them:
+/// a few thousand crash rustc in debug builds (SIGSEGV). Release code is identical either way.
+/// An array pattern (`let [t1, t2]: [T; 2];`) declares them in fewer tokens than a tuple: 8%
+/// less time for rustc to expand the paper's three kernels.
+fn statements(g: &Graph, plan: &Plan) -> String {
+    let mut text = String::with_capacity(24 * plan.statements.len());
+    for chunk in chunks(&plan.statements) {
+        text.push_str("let [");
+        let mut count = 0;
+        for statement in chunk {
+            match *statement {
+                Statement::SinCos(s, c, _) => write!(text, "t{}, t{},", s.0, c.0),
+                Statement::One(id) => write!(text, "t{},", id.0),
+            }
+            .expect("writes to a String");
+            count += statement.width();
         }
-        .expect("writes to a String")
-    };
-    let write_statement = |text: &mut String, statement: &Statement| {
-        let id = match *statement {
-            Statement::SinCos(s, c, a) => {
-                write!(text, "(t{}, t{}) = ", s.0, c.0).expect("writes to a String");
-                write_name(text, a);
-                text.push_str(".sin_cos();");
-                return;
-            }
-            Statement::One(id) => id,
-        };
-        write!(text, "t{} = ", id.0).expect("writes to a String");
-        let (a, b, sep, end) = match g.node(id) {
-            Node::Const(bits) => {
-                write!(text, "T::from_f64({});", lit_text(f64::from_bits(bits))).expect("writes to a String");
-                return;
-            }
-            Node::Neg(a) => {
-                text.push('-');
-                (a, None, "", ";")
-            }
-            Node::Add(a, b) => (a, Some(b), " + ", ";"),
-            Node::Sub(a, b) => (a, Some(b), " - ", ";"),
-            Node::Mul(a, b) => (a, Some(b), " * ", ";"),
-            Node::Div(a, b) => (a, Some(b), " / ", ";"),
-            Node::Atan2(y, x) => (y, Some(x), ".atan2(", ");"),
-            Node::Sin(a) => (a, None, "", ".sin();"),
-            Node::Cos(a) => (a, None, "", ".cos();"),
-            Node::Tan(a) => (a, None, "", ".tan();"),
-            Node::Asin(a) => (a, None, "", ".asin();"),
-            Node::Acos(a) => (a, None, "", ".acos();"),
-            Node::Sqrt(a) => (a, None, "", ".sqrt();"),
-            Node::Abs(a) => (a, None, "", ".abs();"),
-            Node::Input(_) => unreachable!("inputs are bound, not assigned"),
-        };
-        write_name(text, a);
-        text.push_str(sep);
-        if let Some(b) = b {
-            write_name(text, b);
-        }
-        text.push_str(end);
-    };
+        write!(text, "]: [T; {count}];").expect("writes to a String");
+        chunk.iter().for_each(|st| statement(&mut text, g, plan, st));
+    }
+    text
+}
 
+/// An operand: its temporary or its input's binding.
+fn write_name(text: &mut String, plan: &Plan, id: NodeId) {
+    match plan.names.at(id) {
+        Name::Temp(t) => write!(text, "t{}", t.0),
+        Name::Input(key) => text.write_str(&plan.input_names[key as usize]),
+    }
+    .expect("writes to a String")
+}
+
+/// One assignment.
+fn statement(text: &mut String, g: &Graph, plan: &Plan, statement: &Statement) {
+    let id = match *statement {
+        Statement::SinCos(s, c, a) => {
+            write!(text, "(t{}, t{}) = ", s.0, c.0).expect("writes to a String");
+            write_name(text, plan, a);
+            text.push_str(".sin_cos();");
+            return;
+        }
+        Statement::One(id) => id,
+    };
+    write!(text, "t{} = ", id.0).expect("writes to a String");
+    let (a, b, sep, end) = match g.node(id) {
+        Node::Const(bits) => {
+            write!(text, "T::from_f64({});", lit_text(f64::from_bits(bits))).expect("writes to a String");
+            return;
+        }
+        Node::Neg(a) => {
+            text.push('-');
+            (a, None, "", ";")
+        }
+        Node::Add(a, b) => (a, Some(b), " + ", ";"),
+        Node::Sub(a, b) => (a, Some(b), " - ", ";"),
+        Node::Mul(a, b) => (a, Some(b), " * ", ";"),
+        Node::Div(a, b) => (a, Some(b), " / ", ";"),
+        Node::Atan2(y, x) => (y, Some(x), ".atan2(", ");"),
+        Node::Sin(a) => (a, None, "", ".sin();"),
+        Node::Cos(a) => (a, None, "", ".cos();"),
+        Node::Tan(a) => (a, None, "", ".tan();"),
+        Node::Asin(a) => (a, None, "", ".asin();"),
+        Node::Acos(a) => (a, None, "", ".acos();"),
+        Node::Sqrt(a) => (a, None, "", ".sqrt();"),
+        Node::Abs(a) => (a, None, "", ".abs();"),
+        Node::Input(_) => unreachable!("inputs are bound, not assigned"),
+    };
+    write_name(text, plan, a);
+    text.push_str(sep);
+    if let Some(b) = b {
+        write_name(text, plan, b);
+    }
+    text.push_str(end);
+}
+
+/// The return type and the returned expression.
+fn returned(plan: &Plan) -> (TokenStream, TokenStream) {
     let leaf = |n: &NodeId| {
         let id = match plan.names.at(*n) {
             Name::Temp(t) => Ident::new(&format!("t{}", t.0), Span::call_site()),
@@ -354,7 +406,7 @@ fn function(model: &Model, plan: &Plan, opts: &EmitOptions) -> String {
             quote! { [#(#rows),*] }
         }
     };
-    let (ret_ty, ret) = match &plan.returns {
+    match &plan.returns {
         Returns::Group { group, fields } => {
             // The group's struct, each field from its member's run of entries.
             let ty = ident(group.kernel_type);
@@ -385,29 +437,11 @@ fn function(model: &Model, plan: &Plan, opts: &EmitOptions) -> String {
             };
             (ty, value(*shape, nodes))
         }
-    };
-
-    // Temporaries are declared 64 at a time and assigned once each. One `let` per temporary
-    // would nest one lexical scope per statement, and LLVM's debug-info emission recurses
-    // through them: a few thousand crash rustc in debug builds (SIGSEGV). Release code is
-    // identical either way. An array pattern (`let [t1, t2]: [T; 2];`) declares them in fewer
-    // tokens than a tuple: 8% less time for rustc to expand the paper's three kernels.
-    let mut text = String::with_capacity(24 * plan.statements.len());
-    for chunk in chunks(&plan.statements) {
-        text.push_str("let [");
-        let mut count = 0;
-        for statement in chunk {
-            match *statement {
-                Statement::SinCos(s, c, _) => write!(text, "t{}, t{},", s.0, c.0),
-                Statement::One(id) => write!(text, "t{},", id.0),
-            }
-            .expect("writes to a String");
-            count += statement.width();
-        }
-        write!(text, "]: [T; {count}];").expect("writes to a String");
-        chunk.iter().for_each(|statement| write_statement(&mut text, statement));
     }
+}
 
+/// The function's doc lines: the plan's, its arguments, and the inputs its value reads.
+fn docs(plan: &Plan, arg_docs: Vec<String>) -> Vec<String> {
     let mut doc = plan.doc.clone();
     if !arg_docs.is_empty() {
         doc.push(String::new());
@@ -425,19 +459,7 @@ fn function(model: &Model, plan: &Plan, opts: &EmitOptions) -> String {
             read.join(", ")
         )
     });
-    let doc = doc.iter().map(|line| {
-        let line = format!(" {line}");
-        quote! { #[doc = #line] }
-    });
-    let fname = ident(plan.name);
-    let signature = quote! {
-        #(#doc)*
-        #[allow(non_snake_case, clippy::all)]
-        #[inline]
-        #[must_use]
-        pub fn #fname<T: #kc::Scalar>(#(#args),*) -> #ret_ty
-    };
-    format!("{signature} {{ {binds} {text} {ret} }}")
+    doc
 }
 
 /// Formats generated items as a file with the `@generated` header.
