@@ -1,5 +1,6 @@
 //! `cargo bench -p leg-bench`: the generated kernels of the paper's leg against the numeric
-//! reference, dynibo and k, per operation, on the same seeded states (cycled through 256).
+//! reference, dynibo and k, per operation, on the same seeded states (cycled through 256); and
+//! the same kernels written in C (`build.rs`) beside the Rust ones.
 //!
 //! Peers: the reference evaluates every term (body motion, gravity, ground force) like the
 //! kernels; dynibo runs its fixed-base algorithms (no body motion, no ground force) on the same
@@ -9,7 +10,7 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use leg_bench::{
-    Args, KSolver, args, dynibo_robot, fixed_base_states, full_states, ik_targets, k_leg, reference_chain,
+    Args, KSolver, args, c, dynibo_robot, fixed_base_states, full_states, ik_targets, k_leg, reference_chain,
 };
 use leg_kernel::batch;
 use leg_kernel::ik::{self, Baked, FootOrientation};
@@ -98,6 +99,13 @@ fn benches(c: &mut Criterion) {
             black_box(derived::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
         }))
     });
+    for (name, c) in [("C paper f64", &c::PAPER), ("C derived f64", &c::DERIVED)] {
+        g.bench_function(name, |b| {
+            b.iter(cycle(&a64, |a| {
+                black_box(c.inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
+            }))
+        });
+    }
     g.bench_function("reference (nalgebra)", |b| {
         b.iter(cycle(&full, |x| {
             black_box(chain.rnea(x));
@@ -132,6 +140,13 @@ fn benches(c: &mut Criterion) {
             black_box(paper::mass_matrix(&a.q));
         }))
     });
+    for (name, c) in [("C paper f64", &c::PAPER), ("C derived f64", &c::DERIVED)] {
+        g.bench_function(name, |b| {
+            b.iter(cycle(&a64, |a| {
+                black_box(c.mass_matrix(&a.q));
+            }))
+        });
+    }
     g.bench_function("reference (nalgebra)", |b| {
         b.iter(cycle(&full, |x| {
             black_box(chain.mass_matrix(&x.q));
@@ -161,6 +176,13 @@ fn benches(c: &mut Criterion) {
             black_box(derived::forward_dynamics(&a.state, &a.tau, &a.body, &a.force));
         }))
     });
+    for (name, c) in [("C paper f64", &c::PAPER), ("C derived f64", &c::DERIVED)] {
+        g.bench_function(name, |b| {
+            b.iter(cycle(&a64, |a| {
+                black_box(c.forward_dynamics(&a.state, &a.tau, &a.body, &a.force));
+            }))
+        });
+    }
     g.bench_function("reference (nalgebra, H and bias, Cholesky)", |b| {
         b.iter(cycle(&full, |x| {
             let bias = chain.rnea(&leg_codegen::state::State { qdd: vec![0.0; 4], ..x.clone() }).tau;

@@ -17,6 +17,113 @@ leg_derive::leg_kernel!(
     module = derived_matrix
 );
 
+/// The C kernels of the paper's leg (`build.rs`), through leg-kernel's own `repr(C)` values.
+pub mod c {
+    use leg_kernel::{BodyMotion, Euler321, GroundForce, JointState};
+
+    type Body = BodyMotion<f64, Euler321<f64>>;
+
+    macro_rules! kernel {
+        ($lib:literal, $id:ident, $mm:ident, $fd:ident) => {
+            #[link(name = $lib, kind = "static")]
+            unsafe extern "C" {
+                fn $id(
+                    state: *const JointState<f64, 4>,
+                    qdd: *const [f64; 4],
+                    body: *const Body,
+                    force: *const GroundForce<f64>,
+                    tau: *mut [f64; 4],
+                );
+                fn $mm(q: *const [f64; 4], h: *mut [[f64; 4]; 4]);
+                fn $fd(
+                    state: *const JointState<f64, 4>,
+                    tau: *const [f64; 4],
+                    body: *const Body,
+                    force: *const GroundForce<f64>,
+                    qdd: *mut [f64; 4],
+                );
+            }
+        };
+    }
+    kernel!("c_paper", c_paper_inverse_dynamics_f64, c_paper_mass_matrix_f64, c_paper_forward_dynamics_f64);
+    kernel!(
+        "c_derived",
+        c_derived_inverse_dynamics_f64,
+        c_derived_mass_matrix_f64,
+        c_derived_forward_dynamics_f64
+    );
+
+    /// One form's three kernels as safe functions.
+    pub struct Form {
+        inverse_dynamics: unsafe extern "C" fn(
+            *const JointState<f64, 4>,
+            *const [f64; 4],
+            *const Body,
+            *const GroundForce<f64>,
+            *mut [f64; 4],
+        ),
+        mass_matrix: unsafe extern "C" fn(*const [f64; 4], *mut [[f64; 4]; 4]),
+        forward_dynamics: unsafe extern "C" fn(
+            *const JointState<f64, 4>,
+            *const [f64; 4],
+            *const Body,
+            *const GroundForce<f64>,
+            *mut [f64; 4],
+        ),
+    }
+
+    /// The paper's formulas, in C.
+    pub const PAPER: Form = Form {
+        inverse_dynamics: c_paper_inverse_dynamics_f64,
+        mass_matrix: c_paper_mass_matrix_f64,
+        forward_dynamics: c_paper_forward_dynamics_f64,
+    };
+    /// The derived form, in C.
+    pub const DERIVED: Form = Form {
+        inverse_dynamics: c_derived_inverse_dynamics_f64,
+        mass_matrix: c_derived_mass_matrix_f64,
+        forward_dynamics: c_derived_forward_dynamics_f64,
+    };
+
+    impl Form {
+        /// Joint torques.
+        pub fn inverse_dynamics(
+            &self,
+            x: &JointState<f64, 4>,
+            qdd: &[f64; 4],
+            body: &Body,
+            f: &GroundForce<f64>,
+        ) -> [f64; 4] {
+            let mut tau = [0.0; 4];
+            // SAFETY: every pointer is a live value of the layout the C function declares.
+            unsafe { (self.inverse_dynamics)(x, qdd, body, f, &mut tau) };
+            tau
+        }
+
+        /// The mass matrix.
+        pub fn mass_matrix(&self, q: &[f64; 4]) -> [[f64; 4]; 4] {
+            let mut h = [[0.0; 4]; 4];
+            // SAFETY: as above.
+            unsafe { (self.mass_matrix)(q, &mut h) };
+            h
+        }
+
+        /// Joint accelerations.
+        pub fn forward_dynamics(
+            &self,
+            x: &JointState<f64, 4>,
+            tau: &[f64; 4],
+            body: &Body,
+            f: &GroundForce<f64>,
+        ) -> [f64; 4] {
+            let mut qdd = [0.0; 4];
+            // SAFETY: as above.
+            unsafe { (self.forward_dynamics)(x, tau, body, f, &mut qdd) };
+            qdd
+        }
+    }
+}
+
 /// `a`'s body with its attitude as a rotation matrix (body → world, rows): A01ᵀ.
 pub fn matrix_body(a: &Args<f64>) -> derived_matrix::Body<f64> {
     let a01 = paper::body_rotation(&a.attitude);

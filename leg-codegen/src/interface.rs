@@ -249,6 +249,21 @@ impl Arg {
         }
     }
 
+    /// The C writer's struct for the argument (`PREFIX_<this>_f64_t`), or `None` for the
+    /// joint arrays (`const double q[N]`) and a declared input (its struct is named after it).
+    pub fn c_struct(self) -> Option<&'static str> {
+        match self {
+            Arg::Positions | Arg::Accelerations | Arg::Torques | Arg::Declared(_) => None,
+            Arg::State => Some("joint_state"),
+            Arg::Attitude => Some("attitude"),
+            Arg::Body => Some("body"),
+            Arg::GroundForce => Some("ground_force"),
+            Arg::GroundForceFoot => Some("ground_force_foot"),
+            Arg::EulerRates => Some("euler_rates"),
+            Arg::EulerAccelerations => Some("euler_accelerations"),
+        }
+    }
+
     /// The argument's Rust type, with `joints` for the joint count (a declared input's type is
     /// its own newtype, named after the input).
     pub fn rust_type(self, joints: &str) -> String {

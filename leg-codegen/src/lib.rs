@@ -72,7 +72,7 @@ pub mod eval;
 #[cfg(feature = "identify")]
 pub mod identify;
 
-pub use emit::EmitOptions;
+pub use emit::{CFiles, EmitOptions};
 pub(crate) use error::Ctxt;
 pub use error::{Diagnostic, Error, Loc, Problem, Stream};
 pub use ir::OpCounts;
@@ -220,6 +220,23 @@ pub fn generate_file(spec: &Spec, opts: &Options) -> Result<String, Error> {
     emit::file(&g.model.kernel, &g.source)
 }
 
+/// The kernel in C: `NAME.h` and `NAME.c`, C99 and freestanding, every function in f32 and
+/// f64, computing the Rust kernel's bits (docs/spec.md, "Kernels in C").
+pub fn generate_c(spec: &Spec, opts: &Options) -> Result<CFiles, Error> {
+    let model = compile(spec, opts)?;
+    Ok(emit::c_files(&model, &opts.emit))
+}
+
+/// The language a kernel is written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Lang {
+    /// A Rust module over `leg-kernel` (`NAME.rs`).
+    #[default]
+    Rust,
+    /// C99 (`NAME.h` and `NAME.c`).
+    C,
+}
+
 /// Where a kernel's spec comes from.
 #[derive(Debug, Clone)]
 pub enum Input {
@@ -325,6 +342,7 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     file_name: Option<String>,
     opts: Options,
+    lang: Lang,
 }
 
 impl Builder {
@@ -332,7 +350,7 @@ impl Builder {
     /// cargo runs build scripts).
     pub fn new(spec: impl Into<PathBuf>) -> Self {
         let source = Source::File(Input::Spec(spec.into()));
-        Builder { source, out_dir: None, file_name: None, opts: Options::default() }
+        Builder::with(source, Options::default())
     }
 
     /// A builder for the chain of a URDF, so that the URDF stays the single source: its spec is
@@ -342,18 +360,17 @@ impl Builder {
     pub fn from_urdf(urdf: impl Into<PathBuf>, import: urdf::ImportOptions) -> Self {
         let source = Source::File(Input::Urdf(urdf.into(), import));
         let opts = Options { form: Form::Derived, ..Options::default() };
-        Builder { source, out_dir: None, file_name: None, opts }
+        Builder::with(source, opts)
     }
 
     /// A builder for a spec already in memory, such as a loaded spec with other parameters
     /// ([`Spec::with_parameter`]); nothing is watched for changes.
     pub fn from_spec(spec: Spec) -> Self {
-        Builder {
-            source: Source::Spec(Box::new(spec)),
-            out_dir: None,
-            file_name: None,
-            opts: Options::default(),
-        }
+        Builder::with(Source::Spec(Box::new(spec)), Options::default())
+    }
+
+    fn with(source: Source, opts: Options) -> Self {
+        Builder { source, out_dir: None, file_name: None, opts, lang: Lang::Rust }
     }
 
     /// Baked (default) or runtime parameters.
@@ -386,14 +403,34 @@ impl Builder {
         self
     }
 
-    /// The file name (default: `<spec name>.rs`).
+    /// The file name (default: `<spec name>.rs`; for C, `<prefix>.h` and `<prefix>.c`, and
+    /// this name is not used).
     pub fn file_name(mut self, name: impl Into<String>) -> Self {
         self.file_name = Some(name.into());
         self
     }
 
+    /// The language to write (default Rust).
+    pub fn lang(mut self, lang: Lang) -> Self {
+        self.lang = lang;
+        self
+    }
+
+    /// The prefix of a C kernel's names and files (default: the spec's name).
+    pub fn c_prefix(mut self, prefix: impl Into<String>) -> Self {
+        self.opts.emit.c_prefix = Some(prefix.into());
+        self
+    }
+
+    /// Whether to write the flat entry too (default not): every function by index on runs of
+    /// scalars, for bindings to other languages (`leg_kernel::flat`).
+    pub fn flat(mut self, flat: bool) -> Self {
+        self.opts.emit.flat = flat;
+        self
+    }
+
     /// Generates the kernel, writes it if its content changed, prints `cargo:rerun-if-changed`
-    /// for a spec file, and returns the path written.
+    /// for a spec file, and returns the path written (for C, the `.c`; the `.h` is beside it).
     pub fn write(&self) -> Result<PathBuf, Error> {
         let loaded;
         let spec = match &self.source {
@@ -404,7 +441,6 @@ impl Builder {
             }
             Source::Spec(spec) => spec.as_ref(),
         };
-        let text = generate_file(spec, &self.opts)?;
         let dir = match &self.out_dir {
             Some(d) => d.clone(),
             None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or_else(|| Error::Option {
@@ -412,11 +448,29 @@ impl Builder {
                 message: "not given, and OUT_DIR is not set: call from build.rs or give out_dir".into(),
             })?,
         };
-        let path = dir.join(self.file_name.clone().unwrap_or_else(|| format!("{}.rs", spec.name)));
-        let unchanged = std::fs::read_to_string(&path).is_ok_and(|old| old == text);
-        if !unchanged {
-            std::fs::write(&path, text).map_err(|source| Error::Io { path: path.clone(), source })?;
+        match self.lang {
+            Lang::Rust => {
+                let path = dir.join(self.file_name.clone().unwrap_or_else(|| format!("{}.rs", spec.name)));
+                write_if_changed(&path, &generate_file(spec, &self.opts)?)?;
+                Ok(path)
+            }
+            Lang::C => {
+                let files = generate_c(spec, &self.opts)?;
+                let stem = self.opts.emit.c_prefix.clone().unwrap_or_else(|| spec.name.clone());
+                write_if_changed(&dir.join(format!("{stem}.h")), &files.header)?;
+                let path = dir.join(format!("{stem}.c"));
+                write_if_changed(&path, &files.source)?;
+                Ok(path)
+            }
         }
-        Ok(path)
     }
+}
+
+/// Writes `text` to `path` unless the file holds it already (so that cargo and make see no
+/// change).
+pub fn write_if_changed(path: &Path, text: &str) -> Result<(), Error> {
+    if std::fs::read_to_string(path).is_ok_and(|old| old == text) {
+        return Ok(());
+    }
+    std::fs::write(path, text).map_err(|source| Error::Io { path: path.to_path_buf(), source })
 }

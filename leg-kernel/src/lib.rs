@@ -55,6 +55,7 @@ extern crate self as leg_kernel;
 
 pub mod batch;
 pub mod checked;
+pub mod flat;
 pub mod ik;
 pub mod input;
 pub mod output;

@@ -21,8 +21,20 @@ fn runtime() -> Options {
 fn generated_code_matches_the_golden_files() {
     let spec = leg_codegen::load_spec(&golden_dir().join("arm.yaml")).expect("fixture loads");
     let bless = std::env::var_os("LEG_CODEGEN_BLESS").is_some();
-    for (file, opts) in [("arm.rs", Options::default()), ("arm_runtime.rs", runtime())] {
-        let got = generate_file(&spec, &opts).expect("fixture generates");
+    let flat = |o: Options| Options { emit: leg_codegen::EmitOptions { flat: true, ..o.emit }, ..o };
+    let mut c_opts = flat(runtime());
+    c_opts.emit.c_prefix = Some("arm_runtime_flat".into());
+    let c = leg_codegen::generate_c(&spec, &c_opts).expect("fixture generates C");
+    let files = [
+        ("arm.rs", generate_file(&spec, &Options::default())),
+        ("arm_runtime.rs", generate_file(&spec, &runtime())),
+        // The flat entry, in Rust and in C (with the C writer's header and source).
+        ("arm_runtime_flat.rs", generate_file(&spec, &flat(runtime()))),
+        ("arm_runtime_flat.h", Ok(c.header)),
+        ("arm_runtime_flat.c", Ok(c.source)),
+    ];
+    for (file, got) in files {
+        let got = got.expect("fixture generates");
         let path = golden_dir().join(file);
         if bless {
             std::fs::write(&path, &got).expect("golden dir is writable");
@@ -344,9 +356,10 @@ fn jacobian_differentiates_a_formula_by_inputs() {
 fn standard_table() -> String {
     use leg_codegen::interface::{Arg, Needs, STANDARD};
     let mut t = String::from(
-        "| output | arguments | returns | derived | on | what it is |\n| --- | --- | --- | --- | --- | --- |\n",
+        "| output | arguments | returns | derived | on | C (f64; f32 alike) | what it is |\n| --- | --- | --- | --- | --- | --- | --- |\n",
     );
     for s in STANDARD {
+        let c = c_signature(s.name, s.args, Some(s.shape.rust_type()));
         let args: Vec<String> =
             s.args.iter().map(|a: &Arg| format!("`{}: {}`", a.param(), a.rust_type("N"))).collect();
         let on = match s.needs {
@@ -358,7 +371,7 @@ fn standard_table() -> String {
         };
         let derived = if s.derived { "yes" } else { "formula only" };
         t.push_str(&format!(
-            "| `{}` | {} | `{}` | {derived} | {on} | {} |\n",
+            "| `{}` | {} | `{}` | {derived} | {on} | `{c}` | {} |\n",
             s.name,
             args.join(", "),
             s.shape.rust_type(),
@@ -372,8 +385,9 @@ fn standard_table() -> String {
             .iter()
             .map(|a: &Arg| format!("`{}: {}`", a.param(), a.rust_type("N")))
             .collect();
+        let c = c_signature(g.name, &g.args(leg_codegen::Base::default()), None);
         t.push_str(&format!(
-            "| `{}` (group) | {} | `{}<T>` | yes | every kernel | {} |\n",
+            "| `{}` (group) | {} | `{}<T>` | yes | every kernel | `{c}` | {} |\n",
             g.name,
             args.join(", "),
             g.kernel_type,
@@ -381,6 +395,38 @@ fn standard_table() -> String {
         ));
     }
     t
+}
+
+/// A standard output's C declaration in f64 for the table (`P` the prefix): a scalar is
+/// returned, a vector or matrix written to `out`, a group returned as its struct.
+fn c_signature(name: &str, args: &[leg_codegen::interface::Arg], shape: Option<&str>) -> String {
+    let mut params: Vec<String> = args
+        .iter()
+        .map(|a| match a.c_struct() {
+            Some(s) => format!("const P_{s}_f64_t *{}", a.param()),
+            None => format!("const double {}[N]", a.param()),
+        })
+        .collect();
+    // `[[T; 3]; N]` → `out[N][3]`: the Rust type's lengths, outermost first.
+    let dims = |ty: &str| -> Vec<String> {
+        let mut d: Vec<String> = ty
+            .split(';')
+            .skip(1)
+            .map(|d| d.trim_matches(|c: char| c == ']' || c.is_whitespace()).to_string())
+            .collect();
+        d.reverse();
+        d
+    };
+    let ret = match shape {
+        None => format!("P_{name}_result_f64_t"),
+        Some("T") => "double".into(),
+        Some(ty) => {
+            params
+                .push(format!("double out{}", dims(ty).iter().map(|d| format!("[{d}]")).collect::<String>()));
+            "void".into()
+        }
+    };
+    format!("{ret} P_{name}_f64({})", params.join(", "))
 }
 
 #[test]

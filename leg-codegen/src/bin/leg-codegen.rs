@@ -8,7 +8,7 @@ use clap::{Args, Parser, Subcommand};
 use leg_codegen::validate::check::{FORMS_AGREE, Report, Settings, Verdict};
 use leg_codegen::validate::reference::Chain;
 use leg_codegen::validate::sample::Ranges;
-use leg_codegen::{Attitude, Base, Error, Form, Options, ParamMode, Spec};
+use leg_codegen::{Attitude, Base, Error, Form, Lang, Options, ParamMode, Spec};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -106,12 +106,42 @@ enum Command {
 struct GenerateArgs {
     #[command(flatten)]
     kernel: Kernel,
-    /// Write to this file instead of standard output.
+    /// Rust: write to this file instead of standard output. C: the directory to write
+    /// PREFIX.h and PREFIX.c into (created if absent).
     #[arg(short, long)]
     output: Option<PathBuf>,
     /// Read link parameters from a `Params` argument at run time instead of baking them.
     #[arg(long)]
     runtime: bool,
+    /// The language: rust (a module over leg-kernel) or c (C99, freestanding, f32 and f64).
+    #[arg(long, default_value = "rust", value_parser = parse_lang)]
+    lang: Lang,
+    /// The prefix of the C names and files (default: the spec's name).
+    #[arg(long, value_parser = parse_identifier)]
+    prefix: Option<String>,
+    /// Also write the flat entry: every function by index on runs of scalars (Rust `call`,
+    /// C `PREFIX_call_f32`/`_f64`), for bindings to other languages.
+    #[arg(long)]
+    flat: bool,
+}
+
+fn parse_lang(s: &str) -> Result<Lang, String> {
+    match s {
+        "rust" => Ok(Lang::Rust),
+        "c" => Ok(Lang::C),
+        _ => Err("one of rust, c".into()),
+    }
+}
+
+/// A C identifier.
+fn parse_identifier(s: &str) -> Result<String, String> {
+    let mut chars = s.chars();
+    let first_ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
+    if first_ok && chars.all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        Ok(s.to_string())
+    } else {
+        Err("a C identifier: letters, digits and `_`, not starting with a digit".into())
+    }
 }
 
 #[derive(Args)]
@@ -286,6 +316,29 @@ fn generate(a: GenerateArgs, out: &mut Out) -> Result<bool, Error> {
             spec.name
         ));
     }
+    if a.lang == Lang::C {
+        let Some(dir) = a.output else {
+            return Err(Error::Option {
+                option: "output",
+                message: "C is two files: give the directory to write them into (`-o DIR`)".into(),
+            });
+        };
+        let opts = leg_codegen::Options {
+            emit: leg_codegen::EmitOptions { c_prefix: a.prefix.clone(), flat: a.flat, ..opts.emit },
+            ..opts
+        };
+        let files = leg_codegen::generate_c(&spec, &opts)?;
+        std::fs::create_dir_all(&dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
+        let stem = a.prefix.unwrap_or_else(|| spec.name.clone());
+        for (ext, text) in [("h", &files.header), ("c", &files.source)] {
+            leg_codegen::write_if_changed(&dir.join(format!("{stem}.{ext}")), text)?;
+        }
+        return Ok(true);
+    }
+    if a.prefix.is_some() {
+        return Err(Error::Option { option: "prefix", message: "names C kernels only (`--lang c`)".into() });
+    }
+    let opts = leg_codegen::Options { emit: leg_codegen::EmitOptions { flat: a.flat, ..opts.emit }, ..opts };
     let text = leg_codegen::generate_file(&spec, &opts)?;
     match a.output {
         Some(path) => write_file(&path, &text)?,

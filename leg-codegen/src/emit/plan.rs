@@ -4,7 +4,7 @@
 //! writer only spells the plan in its language.
 
 use crate::ParamMode;
-use crate::interface::{Arg, InputGroup, InputKey, OutputGroup, entry_names, group_doc};
+use crate::interface::{Arg, InputGroup, InputKey, OutputGroup, entry_names, group_doc, group_len};
 use crate::ir::{Node, NodeId, NodeMap, OpCounts};
 use crate::lower::{Kernel, Model, Origin, Output, Shape};
 use crate::mechanics::Graph;
@@ -105,6 +105,34 @@ pub(crate) struct Plan<'m> {
     pub returns: Returns,
     /// The state inputs it reads, by binding name, in the interface's order.
     pub inputs_read: Vec<String>,
+}
+
+impl Plan<'_> {
+    /// How many scalars the flat entry's input of this function holds: the runtime
+    /// parameters, then each argument's entries.
+    pub fn flat_inputs(&self, k: &Kernel) -> usize {
+        let params = if self.params { k.parameters.len() } else { 0 };
+        params + self.args.iter().map(|a| arg_len(k, a.arg)).sum::<usize>()
+    }
+
+    /// How many scalars its result holds.
+    pub fn flat_outputs(&self) -> usize {
+        match &self.returns {
+            Returns::Value { nodes, .. } => nodes.len(),
+            Returns::Group { fields, .. } => fields.iter().map(|(_, _, nodes)| nodes.len()).sum(),
+        }
+    }
+}
+
+/// How many scalars an argument holds (its `repr(C)` layout is that many in a row).
+pub(crate) fn arg_len(k: &Kernel, arg: Arg) -> usize {
+    arg.groups()
+        .into_iter()
+        .map(|g| match g {
+            InputGroup::Declared(i) => k.inputs[i as usize].size,
+            g => group_len(g, k.dof, k.base),
+        })
+        .sum()
 }
 
 /// The binding names of a group's entries.

@@ -137,6 +137,7 @@ pub(crate) fn items(model: &Model, opts: &EmitOptions) -> String {
         out.extend(quote! {
             #[doc = #doc]
             #[derive(Debug, Clone, Copy, PartialEq, Default)]
+            #[repr(transparent)]
             pub struct #ty<T>(pub #inner);
         });
     }
@@ -144,10 +145,133 @@ pub(crate) fn items(model: &Model, opts: &EmitOptions) -> String {
         out.extend(params_struct(k, opts));
     }
     let mut source = out.to_string();
-    for output in &model.outputs {
-        source.push_str(&function(model, &plan::plan(model, output), opts));
+    let plans: Vec<Plan> = model.outputs.iter().map(|o| plan::plan(model, o)).collect();
+    for plan in &plans {
+        source.push_str(&function(model, plan, opts));
+    }
+    if opts.flat {
+        source.push_str(&flat(k, &plans, opts));
     }
     source
+}
+
+/// The flat entry (`leg_kernel::flat`): the table of functions and `call`, which unpacks a
+/// run of scalars into each function's typed arguments and its result into another.
+fn flat(k: &Kernel, plans: &[Plan], opts: &EmitOptions) -> String {
+    let kc_path = &opts.kernel_crate;
+    let kc = quote!(#kc_path).to_string().replace(' ', "");
+    let mut table = String::new();
+    let mut arms = String::new();
+    for (i, plan) in plans.iter().enumerate() {
+        let (inputs, outputs) = (plan.flat_inputs(k), plan.flat_outputs());
+        let parameters = if plan.params { k.parameters.len() } else { 0 };
+        write!(
+            table,
+            "{kc}::flat::Function {{ name: \"{}\", parameters: {parameters}, inputs: {inputs}, outputs: {outputs} }},",
+            plan.name
+        )
+            .expect("writes to a String");
+        let mut at = 0;
+        let mut next = |n: usize| {
+            let items: Vec<String> = (at..at + n).map(|j| format!("x[{j}]")).collect();
+            at += n;
+            items
+        };
+        let mut body = String::new();
+        let mut call_args = Vec::new();
+        if plan.params {
+            let fields: Vec<String> =
+                k.parameters.iter().map(|q| format!("{}: {}", q.name, next(1)[0])).collect();
+            write!(body, "let p = Params {{ {} }};", fields.join(", ")).expect("writes to a String");
+            call_args.push("&p".to_string());
+        }
+        for (j, a) in plan.args.iter().enumerate() {
+            let value = flat_arg(k, a.arg, &kc, &mut next);
+            write!(body, "let a{j} = {value};").expect("writes to a String");
+            call_args.push(format!("&a{j}"));
+        }
+        let entries: Vec<String> = match &plan.returns {
+            Returns::Value { shape: Shape::Scalar, .. } => vec!["r".into()],
+            Returns::Value { shape, .. } => flat_entries("r", *shape),
+            Returns::Group { fields, .. } => {
+                fields.iter().flat_map(|(f, shape, _)| flat_entries(&format!("r.{f}"), *shape)).collect()
+            }
+        };
+        write!(
+            arms,
+            "{i} => {{ let (x, y) = {kc}::flat::arrays::<T, {inputs}, {outputs}>(input, output)?; {unused_x} {body} let r = {}({}); {unused_r} *y = [{}]; Ok(()) }}",
+            plan.name,
+            call_args.join(", "),
+            entries.join(", "),
+            // A function of no inputs, or of an empty result, leaves one unread.
+            unused_x = if inputs == 0 { "let _ = x;" } else { "" },
+            unused_r = if outputs == 0 { "let _ = &r;" } else { "" },
+        )
+        .expect("writes to a String");
+    }
+    format!(
+        "/// This kernel's functions by index, for [`call`]: each one's name and how many scalars its input and its result hold.
+        pub const FUNCTIONS: [{kc}::flat::Function; {count}] = [{table}];
+        /// Calls function `function` of [`FUNCTIONS`] on a flat input, writing its result into `output` (the layout of `leg_kernel::flat`: the runtime parameters, then the arguments, each as its `repr(C)` layout; the result's entries, matrices by rows, a group's fields in order).
+        ///
+        /// # Errors
+        /// An unknown function, or a slice whose length is not the function's.
+        #[allow(non_snake_case, clippy::all)]
+        pub fn call<T: {kc}::Scalar>(function: usize, input: &[T], output: &mut [T]) -> Result<(), {kc}::flat::CallError> {{
+            let _ = (&input, &output);
+            match function {{ {arms} _ => Err({kc}::flat::CallError::UnknownFunction(function)), }}
+        }}",
+        count = plans.len()
+    )
+}
+
+/// An argument's value built from the flat input's next entries.
+fn flat_arg(k: &Kernel, arg: Arg, kc: &str, next: &mut impl FnMut(usize) -> Vec<String>) -> String {
+    let array = |items: Vec<String>| format!("[{}]", items.join(", "));
+    let attitude = |next: &mut dyn FnMut(usize) -> Vec<String>| match k.base {
+        Base::Moving(Attitude::Quaternion) => {
+            let e = next(4);
+            format!("{kc}::Quaternion {{ w: {}, x: {}, y: {}, z: {} }}", e[0], e[1], e[2], e[3])
+        }
+        Base::Moving(Attitude::RotationMatrix) => {
+            let rows: Vec<String> = (0..3).map(|_| array(next(3))).collect();
+            format!("{kc}::RotationMatrix([{}])", rows.join(", "))
+        }
+        Base::Moving(a) => format!("{kc}::{}({})", attitude_type(a), array(next(3))),
+        // A fixed base's functions take no attitude.
+        Base::Fixed => String::new(),
+    };
+    match arg {
+        Arg::Positions | Arg::Accelerations | Arg::Torques => array(next(k.dof)),
+        Arg::State => format!("JointState {{ q: {}, qd: {} }}", array(next(k.dof)), array(next(k.dof))),
+        Arg::Attitude => attitude(next),
+        Arg::Body => {
+            let a = attitude(next);
+            let (w, al, r) = (array(next(3)), array(next(3)), array(next(3)));
+            format!("Body {{ attitude: {a}, omega0: {w}, alpha0: {al}, r0dd: {r} }}")
+        }
+        Arg::GroundForce => format!("GroundForce({})", array(next(3))),
+        Arg::GroundForceFoot => format!("GroundForceFoot({})", array(next(3))),
+        Arg::EulerRates => format!("EulerRates({})", array(next(3))),
+        Arg::EulerAccelerations => format!("EulerAccelerations({})", array(next(3))),
+        Arg::Declared(i) => {
+            let d = &k.inputs[i as usize];
+            let v = next(d.size);
+            let v = if d.size == 1 { v[0].clone() } else { array(v) };
+            format!("{}({v})", camel_case(&d.name))
+        }
+    }
+}
+
+/// The entries of a result of this shape, by rows.
+fn flat_entries(value: &str, shape: Shape) -> Vec<String> {
+    match shape {
+        Shape::Scalar => vec![value.to_string()],
+        Shape::Vector(n) => (0..n).map(|i| format!("{value}[{i}]")).collect(),
+        Shape::Matrix(r, c) => {
+            (0..r).flat_map(|i| (0..c).map(move |j| format!("{value}[{i}][{j}]"))).collect()
+        }
+    }
 }
 
 fn params_struct(k: &Kernel, opts: &EmitOptions) -> TokenStream {
@@ -172,6 +296,7 @@ fn params_struct(k: &Kernel, opts: &EmitOptions) -> TokenStream {
         #[doc = #doc]
         #[allow(non_snake_case)]
         #[derive(Debug, Clone, Copy, PartialEq)]
+        #[repr(C)]
         pub struct Params<T> { #(#fields)* }
 
         #[allow(clippy::approx_constant)]
@@ -298,6 +423,10 @@ fn arguments(k: &Kernel, plan: &Plan) -> (Vec<TokenStream>, String, Vec<String>)
     }
     for n in &plan.params_read {
         binds.push_str(&format!("let {n} = p.{n};"));
+    }
+    if plan.params && plan.params_read.is_empty() {
+        // The signature takes the parameters whether or not this value reads them.
+        binds.push_str("let _ = p;");
     }
     (args, binds, arg_docs)
 }

@@ -110,6 +110,11 @@ pub struct Kernel {
     pub joint_limits: Vec<Option<[f64; 2]>>,
     /// The chain's base parameters on this kernel's base (derived form).
     pub base_parameters: Option<BaseParameters>,
+    /// Each joint's name (its link's).
+    pub joint_names: Vec<String>,
+    /// FNV-1a (64 bits) of the spec as the spec writer writes it: the same for the same leg,
+    /// whatever its file's comments and layout.
+    pub spec_hash: u64,
 }
 
 /// All outputs of a kernel in one graph, so that work is shared across them.
@@ -465,5 +470,14 @@ fn metadata(
             .map(|l| l.limits.map(|[lo, hi]| [spec.value(&lo), spec.value(&hi)]))
             .collect(),
         base_parameters,
+        joint_names: spec.links.iter().map(|l| l.name.clone()).collect(),
+        spec_hash: fnv1a(
+            spec.to_yaml(crate::spec::write::Placement::Origins, &Default::default()).as_bytes(),
+        ),
     }
+}
+
+/// The 64-bit FNV-1a hash.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }

@@ -23,6 +23,7 @@ pub use ::leg_kernel::{EulerAccelerations, EulerRates};
 /// The link parameters of the `arm` spec, read at run time.
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C)]
 pub struct Params<T> {
     /// Upper link length (m).
     pub l1: T,

@@ -1,0 +1,24 @@
+//! The paper's leg as C (paper and derived form), for the benchmarks' C rows: written by the
+//! generator's builder and compiled with the system's C compiler as a release build would be
+//! (-O3; no contraction, so it computes the Rust kernels' bits; the baseline x86-64, as the Rust
+//! kernels are built).
+
+fn main() {
+    let out = std::path::PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
+    let spec = "../specs/wright1999.yaml";
+    for (prefix, form) in [("c_paper", leg_codegen::Form::Paper), ("c_derived", leg_codegen::Form::Derived)] {
+        let source = leg_codegen::Builder::new(spec)
+            .form(form)
+            .lang(leg_codegen::Lang::C)
+            .c_prefix(prefix)
+            .out_dir(&out)
+            .write()
+            .unwrap_or_else(|e| panic!("{e}"));
+        cc::Build::new()
+            .file(&source)
+            .opt_level(3)
+            .flag("-std=c99")
+            .flag("-ffp-contract=off")
+            .compile(prefix);
+    }
+}
