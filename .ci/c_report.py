@@ -12,7 +12,8 @@ import sys
 obj, prefix = sys.argv[1], sys.argv[2]
 sizes = {}
 for line in subprocess.run(["llvm-size-14", "-A", obj], capture_output=True, text=True, check=True).stdout.splitlines():
-    m = re.match(r"^\.text\.(\S+)\s+(\d+)", line)
+    # Cold functions are in .text.unlikely.NAME.
+    m = re.match(r"^\.text\.(?:unlikely\.)?(\S+)\s+(\d+)", line)
     if m:
         sizes[m.group(1)] = int(m.group(2))
 
@@ -26,7 +27,7 @@ def precision(fn):
 calls = {}
 section = None
 for line in subprocess.run(["llvm-objdump-14", "-r", obj], capture_output=True, text=True, check=True).stdout.splitlines():
-    m = re.match(r"^RELOCATION RECORDS FOR \[\.text\.(\S+)\]:", line)
+    m = re.match(r"^RELOCATION RECORDS FOR \[\.text\.(?:unlikely\.)?(\S+)\]:", line)
     if m:
         section = m.group(1)
         continue

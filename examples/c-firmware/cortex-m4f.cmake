@@ -4,7 +4,7 @@ set(CMAKE_SYSTEM_PROCESSOR arm)
 find_program(CMAKE_C_COMPILER NAMES clang-14 clang REQUIRED)
 set(CMAKE_C_COMPILER_TARGET thumbv7em-none-eabihf)
 set(CMAKE_C_FLAGS_INIT "-mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard -ffreestanding")
-set(CMAKE_C_FLAGS_RELEASE_INIT "-Os")
 # No C library or startup code here: try_compile builds a static library, not a program.
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
-set(CMAKE_BUILD_TYPE Release CACHE STRING "")
+# -Os, as firmware is built.
+set(CMAKE_BUILD_TYPE MinSizeRel CACHE STRING "")

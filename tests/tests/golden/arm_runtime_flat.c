@@ -26,9 +26,14 @@
  *
  * Inlined where leg-math's functions are #[inline(always)], and the rare paths (huge
  * arguments, cancellation near a multiple of π/2) kept out of line where its are #[cold], so
- * that a kernel's straight line stays straight and its registers stay its own.
+ * that a kernel's straight line stays straight and its registers stay its own; except when
+ * optimising for size (-Os), as firmware is built, where each function is kept once.
  */
-#if defined(__GNUC__) || defined(__clang__)
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__OPTIMIZE_SIZE__)
+/* -Os: one copy of each, called; the compiler's choice. */
+#define LEG_ALWAYS_INLINE static inline
+#define LEG_COLD static __attribute__((noinline, cold))
+#elif defined(__GNUC__) || defined(__clang__)
 #define LEG_ALWAYS_INLINE static inline __attribute__((always_inline))
 #define LEG_COLD static __attribute__((noinline, cold))
 #else
