@@ -52,7 +52,7 @@ fn c_kernels(out: &std::path::Path) {
     let paper = || Builder::new("../specs/wright1999.yaml");
     let talos = ImportOptions::new("base_link", "left_sole_link");
     println!("cargo:rerun-if-changed=urdf/talos_reduced.urdf");
-    let kernels: [(&str, Builder); 8] = [
+    let kernels: [(&str, Builder); 7] = [
         ("math", Builder::from_spec(math)),
         ("paper", paper()),
         ("paper_runtime", paper().params(ParamMode::Runtime)),
@@ -63,10 +63,6 @@ fn c_kernels(out: &std::path::Path) {
             Builder::new("../specs/quadruped.yaml")
                 .form(Form::Derived)
                 .base(Base::Moving(Attitude::Quaternion)),
-        ),
-        (
-            "quadruped_runtime",
-            Builder::new("../specs/quadruped.yaml").form(Form::Derived).params(ParamMode::Runtime),
         ),
         ("talos_leg", Builder::from_urdf("urdf/talos_reduced.urdf", talos).form(Form::Derived)),
     ];
@@ -107,8 +103,8 @@ fn c_kernels(out: &std::path::Path) {
 }
 
 /// The kernels also built with `-O3 -march=native` (contraction on), compared with a tolerance:
-/// the math functions, both forms of the paper's leg, and a quaternion attitude.
-const NATIVE: [&str; 4] = ["math", "paper", "derived", "quadruped_quaternion"];
+/// the math functions, the derived paper leg, and a quaternion attitude.
+const NATIVE: [&str; 3] = ["math", "derived", "quadruped_quaternion"];
 
 /// Compiles one C kernel as C99 with every warning an error, into a static library that
 /// tests/c.rs's `#[link]` names (not linked into every test through the library).

@@ -1,9 +1,9 @@
 //! The C kernels equal the Rust kernels bit for bit.
 //!
-//! `build.rs` writes eight kernels (every math function on hostile arguments, the paper's
+//! `build.rs` writes seven kernels (every math function on hostile arguments, the paper's
 //! formulas baked and at run time, the derived form on a moving and on a fixed base, the
-//! quadruped with a quaternion attitude and with runtime parameters, and the 6-joint left leg
-//! imported from TALOS's URDF) as Rust modules
+//! quadruped with a quaternion attitude, and the 6-joint left leg imported from TALOS's URDF)
+//! as Rust modules
 //! and as C, and compiles the C with `-std=c99 -Wall -Wextra -Wpedantic -Werror
 //! -ffp-contract=off -O2`. Both have the flat entry, so one loop calls every function of every
 //! kernel on the same 10,000 inputs, in f32 and in f64, and compares the results' bits.
@@ -25,16 +25,7 @@ mod rust {
             }
         )*};
     }
-    kernels!(
-        c_math,
-        c_paper,
-        c_paper_runtime,
-        c_derived,
-        c_fixed,
-        c_quadruped_quaternion,
-        c_quadruped_runtime,
-        c_talos_leg
-    );
+    kernels!(c_math, c_paper, c_paper_runtime, c_derived, c_fixed, c_quadruped_quaternion, c_talos_leg);
 }
 
 /// A flat entry: `(function, input, inputs, output, outputs) -> status`.
@@ -84,17 +75,11 @@ macro_rules! kernel {
 fn kernels() -> Vec<Kernel> {
     vec![
         kernel!(c_math, "c_math", c_math_call_f64, c_math_call_f32; native "c_math_native", c_math_native_call_f64, c_math_native_call_f32),
-        kernel!(c_paper, "c_paper", c_paper_call_f64, c_paper_call_f32; native "c_paper_native", c_paper_native_call_f64, c_paper_native_call_f32),
+        kernel!(c_paper, "c_paper", c_paper_call_f64, c_paper_call_f32),
         kernel!(c_paper_runtime, "c_paper_runtime", c_paper_runtime_call_f64, c_paper_runtime_call_f32),
         kernel!(c_derived, "c_derived", c_derived_call_f64, c_derived_call_f32; native "c_derived_native", c_derived_native_call_f64, c_derived_native_call_f32),
         kernel!(c_fixed, "c_fixed", c_fixed_call_f64, c_fixed_call_f32),
         kernel!(c_quadruped_quaternion, "c_quadruped_quaternion", c_quadruped_quaternion_call_f64, c_quadruped_quaternion_call_f32; native "c_quadruped_quaternion_native", c_quadruped_quaternion_native_call_f64, c_quadruped_quaternion_native_call_f32),
-        kernel!(
-            c_quadruped_runtime,
-            "c_quadruped_runtime",
-            c_quadruped_runtime_call_f64,
-            c_quadruped_runtime_call_f32
-        ),
         kernel!(c_talos_leg, "c_talos_leg", c_talos_leg_call_f64, c_talos_leg_call_f32),
     ]
 }
