@@ -1,4 +1,4 @@
-//! The whole pipeline, spec text to formatted kernel source, in both forms: errors are fine,
+//! The whole pipeline, spec text to formatted kernel source in Rust and C, in both forms: errors are fine,
 //! panics are not.
 #![no_main]
 
@@ -13,7 +13,9 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     }
     for form in [Form::Paper, Form::Derived] {
         for params in [ParamMode::Baked, ParamMode::Runtime] {
-            let _ = leg_codegen::generate_file(&spec, &Options { params, form, ..Options::default() });
+            let opts = Options { params, form, ..Options::default() };
+            let _ = leg_codegen::generate_file(&spec, &opts);
+            let _ = leg_codegen::generate_c(&spec, &opts);
         }
     }
 });
