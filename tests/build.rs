@@ -141,7 +141,7 @@ links:
 outputs:
   functions:
     doc: Each function of one argument, then atan2 and the sine and cosine of one angle together.
-    value: [\"sin(q1)\", \"cos(q1)\", \"tan(q1)\", \"asin(q1)\", \"acos(q1)\", \"sqrt(q1)\", \"abs(q1)\", \"atan2(q1, q2)\", \"sin(q2) * cos(q2)\"]
+    value: [\"sin(q1)\", \"cos(q1)\", \"tan(q1)\", \"asin(q1)\", \"acos(q1)\", \"sqrt(q1)\", \"abs(q1)\", \"tanh(q1)\", \"sign(q1)\", \"atan2(q1, q2)\", \"sin(q2) * cos(q2)\"]
 ";
 
 const RANDOM_SEED: u64 = 0x1e9_c0de;

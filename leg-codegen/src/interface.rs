@@ -492,6 +492,9 @@ pub enum Id {
     KnownTorques,
     BaseRegressor,
     SpringTorque,
+    FrictionTorques,
+    MotorTorques,
+    MotorCurrents,
     FootPosition,
     FootFrame,
     FootJacobian,
@@ -606,6 +609,12 @@ pub const STANDARD: &[Standard] = &[
         "The base regressor Y_b: the columns of regressor that the torques determine independently, inverse_dynamics = Y_b β + known_torques with the base parameters β = P π that the kernel's `BASE_PARAMETERS` lists."),
     standard!(SpringTorque "spring_torque", Joints, Torque, [State], Any, true,
         "The torque of each joint's spring and damper, −k (q − q_rest) − c q̇ (zero where a joint has none)."),
+    standard!(FrictionTorques "friction_torques", Joints, Torque, [State], Any, true,
+        "The part of inverse_dynamics that overcomes each joint's friction, b q̇ + f_c sign(q̇) (or f_c tanh(q̇/ε)): the friction on the joint is its negative. Only in kernels of specs that declare an `actuator`."),
+    standard!(MotorTorques "motor_torques", Joints, Torque, [State, Accelerations, Body, GroundForce], Any, true,
+        "The motors' torques, inverse_dynamics / N (motor side). Only when every joint declares an `actuator`."),
+    standard!(MotorCurrents "motor_currents", Joints, Mixed, [State, Accelerations, Body, GroundForce], Any, true,
+        "The motors' currents, A: inverse_dynamics / (N k_t). Only when every joint declares an `actuator` with a `torque_constant`."),
     standard!(FootPosition "foot_position", Three, Length, [Positions], Any, true,
         "The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components."),
     standard!(FootFrame "foot_frame", ThreeByThree, Ratio, [Positions], Any, true,
@@ -664,6 +673,38 @@ impl Standard {
             }
             Needs::Euler => "it needs Euler angles (attitude: euler_321)",
         }
+    }
+
+    /// Whether a drive changes it: the dynamics (not the kinematics, gravity or the ground
+    /// force alone).
+    pub fn dynamic(&self) -> bool {
+        !matches!(
+            self.id,
+            Id::GravityTerms
+                | Id::GroundForceMap
+                | Id::GroundTorques
+                | Id::GroundTorquesBody
+                | Id::KnownTorques
+                | Id::SpringTorque
+                | Id::FrictionTorques
+                | Id::FootPosition
+                | Id::FootFrame
+                | Id::FootJacobian
+                | Id::FootJacobianDotQd
+                | Id::BodyRotation
+                | Id::Omega0FromEulerRates
+                | Id::Alpha0FromEuler
+                | Id::VelocityProducts
+                | Id::VelocityMatrix
+                | Id::GravityDirection
+                | Id::GravityMatrix
+                | Id::EulerRatesFromOmega0
+        )
+    }
+
+    /// Whether only kernels of specs with actuators have it (docs/spec.md, "Actuators").
+    pub fn actuators_only(&self) -> bool {
+        matches!(self.id, Id::FrictionTorques | Id::MotorTorques | Id::MotorCurrents)
     }
 
     /// Whether its value is a solve with the mass matrix (forward dynamics and its

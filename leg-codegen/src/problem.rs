@@ -232,6 +232,26 @@ pub enum Schema {
     },
     /// An attitude on a fixed base.
     FixedAttitude,
+    /// Two keys of which one at most may be given.
+    Exclusive {
+        /// Where.
+        what: String,
+        /// The first key.
+        first: &'static str,
+        /// The second key.
+        second: &'static str,
+        /// Why.
+        why: &'static str,
+    },
+    /// A key (or a key's value) that needs another, or that the rest makes meaningless.
+    Requires {
+        /// Where.
+        what: String,
+        /// What is written (`coulomb_law: tanh`).
+        given: &'static str,
+        /// What it needs, or why it does not apply.
+        needs: &'static str,
+    },
 }
 
 impl fmt::Display for Schema {
@@ -320,6 +340,10 @@ impl fmt::Display for Schema {
             Schema::FixedAttitude => {
                 write!(f, "a fixed base has no attitude: its frame is the world (drop `body.attitude`)")
             }
+            Schema::Exclusive { what, first, second, why } => {
+                write!(f, "{what} has both `{first}` and `{second}`: keep one ({why})")
+            }
+            Schema::Requires { what, given, needs } => write!(f, "{what}: {given} {needs}"),
         }
     }
 }
@@ -333,6 +357,15 @@ pub enum Physics {
         /// What it is.
         what: String,
         /// How it reads (`m2 = -1.5`).
+        value: String,
+        /// The rule.
+        rule: &'static str,
+    },
+    /// A value that must be greater than zero (or, for a gear ratio, not zero).
+    NotPositive {
+        /// What it is.
+        what: String,
+        /// How it reads.
         value: String,
         /// The rule.
         rule: &'static str,
@@ -398,6 +431,9 @@ impl fmt::Display for Physics {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Physics::Negative { what, value, rule } => write!(f, "{what}: {value} is negative ({rule})"),
+            Physics::NotPositive { what, value, rule } => {
+                write!(f, "{what}: {value} is not allowed ({rule})")
+            }
             Physics::Magnitude { what, value, max, unit } => write!(
                 f,
                 "{what}: {value:e} {unit} is beyond the largest magnitude a spec may hold, {max:e} {unit} (docs/contract.md, \"Limits\"): check the units"
@@ -728,6 +764,11 @@ pub enum Kernel {
         /// Whether the kernel is of the paper form (the derived form would serve).
         paper: bool,
     },
+    /// The paper form of a spec with actuators.
+    PaperActuators {
+        /// The first link declaring one.
+        link: String,
+    },
     /// A constant not finite or beyond f32's range, in an output.
     Constant {
         /// The output.
@@ -769,6 +810,10 @@ impl fmt::Display for Kernel {
                 }
                 Ok(())
             }
+            Kernel::PaperActuators { link } => write!(
+                f,
+                "`{link}` declares an actuator, which the paper form's formulas (a rigid leg's, eqs 18-24) do not model: generate the derived form (`--derived`, `form = derived`, `Options::derived()`), which includes gears, rotors and friction"
+            ),
             Kernel::Constant { output, value, from } => write!(
                 f,
                 "output `{output}` needs the constant {value:e} ({from}), which is not finite or is beyond f32's range (3.4e38): kernels run in f32 as well as f64"

@@ -32,10 +32,15 @@ pub trait Scalar:
     fn sqrt(self) -> Self;
     /// Absolute value.
     fn abs(self) -> Self;
+    /// Hyperbolic tangent (the smooth Coulomb friction law).
+    fn tanh(self) -> Self;
+    /// −1, 0 or 1 as `self` is negative, zero (either sign) or positive; 0 for NaN. Without a
+    /// branch: the sign law of Coulomb friction in a straight-line kernel.
+    fn sign(self) -> Self;
 }
 
 macro_rules! impl_scalar {
-    ($t:ty, $sincos:path, $tan:path, $asin:path, $acos:path, $atan2:path, $sqrt:path, $abs:path) => {
+    ($t:ty, $sincos:path, $tan:path, $asin:path, $acos:path, $atan2:path, $sqrt:path, $abs:path, $tanh:path) => {
         impl Scalar for $t {
             const EPSILON: f64 = <$t>::EPSILON as f64;
             #[inline]
@@ -79,11 +84,30 @@ macro_rules! impl_scalar {
             fn abs(self) -> Self {
                 $abs(self)
             }
+            #[inline]
+            fn tanh(self) -> Self {
+                $tanh(self)
+            }
+            #[inline]
+            fn sign(self) -> Self {
+                // Two comparisons, no branch (setcc, or VCMP and IT blocks, on a Cortex-M4F).
+                <$t>::from(i8::from(self > 0.0) - i8::from(self < 0.0))
+            }
         }
     };
 }
 
-impl_scalar!(f64, leg_math::sincos64, libm::tan, libm::asin, libm::acos, libm::atan2, libm::sqrt, libm::fabs);
+impl_scalar!(
+    f64,
+    leg_math::sincos64,
+    libm::tan,
+    libm::asin,
+    libm::acos,
+    libm::atan2,
+    libm::sqrt,
+    libm::fabs,
+    libm::tanh
+);
 impl_scalar!(
     f32,
     leg_math::sincos32,
@@ -92,12 +116,14 @@ impl_scalar!(
     libm::acosf,
     libm::atan2f,
     leg_math::sqrt32,
-    libm::fabsf
+    libm::fabsf,
+    libm::tanhf
 );
 
 /// SIMD lanes: the same generated body evaluates 4 (f64) or 8 (f32) states at once. Sine and
 /// cosine are `leg_math::lanes`' (each lane's bits what the scalar kernel computes); the other
-/// transcendental functions are `wide`'s (Cephes polynomials, lane-wise); `tan` is sin/cos.
+/// transcendental functions are `wide`'s (Cephes polynomials, lane-wise), except `tanh`, the
+/// scalar function's on each lane; `tan` is sin/cos.
 #[cfg(feature = "simd")]
 macro_rules! impl_scalar_lanes {
     ($t:ty, $e:ty, $sincos:path) => {
@@ -143,6 +169,15 @@ macro_rules! impl_scalar_lanes {
             #[inline]
             fn abs(self) -> Self {
                 <$t>::abs(self)
+            }
+            // Lane by lane with the scalar functions: each lane's bits the scalar kernel's.
+            #[inline]
+            fn tanh(self) -> Self {
+                <$t>::from(self.to_array().map(<$e as Scalar>::tanh))
+            }
+            #[inline]
+            fn sign(self) -> Self {
+                <$t>::from(self.to_array().map(<$e as Scalar>::sign))
             }
         }
     };

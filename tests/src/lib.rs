@@ -204,10 +204,13 @@ fn link_velocities(k: &Kinematics, qd: &[f64]) -> Vec<(Vector3<f64>, Vector3<f64
         .collect()
 }
 
-/// Kinetic energy of the chain on a fixed body, from the link velocities and inertias.
+/// Kinetic energy of the chain on a fixed body, from the link velocities and inertias, and of
+/// the drives' rotors: a full rotor's ½ I (a·ω_parent + N q̇)² (it spins about a, fixed in the
+/// parent), a reflected armature's ½ I_a q̇².
 pub fn kinetic_energy(chain: &Chain, q: &[f64], qd: &[f64]) -> f64 {
     let k = chain.kinematics(q);
-    link_velocities(&k, qd)
+    let velocities = link_velocities(&k, qd);
+    let links: f64 = velocities
         .iter()
         .zip(&chain.links)
         .zip(&k.frames)
@@ -215,7 +218,25 @@ pub fn kinetic_energy(chain: &Chain, q: &[f64], qd: &[f64]) -> f64 {
             let inertia = r * link.inertia * r.transpose();
             0.5 * link.mass * v.norm_squared() + 0.5 * w.dot(&(inertia * w))
         })
-        .sum()
+        .sum();
+    let rotors: f64 = chain
+        .links
+        .iter()
+        .enumerate()
+        .filter_map(|(i, l)| Some((i, l.drive.as_ref()?)))
+        .map(|(i, d)| match d.rotor {
+            Some((inertia, axis)) => {
+                let (frame, parent) = match i {
+                    0 => (nalgebra::Matrix3::identity(), Vector3::zeros()),
+                    _ => (k.frames[i - 1], velocities[i - 1].1),
+                };
+                let spin = (frame * axis).dot(&parent) + d.gear * qd[i];
+                0.5 * inertia * spin * spin
+            }
+            None => 0.5 * d.armature * qd[i] * qd[i],
+        })
+        .sum();
+    links + rotors
 }
 
 /// The state with every input rounded to f32 (and τ, F_G recomputed from the rounded state),
@@ -387,7 +408,7 @@ pub fn against_reference(
             for (x, row) in xs.iter().zip(&rows) {
                 let s = State { qdd: row[j].0.clone(), ..x.clone() };
                 tau_scale = x.tau.iter().fold(tau_scale, |m, t| m.max(t.abs()));
-                res.push((chain.rnea(&s).tau, x.tau.clone()));
+                res.push((chain.inverse_dynamics(&s), x.tau.clone()));
             }
             for (k, (need, tau)) in res.iter().enumerate() {
                 w.see_all(need, tau, tau_scale, k);

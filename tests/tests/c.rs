@@ -212,6 +212,9 @@ fn hostile() -> Vec<f64> {
         let x: f64 = k * core::f64::consts::FRAC_PI_2;
         v.extend([x, f64::from_bits(x.to_bits() + 1), f64::from_bits(x.to_bits() - 1)]);
     }
+    // tanh's and expm1's ranges (their branches switch at |x| = 0.2554, 0.5493, 10 and 20,
+    // and 2x at 0.5 ln 2, 1.5 ln 2, 27 ln 2 and 56 ln 2): every 0.01 to 45.
+    v.extend((1..4500).map(|i| f64::from(i) * 0.01));
     let mut rng = 0xbad_a7e5_u64;
     for _ in 0..2000 {
         rng ^= rng << 13;
@@ -231,7 +234,7 @@ fn c_math_equals_rust_math_on_hostile_arguments() {
     let k = &kernels()[0];
     assert_eq!(k.name, "c_math");
     let f = &k.functions[0];
-    let names = ["sin", "cos", "tan", "asin", "acos", "sqrt", "abs", "atan2", "sin·cos"];
+    let names = ["sin", "cos", "tan", "asin", "acos", "sqrt", "abs", "tanh", "sign", "atan2", "sin·cos"];
     assert_eq!(f.outputs, names.len());
     let args = hostile();
     let soft: (Entry<f64>, Entry<f32>) = (c_math_soft_call_f64, c_math_soft_call_f32);

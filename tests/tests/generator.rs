@@ -242,6 +242,10 @@ fn both_forms_of_every_spec_in_specs_match_the_reference_and_each_other() {
         }
         let spec = leg_codegen::load_spec(&path).unwrap_or_else(|e| panic!("{e}"));
         for form in [leg_codegen::Form::Paper, leg_codegen::Form::Derived] {
+            // A spec with actuators has no paper form (its formulas are a rigid leg's).
+            if form == leg_codegen::Form::Paper && spec.has_actuators() {
+                continue;
+            }
             let report = leg_codegen::validate::check::check(
                 &spec,
                 &leg_codegen::Options { form, ..Default::default() },

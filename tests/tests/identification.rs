@@ -212,3 +212,94 @@ fn a_designed_trajectory_identifies_the_leg_on_a_rig() {
     w.see(prediction_error(&found.spec.text, &truth, Base::Fixed, Form::Derived), 0);
     w.assert();
 }
+
+/// The paper's leg driven through harmonic drives (N = 50 to 80, rotors of 1.5e-5 to 3e-5
+/// kg·m², the full rotor model) with viscous and smooth Coulomb friction of a walking robot's
+/// gearboxes; `truth` is the same leg with every drive value changed by −30 % to +40 %.
+fn geared_wright(truth: bool) -> Spec {
+    use leg_codegen::spec::{Actuator, CoulombLaw, Quantity, RotorInertia, RotorModel};
+    let mut s = wright();
+    for (i, l) in s.links.iter_mut().enumerate() {
+        let k = i as f64;
+        let f = |up: f64| if truth { up } else { 1.0 };
+        l.actuator = Some(Actuator {
+            gear_ratio: Quantity::Number(50.0 + 10.0 * k),
+            inertia: RotorInertia::Rotor(Quantity::Number(1.5e-5 * (1.0 + 0.3 * k) * f(1.3 - 0.2 * k))),
+            rotor_axis: None,
+            rotor_model: RotorModel::Full,
+            viscous: Quantity::Number((0.4 + 0.1 * k) * f(0.7 + 0.2 * k)),
+            coulomb: Quantity::Number((1.5 + 0.5 * k) * f(1.4 - 0.25 * k)),
+            coulomb_law: CoulombLaw::Tanh(Quantity::Number(0.05)),
+            torque_constant: None,
+        });
+    }
+    s
+}
+
+/// A log of a geared leg with friction (noise 0.5 N·m): every base parameter that holds a
+/// drive's armature, viscous or Coulomb friction is found within 3 of its standard errors of
+/// the true leg's, the written spec's kernel gives the true leg's torques at fresh states to
+/// a fraction of the noise, and the rigid leg's model of the same log leaves a residual at least
+/// five times larger.
+#[test]
+fn a_geared_leg_with_friction_is_identified_with_its_drives() {
+    let (spec, truth_spec) = (geared_wright(false), geared_wright(true));
+    let truth = Chain::from_spec(&truth_spec);
+    let base = spec.body.base;
+    let mut samples = log(&truth, base, 4000, 41, 0.0);
+    let mut rng = Rng::new(0x23);
+    for x in &mut samples {
+        x.tau = truth.inverse_dynamics(x).iter().map(|t| t + 0.5 * gaussian(&mut rng)).collect();
+    }
+    let setup = identify::Setup::new(&spec, base).expect("set-up");
+    let b = &setup.base_parameters;
+    let found = identify::identify(&spec, &setup, &samples, &source(), "geared.jsonl").expect("identifies");
+    let want = b.of(&identify::spec_parameters(&truth_spec));
+    let mut drives = 0;
+    for (i, terms) in b.map.iter().enumerate() {
+        if !terms.iter().any(|&(c, _)| c >= 40) {
+            continue;
+        }
+        drives += 1;
+        let (got, se) = (found.fit.beta[i], found.fit.std_error[i]);
+        eprintln!(
+            "{}: {got:.5e} ± {se:.1e}, true {:.5e} ({:+.2} σ)",
+            b.describe()[i],
+            want[i],
+            (got - want[i]) / se
+        );
+        assert!(
+            (got - want[i]).abs() <= 3.0 * se,
+            "{}: {got:e} ± {se:e}, true {:e}",
+            b.describe()[i],
+            want[i]
+        );
+    }
+    assert_eq!(drives, 12, "every drive's three parameters are base parameters or in one");
+    // The written spec's kernel against the true leg at fresh states.
+    let written = leg_codegen::parse_spec(&found.spec.text, "identified.yaml".as_ref()).expect("reads back");
+    let model = leg_codegen::compile(&written, &leg_codegen::Options::derived()).expect("compiles");
+    let tau = &model.standard(leg_codegen::interface::Id::InverseDynamics).expect("τ").value.nodes;
+    let (mut sq, mut count) = (0.0, 0);
+    for x in random_states(&truth, base, &Ranges::for_leg(&truth), 500, 99) {
+        let got = model.graph.eval(tau, &|k| x.input(k).unwrap_or(0.0));
+        for (g, w) in got.iter().zip(truth.inverse_dynamics(&x)) {
+            sq += (g - w) * (g - w);
+            count += 1;
+        }
+    }
+    let prediction = (sq / count as f64).sqrt();
+    // The rigid leg's model of the same log.
+    let rigid = wright();
+    let rigid_fit =
+        identify::fit::fit(&identify::Setup::new(&rigid, base).expect("set-up"), &samples).expect("fits");
+    let rms = |r: &[f64]| (r.iter().map(|v| v * v).sum::<f64>() / r.len() as f64).sqrt();
+    let (with, without) = (rms(&found.fit.rms), rms(&rigid_fit.rms));
+    eprintln!(
+        "geared leg: residual RMS {with:.3} N·m with the drives, {without:.3} without ({:.1}×); prediction RMS error at fresh states {prediction:.3} N·m",
+        without / with
+    );
+    assert!(without >= 5.0 * with, "without the drives' columns {without} against {with}");
+    // The noise is 0.5 N·m; the fit's own error at fresh states is a fraction of it.
+    assert!(prediction < 0.1, "prediction RMS error {prediction} N·m");
+}

@@ -88,7 +88,7 @@ fn signatures_depend_on_the_output_the_joint_count_and_the_base_only() {
     let mut compared = 0;
     for (label, spec, opts) in &legs {
         let sigs = signatures(spec, opts);
-        for s in STANDARD.iter().filter(|s| s.derived) {
+        for s in STANDARD.iter().filter(|s| s.derived && !s.actuators_only()) {
             // The paper form has what the spec writes (no regressor: the paper has none).
             if opts.form == Form::Paper && !sigs.contains_key(s.name) {
                 continue;

@@ -91,6 +91,7 @@ fn pendulum_link(len: f64, com: f64, mass: f64, iyy: f64) -> ChainLink {
         mass,
         inertia: Matrix3::from_diagonal(&Vector3::new(0.7 * iyy, iyy, 0.3 * iyy)),
         spring: None,
+        drive: None,
     }
 }
 

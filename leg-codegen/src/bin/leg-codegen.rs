@@ -351,6 +351,9 @@ fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
     let t0 = Instant::now();
     let spec = a.kernel.load()?;
     for form in [Form::Paper, Form::Derived] {
+        if form == Form::Paper && spec.has_actuators() {
+            continue;
+        }
         for params in [ParamMode::Baked, ParamMode::Runtime] {
             leg_codegen::generate(&spec, &a.kernel.options(form, params))?;
         }
@@ -362,10 +365,11 @@ fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
         Base::Moving(a) => format!("moving base, attitude `{}`", a.name()),
     };
     out.line(format!(
-        "spec `{}` ({} joints, {base}, {:.4} kg): parsed, derived and generated (paper and derived form, baked and runtime) in {:.1} ms",
+        "spec `{}` ({} joints, {base}, {:.4} kg): parsed, derived and generated ({}, baked and runtime) in {:.1} ms",
         spec.name,
         spec.dof(),
         spec.leg_mass(),
+        if spec.has_actuators() { "derived form" } else { "paper and derived form" },
         gen_time.as_secs_f64() * 1e3
     ))?;
     let mut ranges = Ranges::for_leg(&Chain::from_spec(&spec));
@@ -385,6 +389,12 @@ fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
     {
         if form == Form::Paper && spec.outputs.is_empty() {
             out.line(format!("\n{title}: the spec writes no formula outputs"))?;
+            continue;
+        }
+        if form == Form::Paper && spec.has_actuators() {
+            out.line(format!(
+                "\n{title}: not generated, the spec declares actuators and the paper's formulas are a rigid leg's"
+            ))?;
             continue;
         }
         let report =

@@ -309,7 +309,19 @@ fn doc(k: &Kernel, output: &Output, counts: &OpCounts) -> Vec<String> {
     let eq = output.eq.as_ref().map(|e| format!(" (eq {e})")).unwrap_or_default();
     match (output.origin, output.standard) {
         (Origin::Derived, _) => {
-            doc.push("Derived form: from the spec's kinematics by symbolic Newton–Euler.".into())
+            doc.push("Derived form: from the spec's kinematics by symbolic Newton–Euler.".into());
+            let drives: Vec<String> = k.drives.iter().map(|j| format!("q{j}")).collect();
+            if !drives.is_empty() && output.group.is_none() && output.standard.is_some_and(|s| s.dynamic()) {
+                doc.push(format!(
+                    "The drives of {} are in it (docs/spec.md, \"Actuators\"): their gears, rotors and friction{}.",
+                    drives.join(", "),
+                    if output.standard.is_some_and(|s| s.id == crate::interface::Id::Regressor) {
+                        "; after the links' ten columns each, three per drive: its armature N² I_rotor, viscous b and Coulomb f_c"
+                    } else {
+                        ""
+                    }
+                ));
+            }
         }
         (Origin::Formula, Some(_)) => {
             doc.push(format!("Paper form: the spec's formula{eq}."));

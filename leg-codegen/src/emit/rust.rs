@@ -502,6 +502,8 @@ fn statement(text: &mut String, g: &Graph, plan: &Plan, statement: &Statement) {
         Node::Acos(a) => (a, None, "", ".acos();"),
         Node::Sqrt(a) => (a, None, "", ".sqrt();"),
         Node::Abs(a) => (a, None, "", ".abs();"),
+        Node::Tanh(a) => (a, None, "", ".tanh();"),
+        Node::Sign(a) => (a, None, "", ".sign();"),
         Node::Input(_) => unreachable!("inputs are bound, not assigned"),
     };
     write_name(text, plan, a);

@@ -11,6 +11,9 @@
 //! = P π(θ) closest to β̂ in χ² (noisy data may put β̂ where no real body is), then π(θ)
 //! nearest the spec's π, in each parameter's natural scale, subject to P π(θ) = β*, by an
 //! augmented Lagrangian until the constraint holds to 1e-12 of each β's scale.
+//!
+//! A joint's drive adds its armature, viscous and Coulomb friction after the links' parameters,
+//! each the square of a coordinate: never negative, and able to reach 0.
 
 use super::fit::Fit;
 use crate::Error;
@@ -89,7 +92,7 @@ pub fn is_consistent(p: &[f64; PER_LINK], tol: f64) -> bool {
 /// The full set found, and how well it reproduces the fit.
 #[derive(Debug, Clone)]
 pub struct Consistent {
-    /// π, ten per link.
+    /// π: ten per link, then three per drive (armature, viscous, Coulomb).
     pub pi: Vec<f64>,
     /// χ² of P π against β̂ with its standard errors (floored at 1e-9 of each β's scale): the
     /// price of consistency, about the base-parameter count for noisy data of a real leg.
@@ -102,6 +105,8 @@ pub struct Consistent {
 /// π(θ) against a target β, the residual rows weighted, and the distance to the spec's set.
 struct Nearest<'a> {
     base: &'a BaseParameters,
+    /// The links: θ holds their coordinates, then the drives'.
+    links: usize,
     target: Vec<f64>,
     /// Each β row's divisor.
     weight: Vec<f64>,
@@ -116,7 +121,8 @@ struct Nearest<'a> {
 
 impl Nearest<'_> {
     fn pi(&self, theta: &DVector<f64>) -> Vec<f64> {
-        theta.as_slice().chunks(PER_LINK).flat_map(parameters).collect()
+        let (links, drives) = theta.as_slice().split_at(self.links * PER_LINK);
+        links.chunks(PER_LINK).flat_map(parameters).chain(drives.iter().map(|t| t * t)).collect()
     }
 
     /// (P π − target) over each row's divisor.
@@ -189,15 +195,22 @@ pub fn link_scales(spec: &crate::Spec, prior: &[f64]) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Each parameter's natural scale: M for the mass, M ℓ for a first moment, M ℓ² for an inertia.
-fn scales(spec: &crate::Spec, prior: &[f64]) -> Vec<f64> {
-    link_scales(spec, prior)
-        .into_iter()
-        .flat_map(|(mass, size)| {
-            let [m, h, i] = [mass, mass * size, mass * size * size];
-            [m, h, h, h, i, i, i, i, i, i]
-        })
-        .collect()
+/// Each parameter's natural scale: M for the mass, M ℓ for a first moment, M ℓ² for an inertia;
+/// for a drive on link k, its link's M ℓ² for the armature, M ℓ² per second for viscous friction
+/// and M ℓ g (g = 9.81 m/s²) for Coulomb friction.
+pub fn scales(spec: &crate::Spec, prior: &[f64]) -> Vec<f64> {
+    let links = link_scales(spec, prior);
+    let inertial = links.iter().flat_map(|&(mass, size)| {
+        let [m, h, i] = [mass, mass * size, mass * size * size];
+        [m, h, h, h, i, i, i, i, i, i]
+    });
+    let drives = spec
+        .links
+        .iter()
+        .zip(&links)
+        .filter(|(l, _)| l.actuator.is_some())
+        .flat_map(|(_, &(m, s))| [m * s * s, m * s * s, 9.81 * m * s]);
+    inertial.chain(drives).collect()
 }
 
 /// Each base parameter's natural scale: its terms' coefficients times their parameters' scales.
@@ -226,8 +239,9 @@ pub fn nearest(
     let beta_scale = beta_scales(base, spec, prior);
     // Start from the spec's set, nudged inside the consistent cone where it sits on its edge
     // (a thin rod's zero moment).
+    let links = spec.links.len();
     let mut theta0 = Vec::with_capacity(prior.len());
-    for (k, chunk) in prior.chunks(PER_LINK).enumerate() {
+    for (k, chunk) in prior[..links * PER_LINK].chunks(PER_LINK).enumerate() {
         let mut p: [f64; PER_LINK] = std::array::from_fn(|i| chunk[i]);
         let mut nudge = 1e-9;
         let t = loop {
@@ -247,10 +261,16 @@ pub fn nearest(
         };
         theta0.extend(t);
     }
+    // A drive's parameter is its coordinate squared: started off 0 (where its derivative
+    // vanishes) by 1e-3 of its scale.
+    for (p, s) in prior.iter().zip(&scale).skip(links * PER_LINK) {
+        theta0.push(p.max(1e-3 * s).sqrt());
+    }
     // Stage 1: the best consistent fit, the spec's set only breaking ties.
     let weight = chi2_weights(fit, &beta_scale);
     let best = Nearest {
         base,
+        links,
         target: fit.beta.clone(),
         weight: weight.clone(),
         prior,
@@ -266,6 +286,7 @@ pub fn nearest(
     // Stage 2: nearest the spec's set with P π = β*, by an augmented Lagrangian.
     let mut problem = Nearest {
         base,
+        links,
         target: beta_star.clone(),
         weight: beta_scale,
         prior,

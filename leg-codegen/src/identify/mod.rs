@@ -179,16 +179,30 @@ fn within_limits(s: &Sample) -> Result<(), DataProblem> {
     Ok(())
 }
 
-/// The spec's own inertial parameters, π (10 per link, in the regressor's order).
+/// The spec's own parameters π, in the regressor's order: 10 per link, then for each joint
+/// with a drive its reflected armature N² I_rotor, viscous and Coulomb friction.
 pub fn spec_parameters(spec: &Spec) -> Vec<f64> {
-    spec.links
+    let links = spec.links.iter().flat_map(|l| {
+        let com = spec.vector(&l.com);
+        let inertia = std::array::from_fn(|r| std::array::from_fn(|c| spec.value(&l.inertia[r][c])));
+        inertial_parameters(spec.value(&l.mass), com, inertia)
+    });
+    let drives = spec
+        .links
         .iter()
-        .flat_map(|l| {
-            let com = spec.vector(&l.com);
-            let inertia = std::array::from_fn(|r| std::array::from_fn(|c| spec.value(&l.inertia[r][c])));
-            inertial_parameters(spec.value(&l.mass), com, inertia)
-        })
-        .collect()
+        .filter_map(|l| l.actuator.as_ref())
+        .flat_map(|a| [armature(spec, a), spec.value(&a.viscous), spec.value(&a.coulomb)]);
+    links.chain(drives).collect()
+}
+
+/// A drive's reflected armature N² I_rotor (or its `armature`), kg·m².
+pub fn armature(spec: &Spec, a: &crate::spec::Actuator) -> f64 {
+    use crate::spec::RotorInertia;
+    match a.inertia {
+        RotorInertia::None => 0.0,
+        RotorInertia::Armature(v) => spec.value(&v),
+        RotorInertia::Rotor(v) => spec.value(&a.gear_ratio).powi(2) * spec.value(&v),
+    }
 }
 
 /// What identification found.

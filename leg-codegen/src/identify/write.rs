@@ -15,7 +15,7 @@ use super::{Setup, link};
 use crate::formula::{Ast, AstKind};
 use crate::mechanics::regressor::{PER_LINK, inertial_parameters, link_inertials};
 use crate::spec::write::{Notes, Placement, number};
-use crate::spec::{Base, Gravity, Quantity, Rotation, Spec};
+use crate::spec::{Actuator, Base, CoulombLaw, Gravity, Quantity, Rotation, RotorInertia, RotorModel, Spec};
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
@@ -86,8 +86,66 @@ fn kinematic_quantities(spec: &Spec) -> Vec<Quantity> {
         if let Some(lim) = &l.limits {
             q.extend(lim);
         }
+        if let Some(a) = &l.actuator {
+            q.push(a.gear_ratio);
+            q.extend(a.torque_constant);
+            if let CoulombLaw::Tanh(eps) = a.coulomb_law {
+                q.push(eps);
+            }
+        }
     }
     q
+}
+
+/// A drive's armature as its spec writes it: the quantity (`None` when it writes none), and the
+/// factor from the reflected armature to it (1/N² for a rotor's own inertia).
+fn armature_slot(spec: &Spec, a: &Actuator) -> (Option<Quantity>, f64) {
+    let per_rotor = 1.0 / spec.value(&a.gear_ratio).powi(2);
+    match a.inertia {
+        RotorInertia::Rotor(q) => (Some(q), per_rotor),
+        RotorInertia::Armature(q) => (Some(q), 1.0),
+        RotorInertia::None if a.rotor_model == RotorModel::Full => (None, per_rotor),
+        RotorInertia::None => (None, 1.0),
+    }
+}
+
+/// The written value of one identified quantity `q` (what it is, its identified value `v` and
+/// its scale): a number stays (a reason when `v` differs from it), a parameter takes `v`
+/// (recorded in `assigned`), a formula keeps its value (a reason when `v` differs).
+fn keep(
+    spec: &Spec,
+    (what, q, v, scale): (String, Quantity, f64, f64),
+    reasons: &mut Vec<String>,
+    assigned: &mut BTreeMap<usize, Vec<(String, f64)>>,
+) -> f64 {
+    match q {
+        Quantity::Number(x) => {
+            if (v - x).abs() > 1e-6 * scale {
+                reasons.push(format!(
+                    "{what} is identified as {} where the spec writes {}",
+                    short(v),
+                    number(x)
+                ));
+            }
+            x
+        }
+        Quantity::Param { index, negate } => {
+            assigned.entry(index).or_default().push((what, if negate { -v } else { v }));
+            v
+        }
+        Quantity::Expr(_) => {
+            let x = spec.value(&q);
+            if (x - v).abs() > 1e-6 * scale {
+                reasons.push(format!(
+                    "{what} is written as a formula ({}) of value {}, identified {}",
+                    quantity(spec, &q),
+                    number(x),
+                    short(v)
+                ));
+            }
+            x
+        }
+    }
 }
 
 /// The entries of a symmetric 3 × 3 matrix on and above the diagonal, row by row.
@@ -125,40 +183,41 @@ pub fn spec(spec: &Spec, source: &str, data: &str, setup: &Setup, fit: &Fit, ful
                 1..=3 => 1,
                 _ => 2,
             }];
-            kept.push(match q {
-                Quantity::Number(x) => {
-                    if (v - x).abs() > 1e-6 * scale {
-                        reasons.push(format!(
-                            "{what} is identified as {} where the spec writes {}",
-                            short(v),
-                            number(x)
-                        ));
-                    }
-                    x
-                }
-                Quantity::Param { index, negate } => {
-                    assigned.entry(index).or_default().push((what, if negate { -v } else { v }));
-                    v
-                }
-                Quantity::Expr(_) => {
-                    let x = spec.value(&q);
-                    if (x - v).abs() > 1e-6 * scale {
-                        reasons.push(format!(
-                            "{what} is written as a formula ({}) of value {}, identified {}",
-                            quantity(spec, &q),
-                            number(x),
-                            short(v)
-                        ));
-                    }
-                    x
-                }
-            });
+            kept.push(keep(spec, (what, q, v, scale), &mut reasons, &mut assigned));
         }
         let mut is = [[0.0; 3]; 3];
         for (&(r, col), &v) in UPPER.iter().zip(&kept[4..]) {
             (is[r][col], is[col][r]) = (v, v);
         }
         snapped_pi.extend(inertial_parameters(kept[0], [kept[1], kept[2], kept[3]], is));
+    }
+    // The drives' armature, viscous and Coulomb friction, after the links'.
+    let scales = consistent::scales(spec, &super::spec_parameters(spec));
+    let drives = spec.links.iter().enumerate().filter_map(|(k, l)| Some((k, l.actuator.as_ref()?)));
+    for (d, (k, a)) in drives.enumerate() {
+        let at = n * PER_LINK + 3 * d;
+        let (slot, factor) = armature_slot(spec, a);
+        let what = |name: &str| format!("link {}'s {name}", k + 1);
+        let rotor = if factor == 1.0 { "armature" } else { "rotor inertia" };
+        let armature = keep(
+            spec,
+            (what(rotor), slot.unwrap_or(Quantity::Number(0.0)), full.pi[at] * factor, scales[at] * factor),
+            &mut reasons,
+            &mut assigned,
+        ) / factor;
+        let viscous = keep(
+            spec,
+            (what("viscous friction"), a.viscous, full.pi[at + 1], scales[at + 1]),
+            &mut reasons,
+            &mut assigned,
+        );
+        let coulomb = keep(
+            spec,
+            (what("Coulomb friction"), a.coulomb, full.pi[at + 2], scales[at + 2]),
+            &mut reasons,
+            &mut assigned,
+        );
+        snapped_pi.extend([armature, viscous, coulomb]);
     }
     // The structure holds when the snapped set is consistent and still fits the data.
     let chi2 = {
@@ -310,6 +369,24 @@ fn derived_spec(spec: &Spec, pi: &[f64]) -> String {
         (l.mass, l.com) = (Quantity::Number(m), c.map(Quantity::Number));
         l.inertia = ic.map(|r| r.map(Quantity::Number));
         l.inertia_accepted = None;
+    }
+    // The drives: their identified values as numbers, gears and laws as they are.
+    let mut at = spec.links.len() * PER_LINK;
+    for l in out.links.iter_mut() {
+        let Some(a) = &mut l.actuator else { continue };
+        let armature = Quantity::Number(pi[at] * armature_slot(spec, a).1);
+        a.inertia = match a.inertia {
+            RotorInertia::Rotor(_) => RotorInertia::Rotor(armature),
+            RotorInertia::None if a.rotor_model == RotorModel::Full => RotorInertia::Rotor(armature),
+            RotorInertia::Armature(_) | RotorInertia::None => RotorInertia::Armature(armature),
+        };
+        (a.viscous, a.coulomb) = (Quantity::Number(pi[at + 1]), Quantity::Number(pi[at + 2]));
+        a.gear_ratio = renumber(a.gear_ratio);
+        a.torque_constant = a.torque_constant.map(renumber);
+        if let CoulombLaw::Tanh(eps) = a.coulomb_law {
+            a.coulomb_law = CoulombLaw::Tanh(renumber(eps));
+        }
+        at += 3;
     }
     (out.inputs, out.definitions, out.outputs) = (Vec::new(), Vec::new(), Vec::new());
     out.to_yaml(Placement::Tips, &Notes::default())

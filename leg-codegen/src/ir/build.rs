@@ -286,6 +286,24 @@ impl<K: Key> Graph<K> {
         self.unary(a, libm::fabs, Node::Abs)
     }
 
+    /// `tanh a`
+    pub fn tanh(&mut self, a: NodeId) -> NodeId {
+        if let Some(x) = self.neg_inner(a) {
+            let t = self.tanh(x);
+            return self.neg(t);
+        }
+        self.unary(a, libm::tanh, Node::Tanh)
+    }
+
+    /// The sign of `a`: −1, 0 or 1, and 0 for NaN (as the kernels' `sign`).
+    pub fn sign(&mut self, a: NodeId) -> NodeId {
+        if let Some(x) = self.neg_inner(a) {
+            let s = self.sign(x);
+            return self.neg(s);
+        }
+        self.unary(a, sign, Node::Sign)
+    }
+
     /// `atan2(y, x)`
     pub fn atan2(&mut self, y: NodeId, x: NodeId) -> NodeId {
         match (self.as_const(y), self.as_const(x)) {
@@ -338,8 +356,15 @@ impl<K: Key> Graph<K> {
             Node::Atan2(a, b) => self.atan2(a, b),
             Node::Sqrt(a) => self.sqrt(a),
             Node::Abs(a) => self.abs(a),
+            Node::Tanh(a) => self.tanh(a),
+            Node::Sign(a) => self.sign(a),
         }
     }
+}
+
+/// −1, 0 or 1: the kernels' `sign` (0 at ±0 and for NaN, where every comparison is false).
+pub fn sign(x: f64) -> f64 {
+    f64::from(i8::from(x > 0.0) - i8::from(x < 0.0))
 }
 
 /// Rebuilds the part of `g` reachable from `roots` with sin/cos of sums and differences of

@@ -104,6 +104,15 @@ impl<K: Key> Graph<K> {
                     let s = self.div(a, id);
                     self.mul(s, dd(a))
                 }
+                Node::Tanh(a) => {
+                    let one = self.constant(1.0);
+                    let t2 = self.mul(id, id);
+                    let k = self.sub(one, t2);
+                    self.mul(k, dd(a))
+                }
+                // A step: its derivative is 0 away from a = 0 (and taken as 0 there, as the
+                // friction law's is documented).
+                Node::Sign(_) => self.constant(0.0),
             };
             d.insert(id, out);
         }

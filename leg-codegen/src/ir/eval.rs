@@ -26,6 +26,8 @@ impl<K: Key> Graph<K> {
                 Node::Atan2(a, b) => libm::atan2(at(a), at(b)),
                 Node::Sqrt(a) => libm::sqrt(at(a)),
                 Node::Abs(a) => libm::fabs(at(a)),
+                Node::Tanh(a) => libm::tanh(at(a)),
+                Node::Sign(a) => super::build::sign(at(a)),
             };
         }
         roots.iter().map(|r| v[r.index()]).collect()

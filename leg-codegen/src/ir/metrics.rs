@@ -13,11 +13,11 @@ pub struct OpCounts {
     pub mul: usize,
     /// Divisions.
     pub div: usize,
-    /// Negations and absolute values.
+    /// Negations, absolute values and signs.
     pub neg: usize,
     /// Square roots.
     pub sqrt: usize,
-    /// sin/cos/tan/asin/acos/atan2 calls (a sin and a cos of the same angle count once, as one
+    /// sin/cos/tan/asin/acos/atan2/tanh calls (a sin and a cos of the same angle count once, as one
     /// `sin_cos` call).
     pub trig: usize,
 }
@@ -85,9 +85,9 @@ impl<K: Key> Graph<K> {
                 Node::Add(..) | Node::Sub(..) => c.add += 1,
                 Node::Mul(..) => c.mul += 1,
                 Node::Div(..) => c.div += 1,
-                Node::Neg(_) | Node::Abs(_) => c.neg += 1,
+                Node::Neg(_) | Node::Abs(_) | Node::Sign(_) => c.neg += 1,
                 Node::Sqrt(_) => c.sqrt += 1,
-                Node::Tan(_) | Node::Asin(_) | Node::Acos(_) | Node::Atan2(..) => c.trig += 1,
+                Node::Tan(_) | Node::Asin(_) | Node::Acos(_) | Node::Atan2(..) | Node::Tanh(_) => c.trig += 1,
             }
         }
         c.trig += self.sin_cos(&live).len();

@@ -74,6 +74,10 @@ pub enum Node {
     Sqrt(NodeId),
     /// `|a|`
     Abs(NodeId),
+    /// `tanh a`
+    Tanh(NodeId),
+    /// The sign of `a`: −1, 0 or 1 (0 at ±0 and for NaN), without a branch.
+    Sign(NodeId),
 }
 
 impl Node {
@@ -91,7 +95,9 @@ impl Node {
             | Node::Asin(a)
             | Node::Acos(a)
             | Node::Sqrt(a)
-            | Node::Abs(a) => (Some(a), None),
+            | Node::Abs(a)
+            | Node::Tanh(a)
+            | Node::Sign(a) => (Some(a), None),
         };
         a.into_iter().chain(b)
     }
@@ -113,6 +119,8 @@ impl Node {
             Node::Acos(a) => Node::Acos(f(a)),
             Node::Sqrt(a) => Node::Sqrt(f(a)),
             Node::Abs(a) => Node::Abs(f(a)),
+            Node::Tanh(a) => Node::Tanh(f(a)),
+            Node::Sign(a) => Node::Sign(f(a)),
         }
     }
 }

@@ -58,6 +58,8 @@ pub(crate) const FUNCTIONS: &[Function] = &[
     },
     scalar_fn!("sqrt", sqrt),
     scalar_fn!("abs", abs),
+    scalar_fn!("tanh", tanh),
+    scalar_fn!("sign", sign),
     Function { name: "powi", arity: 2, usage: Some("base, integer exponent"), lowering: Lowering::Powi },
     Function { name: "cross", arity: 2, usage: None, lowering: Lowering::Values(cross) },
     Function { name: "dot", arity: 2, usage: None, lowering: Lowering::Values(dot) },

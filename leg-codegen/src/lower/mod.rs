@@ -111,6 +111,8 @@ pub struct Kernel {
     /// The chain's base parameters on this kernel's base (derived form).
     pub base_parameters: Option<BaseParameters>,
     /// Each joint's name (its link's).
+    /// The joints with a drive (docs/spec.md, "Actuators"), from 1.
+    pub drives: Vec<usize>,
     pub joint_names: Vec<String>,
     /// FNV-1a (64 bits) of the spec as the spec writer writes it: the same for the same leg,
     /// whatever its file's comments and layout.
@@ -178,8 +180,13 @@ pub(crate) fn camel_case(name: &str) -> String {
 /// signatures checked against the interface, the derived outputs merged in, the output groups
 /// added, the kernel's metadata.
 pub fn lower(spec: &Spec, opts: &crate::Options) -> Result<Model, Error> {
-    let mut cx = Ctxt::default();
     let (params, form, base) = (opts.params, opts.form, opts.base_of(spec));
+    if let Some(l) = spec.links.iter().find(|l| l.actuator.is_some() && form == Form::Paper) {
+        let mut cx = Ctxt::default();
+        cx.error(l.loc, problem::Kernel::PaperActuators { link: l.name.clone() });
+        cx.finish(&spec.path)?;
+    }
+    let mut cx = Ctxt::default();
     let mut g = Graph::new();
     let kin = Kinematics::build(&mut g, spec, params, base);
     let builtins = names::builtins(&mut g, &kin, base);
@@ -471,6 +478,7 @@ fn metadata(
             .collect(),
         base_parameters,
         joint_names: spec.links.iter().map(|l| l.name.clone()).collect(),
+        drives: (1..=spec.dof()).filter(|&j| spec.links[j - 1].actuator.is_some()).collect(),
         spec_hash: fnv1a(
             spec.to_yaml(crate::spec::write::Placement::Origins, &Default::default()).as_bytes(),
         ),

@@ -5,9 +5,10 @@
 //! inputs that are off are constant zeros, which fold away): H column by column from unit
 //! accelerations, B v from the rates alone, the gravity torques from gravity alone, and so on.
 
+use super::kinematics::ActuatorNodes;
 use super::kinematics::{Kinematics, inputs};
 use super::linalg::{Algebra, M3, V3, ldl, solve_symmetric, transpose};
-use super::regressor::{BaseParameters, base_parameters};
+use super::regressor::{BaseParameters, DRIVE_NAMES, base_parameters, parameter_name};
 use super::rnea::Motion;
 use crate::formula::Shape;
 use crate::interface::InputKey;
@@ -65,7 +66,19 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
         r0dd_minus_g,
         tip_force: f,
     };
-    let full = chain.rnea(g, &motion(&qd, &qdd, omega0, alpha0, base_acc, fg_tip));
+    let mut full = chain.rnea(g, &motion(&qd, &qdd, omega0, alpha0, base_acc, fg_tip));
+    // Friction is in the torque the drives deliver (inverse dynamics, and so forward dynamics),
+    // not in the parts of eq 18, which stay the rigid leg's (and its rotors').
+    let actuated = kin.links.iter().any(|l| l.actuator.is_some());
+    let friction: Vec<NodeId> = kin
+        .links
+        .iter()
+        .zip(&qd)
+        .map(|(l, &rate)| l.actuator.map_or(zero, |a| a.friction(g, rate)))
+        .collect();
+    for (t, &f) in full.tau.iter_mut().zip(&friction) {
+        *t = g.add(*t, f);
+    }
     let mut h = vec![zero; n * n];
     for j in 0..n {
         let mut unit = zn.clone();
@@ -95,7 +108,12 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
     let moving = chain.rnea(g, &motion(&qd, &zn, omega0, alpha0, r0dd, z3)).tau;
     let body_terms: Vec<NodeId> = (0..n).map(|i| g.sub(velocity[i], moving[i])).collect();
     let bias = chain.rnea(g, &motion(&qd, &zn, omega0, alpha0, base_acc, fg_tip)).tau;
-    let rhs: Vec<NodeId> = (0..n).map(|i| g.sub(tau[i], bias[i])).collect();
+    let rhs: Vec<NodeId> = (0..n)
+        .map(|i| {
+            let b = g.add(bias[i], friction[i]);
+            g.sub(tau[i], b)
+        })
+        .collect();
     let qdd_fd = solve_symmetric(g, &h, &rhs, n);
     let pivots = ldl(g, &h, n).2;
     let mut al = Algebra { g };
@@ -138,14 +156,46 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
         })
         .collect();
     // The regressor: the same motion, each inertial parameter alone.
-    let regressor = chain.regressor(g, &motion(&qd, &qdd, omega0, alpha0, base_acc, z3));
+    let regressor_motion = motion(&qd, &qdd, omega0, alpha0, base_acc, z3);
+    let mut regressor = chain.regressor(g, &regressor_motion);
+    let mut names: Vec<String> = (0..regressor.len()).map(parameter_name).collect();
+    // Each drive's armature, viscous and Coulomb columns after the links'.
+    for (j, l) in kin.links.iter().enumerate() {
+        let Some(a) = l.actuator else { continue };
+        let unit = |g: &mut Graph, v: NodeId| -> Vec<NodeId> {
+            (0..n).map(|i| if i == j { v } else { g.constant(0.0) }).collect()
+        };
+        let rotor = chain.rotor_column(g, &regressor_motion, j);
+        let law = ActuatorNodes { viscous: zero, coulomb: one, ..a }.friction(g, qd[j]);
+        regressor.extend([rotor, unit(g, qd[j]), unit(g, law)]);
+        names.extend(DRIVE_NAMES.iter().map(|d| format!("{d}_{}", j + 1)));
+    }
     let known: Vec<NodeId> = ground_body.iter().map(|&t| g.neg(t)).collect();
-    let base_params = base_parameters(g, &regressor, base, params);
+    let base_params = base_parameters(g, &regressor, names, base, params);
     let base_columns: Vec<Vec<NodeId>> = base_params.columns.iter().map(|&c| regressor[c].clone()).collect();
     let k = kinematic(g, kin, &qd, base);
+    // Motor side: the drive's torque τ/N and current τ/(N k_t), where declared.
+    let motor = |g: &mut Graph, current: bool| -> Option<Vec<NodeId>> {
+        let drives: Vec<_> = kin.links.iter().map(|l| l.actuator).collect::<Option<_>>()?;
+        drives
+            .iter()
+            .zip(&full.tau)
+            .map(|(a, &t)| {
+                let m = g.div(t, a.gear);
+                if current { Some(g.div(m, a.torque_constant?)) } else { Some(m) }
+            })
+            .collect()
+    };
+    let (motor_torques, motor_currents) = (motor(g, false), motor(g, true));
     let outputs = derived_outputs(base)
         .filter_map(|s| {
             let value = match s.id {
+                Id::FrictionTorques if actuated => friction.clone(),
+                Id::MotorTorques => motor_torques.clone()?,
+                Id::MotorCurrents => motor_currents.clone()?,
+                // Without a drive they would be zeros, or the rigid torques: left out, so that
+                // a kernel without actuators is what it was.
+                Id::FrictionTorques => return None,
                 Id::MassMatrix => h.clone(),
                 Id::VelocityTerms => velocity.clone(),
                 Id::GravityTerms => gravity_terms.clone(),
@@ -186,7 +236,11 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
                 | Id::GravityMatrix
                 | Id::EulerRatesFromOmega0 => return None,
             };
-            let shape = s.shape.shape(n).unwrap_or(Shape::Matrix(n, base_params.count()));
+            let shape = match s.id {
+                // 10 per link, and 3 per drive.
+                Id::Regressor => Shape::Matrix(n, regressor.len()),
+                _ => s.shape.shape(n).unwrap_or(Shape::Matrix(n, base_params.count())),
+            };
             Some((s, shape, value))
         })
         .collect();

@@ -11,7 +11,7 @@ use crate::interface::InputGroup;
 use crate::interface::InputKey;
 use crate::ir::NodeId;
 use crate::mechanics::Graph;
-use crate::spec::{Attitude, Base, Gravity, Quantity, Rotation, Spec};
+use crate::spec::{Attitude, Base, CoulombLaw, Gravity, Quantity, Rotation, RotorInertia, RotorModel, Spec};
 
 /// The body: attitude, gravity and the shoulder.
 #[derive(Debug, Clone)]
@@ -56,6 +56,46 @@ pub struct LinkNodes {
     pub omega: V3,
     /// The joint's spring and damper (stiffness, rest angle, damping), if any.
     pub spring: Option<[NodeId; 3]>,
+    /// The joint's drive, if declared.
+    pub actuator: Option<ActuatorNodes>,
+}
+
+/// A joint's drive as nodes (docs/spec.md, "Actuators").
+#[derive(Debug, Clone, Copy)]
+pub struct ActuatorNodes {
+    /// N: the motor turns N q.
+    pub gear: NodeId,
+    /// The rotor's inertia about its axis (motor side) in the full model; the reflected
+    /// armature N² I_rotor (or the spec's `armature`) in the reflected one.
+    pub inertia: NodeId,
+    /// The full rotor model: the rotor spins on the parent link.
+    pub full: bool,
+    /// The rotor's spin axis in the parent link's frame (the body's for the first joint).
+    pub rotor_axis: V3,
+    /// Viscous friction b.
+    pub viscous: NodeId,
+    /// Coulomb friction f_c.
+    pub coulomb: NodeId,
+    /// ε of the tanh law; `None` for the sign law.
+    pub epsilon: Option<NodeId>,
+    /// k_t, when declared.
+    pub torque_constant: Option<NodeId>,
+}
+
+impl ActuatorNodes {
+    /// The torque friction takes from the joint at rate `qd`, as the drive must supply it:
+    /// b q̇ + f_c sign(q̇), or f_c tanh(q̇/ε).
+    pub fn friction(&self, g: &mut Graph, qd: NodeId) -> NodeId {
+        let law = match self.epsilon {
+            Some(eps) => {
+                let u = g.div(qd, eps);
+                g.tanh(u)
+            }
+            None => g.sign(qd),
+        };
+        let (v, c) = (g.mul(self.viscous, qd), g.mul(self.coulomb, law));
+        g.add(v, c)
+    }
 }
 
 /// The whole chain on its body.
@@ -132,6 +172,8 @@ impl crate::formula::Scalars for Nodes<'_> {
             ("acos", [x]) => g.acos(*x),
             ("sqrt", [x]) => g.sqrt(*x),
             ("abs", [x]) => g.abs(*x),
+            ("tanh", [x]) => g.tanh(*x),
+            ("sign", [x]) => g.sign(*x),
             ("atan2", [y, x]) => g.atan2(*y, *x),
             _ => return None,
         })
@@ -256,6 +298,38 @@ impl Kinematics {
             let mass = q(g, &link.mass);
             let spring =
                 link.spring.as_ref().map(|s| [s.stiffness, s.rest_angle, s.damping].map(|x| q(g, &x)));
+            let actuator = link.actuator.as_ref().map(|a| {
+                let gear = q(g, &a.gear_ratio);
+                let full = a.rotor_model == RotorModel::Full;
+                let inertia = match a.inertia {
+                    RotorInertia::None => g.constant(0.0),
+                    RotorInertia::Armature(v) => q(g, &v),
+                    RotorInertia::Rotor(v) if full => q(g, &v),
+                    RotorInertia::Rotor(v) => {
+                        let (i, n2) = (q(g, &v), g.mul(gear, gear));
+                        g.mul(n2, i)
+                    }
+                };
+                // The joint's axis in the parent frame: A_{i,i-1}(0)ᵀ axis (turning about the
+                // axis leaves it where it is).
+                let rotor_axis = match a.rotor_axis {
+                    Some(r) => r.map(|v| g.constant(v)),
+                    None => Algebra { g }.mul_t(&fixed, axis),
+                };
+                ActuatorNodes {
+                    gear,
+                    inertia,
+                    full,
+                    rotor_axis,
+                    viscous: q(g, &a.viscous),
+                    coulomb: q(g, &a.coulomb),
+                    epsilon: match a.coulomb_law {
+                        CoulombLaw::Sign => None,
+                        CoulombLaw::Tanh(e) => Some(q(g, &e)),
+                    },
+                    torque_constant: a.torque_constant.map(|k| q(g, &k)),
+                }
+            });
             links.push(LinkNodes {
                 rotation,
                 to_link,
@@ -269,6 +343,7 @@ impl Kinematics {
                 z,
                 omega,
                 spring,
+                actuator,
             });
         }
         Kinematics { body, links }

@@ -9,6 +9,10 @@
 //! of the regressor evaluated at random states of the kernel's own inputs: the pivot columns
 //! are the base regressor, and each other column is a fixed combination of them, which folds
 //! its parameter into the base parameters.
+//!
+//! A joint with a drive (docs/spec.md, "Actuators") adds three parameters after the links',
+//! [`DRIVE_NAMES`]: the torques are linear in its reflected armature N² I_rotor (in the full
+//! rotor model too, the gear ratio being known), its viscous and its Coulomb friction.
 
 use crate::interface::InputKey;
 use crate::interface::{InputGroup, group_len};
@@ -24,10 +28,15 @@ pub const PER_LINK: usize = 10;
 /// The parameters' names in a link, in column order.
 pub const NAMES: [&str; PER_LINK] = ["m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz"];
 
-/// The name of the full set's column `col`: `m_1`, `mcx_2`, `Izz_4` (links from 1).
+/// The name of the full set's column `col` of the links' columns: `m_1`, `mcx_2`, `Izz_4`
+/// (links from 1).
 pub fn parameter_name(col: usize) -> String {
     format!("{}_{}", NAMES[col % PER_LINK], col / PER_LINK + 1)
 }
+
+/// The parameters of a joint's drive, in the order of its regressor columns after the links':
+/// the reflected armature N² I_rotor, viscous friction b, Coulomb friction f_c.
+pub const DRIVE_NAMES: [&str; 3] = ["armature", "viscous", "coulomb"];
 
 /// A link's inertial parameters from its mass, centre of mass (from its joint) and inertia
 /// about the centre of mass, all in its frame.
@@ -65,6 +74,9 @@ pub struct BaseParameters {
     pub map: Vec<Vec<(usize, f64)>>,
     /// The full set's size.
     pub full: usize,
+    /// The full set's names, by column (`m_1`, …, and the drives' `armature_2`, `viscous_2`,
+    /// `coulomb_2`).
+    pub names: Vec<String>,
 }
 
 impl BaseParameters {
@@ -86,7 +98,7 @@ impl BaseParameters {
             .map(|(i, terms)| {
                 let mut text = format!("β{} =", i + 1);
                 for (j, &(c, k)) in terms.iter().enumerate() {
-                    let name = parameter_name(c);
+                    let name = &self.names[c];
                     let sign = if k < 0.0 {
                         " −"
                     } else if j > 0 {
@@ -160,9 +172,15 @@ fn random_input(
     v
 }
 
-/// The base parameters of the regressor `columns` (each an n-vector of nodes) of a kernel on
-/// `base`, with parameter values `params` for a runtime kernel's inputs.
-pub fn base_parameters(g: &Graph, columns: &[Vec<NodeId>], base: Base, params: &[f64]) -> BaseParameters {
+/// The base parameters of the regressor `columns` (each an n-vector of nodes, named by
+/// `names`) of a kernel on `base`, with parameter values `params` for a runtime kernel's inputs.
+pub fn base_parameters(
+    g: &Graph,
+    columns: &[Vec<NodeId>],
+    names: Vec<String>,
+    base: Base,
+    params: &[f64],
+) -> BaseParameters {
     let full = columns.len();
     let roots: Vec<NodeId> = columns.iter().flatten().copied().collect();
     let n = columns.first().map_or(0, Vec::len);
@@ -209,7 +227,7 @@ pub fn base_parameters(g: &Graph, columns: &[Vec<NodeId>], base: Base, params: &
         terms[1..].sort_by_key(|(c, _)| *c);
     }
     let (columns, map) = pairs.into_iter().unzip();
-    BaseParameters { columns, map, full }
+    BaseParameters { columns, map, full, names }
 }
 
 /// Householder QR of the matrix `rows` (m × n) taking the columns in their order and keeping

@@ -106,10 +106,82 @@ impl Geometry<'_> {
         out
     }
 
+    /// What each joint's rotor adds (docs/spec.md, "Actuators"): to its own joint's torque, and
+    /// (the full model) the moment its parent must apply to it, in the parent's frame.
+    ///
+    /// Reflected: N² I_rotor q̈ at the joint, nothing on the parent. Full: the rotor spins on the
+    /// parent p about its axis a at ω_r = ω_p + N q̇ a, with its inertia I_rotor a aᵀ (its mass
+    /// and transverse inertia are the parent's); it needs the moment M = I_rotor ((a·ω̇_r) a +
+    /// (a·ω_r)(ω_p × a)) from the parent, where ω̇_r = ω̇_p + N q̈ a + ω_p × N q̇ a, and the gear
+    /// takes N a·M = N I_rotor (a·ω̇_p + N q̈) from the joint.
+    fn rotors(&self, g: &mut Graph, m: &Motion, motion: &[LinkMotion]) -> Vec<(NodeId, Option<V3>)> {
+        let mut al = Algebra { g };
+        let mut out = Vec::with_capacity(self.links.len());
+        for (i, link) in self.links.iter().enumerate() {
+            let zero = al.g.constant(0.0);
+            let Some(act) = link.actuator else {
+                out.push((zero, None));
+                continue;
+            };
+            if !act.full {
+                out.push((al.g.mul(act.inertia, m.qdd[i]), None));
+                continue;
+            }
+            let (wp, wdp) = if i == 0 { (m.omega0, m.alpha0) } else { (motion[i - 1].w, motion[i - 1].wd) };
+            let a = act.rotor_axis;
+            let spin_rate = al.g.mul(act.gear, m.qd[i]);
+            let spin_acc = al.g.mul(act.gear, m.qdd[i]);
+            let spin = al.scale(spin_rate, a);
+            let w = al.add(wp, spin);
+            let up = al.scale(spin_acc, a);
+            let coriolis = al.cross(wp, spin);
+            let wd = al.add(wdp, up);
+            let wd = al.add(wd, coriolis);
+            let (axial, along) = (al.dot(a, wd), al.dot(a, w));
+            let turn = al.cross(wp, a);
+            let h_dot = al.scale(axial, a);
+            let precession = al.scale(along, turn);
+            let sum = al.add(h_dot, precession);
+            let moment = al.scale(act.inertia, sum);
+            let through_gear = al.g.mul(act.gear, act.inertia);
+            out.push((al.g.mul(through_gear, axial), Some(moment)));
+        }
+        out
+    }
+
+    /// The torques of joint `j`'s rotor alone in the motion `m`, per unit of its reflected
+    /// armature N² I_rotor: the pass over the chain with every link's mass and inertia and every
+    /// other drive taken away (their terms fold to zero), gravity and the ground force too.
+    pub fn rotor_column(&self, g: &mut Graph, m: &Motion, j: usize) -> Vec<NodeId> {
+        let zero = g.constant(0.0);
+        let one = g.constant(1.0);
+        let links: Vec<LinkNodes> = self
+            .links
+            .iter()
+            .enumerate()
+            .map(|(i, l)| {
+                let actuator = l.actuator.filter(|_| i == j).map(|mut a| {
+                    // The full model's parameter is I_rotor: per unit N² I_rotor it is 1/N².
+                    a.inertia = if a.full {
+                        let n2 = g.mul(a.gear, a.gear);
+                        g.div(one, n2)
+                    } else {
+                        one
+                    };
+                    a
+                });
+                LinkNodes { mass: zero, inertia: [zero; 9], actuator, ..l.clone() }
+            })
+            .collect();
+        let still = Motion { r0dd_minus_g: [zero; 3], tip_force: [zero; 3], ..m.clone() };
+        Geometry { links: &links, shoulder: self.shoulder }.rnea(g, &still).tau
+    }
+
     /// One Newton–Euler pass.
     pub fn rnea(&self, g: &mut Graph, m: &Motion) -> Pass {
         let n = self.links.len();
         let motion = self.forward(g, m);
+        let rotors = self.rotors(g, m, &motion);
         let mut al = Algebra { g };
         let forward: Vec<(V3, V3)> = self
             .links
@@ -140,12 +212,22 @@ impl Geometry<'_> {
             let nn = al.add(moment, n_next);
             let nn = al.add(nn, cf);
             let nn = al.add(nn, rf);
-            tau[i] = al.dot(link.axis, nn);
+            // The rotor of the next joint spins on this link.
+            let nn = match rotors.get(i + 1).and_then(|r| r.1) {
+                Some(moment) => al.add(nn, moment),
+                None => nn,
+            };
+            let about_axis = al.dot(link.axis, nn);
+            tau[i] = al.g.add(about_axis, rotors[i].0);
             wrenches[i] = (f, nn);
             // Into the previous frame for the next step.
             f_next = al.mul_t(&link.rotation, f);
             n_next = al.mul_t(&link.rotation, nn);
             next_origin = self.origin(i);
+        }
+        // The first joint's rotor spins on the body.
+        if let Some(moment) = rotors.first().and_then(|r| r.1) {
+            n_next = al.add(n_next, moment);
         }
         Pass { tau, root: (f_next, n_next), wrenches }
     }

@@ -187,6 +187,8 @@ pub struct Link {
     pub inertia_accepted: Option<String>,
     /// A torsion spring and damper in this joint, if any.
     pub spring: Option<Spring>,
+    /// The joint's drive (gearbox, motor rotor, friction), if declared.
+    pub actuator: Option<Actuator>,
     /// The joint's range of motion [lower, upper], rad (unbounded when absent).
     pub limits: Option<[Quantity; 2]>,
     /// Where the link is defined.
@@ -215,6 +217,61 @@ pub struct Spring {
     pub rest_angle: Quantity,
     /// Damping, N·m·s/rad.
     pub damping: Quantity,
+}
+
+/// A joint's drive: a motor whose rotor turns N times the joint through a gearbox, and the
+/// joint's friction (docs/spec.md, "Actuators").
+#[derive(Debug, Clone)]
+pub struct Actuator {
+    /// N: the motor's angle is N q (1 for a direct drive; negative when it turns the other way).
+    pub gear_ratio: Quantity,
+    /// The rotor's inertia, as written.
+    pub inertia: RotorInertia,
+    /// The rotor's spin axis in the parent link's frame (the body's for the first joint), unit;
+    /// `None`: the joint's axis. Only the full rotor model reads it.
+    pub rotor_axis: Option<[f64; 3]>,
+    /// How the rotor enters the dynamics.
+    pub rotor_model: RotorModel,
+    /// Viscous friction b, N·m·s/rad (joint side).
+    pub viscous: Quantity,
+    /// Coulomb friction f_c, N·m (joint side).
+    pub coulomb: Quantity,
+    /// The law of the Coulomb friction.
+    pub coulomb_law: CoulombLaw,
+    /// The motor's torque constant k_t, N·m/A (motor side), for the motor-side outputs.
+    pub torque_constant: Option<Quantity>,
+}
+
+/// A rotor's inertia, as a spec gives it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RotorInertia {
+    /// No rotor inertia (friction only).
+    None,
+    /// The rotor's inertia about its spin axis, kg·m² (motor side): the joint sees N² times it.
+    Rotor(Quantity),
+    /// The inertia already reflected to the joint, kg·m² (Pinocchio's and MuJoCo's `armature`).
+    Armature(Quantity),
+}
+
+/// How a rotor enters the dynamics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RotorModel {
+    /// H gains N² I_rotor on the joint's diagonal and nothing else (Pinocchio's and MuJoCo's
+    /// armature).
+    #[default]
+    Reflected,
+    /// The rotor is a body on the parent link spinning at N q̇ relative to it: its gyroscopic
+    /// coupling with the parent's rotation enters H, the velocity terms and the body's.
+    Full,
+}
+
+/// The law of Coulomb friction: f_c times a function of q̇.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CoulombLaw {
+    /// f_c sign(q̇): 0 at q̇ = 0, its derivative 0 elsewhere.
+    Sign,
+    /// f_c tanh(q̇ / ε), smooth; ε in rad/s.
+    Tanh(Quantity),
 }
 
 /// A named formula: a definition or an output.
@@ -343,6 +400,8 @@ impl crate::formula::Scalars for Numbers<'_> {
             ("acos", [x]) => libm::acos(*x),
             ("sqrt", [x]) => libm::sqrt(*x),
             ("abs", [x]) => libm::fabs(*x),
+            ("tanh", [x]) => libm::tanh(*x),
+            ("sign", [x]) => crate::ir::build::sign(*x),
             ("atan2", [y, x]) => libm::atan2(*y, *x),
             _ => return None,
         })
@@ -388,6 +447,11 @@ impl Spec {
             Gravity::Down(g) => [0.0, 0.0, self.value(g)],
             Gravity::Vector(v) => self.vector(v),
         }
+    }
+
+    /// Whether any joint declares an `actuator` (the paper form models none).
+    pub fn has_actuators(&self) -> bool {
+        self.links.iter().any(|l| l.actuator.is_some())
     }
 
     /// Number of joints.

@@ -54,10 +54,23 @@ const LINK_KEYS: &[&str] = &[
     "inertia",
     "inertia_accepted",
     "spring",
+    "actuator",
     "limits",
 ];
 const ORIGIN_KEYS: &[&str] = &["xyz", "rpy"];
 const SPRING_KEYS: &[&str] = &["stiffness", "rest_angle", "damping"];
+const ACTUATOR_KEYS: &[&str] = &[
+    "gear_ratio",
+    "rotor_inertia",
+    "armature",
+    "rotor_axis",
+    "rotor_model",
+    "viscous",
+    "coulomb",
+    "coulomb_law",
+    "coulomb_epsilon",
+    "torque_constant",
+];
 const FORMULA_KEYS: &[&str] = &["value", "eq", "doc", "unchecked"];
 
 /// The entries of a mapping node, checking keys against `known` and for duplicates.
@@ -624,6 +637,7 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
             }
             spring
         });
+        let actuator = e.get("actuator").map(|n| read_actuator(cx, reader, n, &format!("{what} `actuator`")));
         let limits = e.get("limits").map(|n| {
             let what = format!("{what} `limits`");
             let z = Quantity::Number(0.0);
@@ -648,12 +662,125 @@ fn read_links(cx: &mut Ctxt, reader: &Reader, node: &Node) -> Vec<Written> {
             inertia,
             inertia_accepted,
             spring,
+            actuator,
             limits,
             loc: item.loc,
         };
         out.push(Written { link, tip, origin: origin.map(|(xyz, _, at)| (xyz, at)) });
     }
     out
+}
+
+/// A link's `actuator` section: every value bounded, the physical ones not negative, and the
+/// keys consistent (one rotor inertia; the full model needs the rotor's own; ε exactly with
+/// the tanh law).
+fn read_actuator(cx: &mut Ctxt, reader: &Reader, n: &Node, what: &str) -> Actuator {
+    let a = entries(cx, n, what, ACTUATOR_KEYS);
+    let value = |cx: &mut Ctxt, key: &str, max: f64, unit: &'static str, default: f64| match a.get(key) {
+        Some(v) => {
+            let w = format!("{what} `{key}`");
+            let q = reader.quantity(cx, v, &w);
+            reader.within(cx, v, &q, &w, max, unit);
+            (q, Some(*v))
+        }
+        None => (Quantity::Number(default), None),
+    };
+    let (gear_ratio, gear_node) = value(cx, "gear_ratio", limits::GEAR, "", 1.0);
+    let (rotor, rotor_node) = value(cx, "rotor_inertia", limits::INERTIA, "kg·m²", 0.0);
+    let (armature, armature_node) = value(cx, "armature", limits::INERTIA, "kg·m²", 0.0);
+    let (viscous, viscous_node) = value(cx, "viscous", limits::GAIN, "N·m·s/rad", 0.0);
+    let (coulomb, coulomb_node) = value(cx, "coulomb", limits::GAIN, "N·m", 0.0);
+    let (epsilon, epsilon_node) = value(cx, "coulomb_epsilon", limits::ANGLE, "rad/s", 0.0);
+    let (kt, kt_node) = value(cx, "torque_constant", limits::GAIN, "N·m/A", 0.0);
+    let rule = "an inertia or a friction is not negative: friction takes energy out of the joint";
+    for (key, q, node) in [
+        ("rotor_inertia", &rotor, rotor_node),
+        ("armature", &armature, armature_node),
+        ("viscous", &viscous, viscous_node),
+        ("coulomb", &coulomb, coulomb_node),
+    ] {
+        if let Some(node) = node {
+            reader.non_negative(cx, node, q, &format!("{what} `{key}`"), rule);
+        }
+    }
+    let positive = |cx: &mut Ctxt, key: &str, q: &Quantity, node: Option<&Node>, zero_only: bool, rule| {
+        let v = reader.value(q);
+        let bad = if zero_only { v == 0.0 } else { v <= 0.0 };
+        if let (Some(node), true) = (node, bad) {
+            let value = reader.describe(node, q);
+            cx.error(node.loc, Physics::NotPositive { what: format!("{what} `{key}`"), value, rule });
+        }
+    };
+    positive(cx, "gear_ratio", &gear_ratio, gear_node, true, "a gear ratio is not 0: the motor turns N q");
+    positive(
+        cx,
+        "coulomb_epsilon",
+        &epsilon,
+        epsilon_node,
+        false,
+        "ε > 0: the rate at which tanh(q̇/ε) reaches 0.76",
+    );
+    positive(cx, "torque_constant", &kt, kt_node, false, "a torque constant is greater than 0, N·m/A");
+    let word = |cx: &mut Ctxt, key: &str, known: &[&'static str]| {
+        let node = a.get(key)?;
+        let text = scalar_text(cx, node, &format!("{what} `{key}`"))?;
+        if known.contains(&text) {
+            return Some(text.to_string());
+        }
+        let suggestion = nearest(text, known.iter().copied()).map(String::from);
+        let (w, found) = (format!("{what} `{key}`"), text.to_string());
+        cx.error(node.loc, Schema::Choice { what: w, options: known.to_vec(), found, suggestion });
+        None
+    };
+    let rotor_model = match word(cx, "rotor_model", &["reflected", "full"]).as_deref() {
+        Some("full") => RotorModel::Full,
+        _ => RotorModel::Reflected,
+    };
+    let tanh = word(cx, "coulomb_law", &["sign", "tanh"]).as_deref() == Some("tanh");
+    let inertia = match (rotor_node, armature_node) {
+        (Some(_), Some(at)) => {
+            let why = "an armature is the rotor's inertia already multiplied by N²";
+            cx.error(
+                at.loc,
+                Schema::Exclusive { what: what.into(), first: "rotor_inertia", second: "armature", why },
+            );
+            RotorInertia::Rotor(rotor)
+        }
+        (Some(_), None) => RotorInertia::Rotor(rotor),
+        (None, Some(at)) => {
+            if rotor_model == RotorModel::Full {
+                let needs = "needs `rotor_inertia` (the full model spins the rotor itself; an armature is already reflected)";
+                cx.error(at.loc, Schema::Requires { what: what.into(), given: "`rotor_model: full`", needs });
+            }
+            RotorInertia::Armature(armature)
+        }
+        (None, None) => RotorInertia::None,
+    };
+    let coulomb_law = match (tanh, epsilon_node) {
+        (true, Some(_)) => CoulombLaw::Tanh(epsilon),
+        (true, None) => {
+            let needs = "needs `coulomb_epsilon`, the rate ε (rad/s) of f_c tanh(q̇/ε)";
+            cx.error(n.loc, Schema::Requires { what: what.into(), given: "`coulomb_law: tanh`", needs });
+            CoulombLaw::Sign
+        }
+        (false, Some(at)) => {
+            let needs = "applies to `coulomb_law: tanh` only (the default law is sign)";
+            cx.error(at.loc, Schema::Requires { what: what.into(), given: "`coulomb_epsilon`", needs });
+            CoulombLaw::Sign
+        }
+        (false, None) => CoulombLaw::Sign,
+    };
+    let rotor_axis = a.get("rotor_axis").map(|v| read_axis(cx, v, &format!("{what} `rotor_axis`")));
+    Actuator {
+        gear_ratio,
+        inertia,
+        rotor_axis,
+        rotor_model,
+        viscous,
+        coulomb,
+        coulomb_law,
+        torque_constant: kt_node.map(|_| kt),
+    }
 }
 
 fn read_rotation(cx: &mut Ctxt, node: &Node, what: &str) -> [[f64; 3]; 3] {

@@ -13,10 +13,13 @@ pub mod limits {
     pub const INERTIA: f64 = 1e12;
     /// Gravity, m/s² (a hundred times the Earth's).
     pub const GRAVITY: f64 = 1e3;
-    /// A spring's stiffness (N·m/rad) or damping (N·m·s/rad).
+    /// A spring's stiffness (N·m/rad) or damping (N·m·s/rad); friction (N·m·s/rad, N·m) and a
+    /// torque constant (N·m/A).
     pub const GAIN: f64 = 1e12;
-    /// A joint limit or a spring's rest angle, rad.
+    /// A joint limit or a spring's rest angle, rad; a friction law's ε, rad/s.
     pub const ANGLE: f64 = 1e6;
+    /// A gear ratio's magnitude (the reflected inertia N² I_rotor stays within f32).
+    pub const GEAR: f64 = 1e3;
     /// Joints (links) in a chain: a derived 12-joint kernel takes about 1.3 s and 0.4 GB to
     /// generate, and the cost grows with the square of the joint count.
     pub const JOINTS: usize = 12;

@@ -81,6 +81,39 @@ impl Spec {
         }
     }
 
+    /// An `actuator` section's entries, each written only where it is not the default.
+    fn actuator_text(&self, a: &Actuator) -> String {
+        let mut e: Vec<String> = Vec::new();
+        let q = |key: &str, v: &Quantity| format!("{key}: {}", self.quantity_text(v));
+        if a.gear_ratio != Quantity::Number(1.0) {
+            e.push(q("gear_ratio", &a.gear_ratio));
+        }
+        match &a.inertia {
+            RotorInertia::None => {}
+            RotorInertia::Rotor(v) => e.push(q("rotor_inertia", v)),
+            RotorInertia::Armature(v) => e.push(q("armature", v)),
+        }
+        if let Some([x, y, z]) = a.rotor_axis {
+            e.push(format!("rotor_axis: [{}, {}, {}]", number(x), number(y), number(z)));
+        }
+        if a.rotor_model == RotorModel::Full {
+            e.push("rotor_model: full".into());
+        }
+        for (key, v) in [("viscous", &a.viscous), ("coulomb", &a.coulomb)] {
+            if *v != Quantity::Number(0.0) {
+                e.push(q(key, v));
+            }
+        }
+        if let CoulombLaw::Tanh(eps) = &a.coulomb_law {
+            e.push("coulomb_law: tanh".into());
+            e.push(q("coulomb_epsilon", eps));
+        }
+        if let Some(kt) = &a.torque_constant {
+            e.push(q("torque_constant", kt));
+        }
+        e.join(", ")
+    }
+
     fn vector_text(&self, v: &[Quantity; 3]) -> String {
         format!(
             "[{}, {}, {}]",
@@ -208,6 +241,9 @@ impl Spec {
                     self.quantity_text(&s.rest_angle),
                     self.quantity_text(&s.damping)
                 );
+            }
+            if let Some(a) = &l.actuator {
+                let _ = writeln!(o, "    actuator: {{ {} }}", self.actuator_text(a));
             }
             if let Some([lo, hi]) = &l.limits {
                 before(&mut o, "limits");

@@ -136,6 +136,7 @@ pub fn spec(
             inertia: inertia.map(|r| r.map(Quantity::Number)),
             inertia_accepted,
             spring: None,
+            actuator: None,
             limits,
             loc: j.loc,
         });

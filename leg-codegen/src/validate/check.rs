@@ -306,7 +306,11 @@ impl FormDiff {
 
 /// Compares, entry by entry, every standard output the spec writes by hand with the derived one,
 /// on the base `kernel` asks for (its form and parameter mode play no part).
+/// None for a spec with actuators: the paper form, a rigid leg's formulas, is not generated.
 pub fn compare_forms(spec: &Spec, kernel: &Options, settings: &Settings) -> Result<Vec<FormDiff>, Error> {
+    if spec.has_actuators() {
+        return Ok(Vec::new());
+    }
     let on = |form| Options { params: ParamMode::Baked, form, ..kernel.clone() };
     let paper = crate::compile(spec, &on(Form::Paper))?;
     let derived = crate::compile(spec, &on(Form::Derived))?;

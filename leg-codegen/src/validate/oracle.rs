@@ -1,7 +1,7 @@
 //! The reference value of every standard output, computed by the numeric reference from the
 //! state alone, with the sign conventions of docs/spec.md ("Standard outputs").
 
-use super::reference::Chain;
+use super::reference::{Chain, Drive};
 use crate::interface::{Id, Standard};
 use crate::state::{State, body_rotation};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
@@ -37,7 +37,7 @@ fn neg(v: Vec<f64>) -> Vec<f64> {
 /// rounding; `None` for a singular H.
 fn forward_dynamics(chain: &Chain, x: &State) -> Option<Vec<f64>> {
     let n = chain.dof();
-    let bias = chain.rnea(&State { qdd: vec![0.0; n], ..x.clone() }).tau;
+    let bias = chain.inverse_dynamics(&State { qdd: vec![0.0; n], ..x.clone() });
     let rhs = DVector::from_iterator(n, x.tau.iter().zip(&bias).map(|(t, b)| t - b));
     Some(chain.mass_matrix(&x.q).cholesky()?.solve(&rhs).as_slice().to_vec())
 }
@@ -101,9 +101,24 @@ fn differenced(
 fn forward_dynamics_by(chain: &Chain, x: &State, by: Input) -> Option<Vec<f64>> {
     let n = chain.dof();
     let at = State { qdd: forward_dynamics(chain, x)?, ..x.clone() };
-    let d = DMatrix::from_row_slice(n, n, &differenced(&at, n, &|s| Some(chain.rnea(s).tau), by)?);
+    let d = DMatrix::from_row_slice(n, n, &inverse_dynamics_by(chain, &at, by)?);
     let solved = chain.mass_matrix(&x.q).cholesky()?.solve(&(-d));
     Some(flat(&solved))
+}
+
+/// ∂(inverse dynamics)/∂x, row-major: the recursion's torques differenced, friction's
+/// derivative by q̇ added in closed form (a Coulomb law is too steep near q̇ = 0, or not
+/// differentiable at all, for differences with steps of 1e-3).
+fn inverse_dynamics_by(chain: &Chain, x: &State, by: Input) -> Option<Vec<f64>> {
+    let n = chain.dof();
+    let count = if matches!(by, Input::Body) { 12 } else { n };
+    let mut d = differenced(x, count, &|s| Some(chain.rnea(s).tau), by)?;
+    if matches!(by, Input::Qd) {
+        for (i, slope) in chain.friction_slopes(&x.qd).into_iter().enumerate() {
+            d[i * n + i] += slope;
+        }
+    }
+    Some(d)
 }
 
 /// The inertial-parameter regressor, n × 10n: column (k, p) is the change of the torques when
@@ -121,7 +136,7 @@ fn regressor(chain: &Chain, x: &State) -> Vec<f64> {
         link.inertia = Matrix3::from_fn(|r, k| i[r][k]);
         changed
     };
-    let mut cols = Vec::with_capacity(n * PER_LINK);
+    let mut cols = Vec::with_capacity(n * PER_LINK + 3 * n);
     for k in 0..n {
         let l = &chain.links[k];
         let ic = std::array::from_fn(|r| std::array::from_fn(|c| l.inertia[(r, c)]));
@@ -140,6 +155,23 @@ fn regressor(chain: &Chain, x: &State) -> Vec<f64> {
             let tau = with(&base_chain, k, &more).rnea(&still).tau;
             cols.push(tau.iter().zip(&base).map(|(a, b)| a - b).collect::<Vec<f64>>());
         }
+    }
+    // Each drive: the torques of its rotor alone per unit of reflected armature (a chain of
+    // massless links with that drive only), then unit viscous and Coulomb friction.
+    for (j, link) in chain.links.iter().enumerate() {
+        let Some(drive) = &link.drive else { continue };
+        let mut alone = chain.clone();
+        for (i, l) in alone.links.iter_mut().enumerate() {
+            (l.mass, l.inertia) = (0.0, Matrix3::zeros());
+            l.drive = (i == j).then(|| {
+                let rotor = drive.rotor.map(|(_, axis)| (1.0 / (drive.gear * drive.gear), axis));
+                Drive { rotor, armature: 1.0, ..drive.clone() }
+            });
+        }
+        cols.push(alone.rnea_with_gravity(&still, Vector3::zeros()).tau);
+        let unit = |v: f64| (0..n).map(|i| if i == j { v } else { 0.0 }).collect::<Vec<f64>>();
+        let coulomb = Drive { viscous: 0.0, coulomb: 1.0, ..drive.clone() };
+        cols.extend([unit(x.qd[j]), unit(coulomb.friction(x.qd[j]))]);
     }
     (0..n).flat_map(|i| cols.iter().map(move |c| c[i])).collect()
 }
@@ -216,7 +248,7 @@ pub fn value(chain: &Chain, s: &Standard, x: &State) -> Option<Vec<f64>> {
         Id::GroundTorques => neg(chain.ground_torques(&x.q, foot * Vector3::from(x.fg_foot))),
         Id::GroundTorquesBody => neg(chain.ground_torques(&x.q, x.fg.into())),
         Id::BodyMotionTerms => neg(chain.body_motion_torques(x)),
-        Id::InverseDynamics => chain.rnea(x).tau,
+        Id::InverseDynamics => chain.inverse_dynamics(x),
         Id::ForwardDynamics => forward_dynamics(chain, x)?,
         Id::MassMatrixPivots => {
             // D of H = L D Lᵀ, numerically.
@@ -237,9 +269,9 @@ pub fn value(chain: &Chain, s: &Standard, x: &State) -> Option<Vec<f64>> {
         Id::JointWrenches => {
             chain.rnea(x).wrenches.iter().flat_map(|(f, m)| f.iter().chain(m.iter()).copied()).collect()
         }
-        Id::InverseDynamicsDq => differenced(x, n, &|s| Some(chain.rnea(s).tau), Input::Q)?,
-        Id::InverseDynamicsDqd => differenced(x, n, &|s| Some(chain.rnea(s).tau), Input::Qd)?,
-        Id::InverseDynamicsDbody => differenced(x, 12, &|s| Some(chain.rnea(s).tau), Input::Body)?,
+        Id::InverseDynamicsDq => inverse_dynamics_by(chain, x, Input::Q)?,
+        Id::InverseDynamicsDqd => inverse_dynamics_by(chain, x, Input::Qd)?,
+        Id::InverseDynamicsDbody => inverse_dynamics_by(chain, x, Input::Body)?,
         Id::ForwardDynamicsDq => forward_dynamics_by(chain, x, Input::Q)?,
         Id::ForwardDynamicsDqd => forward_dynamics_by(chain, x, Input::Qd)?,
         Id::ForwardDynamicsDtau => differenced(x, n, &|s| forward_dynamics(chain, s), Input::Tau)?,
@@ -256,6 +288,19 @@ pub fn value(chain: &Chain, s: &Standard, x: &State) -> Option<Vec<f64>> {
                 None => 0.0,
             })
             .collect(),
+        Id::FrictionTorques => chain.friction(&x.qd),
+        Id::MotorTorques | Id::MotorCurrents => {
+            let current = s.id == Id::MotorCurrents;
+            let tau = chain.inverse_dynamics(x);
+            let drives = chain.links.iter().map(|l| l.drive.as_ref());
+            tau.iter()
+                .zip(drives)
+                .map(|(t, d)| {
+                    let d = d?;
+                    Some(if current { t / d.gear / d.torque_constant? } else { t / d.gear })
+                })
+                .collect::<Option<Vec<f64>>>()?
+        }
         Id::FootPosition => (kin.tip - chain.shoulder).as_slice().to_vec(),
         Id::FootFrame => flat3(&foot),
         Id::FootJacobian => flat(&chain.jacobian(&x.q)),

@@ -33,6 +33,82 @@ pub struct ChainLink {
     /// The joint's spring and damper: stiffness (N·m/rad), rest angle (rad), damping
     /// (N·m·s/rad).
     pub spring: Option<[f64; 3]>,
+    /// The joint's drive, if any.
+    pub drive: Option<Drive>,
+}
+
+/// A joint's drive, as numbers: its rotor is a body of its own, and its friction a torque.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive {
+    /// The gear ratio N (the rotor turns N q̇ relative to the parent link).
+    pub gear: f64,
+    /// The rotor: its inertia about the spin axis and the axis in the parent's frame (the
+    /// body's for the first joint); `None` for a reflected armature.
+    pub rotor: Option<(f64, Vector3<f64>)>,
+    /// The reflected armature, kg·m² (0 with a rotor).
+    pub armature: f64,
+    /// Viscous friction, N·m·s/rad.
+    pub viscous: f64,
+    /// Coulomb friction, N·m.
+    pub coulomb: f64,
+    /// ε of the tanh law; `None` for the sign law.
+    pub epsilon: Option<f64>,
+    /// The torque constant, N·m/A.
+    pub torque_constant: Option<f64>,
+}
+
+impl Drive {
+    /// The drive of a spec's actuator section.
+    fn from_spec(spec: &Spec, link: &crate::spec::Link) -> Option<Drive> {
+        use crate::spec::{CoulombLaw, RotorInertia, RotorModel};
+        let a = link.actuator.as_ref()?;
+        let gear = spec.value(&a.gear_ratio);
+        let inertia = match a.inertia {
+            RotorInertia::None => 0.0,
+            RotorInertia::Rotor(v) | RotorInertia::Armature(v) => spec.value(&v),
+        };
+        let (rotor, armature) = match (a.rotor_model, a.inertia) {
+            (RotorModel::Full, _) => {
+                // The joint's axis seen from the parent: A_{i,i-1}(0)ᵀ axis.
+                let m = spec.rotation(link);
+                let fixed = Matrix3::from_fn(|r, c| m[r][c]);
+                let axis = a.rotor_axis.map_or(fixed.transpose() * Vector3::from(link.axis), Vector3::from);
+                (Some((inertia, axis)), 0.0)
+            }
+            (RotorModel::Reflected, RotorInertia::Rotor(_)) => (None, gear * gear * inertia),
+            (RotorModel::Reflected, _) => (None, inertia),
+        };
+        Some(Drive {
+            gear,
+            rotor,
+            armature,
+            viscous: spec.value(&a.viscous),
+            coulomb: spec.value(&a.coulomb),
+            epsilon: match a.coulomb_law {
+                CoulombLaw::Sign => None,
+                CoulombLaw::Tanh(e) => Some(spec.value(&e)),
+            },
+            torque_constant: a.torque_constant.map(|k| spec.value(&k)),
+        })
+    }
+
+    /// ∂(friction)/∂q̇ at `qd`: b + f_c / (ε cosh²(q̇/ε)), or b for the sign law (whose
+    /// derivative is 0 away from rest, and taken as 0 there).
+    pub fn friction_slope(&self, qd: f64) -> f64 {
+        let coulomb = self.epsilon.map_or(0.0, |eps| self.coulomb / (eps * (qd / eps).cosh().powi(2)));
+        self.viscous + coulomb
+    }
+
+    /// The torque friction takes at rate `qd` (the drive supplies it): std's tanh and a sign
+    /// that is 0 at rest.
+    pub fn friction(&self, qd: f64) -> f64 {
+        let law = match self.epsilon {
+            Some(eps) => (qd / eps).tanh(),
+            None if qd == 0.0 => 0.0,
+            None => qd.signum(),
+        };
+        self.viscous * qd + self.coulomb * law
+    }
 }
 
 /// A serial chain on a moving body.
@@ -106,6 +182,7 @@ impl Chain {
                     .spring
                     .as_ref()
                     .map(|s| [s.stiffness, s.rest_angle, s.damping].map(|x| spec.value(&x))),
+                drive: Drive::from_spec(spec, l),
             })
             .collect();
         Chain { links, shoulder: v(&spec.body.shoulder), gravity: Vector3::from(spec.gravity()) }
@@ -195,6 +272,7 @@ impl Chain {
         let (fwd, _) = self.forward(&k, s);
         // Backward: f, m are the force and moment (about joint i) that link i-1 applies to link
         // i; the ground force acts at the tip like a child link applying fg.
+        let rotors = self.rotors(&k, s, &fwd);
         let mut f_next = -Vector3::from(s.fg);
         let mut m_next = Vector3::zeros();
         let mut tau = vec![0.0; n];
@@ -207,13 +285,71 @@ impl Chain {
             let d = if i + 1 < n { k.joints[i + 1] } else { k.tip } - k.joints[i];
             let inertial = link.mass * (ac - gravity);
             let f = inertial + f_next;
-            let m = inertia * wd + w.cross(&(inertia * w)) + cc.cross(&inertial) + m_next + d.cross(&f_next);
-            tau[i] = m.dot(&k.axes[i]);
+            // The rotor of the next joint rides on this link: its moment is this link's load.
+            let carried = rotors.get(i + 1).map_or(Vector3::zeros(), |r| r.1);
+            let m = inertia * wd
+                + w.cross(&(inertia * w))
+                + cc.cross(&inertial)
+                + m_next
+                + d.cross(&f_next)
+                + carried;
+            tau[i] = m.dot(&k.axes[i]) + rotors[i].0;
             wrenches[i] = (k.frames[i].transpose() * f, k.frames[i].transpose() * m);
             f_next = f;
             m_next = m;
         }
+        if let Some(r) = rotors.first() {
+            m_next += r.1;
+        }
         Rnea { tau, shoulder_force: -f_next, shoulder_torque: -m_next, wrenches }
+    }
+
+    /// Each joint's rotor as a rigid body of its own (body components): with the full model,
+    /// a body on the parent link with inertia I a aᵀ spinning at ω_p + N q̇ a, whose Euler
+    /// equation I ω̇ + ω × I ω gives the moment the parent applies to it, and whose spin
+    /// component reaches the joint through the gear, N times; a reflected armature adds its
+    /// torque at the joint only. Returns (torque at the joint, moment on the parent).
+    fn rotors(&self, k: &Kinematics, s: &State, fwd: &[LinkMotion]) -> Vec<(f64, Vector3<f64>)> {
+        let (omega0, alpha0) = (Vector3::from(s.omega0), Vector3::from(s.alpha0));
+        (0..self.dof())
+            .map(|i| {
+                let Some(drive) = &self.links[i].drive else { return (0.0, Vector3::zeros()) };
+                let Some((inertia, axis)) = drive.rotor else {
+                    return (drive.armature * s.qdd[i], Vector3::zeros());
+                };
+                let (parent, (wp, wdp)) = match i {
+                    0 => (Matrix3::identity(), (omega0, alpha0)),
+                    _ => (k.frames[i - 1], (fwd[i - 1].0, fwd[i - 1].1)),
+                };
+                let a = parent * axis;
+                let body = inertia * a * a.transpose();
+                let w = wp + a * (drive.gear * s.qd[i]);
+                // d/dt of the spin about an axis turning with the parent: ω_p × a.
+                let wd = wdp + a * (drive.gear * s.qdd[i]) + wp.cross(&a) * (drive.gear * s.qd[i]);
+                let moment = body * wd + w.cross(&(body * w));
+                (drive.gear * moment.dot(&a), moment)
+            })
+            .collect()
+    }
+
+    /// The torque each joint's friction takes (0 where a joint has no drive).
+    pub fn friction(&self, qd: &[f64]) -> Vec<f64> {
+        self.links.iter().zip(qd).map(|(l, &v)| l.drive.as_ref().map_or(0.0, |d| d.friction(v))).collect()
+    }
+
+    /// ∂(friction)/∂q̇ of each joint (0 where a joint has no drive).
+    pub fn friction_slopes(&self, qd: &[f64]) -> Vec<f64> {
+        self.links
+            .iter()
+            .zip(qd)
+            .map(|(l, &v)| l.drive.as_ref().map_or(0.0, |d| d.friction_slope(v)))
+            .collect()
+    }
+
+    /// Inverse dynamics: the recursion's torques and the drives' friction.
+    pub fn inverse_dynamics(&self, s: &State) -> Vec<f64> {
+        let rnea = self.rnea(s).tau;
+        rnea.iter().zip(self.friction(&s.qd)).map(|(t, f)| t + f).collect()
     }
 
     /// A state of this chain with only the joint angles (and then what `with` sets) on.

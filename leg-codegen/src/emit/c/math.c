@@ -1416,3 +1416,240 @@ static inline float leg_atan2_32(float y, float x) {
     }
 }
 /*@ end */
+
+/*@ expm1_64 needs bits64 */
+/* e^x − 1 in double precision (musl's expm1, from FreeBSD's s_expm1.c). */
+static inline double leg_expm1_64(double x) {
+    static const double o_threshold = 7.09782712893383973096e+02, ln2_hi = 6.93147180369123816490e-01,
+                        ln2_lo = 1.90821492927058770002e-10, invln2 = 1.44269504088896338700e+00,
+                        Q1 = -3.33333333333331316428e-02, Q2 = 1.58730158725481460165e-03,
+                        Q3 = -7.93650757867487942473e-05, Q4 = 4.00821782732936239552e-06,
+                        Q5 = -2.01099218183624371326e-07;
+    double hi, lo, c, t, e, hfx, hxs, r1, twopk, y;
+    int32_t k;
+    uint64_t u = leg_bits64(x);
+    uint32_t hx = (uint32_t)(u >> 32) & 0x7fffffff;
+    int sign = (int)(u >> 63);
+    if (hx >= 0x4043687A) {
+        if (x != x) {
+            return x;
+        }
+        if (sign) {
+            return -1.0;
+        }
+        if (x > o_threshold) {
+            return x * 0x1p1023;
+        }
+    }
+    if (hx > 0x3fd62e42) {
+        if (hx < 0x3FF0A2B2) {
+            if (!sign) {
+                hi = x - ln2_hi;
+                lo = ln2_lo;
+                k = 1;
+            } else {
+                hi = x + ln2_hi;
+                lo = -ln2_lo;
+                k = -1;
+            }
+        } else {
+            k = (int32_t)(invln2 * x + (sign ? -0.5 : 0.5));
+            t = (double)k;
+            hi = x - t * ln2_hi;
+            lo = t * ln2_lo;
+        }
+        x = hi - lo;
+        c = (hi - x) - lo;
+    } else if (hx < 0x3c900000) {
+        return x;
+    } else {
+        c = 0.0;
+        k = 0;
+    }
+    hfx = 0.5 * x;
+    hxs = x * hfx;
+    r1 = 1.0 + hxs * (Q1 + hxs * (Q2 + hxs * (Q3 + hxs * (Q4 + hxs * Q5))));
+    t = 3.0 - r1 * hfx;
+    e = hxs * ((r1 - t) / (6.0 - x * t));
+    if (k == 0) {
+        return x - (x * e - hxs);
+    }
+    e = x * (e - c) - c;
+    e -= hxs;
+    if (k == -1) {
+        return 0.5 * (x - e) - 0.5;
+    }
+    if (k == 1) {
+        if (x < -0.25) {
+            return -2.0 * (e - (x + 0.5));
+        }
+        return 1.0 + 2.0 * (x - e);
+    }
+    twopk = leg_from_bits64((uint64_t)(0x3ff + k) << 52);
+    if (k < 0 || k > 56) {
+        y = x - e + 1.0;
+        if (k == 1024) {
+            y = y * 2.0 * 0x1p1023;
+        } else {
+            y = y * twopk;
+        }
+        return y - 1.0;
+    }
+    if (k < 20) {
+        return (x - e + (1.0 - leg_from_bits64((uint64_t)(0x3ff - k) << 52))) * twopk;
+    }
+    return (x - (e + leg_from_bits64((uint64_t)(0x3ff - k) << 52)) + 1.0) * twopk;
+}
+/*@ end */
+
+/*@ tanh64 needs bits64 expm1_64 */
+/* tanh in double precision (musl's tanh): (e^2x − 1) / (e^2x + 1) through expm1. */
+static inline double leg_tanh64(double x) {
+    uint64_t u = leg_bits64(x);
+    int sign = (int)(u >> 63);
+    uint32_t w;
+    double t;
+    u &= 0x7fffffffffffffffULL;
+    x = leg_from_bits64(u);
+    w = (uint32_t)(u >> 32);
+    if (w > 0x3fe193ea) {
+        if (w > 0x40340000) {
+            t = 1.0 - 0.0 / x;
+        } else {
+            t = leg_expm1_64(2.0 * x);
+            t = 1.0 - 2.0 / (t + 2.0);
+        }
+    } else if (w > 0x3fd058ae) {
+        t = leg_expm1_64(2.0 * x);
+        t = t / (t + 2.0);
+    } else if (w >= 0x00100000) {
+        t = leg_expm1_64(-2.0 * x);
+        t = -t / (t + 2.0);
+    } else {
+        t = x;
+    }
+    return sign ? -t : t;
+}
+/*@ end */
+
+/*@ expm1_32 needs bits32 */
+/* e^x − 1 in single precision (musl's expm1f, from FreeBSD's s_expm1f.c). */
+static inline float leg_expm1_32(float x) {
+    static const float ln2_hi = 6.9313812256e-01f, ln2_lo = 9.0580006145e-06f, inv_ln2 = 1.4426950216e+00f,
+                       Q1 = -3.3333212137e-2f, Q2 = 1.5807170421e-3f;
+    float hi, lo, c = 0.0f, t, e, hfx, hxs, r1, twopk, y;
+    int32_t k;
+    uint32_t hx = leg_bits32(x);
+    int sign = (int)(hx >> 31);
+    hx &= 0x7fffffff;
+    if (hx >= 0x4195b844) {
+        if (hx > 0x7f800000) {
+            return x;
+        }
+        if (sign) {
+            return -1.0f;
+        }
+        if (hx > 0x42b17217) {
+            return x * 0x1p127f;
+        }
+    }
+    if (hx > 0x3eb17218) {
+        if (hx < 0x3F851592) {
+            if (!sign) {
+                hi = x - ln2_hi;
+                lo = ln2_lo;
+                k = 1;
+            } else {
+                hi = x + ln2_hi;
+                lo = -ln2_lo;
+                k = -1;
+            }
+        } else {
+            k = (int32_t)(inv_ln2 * x + (sign ? -0.5f : 0.5f));
+            t = (float)k;
+            hi = x - t * ln2_hi;
+            lo = t * ln2_lo;
+        }
+        x = hi - lo;
+        c = (hi - x) - lo;
+    } else if (hx < 0x33000000) {
+        return x;
+    } else {
+        k = 0;
+    }
+    hfx = 0.5f * x;
+    hxs = x * hfx;
+    r1 = 1.0f + hxs * (Q1 + hxs * Q2);
+    t = 3.0f - r1 * hfx;
+    e = hxs * ((r1 - t) / (6.0f - x * t));
+    if (k == 0) {
+        return x - (x * e - hxs);
+    }
+    e = x * (e - c) - c;
+    e -= hxs;
+    if (k == -1) {
+        return 0.5f * (x - e) - 0.5f;
+    }
+    if (k == 1) {
+        if (x < -0.25f) {
+            return -2.0f * (e - (x + 0.5f));
+        }
+        return 1.0f + 2.0f * (x - e);
+    }
+    twopk = leg_from_bits32((uint32_t)(0x7f + k) << 23);
+    if (k < 0 || k > 56) {
+        y = x - e + 1.0f;
+        if (k == 128) {
+            y = y * 2.0f * 0x1p127f;
+        } else {
+            y = y * twopk;
+        }
+        return y - 1.0f;
+    }
+    if (k < 23) {
+        return (x - e + (1.0f - leg_from_bits32((uint32_t)(0x7f - k) << 23))) * twopk;
+    }
+    return (x - (e + leg_from_bits32((uint32_t)(0x7f - k) << 23)) + 1.0f) * twopk;
+}
+/*@ end */
+
+/*@ tanh32 needs bits32 expm1_32 */
+/* tanh in single precision (musl's tanhf), in f32 throughout. */
+static inline float leg_tanh32(float x) {
+    uint32_t w = leg_bits32(x);
+    int sign = (int)(w >> 31);
+    float t;
+    w &= 0x7fffffff;
+    x = leg_from_bits32(w);
+    if (w > 0x3f0c9f54) {
+        if (w > 0x41200000) {
+            t = 1.0f + 0.0f / x;
+        } else {
+            t = leg_expm1_32(2.0f * x);
+            t = 1.0f - 2.0f / (t + 2.0f);
+        }
+    } else if (w > 0x3e82c578) {
+        t = leg_expm1_32(2.0f * x);
+        t = t / (t + 2.0f);
+    } else if (w >= 0x00800000) {
+        t = leg_expm1_32(-2.0f * x);
+        t = -t / (t + 2.0f);
+    } else {
+        t = x;
+    }
+    return sign ? -t : t;
+}
+/*@ end */
+
+/*@ sign64 */
+/* −1, 0 or 1 (0 for ±0 and NaN): two comparisons, no branch. */
+static inline double leg_sign64(double x) {
+    return (double)((x > 0.0) - (x < 0.0));
+}
+/*@ end */
+
+/*@ sign32 */
+static inline float leg_sign32(float x) {
+    return (float)((x > 0.0f) - (x < 0.0f));
+}
+/*@ end */

@@ -583,6 +583,8 @@ fn statement(g: &crate::mechanics::Graph, plan: &Plan, st: &Statement, p: Precis
                 Node::Acos(a) => format!("{}({})", math("acos", p), o(a)),
                 Node::Sqrt(a) => format!("{}({})", math("sqrt", p), o(a)),
                 Node::Abs(a) => format!("{}({})", math("fabs", p), o(a)),
+                Node::Tanh(a) => format!("{}({})", math("tanh", p), o(a)),
+                Node::Sign(a) => format!("{}({})", math("sign", p), o(a)),
                 Node::Input(_) => unreachable!("inputs are bound, not assigned"),
             };
             format!("const {t} t{} = {value};", id.0)
@@ -669,6 +671,8 @@ fn math_functions(model: &Model) -> String {
             Node::Atan2(..) => &["atan2_32", "atan2_64"],
             Node::Sqrt(_) => &["sqrt32", "sqrt64"],
             Node::Abs(_) => &["fabs32", "fabs64"],
+            Node::Tanh(_) => &["tanh32", "tanh64"],
+            Node::Sign(_) => &["sign32", "sign64"],
             _ => &[],
         };
         for u in uses {
