@@ -244,7 +244,7 @@ pub enum Input {
     Spec(PathBuf),
     /// The chain of a URDF (its file, and what to import of it).
     #[cfg(feature = "urdf")]
-    Urdf(PathBuf, urdf::ImportOptions),
+    Urdf(PathBuf, Box<urdf::ImportOptions>),
 }
 
 impl Input {
@@ -358,7 +358,7 @@ impl Builder {
     /// has kinematics only).
     #[cfg(feature = "urdf")]
     pub fn from_urdf(urdf: impl Into<PathBuf>, import: urdf::ImportOptions) -> Self {
-        let source = Source::File(Input::Urdf(urdf.into(), import));
+        let source = Source::File(Input::Urdf(urdf.into(), Box::new(import)));
         let opts = Options { form: Form::Derived, ..Options::default() };
         Builder::with(source, opts)
     }

@@ -462,6 +462,13 @@ impl fmt::Display for Physics {
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum Urdf {
+    /// A joint an actuator overlay names that the URDF does not have.
+    UnknownJoint {
+        /// The name.
+        joint: String,
+        /// The nearest joint of the URDF.
+        suggestion: Option<String>,
+    },
     /// The root element is not `<robot>`.
     Root {
         /// The root's tag.
@@ -629,6 +636,9 @@ impl fmt::Display for Urdf {
         let hint =
             |s: &Option<String>| s.as_ref().map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
         match self {
+            Urdf::UnknownJoint { joint, suggestion } => {
+                write!(f, "the URDF has no joint `{joint}`{}", hint(suggestion))
+            }
             Urdf::Root { found } => write!(f, "a URDF's root element is <robot>, found <{found}>"),
             Urdf::Nameless { tag } => write!(f, "a <{tag}> has no `name`"),
             Urdf::Twice { what, name, first } => {

@@ -176,7 +176,7 @@ pub fn leg_kernel(input: TokenStream) -> TokenStream {
     let joined = root.join(args.file.value());
     let path = std::fs::canonicalize(&joined).unwrap_or(joined);
     let source = match args.import {
-        Some(import) => leg_codegen::Input::Urdf(path, import),
+        Some(import) => leg_codegen::Input::Urdf(path, Box::new(import)),
         None => leg_codegen::Input::Spec(path),
     };
     let module = args.module.map(|m| m.to_string());

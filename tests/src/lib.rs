@@ -429,3 +429,47 @@ pub fn against_reference(
 pub mod random {
     include!("random_formulas.rs");
 }
+
+/// Each joint's `<dynamics damping friction>` as a URDF writes them (0 when absent), read with
+/// roxmltree: the independent libraries the imported kernels are compared with have no
+/// friction, the import makes it the joint's viscous and Coulomb friction (sign law), so the
+/// comparisons add d q̇ + f sign(q̇) to their torques.
+pub struct UrdfFriction(Vec<[f64; 2]>);
+
+impl UrdfFriction {
+    /// The joints `names` of the URDF at `path`.
+    pub fn read(path: &str, names: &[String]) -> UrdfFriction {
+        let text = std::fs::read_to_string(path).expect("the URDF");
+        let doc = roxmltree::Document::parse(&text).expect("XML");
+        let joint = |name: &str| {
+            doc.root_element()
+                .children()
+                .find(|n| n.has_tag_name("joint") && n.attribute("name") == Some(name))
+        };
+        UrdfFriction(
+            names
+                .iter()
+                .map(|name| {
+                    let dynamics =
+                        joint(name).and_then(|j| j.children().find(|c| c.has_tag_name("dynamics")));
+                    let value = |a: &str| {
+                        dynamics
+                            .and_then(|d| d.attribute(a))
+                            .and_then(|v| v.trim().parse::<f64>().ok())
+                            .unwrap_or(0.0)
+                    };
+                    [value("damping"), value("friction")]
+                })
+                .collect(),
+        )
+    }
+
+    /// The friction torques at rates `qd`.
+    pub fn at(&self, qd: &[f64]) -> Vec<f64> {
+        self.0
+            .iter()
+            .zip(qd)
+            .map(|(&[d, f], &v)| d * v + if v == 0.0 { 0.0 } else { f * v.signum() })
+            .collect()
+    }
+}

@@ -275,3 +275,132 @@ fn the_geared_quadruped_spec_checks_and_round_trips() {
     let report = check(&s, &derived(), &Settings { samples: 1_000, seed: 1, ranges: None }).expect("checks");
     assert!(report.failures(&[]).is_empty());
 }
+
+/// TALOS's left leg with its SRDF's rotors (Pinocchio's `<rotor_params>`: rotor inertia 1e-5
+/// kg·m², gear ratio 100 on every leg joint): each joint's drive has them, H is the URDF's
+/// leg's plus diag(N² I) = 0.1 kg·m² on the diagonal, and check passes.
+#[test]
+fn talos_leg_takes_its_rotors_from_its_srdf() {
+    let mut opts = ImportOptions::new("base_link", "left_sole_link");
+    opts.srdf = Some("urdf/talos.srdf".into());
+    let imported = leg_codegen::urdf::import("urdf/talos_reduced.urdf".as_ref(), &opts).expect("imports");
+    assert!(
+        imported
+            .notes
+            .iter()
+            .any(|n| n
+                .contains("leg_left_4_joint`: rotor inertia 1e-5 kg·m² and gear ratio 100.0 from the SRDF")),
+        "{:?}",
+        imported.notes
+    );
+    let (geared, plain) = (&imported.spec, talos_leg());
+    for l in &geared.links {
+        let a = l.actuator.as_ref().expect("a drive");
+        assert_eq!(
+            (a.gear_ratio, a.inertia),
+            (Quantity::Number(100.0), RotorInertia::Rotor(Quantity::Number(1e-5)))
+        );
+    }
+    let (m0, m1) = (
+        leg_codegen::compile(&plain, &derived()).expect("compiles"),
+        leg_codegen::compile(geared, &derived()).expect("compiles"),
+    );
+    let at = |m: &leg_codegen::Model| m.outputs.iter().position(|o| o.name == "mass_matrix").expect("H");
+    let chain = Chain::from_spec(geared);
+    let n = geared.dof();
+    for x in leg_tests::samples(&chain, 100, 13) {
+        let (h0, h1) = (&evaluate(&m0, &x)[at(&m0)], &evaluate(&m1, &x)[at(&m1)]);
+        for i in 0..n {
+            for j in 0..n {
+                let want = h0[i * n + j] + if i == j { 100.0 * 100.0 * 1e-5 } else { 0.0 };
+                // As in the reflected test above: an ulp or two where the armature joins a constant.
+                assert!(
+                    (h1[i * n + j] - want).abs() <= 4.0 * f64::EPSILON * want.abs().max(1.0),
+                    "H[{i}][{j}]"
+                );
+            }
+        }
+    }
+    let report =
+        check(geared, &derived(), &Settings { samples: 1_000, seed: 5, ranges: None }).expect("checks");
+    assert!(report.failures(&[]).is_empty(), "{:?}", report.failures(&[]));
+}
+
+#[test]
+fn a_bad_srdf_is_refused_where_it_is_wrong() {
+    let dir = std::env::temp_dir().join(format!("leg-srdf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let srdf = dir.join("bad.srdf");
+    std::fs::write(
+        &srdf,
+        "<robot name=\"talos\">\n  <rotor_params>\n    <joint name=\"leg_left_1_joint\" mass=\"-1e-5\" gear_ratio=\"100\"/>\n    <joint name=\"leg_left_2_joint\" mas=\"1e-5\" gear_ratio=\"0\"/>\n  </rotor_params>\n</robot>\n",
+    )
+    .expect("writable");
+    let mut opts = ImportOptions::new("base_link", "left_sole_link");
+    opts.srdf = Some(srdf);
+    let msg = leg_codegen::urdf::import("urdf/talos_reduced.urdf".as_ref(), &opts)
+        .expect_err("refused")
+        .to_string();
+    for want in ["bad.srdf:3:5", "rotor inertia: -0.00001 is negative", "bad.srdf:4:5", "no `mass`", "mas"] {
+        assert!(msg.contains(want), "{want}: {msg}");
+    }
+}
+
+/// An actuator overlay gives the joints it names their drives (in place of the URDF's
+/// friction); a joint the URDF does not have is refused at its line, with the nearest name.
+#[test]
+fn an_actuator_overlay_drives_the_joints_it_names() {
+    let dir = std::env::temp_dir().join(format!("leg-overlay-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let overlay = dir.join("drives.yaml");
+    std::fs::write(
+        &overlay,
+        "# TALOS's left leg, as a datasheet gives it\nleg_left_1_joint: { gear_ratio: 100, rotor_inertia: 1e-5, rotor_model: full, viscous: 0.5, coulomb: 1.0, coulomb_law: tanh, coulomb_epsilon: 0.05 }\nleg_left_4_joint: { gear_ratio: 120, armature: \"120 * 120 * 1.2e-5\" }\n",
+    )
+    .expect("writable");
+    let mut opts = ImportOptions::new("base_link", "left_sole_link");
+    opts.actuators = Some(overlay.clone());
+    let imported = leg_codegen::urdf::import("urdf/talos_reduced.urdf".as_ref(), &opts).expect("imports");
+    let spec = &imported.spec;
+    let a1 = spec.links[0].actuator.as_ref().expect("a drive");
+    assert_eq!((a1.rotor_model, a1.coulomb_law), (RotorModel::Full, SMOOTH));
+    let a4 = spec.links[3].actuator.as_ref().expect("a drive");
+    assert_eq!(a4.inertia, RotorInertia::Armature(Quantity::Number(120.0 * 120.0 * 1.2e-5)));
+    // The joints it does not name keep what the URDF gives them: TALOS's leg joints have
+    // <dynamics damping="0.0" friction="0.0">, no drive.
+    assert!(spec.links[1].actuator.is_none());
+    let report =
+        check(spec, &derived(), &Settings { samples: 1_000, seed: 8, ranges: None }).expect("checks");
+    assert!(report.failures(&[]).is_empty(), "{:?}", report.failures(&[]));
+    std::fs::write(
+        &overlay,
+        "leg_left_1_joint: { gear_ratio: 100 }\nleg_left_7_joint: { gear_ratio: 100 }\n",
+    )
+    .expect("writable");
+    let msg = leg_codegen::urdf::import("urdf/talos_reduced.urdf".as_ref(), &opts)
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        msg.contains("drives.yaml:2:1") && msg.contains("the URDF has no joint `leg_left_7_joint`"),
+        "{msg}"
+    );
+}
+
+/// A URDF's `<dynamics damping friction>` is the joint's viscous and Coulomb friction (Go1:
+/// damping 0.01, friction 0.2 on every joint); `--no-friction` leaves it out.
+#[test]
+fn urdf_dynamics_become_friction_unless_left_out() {
+    let mut opts = ImportOptions::new("trunk", "FR_foot");
+    let with = leg_codegen::urdf::import("urdf/go1.urdf".as_ref(), &opts).expect("imports").spec;
+    for l in &with.links {
+        let a = l.actuator.as_ref().expect("friction");
+        assert_eq!(
+            (a.viscous, a.coulomb, a.coulomb_law),
+            (Quantity::Number(0.01), Quantity::Number(0.2), CoulombLaw::Sign)
+        );
+        assert_eq!((a.gear_ratio, a.inertia), (Quantity::Number(1.0), RotorInertia::None));
+    }
+    opts.no_friction = true;
+    let without = leg_codegen::urdf::import("urdf/go1.urdf".as_ref(), &opts).expect("imports").spec;
+    assert!(without.links.iter().all(|l| l.actuator.is_none()));
+}

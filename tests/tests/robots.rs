@@ -213,6 +213,8 @@ fn one(l: &Limb) -> Vec<Worst> {
         })
         .collect();
     let n = idx.len();
+    let names: Vec<String> = spec.links.iter().map(|lk| lk.name.clone()).collect();
+    let friction = leg_tests::UrdfFriction::read(&path(l.urdf), &names);
     let mut loads = model.load_buffer();
     let mut rng = Rng::new(0x00e7_da7a);
     let mut w = [
@@ -254,7 +256,8 @@ fn one(l: &Limb) -> Vec<Worst> {
         robot.inverse_dynamics(&qa, &qda, &zero, loaded, &mut bias).expect("rnea");
         // Column-major in dynibo; symmetric anyway.
         let h_chain = DMatrix::from_fn(n, n, |r, c| h[idx[c] * g + idx[r]]);
-        let b_chain = DVector::from_fn(n, |r, _| bias[idx[r]]);
+        let fr = friction.at(&x.qd);
+        let b_chain = DVector::from_fn(n, |r, _| bias[idx[r]] + fr[r]);
         let want_acc =
             h_chain.clone().lu().solve(&(DVector::from_vec(x.tau.clone()) - b_chain)).expect("H regular");
         let eig = h_chain.clone().symmetric_eigen().eigenvalues;
@@ -263,7 +266,7 @@ fn one(l: &Limb) -> Vec<Worst> {
         let foot_at = r_base.inverse() * (foot_frame.translation.vector - shoulder);
         let got = evaluate(&kernel, &x);
         let scale = |v: &[f64]| v.iter().fold(1e-300f64, |m, x| m.max(x.abs()));
-        let want_tau: Vec<f64> = idx.iter().map(|&j| tau[j]).collect();
+        let want_tau: Vec<f64> = idx.iter().zip(&fr).map(|(&j, f)| tau[j] + f).collect();
         let want_h: Vec<f64> = h_chain.transpose().iter().copied().collect();
         let acc: Vec<f64> = want_acc.iter().copied().collect();
         w[0].see_all(&got[tau_o], &want_tau, scale(&want_tau), k);

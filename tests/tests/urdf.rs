@@ -80,6 +80,9 @@ fn compare(
     let (foot_id, first_id) =
         (model.link_id(foot).expect("foot link"), model.link_id(first_link).expect("first link"));
     let idx = dof_indices(&robot, joints);
+    let names: Vec<String> = joints.iter().map(|j| j.to_string()).collect();
+    let friction =
+        leg_tests::UrdfFriction::read(&format!("{}/urdf/{urdf}", env!("CARGO_MANIFEST_DIR")), &names);
     let (n, g) = (joints.len(), robot.generalized_count());
     let mut loads = model.load_buffer();
     let mut rng = Rng::new(0x0d_f1b0);
@@ -104,7 +107,11 @@ fn compare(
             }
             all
         };
-        let (qa, qda, qdda, taua) = (full(&q), full(&qd), full(&qdd), full(&tau_in));
+        // dynibo's torques have no friction: the kernel's τ is theirs plus it, and its q̈ from
+        // τ is theirs from τ less it.
+        let fr = friction.at(&qd);
+        let rigid_tau: Vec<f64> = tau_in.iter().zip(&fr).map(|(t, f)| t - f).collect();
+        let (qa, qda, qdda, taua) = (full(&q), full(&qd), full(&qdd), full(&rigid_tau));
         // The ground force at the foot link's origin, as dynibo's resisting wrench in that
         // link's frame: the link pushes back with −F.
         let foot_frame = robot.forward_kinematics(&qa, foot_id).expect("forward kinematics");
@@ -117,7 +124,7 @@ fn compare(
         robot.forward_dynamics(&qa, &qda, &taua, loaded, &mut acc).expect("aba");
         let shoulder = robot.forward_kinematics(&qa, first_id).expect("fk").translation.vector;
         let foot_at = foot_frame.translation.vector - shoulder;
-        let want_tau: Vec<f64> = idx.iter().map(|&j| tau[j]).collect();
+        let want_tau: Vec<f64> = idx.iter().zip(&fr).map(|(&j, f)| tau[j] + f).collect();
         // Column-major in dynibo; symmetric anyway, read as (row, column).
         let want_h: Vec<f64> =
             idx.iter().flat_map(|&r| idx.iter().map(move |&c| (r, c))).map(|(r, c)| h[c * g + r]).collect();

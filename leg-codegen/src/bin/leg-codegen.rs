@@ -211,6 +211,18 @@ struct ImportArgs {
     /// printing the change; by default it is imported as it is, with a warning.
     #[arg(long)]
     repair_inertia: bool,
+    /// Leave each joint's <dynamics damping friction> out (a comment), instead of importing it
+    /// as the joint's viscous and Coulomb friction (an `actuator` section).
+    #[arg(long)]
+    no_friction: bool,
+    /// An SRDF whose <rotor_params> give the joints' rotor inertia and gear ratio (Pinocchio's
+    /// convention; the reflected rotor model).
+    #[arg(long)]
+    srdf: Option<PathBuf>,
+    /// A YAML file mapping joint names to `actuator` sections (gear, rotor, friction;
+    /// docs/spec.md, "Actuators"), for a robot whose URDF carries none.
+    #[arg(long)]
+    actuators: Option<PathBuf>,
     /// Write the spec to this file instead of standard output.
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -448,7 +460,8 @@ fn import(a: ImportArgs, out: &mut Out) -> Result<bool, Error> {
     (opts.fixed_base, opts.attitude, opts.name) = (a.fixed_base, a.attitude, a.name);
     opts.lock.branches = a.lock.iter().any(Vec::is_empty);
     opts.lock.joints = a.lock.into_iter().flatten().collect();
-    opts.repair_inertia = a.repair_inertia;
+    (opts.repair_inertia, opts.no_friction) = (a.repair_inertia, a.no_friction);
+    (opts.srdf, opts.actuators) = (a.srdf, a.actuators);
     let imported = leg_codegen::urdf::import(&a.urdf, &opts)?;
     let spec = &imported.spec;
     note(format!(

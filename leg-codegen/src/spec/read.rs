@@ -986,3 +986,67 @@ mod tests {
         assert!(r.len() <= 1);
     }
 }
+
+/// One joint's drive in an actuator overlay file: its name as the URDF writes it, the drive,
+/// and where the name is.
+#[derive(Debug, Clone)]
+pub struct OverlayDrive {
+    /// The joint's name.
+    pub joint: String,
+    /// Its drive, every value a number (a formula of numbers is evaluated).
+    pub actuator: Actuator,
+    /// Where the joint is named.
+    pub loc: Loc,
+}
+
+/// Reads an actuator overlay (`leg-codegen import --actuators FILE.yaml`): a mapping from joint
+/// names to `actuator` sections with the keys a spec's has (docs/spec.md, "Actuators"), for a
+/// robot whose URDF carries no drives. Every problem is reported with its line and column.
+pub fn parse_actuator_overlay(source: &str, path: &Path) -> Result<Vec<OverlayDrive>, Error> {
+    let source = crate::source::without_bom(source);
+    let root =
+        yaml::parse(source).map_err(|d| Error::Spec { path: path.to_path_buf(), diagnostics: vec![d] })?;
+    let mut cx = Ctxt::default();
+    let reader = Reader { params: &[], exprs: Default::default() };
+    let mut out: Vec<OverlayDrive> = Vec::new();
+    match &root.kind {
+        Kind::Map(items) => {
+            for (k, v) in items {
+                let Some(joint) = k.as_scalar() else {
+                    cx.error(k.loc, Schema::KeyNotPlain { what: "an actuator overlay".into() });
+                    continue;
+                };
+                if let Some(first) = out.iter().find(|d| d.joint == joint) {
+                    let (what, key, first) =
+                        ("an actuator overlay".into(), joint.into(), Some(first.loc.line));
+                    cx.error(k.loc, Schema::Duplicate { what, key, first });
+                    continue;
+                }
+                let mut actuator = read_actuator(&mut cx, &reader, v, &format!("joint `{joint}`"));
+                let number = |q: Quantity| Quantity::Number(q.value(&[], &reader.exprs.borrow()));
+                actuator.gear_ratio = number(actuator.gear_ratio);
+                (actuator.viscous, actuator.coulomb) = (number(actuator.viscous), number(actuator.coulomb));
+                actuator.torque_constant = actuator.torque_constant.map(number);
+                actuator.inertia = match actuator.inertia {
+                    RotorInertia::None => RotorInertia::None,
+                    RotorInertia::Rotor(q) => RotorInertia::Rotor(number(q)),
+                    RotorInertia::Armature(q) => RotorInertia::Armature(number(q)),
+                };
+                if let CoulombLaw::Tanh(e) = actuator.coulomb_law {
+                    actuator.coulomb_law = CoulombLaw::Tanh(number(e));
+                }
+                out.push(OverlayDrive { joint: joint.to_string(), actuator, loc: k.loc });
+            }
+        }
+        _ => cx.error(
+            root.loc,
+            Schema::Kind {
+                what: "an actuator overlay".into(),
+                expected: "a mapping from joint names to actuator sections".into(),
+                found: root.shape(),
+            },
+        ),
+    }
+    cx.finish(path)?;
+    Ok(out)
+}

@@ -8,11 +8,15 @@
 use super::ImportOptions;
 use super::chain::{Moving, Serial};
 use super::geometry::{self, M3, V3};
-use super::model::{Joint, JointKind, Robot};
+use super::model::{Joint, JointKind, Robot, RotorParams};
 use crate::error::Ctxt;
+use crate::spec::read::OverlayDrive;
 use crate::spec::validate;
 use crate::spec::write::{Notes, number};
-use crate::spec::{Attitude, Base, Body, Gravity, Link, Quantity, Rotation, Spec};
+use crate::spec::{
+    Actuator, Attitude, Base, Body, CoulombLaw, Gravity, Link, Quantity, Rotation, RotorInertia, RotorModel,
+    Spec,
+};
 use std::path::Path;
 
 /// The spec of a chain, its comments, and what the import tells its user.
@@ -91,10 +95,16 @@ pub fn spec(
     robot: &Robot,
     chain: &Serial,
     opts: &ImportOptions,
-    path: &Path,
-    file: &str,
+    (path, file): (&Path, &str),
+    (rotors, overlay): (&[RotorParams], &[OverlayDrive]),
 ) -> Built {
     let mut told = Told::default();
+    for r in rotors.iter().filter(|r| !robot.joints.iter().any(|j| j.name == r.joint)) {
+        told.warnings.push(format!(
+            "the SRDF's <rotor_params> (line {}) names joint `{}`, which the URDF does not have: left out",
+            r.loc.line, r.joint
+        ));
+    }
     let mut notes = Notes::default();
     let n = chain.joints.len();
     let names: Vec<&str> = chain.joints.iter().map(|m| m.joint.name.as_str()).collect();
@@ -115,7 +125,7 @@ pub fn spec(
         if i + 1 == n {
             keys.push(("tip", vec![foot_note(chain, opts)]));
         }
-        keys.push(("end", recorded(j, &mut told)));
+        keys.push(("end", recorded(j, opts.no_friction, &mut told)));
         notes.links.push(vec![format!(
             "q{}: joint `{}` ({}), from `{}` to `{}`, URDF line {}",
             i + 1,
@@ -136,7 +146,16 @@ pub fn spec(
             inertia: inertia.map(|r| r.map(Quantity::Number)),
             inertia_accepted,
             spring: None,
-            actuator: None,
+            actuator: match overlay.iter().find(|d| d.joint == j.name) {
+                Some(d) => {
+                    told.info.push(format!(
+                        "joint `{}`: its drive from the actuator overlay (line {}), in place of the URDF's and the SRDF's",
+                        j.name, d.loc.line
+                    ));
+                    Some(d.actuator.clone())
+                }
+                None => drive(j, rotors.iter().find(|r| r.joint == j.name), opts.no_friction, &mut told),
+            },
             limits,
             loc: j.loc,
         });
@@ -360,23 +379,90 @@ fn foot_note(chain: &Serial, opts: &ImportOptions) -> String {
     format!("the foot: link `{}`'s origin{offset}{how}", opts.foot)
 }
 
+/// A joint's drive: its SRDF rotor (gear ratio and rotor inertia, the reflected model) and its
+/// URDF friction (unless `no_friction`); `None` when it has neither.
+fn drive(j: &Joint, rotor: Option<&RotorParams>, no_friction: bool, told: &mut Told) -> Option<Actuator> {
+    let friction = if no_friction { None } else { friction(j, told) };
+    let Some(r) = rotor else { return friction };
+    told.info.push(format!(
+        "joint `{}`: rotor inertia {} kg·m² and gear ratio {} from the SRDF (line {}), the reflected armature N² I = {:e} kg·m²",
+        j.name,
+        number(r.rotor_inertia),
+        number(r.gear_ratio),
+        r.loc.line,
+        r.gear_ratio * r.gear_ratio * r.rotor_inertia
+    ));
+    let zero = Quantity::Number(0.0);
+    let base = friction.unwrap_or(Actuator {
+        gear_ratio: Quantity::Number(1.0),
+        inertia: RotorInertia::None,
+        rotor_axis: None,
+        rotor_model: RotorModel::Reflected,
+        viscous: zero,
+        coulomb: zero,
+        coulomb_law: CoulombLaw::Sign,
+        torque_constant: None,
+    });
+    Some(Actuator {
+        gear_ratio: Quantity::Number(r.gear_ratio),
+        inertia: RotorInertia::Rotor(Quantity::Number(r.rotor_inertia)),
+        ..base
+    })
+}
+
+/// A joint's `<dynamics damping friction>` as its drive: viscous friction `damping` and
+/// Coulomb friction `friction` with the sign law (as Gazebo and Pinocchio read them; a URDF has
+/// no gear or rotor). `None` when both are 0; a negative value is left out, with a warning.
+fn friction(j: &Joint, told: &mut Told) -> Option<Actuator> {
+    let [damping, friction] = j.dynamics?;
+    let mut take = |what: &str, v: f64| {
+        if v < 0.0 {
+            told.warnings.push(format!(
+                "joint `{}`: <dynamics {what}=\"{v}\"> is negative, which no friction is: left out",
+                j.name
+            ));
+            return 0.0;
+        }
+        v
+    };
+    let (viscous, coulomb) = (take("damping", damping), take("friction", friction));
+    (viscous != 0.0 || coulomb != 0.0).then_some(Actuator {
+        gear_ratio: Quantity::Number(1.0),
+        inertia: RotorInertia::None,
+        rotor_axis: None,
+        rotor_model: RotorModel::Reflected,
+        viscous: Quantity::Number(viscous),
+        coulomb: Quantity::Number(coulomb),
+        coulomb_law: CoulombLaw::Sign,
+        torque_constant: None,
+    })
+}
+
 /// What a joint's URDF holds that no rigid-body output uses, as comments.
-fn recorded(j: &Joint, told: &mut Told) -> Vec<String> {
+fn recorded(j: &Joint, no_friction: bool, told: &mut Told) -> Vec<String> {
     let mut end = Vec::new();
     if let Some([effort, velocity]) = j.effort_velocity {
         end.push(format!("<limit effort=\"{}\" velocity=\"{}\">", number(effort), number(velocity)));
     }
     if let Some([damping, friction]) = j.dynamics {
-        end.push(format!(
-            "<dynamics damping=\"{}\" friction=\"{}\">: recorded, not in the rigid-body outputs",
-            number(damping),
-            number(friction)
-        ));
-        if damping != 0.0 || friction != 0.0 {
-            told.info.push(format!(
-                "joint `{}`: <dynamics damping {damping} friction {friction}> recorded as a comment; it enters no rigid-body output",
-                j.name
+        let (d, f) = (number(damping), number(friction));
+        if !no_friction {
+            end.push(format!(
+                "<dynamics damping=\"{d}\" friction=\"{f}\">: the joint's viscous and Coulomb friction (`actuator`)"
             ));
+        } else {
+            end.push(format!(
+                "<dynamics damping=\"{d}\" friction=\"{f}\">: recorded, left out (--no-friction)"
+            ));
+        }
+        if damping != 0.0 || friction != 0.0 {
+            let how = if no_friction {
+                "recorded as a comment (--no-friction)"
+            } else {
+                "imported as the joint's viscous and Coulomb friction (sign law)"
+            };
+            told.info
+                .push(format!("joint `{}`: <dynamics damping {damping} friction {friction}> {how}", j.name));
         }
     }
     if let Some(leader) = &j.mimic {

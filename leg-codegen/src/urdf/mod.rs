@@ -5,7 +5,8 @@
 //! locks, are merged (every link reached through them joins the body before it: mass, centre
 //! of mass, inertia by the parallel-axis theorem, inertial frames turned); placements are
 //! written as the URDF's `origin: { xyz, rpy }`; limits are kept, axes made unit (reported),
-//! `<dynamics>` recorded as comments. An inertia no rigid body has is imported as it is, with a
+//! `<dynamics damping friction>` imported as the joint's friction (`--no-friction`: a comment).
+//! An inertia no rigid body has is imported as it is, with a
 //! warning, or repaired on request. The body frame is the base link's and gravity is written in
 //! it (`[0, 0, -9.81]` unless told otherwise). docs/spec.md, "From URDF", has the conventions.
 //!
@@ -47,6 +48,15 @@ pub struct ImportOptions {
     /// Replace an inertia no rigid body has by the nearest consistent one (default: import it
     /// as it is, with a warning).
     pub repair_inertia: bool,
+    /// Leave each joint's `<dynamics damping friction>` out (recorded as a comment) instead of
+    /// importing it as the joint's viscous and Coulomb friction.
+    pub no_friction: bool,
+    /// An SRDF whose `<rotor_params>` give the chain's joints their rotors' inertia and gear
+    /// ratio (Pinocchio's convention; the reflected rotor model).
+    pub srdf: Option<std::path::PathBuf>,
+    /// An actuator overlay (joint name → `actuator` section, docs/spec.md "Actuators"): each
+    /// joint it names gets that drive, in place of what the URDF and the SRDF give it.
+    pub actuators: Option<std::path::PathBuf>,
 }
 
 impl ImportOptions {
@@ -63,6 +73,9 @@ impl ImportOptions {
             name: None,
             lock: Locks::default(),
             repair_inertia: false,
+            no_friction: false,
+            srdf: None,
+            actuators: None,
         }
     }
 
@@ -100,6 +113,15 @@ impl ImportOptions {
         }
         if self.repair_inertia {
             c.push_str(" --repair-inertia");
+        }
+        if self.no_friction {
+            c.push_str(" --no-friction");
+        }
+        if let Some(s) = &self.srdf {
+            c.push_str(&format!(" --srdf {}", s.display()));
+        }
+        if let Some(a) = &self.actuators {
+            c.push_str(&format!(" --actuators {}", a.display()));
         }
         c
     }
@@ -176,8 +198,48 @@ pub fn import(path: &Path, opts: &ImportOptions) -> Result<Imported, Error> {
 /// Imports from URDF text; `path` names it in messages and in the spec.
 pub fn import_str(text: &str, path: &Path, opts: &ImportOptions) -> Result<Imported, Error> {
     opts.validate()?;
+    // The SRDF first: its errors are its own file's.
+    let rotors = match &opts.srdf {
+        Some(srdf) => {
+            let text = crate::source::read(srdf).map_err(|e| match e {
+                crate::source::TextError::Io(source) => Error::Io { path: srdf.to_path_buf(), source },
+                crate::source::TextError::Bad(d) => {
+                    Error::Urdf { path: srdf.to_path_buf(), diagnostics: vec![d] }
+                }
+            })?;
+            let mut srdf_cx = Ctxt::default();
+            let rotors = model::read_rotor_params(&mut srdf_cx, crate::source::without_bom(&text));
+            srdf_cx.finish_urdf(srdf)?;
+            rotors
+        }
+        None => Vec::new(),
+    };
+    let overlay = match &opts.actuators {
+        Some(file) => {
+            crate::spec::read::parse_actuator_overlay(&crate::spec::read::read_source(file)?, file)?
+        }
+        None => Vec::new(),
+    };
     let mut cx = Ctxt::default();
     let robot = model::read(&mut cx, crate::source::without_bom(text));
+    // The overlay's joints must be the URDF's: a misspelt one would silently drive nothing.
+    if let (Some(robot), Some(file)) = (&robot, &opts.actuators) {
+        let mut overlay_cx = Ctxt::default();
+        for d in overlay.iter().filter(|d| !robot.joints.iter().any(|j| j.name == d.joint)) {
+            let suggestion = crate::error::nearest(&d.joint, robot.joints.iter().map(|j| j.name.as_str()));
+            overlay_cx.error(
+                d.loc,
+                crate::problem::Urdf::UnknownJoint {
+                    joint: d.joint.clone(),
+                    suggestion: suggestion.map(str::to_string),
+                },
+            );
+        }
+        if let Err(e) = overlay_cx.finish(file) {
+            cx.finish_urdf(path)?;
+            return Err(e);
+        }
+    }
     let chain = match &robot {
         Some(robot) if cx.is_empty() => {
             chain::chain(&mut cx, robot, &opts.base, &opts.foot, opts.foot_offset, &opts.lock)
@@ -187,7 +249,7 @@ pub fn import_str(text: &str, path: &Path, opts: &ImportOptions) -> Result<Impor
     let file = path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
     let built = match (&robot, chain) {
         (Some(robot), Some(chain)) if cx.is_empty() => {
-            Some(build::spec(&mut cx, robot, &chain, opts, path, &file))
+            Some(build::spec(&mut cx, robot, &chain, opts, (path, &file), (&rotors, &overlay)))
         }
         _ => None,
     };

@@ -528,3 +528,86 @@ pub fn read(cx: &mut Ctxt, text: &str) -> Option<Robot> {
         .collect();
     Some(robot)
 }
+
+/// A joint's motor in an SRDF's `<rotor_params>` (Pinocchio's `loadRotorParameters`): its
+/// rotor's inertia about the spin axis and its gear ratio.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RotorParams {
+    /// The joint.
+    pub joint: String,
+    /// The rotor's inertia, kg·m² (the SRDF's `mass` attribute, which Pinocchio reads as the
+    /// rotor inertia; `rotor_inertia` is taken too).
+    pub rotor_inertia: f64,
+    /// The gear ratio N.
+    pub gear_ratio: f64,
+    /// Where it is.
+    pub loc: Loc,
+}
+
+/// Reads an SRDF's `<rotor_params>`; every problem is recorded in `cx`. Other SRDF elements
+/// (groups, disabled collisions, reference configurations) describe no dynamics and are not
+/// read.
+pub fn read_rotor_params(cx: &mut Ctxt, text: &str) -> Vec<RotorParams> {
+    let doc = match roxmltree::Document::parse(text) {
+        Ok(doc) => doc,
+        Err(e) => {
+            let p = e.pos();
+            cx.error(Loc { line: p.row, col: p.col }, Syntax::Xml(e.to_string()));
+            return Vec::new();
+        }
+    };
+    let lines = Lines::new(text);
+    let mut r = Reader { lines: &lines, changed: Vec::new(), unknown: Default::default() };
+    let root = doc.root_element();
+    if !root.has_tag_name("robot") {
+        cx.error(r.at(root), Urdf::Root { found: root.tag_name().name().to_string() });
+        return Vec::new();
+    }
+    let mut out: Vec<RotorParams> = Vec::new();
+    let known = ["name", "mass", "rotor_inertia", "gear_ratio"];
+    for params in root.children().filter(|n| n.has_tag_name("rotor_params")) {
+        for j in params.children().filter(|n| n.has_tag_name("joint")) {
+            let Some(name) = j.attribute("name") else {
+                cx.error(r.at(j), Urdf::Nameless { tag: "joint" });
+                continue;
+            };
+            if let Some(first) = out.iter().find(|p| p.joint == name) {
+                let first = first.loc.line;
+                cx.error(r.at(j), Urdf::Twice { what: "joint", name: name.to_string(), first });
+                continue;
+            }
+            let inertia_attr = if j.attribute("rotor_inertia").is_some() { "rotor_inertia" } else { "mass" };
+            let inertia = r.required::<1>(cx, j, inertia_attr, &known);
+            let gear = r.required::<1>(cx, j, "gear_ratio", &known);
+            let (Some([inertia]), Some([gear])) = (inertia, gear) else { continue };
+            let what = format!("<rotor_params> joint `{name}`");
+            r.bounded(cx, j, &format!("{what} rotor inertia"), &[inertia], limits::INERTIA, "kg·m²");
+            r.bounded(cx, j, &format!("{what} gear ratio"), &[gear], limits::GEAR, "");
+            if inertia < 0.0 {
+                let rule = "a rotor's inertia is not negative";
+                cx.error(
+                    r.at(j),
+                    Physics::Negative {
+                        what: format!("{what} rotor inertia"),
+                        value: inertia.to_string(),
+                        rule,
+                    },
+                );
+            }
+            if gear == 0.0 {
+                let rule = "a gear ratio is not 0: the motor turns N q";
+                cx.error(
+                    r.at(j),
+                    Physics::NotPositive { what: format!("{what} gear ratio"), value: "0".into(), rule },
+                );
+            }
+            out.push(RotorParams {
+                joint: name.to_string(),
+                rotor_inertia: inertia,
+                gear_ratio: gear,
+                loc: r.at(j),
+            });
+        }
+    }
+    out
+}
