@@ -59,8 +59,8 @@ fn c_kernels(out: &std::path::Path) {
         ("derived", paper().form(Form::Derived)),
         ("fixed", paper().form(Form::Derived).base(Base::Fixed)),
         (
-            "quadruped_geared",
-            Builder::new("../specs/quadruped_geared.yaml")
+            "quadruped_quaternion",
+            Builder::new("../specs/quadruped.yaml")
                 .form(Form::Derived)
                 .base(Base::Moving(Attitude::Quaternion)),
         ),
@@ -104,7 +104,7 @@ fn c_kernels(out: &std::path::Path) {
 
 /// The kernels also built with `-O3 -march=native` (contraction on), compared with a tolerance:
 /// the math functions, the derived paper leg, and a quaternion attitude.
-const NATIVE: [&str; 3] = ["math", "derived", "quadruped_geared"];
+const NATIVE: [&str; 3] = ["math", "derived", "quadruped_quaternion"];
 
 /// Compiles one C kernel as C99 with every warning an error, into a static library that
 /// tests/c.rs's `#[link]` names (not linked into every test through the library).

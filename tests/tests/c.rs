@@ -2,8 +2,7 @@
 //!
 //! `build.rs` writes seven kernels (every math function on hostile arguments, the paper's
 //! formulas baked and at run time, the derived form on a moving and on a fixed base, the
-//! geared quadruped (full rotor model, smooth friction) with a quaternion attitude, and the
-//! 6-joint left leg imported from TALOS's URDF)
+//! quadruped with a quaternion attitude, and the 6-joint left leg imported from TALOS's URDF)
 //! as Rust modules
 //! and as C, and compiles the C with `-std=c99 -Wall -Wextra -Wpedantic -Werror
 //! -ffp-contract=off -O2`. Both have the flat entry, so one loop calls every function of every
@@ -26,7 +25,7 @@ mod rust {
             }
         )*};
     }
-    kernels!(c_math, c_paper, c_paper_runtime, c_derived, c_fixed, c_quadruped_geared, c_talos_leg);
+    kernels!(c_math, c_paper, c_paper_runtime, c_derived, c_fixed, c_quadruped_quaternion, c_talos_leg);
 }
 
 /// A flat entry: `(function, input, inputs, output, outputs) -> status`.
@@ -80,7 +79,7 @@ fn kernels() -> Vec<Kernel> {
         kernel!(c_paper_runtime, "c_paper_runtime", c_paper_runtime_call_f64, c_paper_runtime_call_f32),
         kernel!(c_derived, "c_derived", c_derived_call_f64, c_derived_call_f32; native "c_derived_native", c_derived_native_call_f64, c_derived_native_call_f32),
         kernel!(c_fixed, "c_fixed", c_fixed_call_f64, c_fixed_call_f32),
-        kernel!(c_quadruped_geared, "c_quadruped_geared", c_quadruped_geared_call_f64, c_quadruped_geared_call_f32; native "c_quadruped_geared_native", c_quadruped_geared_native_call_f64, c_quadruped_geared_native_call_f32),
+        kernel!(c_quadruped_quaternion, "c_quadruped_quaternion", c_quadruped_quaternion_call_f64, c_quadruped_quaternion_call_f32; native "c_quadruped_quaternion_native", c_quadruped_quaternion_native_call_f64, c_quadruped_quaternion_native_call_f32),
         kernel!(c_talos_leg, "c_talos_leg", c_talos_leg_call_f64, c_talos_leg_call_f32),
     ]
 }
@@ -279,8 +278,8 @@ fn c_math_equals_rust_math_on_hostile_arguments() {
 /// fused multiply-add, rounded once instead of twice) may drift: each fusion changes a result
 /// by at most an ulp of its terms, and the kernels' chains of a few hundred operations can
 /// amplify that by the conditioning of the mass matrix (forward dynamics solves with it). The
-/// bound is in ulps of the result's largest entry: 1,000, where these kernels reach 62 (f64)
-/// and 55 (f32) on this machine's AVX-512 build, leaving room for another compiler's choice of
+/// bound is in ulps of the result's largest entry: 1,000, where these kernels reach 25 (f64)
+/// and 43 (f32) on this machine's AVX-512 build, leaving room for another compiler's choice of
 /// what to fuse; a wrong term changes a result by about its own size, 10^7 (f32) to 10^15 (f64)
 /// ulps of it.
 const NATIVE_ULPS: f64 = 1e3;
