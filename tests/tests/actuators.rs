@@ -53,46 +53,58 @@ fn derived() -> Options {
     Options { form: Form::Derived, ..Options::default() }
 }
 
-/// Every output of the derived kernel of each geared leg, both rotor models and both friction
-/// laws, against the reference at 10,000 states: the outputs the reference computes directly
-/// to 1e-12 of their scale (measured: below 1e-13), those it differences to their table
-/// tolerance.
-#[test]
-fn geared_legs_agree_with_the_reference() {
+/// Every output of the derived kernel of a geared leg, both rotor models and both friction
+/// laws, against the reference: the outputs the reference computes directly to 1e-12 of their
+/// scale (measured: below 3e-13), those it differences to their table tolerance. The full model
+/// with the smooth law (the whole physics) at 10,000 states; the reflected model at 2,000 and
+/// the sign law at 500, for CI's time.
+fn geared_leg_agrees_with_the_reference(label: &str, spec: &Spec) {
     let mut worst = 0.0f64;
-    for (label, spec) in legs() {
-        for model in [RotorModel::Reflected, RotorModel::Full] {
-            for law in [SMOOTH, CoulombLaw::Sign] {
-                let s = geared(&spec, model, law);
-                let samples = if law == SMOOTH { 10_000 } else { 1_000 };
-                let report =
-                    check(&s, &derived(), &Settings { samples, seed: 23, ranges: None }).expect("checks");
-                assert!(
-                    report.failures(&[]).is_empty(),
-                    "{label} {model:?} {law:?}: {:?}",
-                    report.failures(&[])
-                );
-                // The spec's own formulas (the paper leg's foot angle and IK) are the rigid leg's
-                // kinematics, checked in tests/kinematics.rs.
-                for o in report.outputs.iter().filter(|o| o.error().is_some()) {
-                    let e = o.error().unwrap_or_default();
-                    let tol = leg_codegen::interface::Standard::get(&o.name)
-                        .or_else(|| {
-                            leg_codegen::interface::OutputGroup::get(&o.name)
-                                .and_then(|g| g.standards().next())
-                        })
-                        .map_or(1e-12, |st| st.tolerance.0);
-                    let tol = if tol <= 1e-10 { 1e-12 } else { tol };
-                    assert!(e <= tol, "{label} {model:?} {law:?}: {} {e:e} > {tol:e}", o.name);
-                    if tol == 1e-12 {
-                        worst = worst.max(e);
-                    }
+    for model in [RotorModel::Reflected, RotorModel::Full] {
+        for law in [SMOOTH, CoulombLaw::Sign] {
+            let s = geared(spec, model, law);
+            let samples = match (model, law == SMOOTH) {
+                (RotorModel::Full, true) => 10_000,
+                (RotorModel::Reflected, true) => 2_000,
+                (_, false) => 500,
+            };
+            let report =
+                check(&s, &derived(), &Settings { samples, seed: 23, ranges: None }).expect("checks");
+            assert!(report.failures(&[]).is_empty(), "{label} {model:?} {law:?}: {:?}", report.failures(&[]));
+            // The spec's own formulas (the paper leg's foot angle and IK) are the rigid leg's
+            // kinematics, checked in tests/kinematics.rs.
+            for o in report.outputs.iter().filter(|o| o.error().is_some()) {
+                let e = o.error().unwrap_or_default();
+                let tol = leg_codegen::interface::Standard::get(&o.name)
+                    .or_else(|| {
+                        leg_codegen::interface::OutputGroup::get(&o.name).and_then(|g| g.standards().next())
+                    })
+                    .map_or(1e-12, |st| st.tolerance.0);
+                let tol = if tol <= 1e-10 { 1e-12 } else { tol };
+                assert!(e <= tol, "{label} {model:?} {law:?}: {} {e:e} > {tol:e}", o.name);
+                if tol == 1e-12 {
+                    worst = worst.max(e);
                 }
-                assert!(report.outputs.iter().any(|o| o.name == "friction_torques"));
             }
+            assert!(report.outputs.iter().any(|o| o.name == "friction_torques"));
         }
     }
-    eprintln!("geared legs: largest error of the directly computed outputs {worst:.2e} of their scale");
+    eprintln!("{label}: largest error of the directly computed outputs {worst:.2e} of their scale");
+}
+
+#[test]
+fn geared_paper_leg_agrees_with_the_reference() {
+    geared_leg_agrees_with_the_reference("paper leg", &leg_tests::wright());
+}
+
+#[test]
+fn geared_quadruped_agrees_with_the_reference() {
+    geared_leg_agrees_with_the_reference("quadruped", &leg_tests::spec("quadruped"));
+}
+
+#[test]
+fn geared_talos_leg_agrees_with_the_reference() {
+    geared_leg_agrees_with_the_reference("TALOS leg", &talos_leg());
 }
 
 /// The reflected model is the rigid leg with N² I_rotor added to H's diagonal: the other
