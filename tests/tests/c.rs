@@ -103,6 +103,23 @@ fn input(rng: &mut u64, f: &Function) -> Vec<f64> {
         .collect()
 }
 
+/// A random input of function `i` of `k` (f64, and rounded to f32) with the Rust kernel's
+/// results in both precisions.
+fn rust_at_random(
+    k: &Kernel,
+    i: usize,
+    f: &Function,
+    rng: &mut u64,
+) -> (Vec<f64>, Vec<f32>, Vec<f64>, Vec<f32>) {
+    let x64 = input(rng, f);
+    let x32: Vec<f32> = x64.iter().map(|&v| v as f32).collect();
+    let mut r64 = vec![0.0; f.outputs];
+    (k.rust64)(i, &x64, &mut r64).expect("the Rust entry computes");
+    let mut r32 = vec![0.0f32; f.outputs];
+    (k.rust32)(i, &x32, &mut r32).expect("the Rust entry computes");
+    (x64, x32, r64, r32)
+}
+
 /// Calls a C flat entry, asserting it computed.
 fn call_c<T: Copy + Default>(entry: Entry<T>, f: usize, input: &[T], outputs: usize) -> Vec<T> {
     let mut out = vec![T::default(); outputs];
@@ -140,12 +157,7 @@ fn c_kernels_equal_rust_kernels_bit_for_bit() {
             let mut first: Option<String> = None;
             let mut differing = 0;
             for _ in 0..STATES {
-                let x64 = input(&mut rng, f);
-                let x32: Vec<f32> = x64.iter().map(|&v| v as f32).collect();
-                let mut r64 = vec![0.0; f.outputs];
-                (k.rust64)(i, &x64, &mut r64).expect("the Rust entry computes");
-                let mut r32 = vec![0.0f32; f.outputs];
-                (k.rust32)(i, &x32, &mut r32).expect("the Rust entry computes");
+                let (x64, x32, r64, r32) = rust_at_random(&k, i, f, &mut rng);
                 let c64 = call_c(k.c64, i, &x64, f.outputs);
                 let c32 = call_c(k.c32, i, &x32, f.outputs);
                 compared += 2 * f.outputs;
@@ -296,12 +308,7 @@ fn c_kernels_built_with_fma_agree_with_rust_to_rounding() {
         let mut rng = 0xfa57_u64 ^ k.name.len() as u64;
         for (i, f) in k.functions.iter().enumerate() {
             for _ in 0..STATES / 10 {
-                let x64 = input(&mut rng, f);
-                let x32: Vec<f32> = x64.iter().map(|&v| v as f32).collect();
-                let mut r64 = vec![0.0; f.outputs];
-                (k.rust64)(i, &x64, &mut r64).expect("the Rust entry computes");
-                let mut r32 = vec![0.0f32; f.outputs];
-                (k.rust32)(i, &x32, &mut r32).expect("the Rust entry computes");
+                let (x64, x32, r64, r32) = rust_at_random(&k, i, f, &mut rng);
                 let n64 = call_c(native64, i, &x64, f.outputs);
                 let n32: Vec<f64> = call_c(native32, i, &x32, f.outputs).into_iter().map(f64::from).collect();
                 let r32: Vec<f64> = r32.into_iter().map(f64::from).collect();
