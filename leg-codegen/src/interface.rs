@@ -779,6 +779,37 @@ impl OutputGroup {
     }
 }
 
+/// A trait of `leg_kernel::model` that a kernel's `Kernel` type implements when the kernel has
+/// every one of its members (each a method with the member's name and declared arguments).
+#[derive(Debug, Clone, Copy)]
+pub struct KernelTrait {
+    /// The trait's name in `leg_kernel::model`.
+    pub name: &'static str,
+    /// Its methods, in declaration order.
+    pub members: &'static [Id],
+}
+
+/// The traits of a kernel as a value, for generic code (the simulator, a linearisation).
+pub const KERNEL_TRAITS: &[KernelTrait] = &[
+    KernelTrait { name: "MassMatrix", members: &[Id::MassMatrix, Id::MassMatrixPivots] },
+    KernelTrait { name: "InverseDynamics", members: &[Id::InverseDynamics] },
+    KernelTrait { name: "ForwardDynamics", members: &[Id::ForwardDynamics] },
+    KernelTrait { name: "GravityTerms", members: &[Id::GravityTerms] },
+    KernelTrait { name: "SpringTorque", members: &[Id::SpringTorque] },
+    KernelTrait {
+        name: "FootKinematics",
+        members: &[Id::FootPosition, Id::FootJacobian, Id::FootJacobianDotQd],
+    },
+    KernelTrait {
+        name: "InverseDynamicsDerivatives",
+        members: &[Id::InverseDynamicsDq, Id::InverseDynamicsDqd],
+    },
+    KernelTrait {
+        name: "ForwardDynamicsDerivatives",
+        members: &[Id::ForwardDynamicsDq, Id::ForwardDynamicsDqd, Id::ForwardDynamicsDtau],
+    },
+];
+
 /// The standard outputs of `base` that the derived form provides, in table order.
 pub fn derived_outputs(base: Base) -> impl Iterator<Item = &'static Standard> {
     STANDARD.iter().filter(move |s| s.derived && s.available(base))

@@ -58,6 +58,8 @@ pub mod checked;
 pub mod flat;
 pub mod ik;
 pub mod input;
+pub mod linear;
+pub mod model;
 pub mod output;
 mod scalar;
 pub use input::{

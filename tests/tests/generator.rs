@@ -433,24 +433,46 @@ fn c_signature(name: &str, args: &[leg_codegen::interface::Arg], shape: Option<&
     format!("{ret} P_{name}_f64({})", params.join(", "))
 }
 
+/// The rows of docs/spec.md's table of `leg_kernel::model`'s traits, from the interface.
+fn kernel_traits_table() -> String {
+    let mut t = String::new();
+    for k in leg_codegen::interface::KERNEL_TRAITS {
+        let names: Vec<String> = k
+            .members
+            .iter()
+            .map(|id| {
+                let s = leg_codegen::interface::STANDARD.iter().find(|s| s.id == *id).expect("standard");
+                format!("`{}`", s.name)
+            })
+            .collect();
+        t.push_str(&format!("| `{}<T, N>` | {} |\n", k.name, names.join(", ")));
+    }
+    t
+}
+
 #[test]
 fn the_docs_list_the_interface_as_it_is() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../docs/spec.md");
-    let text = std::fs::read_to_string(&path).expect("docs/spec.md");
-    let (start, end) = (
-        "<!-- standard outputs: rendered from the interface by tests/generator.rs -->\n",
-        "<!-- end of standard outputs -->",
-    );
-    let (a, b) = (text.find(start).expect("start marker") + start.len(), text.find(end).expect("end marker"));
-    let want = standard_table();
-    if std::env::var_os("LEG_CODEGEN_BLESS").is_some() {
-        std::fs::write(&path, format!("{}{want}{}", &text[..a], &text[b..])).expect("writable");
-        return;
+    let mut text = std::fs::read_to_string(&path).expect("docs/spec.md");
+    let bless = std::env::var_os("LEG_CODEGEN_BLESS").is_some();
+    let tables = [("standard outputs", standard_table()), ("kernel traits", kernel_traits_table())];
+    for (what, want) in tables {
+        let start = format!("<!-- {what}: rendered from the interface by tests/generator.rs -->\n");
+        let end = format!("<!-- end of {what} -->");
+        let a = text.find(&start).expect("start marker") + start.len();
+        let b = text.find(&end).expect("end marker");
+        if bless {
+            text = format!("{}{want}{}", &text[..a], &text[b..]);
+            continue;
+        }
+        assert!(
+            text[a..b] == want,
+            "docs/spec.md's {what} differ from the interface; re-bless with LEG_CODEGEN_BLESS=1\n{want}"
+        );
     }
-    assert!(
-        text[a..b] == want,
-        "docs/spec.md's standard outputs differ from the interface; re-bless with LEG_CODEGEN_BLESS=1\n{want}"
-    );
+    if bless {
+        std::fs::write(&path, text).expect("writable");
+    }
 }
 
 /// The first problem of `yaml` compiled in the paper form on `opts`' base.

@@ -9,15 +9,24 @@
 //!   the error falls as h² until rounding (ε/h) takes over, with its floor near h = 1e-5.
 //! - Y π + known = inverse dynamics on every spec, and Y_b β = Y π with β = P π: 1e-12 of scale
 //!   (two f64 evaluations of the same torques by different sums).
+//! - The state-space form (`leg_kernel::linear`, through the kernels' `model` traits): A and B
+//!   against central differences of forward dynamics within 1e-7 of scale, on a moving body and
+//!   on a rig; the discrete form's Φ and Γ against RK4 integration of the linear system, and
+//!   two steps composed equal to one of their sum.
 
 use leg_codegen::mechanics::regressor::{PER_LINK, inertial_parameters};
 use leg_codegen::state::State;
 use leg_codegen::validate::reference::Chain;
 use leg_codegen::{Form, Spec};
-use leg_kernel::{Euler321, planar3, quadruped, wright1999_derived};
+use leg_kernel::linear::{self, Discrete, Linearisation};
+use leg_kernel::model::{Fixed, ForwardDynamics, ForwardDynamicsDerivatives};
+use leg_kernel::{Euler321, GroundForce, JointState, planar3, quadruped, wright1999_derived};
 use leg_tests::{Outputs, Worst, against_reference, flat, samples, typed};
+use nalgebra::SMatrix;
 
 const STATES: usize = 10_000;
+
+leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml", form = derived, base = fixed, module = rig);
 
 macro_rules! derivatives {
     ($k:path, $n:literal, $x:expr) => {{
@@ -205,4 +214,148 @@ fn base_parameters_of_the_papers_leg() {
         let zero = (0..4).all(|i| v[i * 40 + c] == 0.0);
         assert!(mapped || zero, "column {c} is neither mapped nor zero");
     }
+}
+
+/// One point of a linearisation: the state, the torques, the body's motion, the ground force.
+type Point<B, const N: usize> = (JointState<f64, N>, [f64; N], B, GroundForce<f64>);
+
+/// A and B of `linear::linearise` against central differences of `k`'s forward dynamics at
+/// each point, h = 1e-5: truncation ~h² and rounding ~ε/h, both near 1e-10 of scale (the
+/// convergence test above), so 1e-7 (the derivatives' own tolerance) leaves room and still
+/// fails on any wrong entry. Scale: the largest |entry| of the matrix, at least 1.
+fn state_space_matches_differences<K, const N: usize>(k: &K, points: &[Point<K::Body, N>], name: &str)
+where
+    K: ForwardDynamics<f64, N> + ForwardDynamicsDerivatives<f64, N>,
+{
+    let h = 1e-5;
+    let (mut wa, mut wb) = (Worst::new(format!("{name}: A"), 1e-7), Worst::new(format!("{name}: B"), 1e-7));
+    for (at, (x, tau, body, force)) in points.iter().enumerate() {
+        let lin = linear::linearise(k, x, tau, body, force);
+        // Column j of A: the rate of [q, q̇] under a change of x_j; of B, under a change of τ_j.
+        let rate = |x: &JointState<f64, N>, tau: &[f64; N]| -> Vec<f64> {
+            x.qd.iter().copied().chain(k.forward_dynamics(x, tau, body, force)).collect()
+        };
+        let a: Vec<f64> =
+            (0..2 * N * 2 * N).map(|e| lin.a(e / (2 * N), e % (2 * N)).expect("in A")).collect();
+        let b: Vec<f64> = (0..2 * N * N).map(|e| lin.b(e / N, e % N).expect("in B")).collect();
+        let scale = |m: &[f64]| m.iter().fold(1.0f64, |s, v| s.max(v.abs()));
+        let (sa, sb) = (scale(&a), scale(&b));
+        for j in 0..2 * N {
+            let (mut up, mut down) = (*x, *x);
+            if j < N {
+                (up.q[j], down.q[j]) = (x.q[j] + h, x.q[j] - h);
+            } else {
+                (up.qd[j - N], down.qd[j - N]) = (x.qd[j - N] + h, x.qd[j - N] - h);
+            }
+            let (ru, rd) = (rate(&up, tau), rate(&down, tau));
+            for i in 0..2 * N {
+                wa.see(((ru[i] - rd[i]) / (2.0 * h) - a[i * 2 * N + j]).abs() / sa, at);
+            }
+        }
+        for j in 0..N {
+            let (mut up, mut down) = (*tau, *tau);
+            (up[j], down[j]) = (tau[j] + h, tau[j] - h);
+            let (ru, rd) = (rate(x, &up), rate(x, &down));
+            for i in 0..2 * N {
+                wb.see(((ru[i] - rd[i]) / (2.0 * h) - b[i * N + j]).abs() / sb, at);
+            }
+        }
+        assert_eq!((lin.a(2 * N, 0), lin.a(0, 2 * N), lin.b(0, N)), (None, None, None));
+    }
+    wa.assert();
+    wb.assert();
+}
+
+#[test]
+fn the_state_space_form_is_the_derivative_of_forward_dynamics() {
+    let chain = chain_of("wright1999");
+    let moving: Vec<Point<wright1999_derived::Body<f64>, 4>> = samples(&chain, 500, 67)
+        .iter()
+        .map(|x| {
+            let a = typed::<f64, 4, Euler321<f64>>(x);
+            (a.state, a.tau, a.body, a.force)
+        })
+        .collect();
+    state_space_matches_differences(&wright1999_derived::Kernel, &moving, "paper's leg, moving body");
+    let fixed: Vec<Point<Fixed, 4>> = moving.iter().map(|&(x, tau, _, f)| (x, tau, Fixed, f)).collect();
+    state_space_matches_differences(&rig::Kernel, &fixed, "paper's leg on a rig");
+    let chain = chain_of("quadruped");
+    let quad: Vec<Point<quadruped::Body<f64>, 3>> = samples(&chain, 500, 68)
+        .iter()
+        .map(|x| {
+            let a = typed::<f64, 3, Euler321<f64>>(x);
+            (a.state, a.tau, a.body, a.force)
+        })
+        .collect();
+    state_space_matches_differences(&quadruped::Kernel, &quad, "quadruped");
+}
+
+/// [Φ Γ] at `dt` by RK4 on d/dt [Φ Γ] = A [Φ Γ] + [0 B], from [I 0], in `steps` steps.
+fn integrated(lin: &Linearisation<f64, 4>, dt: f64, steps: usize) -> SMatrix<f64, 8, 12> {
+    let a = SMatrix::<f64, 8, 8>::from_fn(|i, j| lin.a(i, j).expect("in A"));
+    let bias =
+        SMatrix::<f64, 8, 12>::from_fn(|i, j| if j < 8 { 0.0 } else { lin.b(i, j - 8).expect("in B") });
+    let f = |x: &SMatrix<f64, 8, 12>| a * x + bias;
+    let mut x = SMatrix::<f64, 8, 12>::identity();
+    let h = dt / steps as f64;
+    for _ in 0..steps {
+        let k1 = f(&x);
+        let k2 = f(&(x + k1 * (h / 2.0)));
+        let k3 = f(&(x + k2 * (h / 2.0)));
+        let k4 = f(&(x + k3 * h));
+        x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+    }
+    x
+}
+
+fn phi_gamma(d: &Discrete<f64, 4>) -> SMatrix<f64, 8, 12> {
+    SMatrix::from_fn(|i, j| if j < 8 { d.a(i, j) } else { d.b(i, j - 8) }.expect("in Φ Γ"))
+}
+
+#[test]
+fn the_discrete_form_is_the_linear_system_integrated_over_a_step() {
+    use wright1999_derived as leg;
+    let body = leg::Body::at_rest(leg::Euler321([0.0, 0.0, 0.0]));
+    let chain = chain_of("wright1999");
+    // Postures held by their gravity torques (equilibria), and moving states.
+    let mut points: Vec<(leg::JointState<f64>, [f64; 4])> = Vec::new();
+    for x in samples(&chain, 20, 69) {
+        let a = typed::<f64, 4, Euler321<f64>>(&x);
+        let still = leg::JointState { q: a.state.q, qd: [0.0; 4] };
+        points.push((still, leg::gravity_terms(&a.state.q, &body.attitude)));
+        points.push((a.state, a.tau));
+    }
+    eprintln!("dt      largest |Φ Γ − RK4| / scale    |[Φ₂Φ₁, Φ₂Γ₁ + Γ₂] − [Φ₃ Γ₃]| / scale");
+    for dt in [1e-3, 1e-2, 0.1] {
+        let (mut rk4, mut semigroup) = (0.0f64, 0.0f64);
+        for (x, tau) in &points {
+            let lin = linear::linearise(&leg::Kernel, x, tau, &body, &leg::GroundForce([0.0; 3]));
+            let d = lin.discretise(dt).expect("a finite model and a positive step");
+            let got = phi_gamma(&d);
+            let want = integrated(&lin, dt, 4_000);
+            let scale = want.amax().max(1.0);
+            rk4 = rk4.max((got - want).amax() / scale);
+            // Two steps in a row are one step of their sum: [Φ₃ Γ₃] = [Φ₂ Φ₁, Φ₂ Γ₁ + Γ₂] for
+            // dt, 2 dt and 3 dt, whose scalings differ (2 dt alone would be dt's squared exactly).
+            let step = |t: f64| phi_gamma(&lin.discretise(t).expect("discretises"));
+            let (two, three) = (step(2.0 * dt), step(3.0 * dt));
+            let phi2 = two.fixed_columns::<8>(0).into_owned();
+            let mut composed = phi2 * got;
+            let gamma2 = two.fixed_columns::<4>(8).into_owned();
+            composed.fixed_columns_mut::<4>(8).zip_apply(&gamma2, |c, g| *c += g);
+            semigroup = semigroup.max((composed - three).amax() / three.amax().max(1.0));
+        }
+        eprintln!("{dt:<7} {rk4:.2e}                         {semigroup:.2e}");
+        // A's fastest mode is the foot spring's, a few hundred rad/s: ω h ≤ 0.02 at
+        // h = dt / 4,000, and RK4's error (ω h)⁴ per unit of ω t stays near 1e-12 of the result.
+        // ‖A‖₁ dt reaches 2e4 at 0.1 s: 16 squarings, each adding its rounding (6e-12 and 9e-12
+        // seen). 1e-10 holds both with room and fails on any wrong block or series term.
+        assert!(rk4 < 1e-10, "dt = {dt}: Φ Γ differ from the integrated system by {rk4:e}");
+        assert!(semigroup < 1e-10, "dt = {dt}: two steps differ from one by {semigroup:e}");
+    }
+    let lin = linear::linearise(&leg::Kernel, &points[0].0, &points[0].1, &body, &leg::GroundForce([0.0; 3]));
+    assert_eq!(lin.discretise(0.0), Err(linear::DiscretiseError::Step));
+    assert_eq!(lin.discretise(f64::NAN), Err(linear::DiscretiseError::Step));
+    let broken = Linearisation { dq: [[f64::INFINITY; 4]; 4], ..lin };
+    assert_eq!(broken.discretise(1e-3), Err(linear::DiscretiseError::NotFinite));
 }

@@ -149,10 +149,106 @@ pub(crate) fn items(model: &Model, opts: &EmitOptions) -> String {
     for plan in &plans {
         source.push_str(&function(model, plan, opts));
     }
+    source.push_str(&kernel_value(model, &plans, opts).to_string());
     if opts.flat {
         source.push_str(&flat(k, &plans, opts));
     }
     source
+}
+
+/// The kernel as a value (`leg_kernel::model`): the type `Kernel` (zero-sized with baked
+/// parameters, holding the `Params` with runtime ones) and its impls of the interface's
+/// `KERNEL_TRAITS` whose members the kernel has all of, each method calling the function.
+fn kernel_value(model: &Model, plans: &[Plan], opts: &EmitOptions) -> TokenStream {
+    let k = &model.kernel;
+    let kc = &opts.kernel_crate;
+    let dof = usize_lit(k.dof);
+    let runtime = k.params == ParamMode::Runtime;
+    let name = &k.name;
+    let mut out = if runtime {
+        let doc = format!(
+            " The `{name}` kernel as a value (`leg_kernel::model`): its trait methods are this module's functions evaluated with `params`."
+        );
+        quote! {
+            #[doc = #doc]
+            #[derive(Debug, Clone, Copy, PartialEq)]
+            pub struct Kernel<T> {
+                /// The link parameters every method uses.
+                pub params: Params<T>,
+            }
+            impl<T: #kc::Scalar> Default for Kernel<T> {
+                /// The kernel with the spec's parameters.
+                fn default() -> Self { Kernel { params: Params::nominal() } }
+            }
+        }
+    } else {
+        let doc = format!(
+            " The `{name}` kernel as a value (`leg_kernel::model`), zero-sized: its trait methods are this module's functions."
+        );
+        quote! {
+            #[doc = #doc]
+            #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+            pub struct Kernel;
+        }
+    };
+    let self_ty = if runtime {
+        quote! { Kernel<T> }
+    } else {
+        quote! { Kernel }
+    };
+    let (attitude, body) = match k.base {
+        Base::Fixed => (quote! { #kc::model::Fixed }, quote! { #kc::model::Fixed }),
+        Base::Moving(_) => (quote! { Attitude<T> }, quote! { Body<T> }),
+    };
+    out.extend(quote! {
+        impl<T: #kc::Scalar> #kc::model::Leg<T, #dof> for #self_ty {
+            const NAME: &'static str = #name;
+            const JOINT_LIMITS: [[f64; 2]; #dof] = JOINT_LIMITS;
+            type Attitude = #attitude;
+            type Body = #body;
+        }
+    });
+    let plan_of = |id| {
+        model
+            .outputs
+            .iter()
+            .zip(plans)
+            .find_map(|(o, p)| (o.group.is_none() && o.standard.is_some_and(|s| s.id == id)).then_some(p))
+    };
+    for t in crate::interface::KERNEL_TRAITS {
+        let Some(members) = t.members.iter().map(|id| plan_of(*id)).collect::<Option<Vec<&Plan>>>() else {
+            continue;
+        };
+        let methods = t.members.iter().zip(members).map(|(id, plan)| {
+            let standard =
+                crate::interface::STANDARD.iter().find(|s| s.id == *id).expect("a standard output");
+            let fname = ident(plan.name);
+            let taken: Vec<Arg> = plan.args.iter().map(|a| a.arg).collect();
+            let params = standard.args.iter().map(|a| {
+                let ty = match a {
+                    Arg::Attitude => quote! { &Self::Attitude },
+                    Arg::Body => quote! { &Self::Body },
+                    Arg::State => quote! { &#kc::JointState<T, #dof> },
+                    Arg::GroundForce => quote! { &#kc::GroundForce<T> },
+                    a => arg_type(k, *a),
+                };
+                let pname = if taken.contains(a) { ident(a.param()) } else { ident("_") };
+                quote! { #pname: #ty }
+            });
+            let p = runtime.then(|| quote! { &self.params, });
+            let call = taken.iter().map(|a| ident(a.param()));
+            let (ret_ty, _) = returned(plan);
+            quote! {
+                #[inline]
+                fn #fname(&self, #(#params),*) -> #ret_ty { #fname(#p #(#call),*) }
+            }
+        });
+        let tr = ident(t.name);
+        out.extend(quote! {
+            impl<T: #kc::Scalar> #kc::model::#tr<T, #dof> for #self_ty { #(#methods)* }
+        });
+    }
+    out
 }
 
 /// The flat entry (`leg_kernel::flat`): the table of functions and `call`, which unpacks a

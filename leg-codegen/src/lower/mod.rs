@@ -153,6 +153,7 @@ pub(crate) const TYPE_NAMES: &[&str] = &[
     "Attitude",
     "Body",
     "Params",
+    "Kernel",
     "GroundForce",
     "GroundForceFoot",
     "EulerRates",

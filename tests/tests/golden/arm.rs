@@ -123,3 +123,18 @@ pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
     t36 = t7 + t20;
     [t35, t1, t36]
 }
+/// The `arm` kernel as a value (`leg_kernel::model`), zero-sized: its trait methods are this module's functions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Kernel;
+impl<T: ::leg_kernel::Scalar> ::leg_kernel::model::Leg<T, 2> for Kernel {
+    const NAME: &'static str = "arm";
+    const JOINT_LIMITS: [[f64; 2]; 2] = JOINT_LIMITS;
+    type Attitude = Attitude<T>;
+    type Body = Body<T>;
+}
+impl<T: ::leg_kernel::Scalar> ::leg_kernel::model::GravityTerms<T, 2> for Kernel {
+    #[inline]
+    fn gravity_terms(&self, q: &[T; 2], attitude: &Self::Attitude) -> [T; 2] {
+        gravity_terms(q, attitude)
+    }
+}

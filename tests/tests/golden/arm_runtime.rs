@@ -196,3 +196,29 @@ pub fn foot_position<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 
     t60 = t8 + t23;
     [t59, t1, t60]
 }
+/// The `arm` kernel as a value (`leg_kernel::model`): its trait methods are this module's functions evaluated with `params`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kernel<T> {
+    /// The link parameters every method uses.
+    pub params: Params<T>,
+}
+impl<T: ::leg_kernel::Scalar> Default for Kernel<T> {
+    /// The kernel with the spec's parameters.
+    fn default() -> Self {
+        Kernel {
+            params: Params::nominal(),
+        }
+    }
+}
+impl<T: ::leg_kernel::Scalar> ::leg_kernel::model::Leg<T, 2> for Kernel<T> {
+    const NAME: &'static str = "arm";
+    const JOINT_LIMITS: [[f64; 2]; 2] = JOINT_LIMITS;
+    type Attitude = Attitude<T>;
+    type Body = Body<T>;
+}
+impl<T: ::leg_kernel::Scalar> ::leg_kernel::model::GravityTerms<T, 2> for Kernel<T> {
+    #[inline]
+    fn gravity_terms(&self, q: &[T; 2], attitude: &Self::Attitude) -> [T; 2] {
+        gravity_terms(&self.params, q, attitude)
+    }
+}

@@ -1,0 +1,167 @@
+//! A kernel as a value: every generated module has a type `Kernel` that implements the traits
+//! of the standard outputs it has, so that generic code (a simulator, a linearisation, a
+//! controller, a batch) takes any kernel without macros of its own.
+//!
+//! A kernel with baked parameters is the zero-sized `leg::Kernel`; one with runtime parameters
+//! is `leg::Kernel { params }`, its functions evaluated with those parameters. The traits'
+//! methods are the module's functions with the same arguments, except that the body's motion
+//! and attitude are the kernel's own types ([`Leg::Body`], [`Leg::Attitude`]): the moving-base
+//! input types, or [`Fixed`] on a fixed base (a leg on a rig), where the module's functions take
+//! no body argument at all. Which traits a kernel implements follows from the outputs it has
+//! (the interface's `KERNEL_TRAITS` table): every derived kernel has them all.
+//!
+//! ```
+//! use leg_kernel::model::{ForwardDynamics, Leg, MassMatrix};
+//! use leg_kernel::{JointState, GroundForce, Scalar};
+//!
+//! // Any leg, any base, any scalar: the kinetic energy ½ q̇ᵀ H q̇ and one explicit Euler step.
+//! fn kinetic<T: Scalar, const N: usize>(k: &impl MassMatrix<T, N>, x: &JointState<T, N>) -> T {
+//!     let h = k.mass_matrix(&x.q);
+//!     let mut e = T::from_f64(0.0);
+//!     for (row, qi) in h.iter().zip(&x.qd) {
+//!         for (hij, qj) in row.iter().zip(&x.qd) {
+//!             e = e + *qi * *hij * *qj;
+//!         }
+//!     }
+//!     e * T::from_f64(0.5)
+//! }
+//! fn step<K: ForwardDynamics<f64, N>, const N: usize>(k: &K, x: &mut JointState<f64, N>, body: &K::Body, dt: f64) {
+//!     let qdd = k.forward_dynamics(x, &[0.0; N], body, &GroundForce([0.0; 3]));
+//!     for i in 0..N {
+//!         x.q[i] += dt * x.qd[i];
+//!         x.qd[i] += dt * qdd[i];
+//!     }
+//! }
+//!
+//! use leg_kernel::{quadruped, wright1999_runtime};
+//! let mut x = JointState { q: [0.1, 0.4, -0.8], qd: [1.0, 0.0, 0.5] };
+//! step(&quadruped::Kernel, &mut x, &quadruped::Body::at_rest(quadruped::Euler321([0.0; 3])), 1e-3);
+//! assert!(kinetic(&quadruped::Kernel, &x) > 0.0);
+//! let paper = wright1999_runtime::Kernel { params: wright1999_runtime::Params::<f64>::nominal() };
+//! let y = JointState { q: [0.1, 0.4, -0.8, 0.3], qd: [0.0, 1.0, 0.0, 0.0] };
+//! assert!(kinetic(&paper, &y) > 0.0);
+//! assert_eq!(<quadruped::Kernel as Leg<f64, 3>>::JOINT_LIMITS, quadruped::JOINT_LIMITS);
+//! ```
+
+use crate::{GroundForce, JointState, Scalar};
+
+/// The body input of a fixed-base kernel: there is none (the leg is mounted on a rig, its
+/// gravity direction fixed by the spec).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Fixed;
+
+/// A leg kernel of `N` joints evaluated in `T`: what every kernel has.
+pub trait Leg<T: Scalar, const N: usize> {
+    /// The leg's name (the spec's `name`).
+    const NAME: &'static str;
+    /// The joints' ranges of motion [lower, upper], rad (±∞ where the spec gives none).
+    const JOINT_LIMITS: [[f64; 2]; N];
+    /// The body's attitude as the kernel takes it; [`Fixed`] on a fixed base.
+    type Attitude;
+    /// The body's attitude and motion as the kernel takes them; [`Fixed`] on a fixed base.
+    type Body;
+}
+
+/// The joint-space mass matrix (eq 21) and its factorisation's pivots.
+pub trait MassMatrix<T: Scalar, const N: usize>: Leg<T, N> {
+    /// `mass_matrix`: H, symmetric positive definite.
+    fn mass_matrix(&self, q: &[T; N]) -> [[T; N]; N];
+    /// `mass_matrix_pivots`: the pivots D of H = L D Lᵀ, all positive exactly when H is positive
+    /// definite (what [`crate::checked::forward_dynamics`] looks at).
+    fn mass_matrix_pivots(&self, q: &[T; N]) -> [T; N];
+}
+
+/// Inverse dynamics (eq 18).
+pub trait InverseDynamics<T: Scalar, const N: usize>: Leg<T, N> {
+    /// `inverse_dynamics`: the joint torques of the motion `qdd` from `state`.
+    fn inverse_dynamics(
+        &self,
+        state: &JointState<T, N>,
+        qdd: &[T; N],
+        body: &Self::Body,
+        force: &GroundForce<T>,
+    ) -> [T; N];
+}
+
+/// Forward dynamics (eq 18 solved for q̈).
+pub trait ForwardDynamics<T: Scalar, const N: usize>: Leg<T, N> {
+    /// `forward_dynamics`: the joint accelerations under the torques `tau`.
+    fn forward_dynamics(
+        &self,
+        state: &JointState<T, N>,
+        tau: &[T; N],
+        body: &Self::Body,
+        force: &GroundForce<T>,
+    ) -> [T; N];
+}
+
+/// The gravity torques g G n (eq 24).
+pub trait GravityTerms<T: Scalar, const N: usize>: Leg<T, N> {
+    /// `gravity_terms`: the torques that hold the leg still against gravity in `attitude`.
+    fn gravity_terms(&self, q: &[T; N], attitude: &Self::Attitude) -> [T; N];
+}
+
+/// The joints' springs and dampers.
+pub trait SpringTorque<T: Scalar, const N: usize>: Leg<T, N> {
+    /// `spring_torque`: −k (q − q_rest) − c q̇ per joint (zero where a joint has none).
+    fn spring_torque(&self, state: &JointState<T, N>) -> [T; N];
+}
+
+/// The foot tip's kinematics (eq 42), body components.
+pub trait FootKinematics<T: Scalar, const N: usize>: Leg<T, N> {
+    /// `foot_position`: the foot tip relative to the shoulder, m.
+    fn foot_position(&self, q: &[T; N]) -> [T; 3];
+    /// `foot_jacobian`: ∂(foot tip)/∂q, rows x, y, z.
+    fn foot_jacobian(&self, q: &[T; N]) -> [[T; N]; 3];
+    /// `foot_jacobian_dot_qd`: J̇ q̇.
+    fn foot_jacobian_dot_qd(&self, state: &JointState<T, N>) -> [T; 3];
+}
+
+/// The exact derivatives of inverse dynamics.
+pub trait InverseDynamicsDerivatives<T: Scalar, const N: usize>: Leg<T, N> {
+    /// `inverse_dynamics_dq`: ∂τ/∂q (row i, column j: ∂τ_i/∂q_j).
+    fn inverse_dynamics_dq(
+        &self,
+        state: &JointState<T, N>,
+        qdd: &[T; N],
+        body: &Self::Body,
+        force: &GroundForce<T>,
+    ) -> [[T; N]; N];
+    /// `inverse_dynamics_dqd`: ∂τ/∂q̇.
+    fn inverse_dynamics_dqd(
+        &self,
+        state: &JointState<T, N>,
+        qdd: &[T; N],
+        body: &Self::Body,
+        force: &GroundForce<T>,
+    ) -> [[T; N]; N];
+}
+
+/// The exact derivatives of forward dynamics: what a linearisation needs
+/// ([`crate::linear::linearise`]).
+pub trait ForwardDynamicsDerivatives<T: Scalar, const N: usize>: Leg<T, N> {
+    /// `forward_dynamics_dq`: ∂q̈/∂q (row i, column j: ∂q̈_i/∂q_j).
+    fn forward_dynamics_dq(
+        &self,
+        state: &JointState<T, N>,
+        tau: &[T; N],
+        body: &Self::Body,
+        force: &GroundForce<T>,
+    ) -> [[T; N]; N];
+    /// `forward_dynamics_dqd`: ∂q̈/∂q̇.
+    fn forward_dynamics_dqd(
+        &self,
+        state: &JointState<T, N>,
+        tau: &[T; N],
+        body: &Self::Body,
+        force: &GroundForce<T>,
+    ) -> [[T; N]; N];
+    /// `forward_dynamics_dtau`: ∂q̈/∂τ = H⁻¹.
+    fn forward_dynamics_dtau(
+        &self,
+        state: &JointState<T, N>,
+        tau: &[T; N],
+        body: &Self::Body,
+        force: &GroundForce<T>,
+    ) -> [[T; N]; N];
+}
