@@ -19,6 +19,8 @@
 //! the choice of branch and the reach checks are written by hand. [`checked`] is forward
 //! dynamics that reports a singular mass matrix (degenerate runtime parameters) as an error.
 //! [`batch`] evaluates a kernel over slices of states, with the `simd` feature on SIMD lanes.
+//! [`model`] has the traits every module's `Kernel` type implements (a kernel as a value, for
+//! generic code); [`linear`] turns any kernel into its continuous and discrete state-space form.
 //!
 //! Contracts: no generated function can panic (straight-line IEEE arithmetic; the firmware build
 //! in CI proves that no panic machinery is linked) or allocate. A NaN in an input entry a
