@@ -395,6 +395,9 @@ outputs:
   spring_torque:
     doc: "The torque of the foot spring and damper in each joint (only the ankle has one)."
     value: [0, 0, 0, -k_foot * (q4 - q4_rest) - c_foot * qd4]
+  shoulder_position:
+    doc: "X0: the shoulder from the body frame's origin (body.shoulder), body components."
+    value: "[X0_1, X0_2, X0_3]"
   foot_position:
     eq: "42"
     doc: "The foot tip relative to the shoulder, body components: eq 42's left side (errata E42: the printed product of A matrices is garbled)."

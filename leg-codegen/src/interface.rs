@@ -495,6 +495,7 @@ pub enum Id {
     FrictionTorques,
     MotorTorques,
     MotorCurrents,
+    ShoulderPosition,
     FootPosition,
     FootFrame,
     FootJacobian,
@@ -615,6 +616,8 @@ pub const STANDARD: &[Standard] = &[
         "The motors' torques, inverse_dynamics / N (motor side). Only when every joint declares an `actuator`."),
     standard!(MotorCurrents "motor_currents", Joints, Mixed, [State, Accelerations, Body, GroundForce], Any, true,
         "The motors' currents, A: inverse_dynamics / (N k_t). Only when every joint declares an `actuator` with a `torque_constant`."),
+    standard!(ShoulderPosition "shoulder_position", Three, Length, [], Any, true,
+        "X0: the shoulder (joint 1) from the body frame's origin, body components; the body-frame foot tip is X0 + foot_position."),
     standard!(FootPosition "foot_position", Three, Length, [Positions], Any, true,
         "The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components."),
     standard!(FootFrame "foot_frame", ThreeByThree, Ratio, [Positions], Any, true,
@@ -687,6 +690,7 @@ impl Standard {
                 | Id::KnownTorques
                 | Id::SpringTorque
                 | Id::FrictionTorques
+                | Id::ShoulderPosition
                 | Id::FootPosition
                 | Id::FootFrame
                 | Id::FootJacobian
@@ -798,7 +802,7 @@ pub const KERNEL_TRAITS: &[KernelTrait] = &[
     KernelTrait { name: "SpringTorque", members: &[Id::SpringTorque] },
     KernelTrait {
         name: "FootKinematics",
-        members: &[Id::FootPosition, Id::FootJacobian, Id::FootJacobianDotQd],
+        members: &[Id::ShoulderPosition, Id::FootPosition, Id::FootJacobian, Id::FootJacobianDotQd],
     },
     KernelTrait {
         name: "InverseDynamicsDerivatives",

@@ -109,6 +109,9 @@ pub trait SpringTorque<T: Scalar, const N: usize>: Leg<T, N> {
 
 /// The foot tip's kinematics (eq 42), body components.
 pub trait FootKinematics<T: Scalar, const N: usize>: Leg<T, N> {
+    /// `shoulder_position`: X0, the shoulder from the body frame's origin, m (the body-frame
+    /// foot tip is X0 + `foot_position`).
+    fn shoulder_position(&self) -> [T; 3];
     /// `foot_position`: the foot tip relative to the shoulder, m.
     fn foot_position(&self, q: &[T; N]) -> [T; 3];
     /// `foot_jacobian`: ∂(foot tip)/∂q, rows x, y, z.

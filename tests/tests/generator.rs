@@ -377,7 +377,7 @@ fn standard_table() -> String {
         t.push_str(&format!(
             "| `{}` | {} | `{}` | {derived} | {on} | `{c}` | {} |\n",
             s.name,
-            args.join(", "),
+            if args.is_empty() { "none".to_string() } else { args.join(", ") },
             s.shape.rust_type(),
             s.doc.replace('|', "\\|")
         ));

@@ -221,6 +221,7 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
                 Id::KnownTorques => known.clone(),
                 Id::BaseRegressor => from_columns(&base_columns, n),
                 Id::SpringTorque => k.springs.clone(),
+                Id::ShoulderPosition => kin.body.shoulder.to_vec(),
                 Id::FootPosition => k.foot_position.clone(),
                 Id::FootFrame => k.foot_frame.clone(),
                 Id::FootJacobian => k.jacobian.clone(),

@@ -301,6 +301,7 @@ pub fn value(chain: &Chain, s: &Standard, x: &State) -> Option<Vec<f64>> {
                 })
                 .collect::<Option<Vec<f64>>>()?
         }
+        Id::ShoulderPosition => chain.shoulder.as_slice().to_vec(),
         Id::FootPosition => (kin.tip - chain.shoulder).as_slice().to_vec(),
         Id::FootFrame => flat3(&foot),
         Id::FootJacobian => flat(&chain.jacobian(&x.q)),
