@@ -60,6 +60,8 @@ pub trait Leg<T: Scalar, const N: usize> {
     type Attitude;
     /// The body's attitude and motion as the kernel takes them; [`Fixed`] on a fixed base.
     type Body;
+    /// The attitude part of `body` (what `gravity_terms` takes).
+    fn attitude(body: &Self::Body) -> Self::Attitude;
 }
 
 /// The joint-space mass matrix (eq 21) and its factorisation's pivots.

@@ -1,65 +1,49 @@
-//! Simulation soundness: the generated forward dynamics integrated by RK4 conserves energy
-//! when it should and never creates it.
+//! Simulation (`leg-sim`) driven by the generated kernels: physics a simulator must keep.
 //!
-//! A passive leg: no motor torque but the foot spring's, no gravity (g = 0 through the runtime
-//! kernel's parameters), the body fixed, no ground contact. Energy is T + V with
-//! T = ½ q̇ᵀ H q̇ (the kernel's H) and V = ½ k (q4 − q4_rest)². 10 s at dt = 0.1 ms.
+//! - A passive leg (no motor torque but the foot spring's, no gravity through the runtime
+//!   kernel's parameters, the body fixed, no ground) keeps its energy T + V, T = ½ q̇ᵀ H q̇ and
+//!   V = ½ k (q4 − q4_rest)², to what RK4 allows, and never gains it when damped.
+//! - RK4's trajectories converge at its order: halving dt divides the difference by 16.
+//! - A leg standing on the ground under PD + gravity feed-forward settles where its torques are
+//!   τ = g G n − A F_G (inverse dynamics at rest with the ground force it feels).
+//! - The body's path enters as the kernels' inputs: a body moving at constant velocity leaves a
+//!   foot in the air unaffected (Galilean invariance); Euler angles and quaternions made from a
+//!   pose's rotation are the attitude the kernels read back.
 
-use leg_kernel::wright1999_runtime as leg;
+use leg_kernel::model::{Fixed, FootKinematics, InverseDynamics};
+use leg_kernel::{JointState, wright1999_derived, wright1999_runtime as leg};
+use leg_sim::control::{Feedforward, Hold, Passive, Pd};
+use leg_sim::ground::Ground;
+use leg_sim::pose::{FromPose, Pose, Steady};
+use leg_sim::{Integrator, Sample, SimError, Simulation};
 
-const DT: f64 = 1e-4;
-const STEPS: usize = 100_000;
+leg_derive::leg_kernel!(spec = "../specs/wright1999.yaml", form = derived, base = fixed, module = rig);
+leg_derive::leg_kernel!(
+    spec = "../specs/wright1999.yaml",
+    form = derived,
+    attitude = quaternion,
+    module = leg_q
+);
 
-type State = ([f64; 4], [f64; 4]);
-
-fn accel(p: &leg::Params<f64>, (q, qd): &State) -> [f64; 4] {
-    let x = leg::JointState { q: *q, qd: *qd };
-    let tau = leg::spring_torque(p, &x);
-    leg::forward_dynamics(p, &x, &tau, &at_rest(), &leg::GroundForce([0.0; 3]))
+fn start() -> JointState<f64, 4> {
+    JointState { q: [0.3, 0.5, -0.8, 0.9], qd: [1.0, -0.5, 0.8, 2.0] }
 }
 
-/// The body fixed and level.
-fn at_rest() -> leg::Body<f64> {
-    leg::Body::at_rest(leg::Euler321([0.0; 3]))
-}
-
-fn rk4(p: &leg::Params<f64>, s: &State) -> State {
-    rk4_dt(p, s, DT)
-}
-
-fn rk4_dt(p: &leg::Params<f64>, s: &State, dt: f64) -> State {
-    let add = |a: &[f64; 4], b: &[f64; 4], h: f64| [0, 1, 2, 3].map(|i| a[i] + h * b[i]);
-    let (q, qd) = s;
-    let k1 = (*qd, accel(p, s));
-    let s2 = (add(q, &k1.0, dt / 2.0), add(qd, &k1.1, dt / 2.0));
-    let k2 = (s2.1, accel(p, &s2));
-    let s3 = (add(q, &k2.0, dt / 2.0), add(qd, &k2.1, dt / 2.0));
-    let k3 = (s3.1, accel(p, &s3));
-    let s4 = (add(q, &k3.0, dt), add(qd, &k3.1, dt));
-    let k4 = (s4.1, accel(p, &s4));
-    let step = |x: &[f64; 4], a: [f64; 4], b: [f64; 4], c: [f64; 4], d: [f64; 4]| {
-        [0, 1, 2, 3].map(|i| x[i] + dt / 6.0 * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i]))
-    };
-    (step(q, k1.0, k2.0, k3.0, k4.0), step(qd, k1.1, k2.1, k3.1, k4.1))
-}
-
-fn energy(p: &leg::Params<f64>, (q, qd): &State) -> f64 {
-    let h = leg::mass_matrix(p, q);
-    let kinetic: f64 =
-        (0..4).map(|i| (0..4).map(|j| qd[i] * h[i][j] * qd[j]).sum::<f64>()).sum::<f64>() / 2.0;
-    kinetic + 0.5 * p.k_foot * (q[3] - p.q4_rest).powi(2)
-}
-
-fn start() -> State {
-    ([0.3, 0.5, -0.8, 0.9], [1.0, -0.5, 0.8, 2.0])
+fn energy(p: &leg::Params<f64>, s: &Sample<4>) -> f64 {
+    s.kinetic_energy + 0.5 * p.k_foot * (s.state.q[3] - p.q4_rest).powi(2)
 }
 
 /// The foot-spring mode's frequency at `q`: ω² = k (H⁻¹)₄₄, (H⁻¹)₄₄ being the ankle's
 /// acceleration under a unit ankle torque at rest.
 fn spring_frequency(p: &leg::Params<f64>, q: &[f64; 4]) -> f64 {
     let x = leg::JointState { q: *q, qd: [0.0; 4] };
-    let a = leg::forward_dynamics(p, &x, &[0.0, 0.0, 0.0, 1.0], &at_rest(), &leg::GroundForce([0.0; 3]));
+    let body = leg::Body::at_rest(leg::Euler321([0.0; 3]));
+    let a = leg::forward_dynamics(p, &x, &[0.0, 0.0, 0.0, 1.0], &body, &leg::GroundForce([0.0; 3]));
     (p.k_foot * a[3]).sqrt()
+}
+
+fn passive(p: leg::Params<f64>, dt: f64) -> (leg::Kernel<f64>, f64) {
+    (leg::Kernel { params: p }, dt)
 }
 
 /// Over 10 s of the undamped passive leg at time step `dt`: the largest |E(t) − E0| / E0, and
@@ -68,15 +52,18 @@ fn spring_frequency(p: &leg::Params<f64>, q: &[f64; 4]) -> f64 {
 /// step).
 fn drift(dt: f64) -> (f64, f64) {
     let p = leg::Params { g: 0.0, c_foot: 0.0, ..leg::Params::nominal() };
-    let mut s = start();
-    let e0 = energy(&p, &s);
-    let (mut worst, mut rk4_loss) = (0.0f64, 0.0);
-    for _ in 0..(10.0 / dt).round() as usize {
-        rk4_loss += (spring_frequency(&p, &s.0) * dt).powi(6) / 72.0;
-        s = rk4_dt(&p, &s, dt);
-        worst = worst.max((energy(&p, &s) - e0).abs() / e0);
-    }
-    assert!(s.0.iter().chain(&s.1).all(|v| v.is_finite()));
+    let (kernel, dt) = passive(p, dt);
+    let mut sim = Simulation::new(&kernel, Pose::default(), None, Passive, dt, Integrator::Rk4);
+    let (mut e0, mut worst, mut rk4_loss) = (None, 0.0f64, 0.0);
+    let end = sim
+        .run(&start(), 10.0, |s| {
+            let e = energy(&p, s);
+            let e0 = *e0.get_or_insert(e);
+            worst = worst.max((e - e0).abs() / e0);
+            rk4_loss += (spring_frequency(&p, &s.state.q) * dt).powi(6) / 72.0;
+        })
+        .expect("simulates");
+    assert!(end.q.iter().chain(&end.qd).all(|v| v.is_finite()));
     (worst, rk4_loss)
 }
 
@@ -89,7 +76,7 @@ fn passive_undamped_leg_keeps_its_energy() {
     // margin: ω changes along the path, which the linear estimate ignores) and converging at
     // RK4's order (≥ 4 over two halvings; a kernel error would leave a floor); and 1e-8 at
     // 0.05 ms, the step at which RK4 allows it.
-    let [(d2, _), (d1, loss1), (d05, _)] = [2e-4, DT, 5e-5].map(drift);
+    let [(d2, _), (d1, loss1), (d05, _)] = [2e-4, 1e-4, 5e-5].map(drift);
     eprintln!(
         "undamped passive leg, 10 s: drift {d2:.3e} (dt 0.2 ms), {d1:.3e} (0.1 ms; RK4's loss on the \
          spring mode {loss1:.3e}), {d05:.3e} (0.05 ms)"
@@ -104,19 +91,195 @@ fn passive_undamped_leg_keeps_its_energy() {
 
 #[test]
 fn passive_damped_leg_never_gains_energy() {
-    // dE/dt = −c q̇4² ≤ 0. Allowed per step: the rounding of E itself (a few ulps of E0).
+    // dE/dt = −c q̇4² ≤ 0. Allowed per step: the rounding of E itself (a few ulps of E0); the
+    // semi-implicit Euler step is first order, so it is held to the same sign only where its
+    // own error is far below the damping's loss (not asserted for it).
     let p = leg::Params { g: 0.0, ..leg::Params::nominal() };
-    let mut s = start();
-    let e0 = energy(&p, &s);
-    let mut e = e0;
-    let mut worst_rise = 0.0f64;
-    for _ in 0..STEPS {
-        s = rk4(&p, &s);
-        let next = energy(&p, &s);
-        worst_rise = worst_rise.max((next - e) / e0);
-        e = next;
-    }
-    eprintln!("damped: E0 = {e0:.6} J, E(10 s) = {e:.6} J, largest rise in one step {worst_rise:.3e} of E0");
+    let (kernel, dt) = passive(p, 1e-4);
+    let mut sim = Simulation::new(&kernel, Pose::default(), None, Passive, dt, Integrator::Rk4);
+    let (mut first, mut last, mut worst_rise) = (None, 0.0f64, 0.0f64);
+    sim.run(&start(), 10.0, |s| {
+        let e = energy(&p, s);
+        let e0 = *first.get_or_insert(e);
+        if s.t > 0.0 {
+            worst_rise = worst_rise.max((e - last) / e0);
+        }
+        last = e;
+    })
+    .expect("simulates");
+    let e0 = first.expect("samples");
+    eprintln!(
+        "damped: E0 = {e0:.6} J, E(10 s) = {last:.6} J, largest rise in one step {worst_rise:.3e} of E0"
+    );
     assert!(worst_rise <= 8.0 * f64::EPSILON, "energy rose by {worst_rise:e} of E0 in one step");
-    assert!(e < e0);
+    assert!(last < e0);
+}
+
+/// The state after 0.5 s of the undamped passive leg with gravity at step `dt`.
+fn end_state(dt: f64, integrator: Integrator) -> [f64; 8] {
+    let p = leg::Params { c_foot: 0.0, ..leg::Params::nominal() };
+    let (kernel, dt) = passive(p, dt);
+    let mut sim = Simulation::new(&kernel, Pose::default(), None, Passive, dt, integrator);
+    let x = sim.run(&start(), 0.5, |_| {}).expect("simulates");
+    std::array::from_fn(|i| if i < 4 { x.q[i] } else { x.qd[i - 4] })
+}
+
+fn distance(a: &[f64; 8], b: &[f64; 8]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn trajectories_converge_at_the_integrators_order() {
+    // Differences of successive halvings: e(dt) − e(dt/2) ∝ dt^p, so the ratio of two in a row
+    // is 2^p: 16 for RK4, 2 for semi-implicit Euler (within 15%: the next term of the error's
+    // expansion at these steps).
+    for (integrator, order, steps) in [
+        (Integrator::Rk4, 4, [2e-4, 1e-4, 5e-5, 2.5e-5]),
+        (Integrator::SemiImplicitEuler, 1, [4e-5, 2e-5, 1e-5, 5e-6]),
+    ] {
+        let ends = steps.map(|dt| end_state(dt, integrator));
+        let d: Vec<f64> = (0..3).map(|i| distance(&ends[i], &ends[i + 1])).collect();
+        let ratios = [d[0] / d[1], d[1] / d[2]];
+        let shown: Vec<String> = d.iter().map(|v| format!("{v:.3e}")).collect();
+        eprintln!(
+            "{integrator:?}: differences {shown:?} for dt {steps:?}; ratios {ratios:.2?} (2^{order} = {})",
+            1 << order
+        );
+        let want = f64::from(1 << order);
+        assert!(
+            ratios.iter().all(|r| (r / want - 1.0).abs() < 0.15),
+            "{integrator:?} converges at order {ratios:?}"
+        );
+    }
+}
+
+#[test]
+fn a_leg_standing_on_the_ground_settles_to_the_static_torques() {
+    let k = rig::Kernel;
+    // A posture with the foot below the shoulder; the ground 5 mm above its tip (z is down), so
+    // the PD presses the foot in and the ground carries part of the leg's weight.
+    let posture = [0.0, 0.6, -1.2, 0.3];
+    let tip = {
+        let (x0, f): ([f64; 3], [f64; 3]) = (k.shoulder_position(), k.foot_position(&posture));
+        [0, 1, 2].map(|i| x0[i] + f[i])
+    };
+    // Regularised friction has no stiction: the foot creeps to where the PD's push is normal
+    // to the ground, at the rate the PD's stiffness at the foot over μ F_n / slip sets. With
+    // friction at 76% of μ F_n at 0.1 m/s that takes a few hundredths of a second (at 1 mm/s,
+    // seconds: the creep was still 4 mm/s after 3 s at 2 cm/s).
+    let ground = Ground {
+        slip: 0.1,
+        ..Ground::new([tip[0], tip[1], tip[2] - 0.005], [0.0, 0.0, -1.0], 2e4, 300.0, 0.8)
+    };
+    let pd = Pd {
+        reference: Hold(posture),
+        kp: [150.0, 150.0, 150.0, 0.0],
+        kd: [3.0, 3.0, 3.0, 0.0],
+        feedforward: Feedforward::Gravity,
+        driven: [true, true, true, false],
+    };
+    let mut sim = Simulation::new(&k, Pose::default(), Some(ground), pd, 1e-4, Integrator::Rk4);
+    let mut last = None;
+    let x = JointState { q: posture, qd: [0.0; 4] };
+    sim.run(&x, 3.0, |s| last = Some(*s)).expect("simulates");
+    let s = last.expect("samples");
+    // At rest the torques are inverse dynamics at q̈ = 0 with the ground force felt:
+    // τ + spring = g G n − A F_G (eq 18 with q̇ = q̈ = 0 on a fixed base).
+    let tau: [f64; 4] = std::array::from_fn(|i| s.tau[i] + s.spring[i]);
+    let force = leg_kernel::GroundForce(s.ground_force); // the rig's world is its body frame
+    let held = k.inverse_dynamics(&JointState { q: s.state.q, qd: [0.0; 4] }, &[0.0; 4], &Fixed, &force);
+    let scale = held.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    let residual = tau.iter().zip(&held).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / scale;
+    eprintln!(
+        "standing: ground force {:.4?} N, torques {tau:.5?} N·m, |τ − (g G n − A F_G)| = {residual:.2e} of {scale:.3} N·m, |q̇| ≤ {:.1e}",
+        s.ground_force,
+        s.state.qd.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    );
+    assert!(s.ground_force[2] < -1.0, "the ground carries the foot: {:?}", s.ground_force);
+    assert!(residual < 1e-6, "not settled to the static torques: {residual:e}");
+}
+
+#[test]
+fn a_steadily_moving_body_does_not_change_the_legs_motion() {
+    let k = wright1999_derived::Kernel;
+    let pd = || Pd {
+        reference: |t: f64| {
+            (
+                [0.3 * t.sin(), 0.5, -1.0 + 0.2 * t, 0.3],
+                [0.3 * t.cos(), 0.0, 0.2, 0.0],
+                [-0.3 * t.sin(), 0.0, 0.0, 0.0],
+            )
+        },
+        kp: [40.0; 4],
+        kd: [1.0; 4],
+        feedforward: Feedforward::InverseDynamics,
+        driven: [true, true, true, false],
+    };
+    let still = Pose::default();
+    let moving = Steady { start: Pose { velocity: [0.3, 0.1, 0.0], ..still } };
+    let x = JointState { q: [0.0, 0.5, -1.0, 0.3], qd: [0.0; 4] };
+    let mut a = Vec::new();
+    Simulation::new(&k, still, None, pd(), 1e-3, Integrator::Rk4).run(&x, 1.0, |s| a.push(*s)).expect("runs");
+    let mut b = Vec::new();
+    Simulation::new(&k, moving, None, pd(), 1e-3, Integrator::Rk4)
+        .run(&x, 1.0, |s| b.push(*s))
+        .expect("runs");
+    for (s, m) in a.iter().zip(&b) {
+        assert_eq!((s.state, s.tau), (m.state, m.tau), "at t = {}", s.t);
+        let shifted: [f64; 3] = [0, 1, 2].map(|i| s.foot[i] + moving.start.velocity[i] * m.t);
+        assert!(shifted.iter().zip(&m.foot).all(|(p, q)| (p - q).abs() < 1e-12), "the foot rides along");
+    }
+}
+
+#[test]
+fn poses_become_the_attitudes_the_kernels_read() {
+    // Body → world rotations of random axes and angles; the kernels' A01 is world → body.
+    let mut seed = 7u64;
+    let mut next = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    for _ in 0..1000 {
+        let axis = [next(), next(), next()];
+        let n = axis.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let (u, angle) = (axis.map(|v| v / n), 3.0 * next());
+        let (s, c) = angle.sin_cos();
+        let r: [[f64; 3]; 3] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let skew = [[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]];
+                (if i == j { c } else { 0.0 }) + (1.0 - c) * u[i] * u[j] + s * skew[i][j]
+            })
+        });
+        let pose = Pose { rotation: r, ..Pose::default() };
+        let euler: wright1999_derived::Body<f64> = FromPose::from_pose(&pose).expect("a rotation");
+        let quat: leg_q::Body<f64> = FromPose::from_pose(&pose).expect("a rotation");
+        // Near θ = ±π/2 Euler angles lose digits as 1 / cos θ (φ and ψ become one angle); a
+        // quaternion does not.
+        let cos_theta = r[0][0].hypot(r[1][0]);
+        let euler_tol = 8.0 * f64::EPSILON / cos_theta;
+        let a01s = [
+            (wright1999_derived::body_rotation(&euler.attitude), euler_tol.max(1e-15)),
+            (leg_q::body_rotation(&quat.attitude), 8.0 * f64::EPSILON),
+        ];
+        for (a01, tol) in a01s {
+            for i in 0..3 {
+                for j in 0..3 {
+                    assert!(
+                        (a01[i][j] - r[j][i]).abs() <= tol,
+                        "A01 = Rᵀ within {tol:e}: {a01:?} against {r:?}"
+                    );
+                }
+            }
+        }
+    }
+    let skewed = Pose { rotation: [[1.0, 0.1, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], ..Pose::default() };
+    assert!(<wright1999_derived::Body<f64> as FromPose>::from_pose(&skewed).is_err());
+    // A fixed base's body is the world: a moving path is refused, not ignored.
+    let k = rig::Kernel;
+    let moving = Steady { start: Pose { velocity: [0.3, 0.0, 0.0], ..Pose::default() } };
+    let mut sim = Simulation::new(&k, moving, None, Passive, 1e-3, Integrator::Rk4);
+    let err = sim.run(&JointState { q: [0.0; 4], qd: [0.0; 4] }, 0.1, |_| {}).expect_err("refused");
+    assert!(matches!(err, SimError::Pose { .. }), "{err}");
+    let mut sim = Simulation::new(&k, Pose::default(), None, Passive, 0.0, Integrator::Rk4);
+    assert_eq!(sim.run(&JointState { q: [0.0; 4], qd: [0.0; 4] }, 0.1, |_| {}), Err(SimError::Step));
 }

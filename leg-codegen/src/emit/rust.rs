@@ -196,9 +196,9 @@ fn kernel_value(model: &Model, plans: &[Plan], opts: &EmitOptions) -> TokenStrea
     } else {
         quote! { Kernel }
     };
-    let (attitude, body) = match k.base {
-        Base::Fixed => (quote! { #kc::model::Fixed }, quote! { #kc::model::Fixed }),
-        Base::Moving(_) => (quote! { Attitude<T> }, quote! { Body<T> }),
+    let (attitude, body, of_body) = match k.base {
+        Base::Fixed => (quote! { #kc::model::Fixed }, quote! { #kc::model::Fixed }, quote! { *body }),
+        Base::Moving(_) => (quote! { Attitude<T> }, quote! { Body<T> }, quote! { body.attitude }),
     };
     out.extend(quote! {
         impl<T: #kc::Scalar> #kc::model::Leg<T, #dof> for #self_ty {
@@ -206,6 +206,8 @@ fn kernel_value(model: &Model, plans: &[Plan], opts: &EmitOptions) -> TokenStrea
             const JOINT_LIMITS: [[f64; 2]; #dof] = JOINT_LIMITS;
             type Attitude = #attitude;
             type Body = #body;
+            #[inline]
+            fn attitude(body: &Self::Body) -> Self::Attitude { #of_body }
         }
     });
     let plan_of = |id| {

@@ -131,6 +131,10 @@ impl<T: ::leg_kernel::Scalar> ::leg_kernel::model::Leg<T, 2> for Kernel {
     const JOINT_LIMITS: [[f64; 2]; 2] = JOINT_LIMITS;
     type Attitude = Attitude<T>;
     type Body = Body<T>;
+    #[inline]
+    fn attitude(body: &Self::Body) -> Self::Attitude {
+        body.attitude
+    }
 }
 impl<T: ::leg_kernel::Scalar> ::leg_kernel::model::GravityTerms<T, 2> for Kernel {
     #[inline]

@@ -1,0 +1,109 @@
+//! Controllers: the motor torques at each step from the measured state (a digital controller,
+//! its torques held over the step).
+
+use leg_kernel::model::{GravityTerms, InverseDynamics, Leg};
+use leg_kernel::{GroundForce, JointState};
+
+/// What a controller sees at the start of a step.
+#[derive(Debug, Clone, Copy)]
+pub struct Measured<'a, K: Leg<f64, N>, const N: usize> {
+    /// The time, s.
+    pub t: f64,
+    /// The joint state.
+    pub state: &'a JointState<f64, N>,
+    /// The body's attitude and motion, as the kernel takes them.
+    pub body: &'a K::Body,
+    /// The ground force on the foot tip, body components, N (a foot force sensor).
+    pub contact: &'a GroundForce<f64>,
+}
+
+/// A controller of a leg kernel `K`.
+pub trait Controller<K: Leg<f64, N>, const N: usize> {
+    /// The motor torques for the step starting at `m.t`, N·m (the joints' springs act besides).
+    fn torque(&mut self, kernel: &K, m: &Measured<'_, K, N>) -> [f64; N];
+}
+
+/// No motor torque: the passive leg (only its springs and dampers act).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Passive;
+
+impl<K: Leg<f64, N>, const N: usize> Controller<K, N> for Passive {
+    fn torque(&mut self, _: &K, _: &Measured<'_, K, N>) -> [f64; N] {
+        [0.0; N]
+    }
+}
+
+/// A joint reference over time: angles, rates and accelerations.
+pub trait Reference<const N: usize> {
+    /// (q, q̇, q̈) wanted at `t`.
+    fn at(&mut self, t: f64) -> ([f64; N], [f64; N], [f64; N]);
+}
+
+/// A posture held still.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hold<const N: usize>(pub [f64; N]);
+
+impl<const N: usize> Reference<N> for Hold<N> {
+    fn at(&mut self, _: f64) -> ([f64; N], [f64; N], [f64; N]) {
+        (self.0, [0.0; N], [0.0; N])
+    }
+}
+
+impl<const N: usize, F: FnMut(f64) -> ([f64; N], [f64; N], [f64; N])> Reference<N> for F {
+    fn at(&mut self, t: f64) -> ([f64; N], [f64; N], [f64; N]) {
+        self(t)
+    }
+}
+
+/// What a PD controller adds to its feedback.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Feedforward {
+    /// Nothing: τ = Kp (q_ref − q) + Kd (q̇_ref − q̇).
+    None,
+    /// The gravity torques at the measured q: τ = PD + g G n.
+    Gravity,
+    /// Computed torque: τ = inverse_dynamics(q, q̇, q̈_ref + Kp e + Kd ė, body, measured contact),
+    /// which makes the error dynamics ë + Kd ė + Kp e = 0 where the joints are all driven.
+    InverseDynamics,
+}
+
+/// Joint PD to a reference, with a feed-forward; joints not `driven` get no torque (a passive
+/// joint such as the paper's spring foot).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pd<R, const N: usize> {
+    /// The reference.
+    pub reference: R,
+    /// Proportional gains, N·m/rad (with `InverseDynamics`: 1/s²).
+    pub kp: [f64; N],
+    /// Derivative gains, N·m·s/rad (with `InverseDynamics`: 1/s).
+    pub kd: [f64; N],
+    /// The feed-forward.
+    pub feedforward: Feedforward,
+    /// Which joints have a motor.
+    pub driven: [bool; N],
+}
+
+impl<K, R, const N: usize> Controller<K, N> for Pd<R, N>
+where
+    K: GravityTerms<f64, N> + InverseDynamics<f64, N>,
+    R: Reference<N>,
+{
+    fn torque(&mut self, kernel: &K, m: &Measured<'_, K, N>) -> [f64; N] {
+        let (q, qd, qdd) = self.reference.at(m.t);
+        let feedback: [f64; N] = core::array::from_fn(|i| {
+            self.kp[i] * (q[i] - m.state.q[i]) + self.kd[i] * (qd[i] - m.state.qd[i])
+        });
+        let tau = match self.feedforward {
+            Feedforward::None => feedback,
+            Feedforward::Gravity => {
+                let g = kernel.gravity_terms(&m.state.q, &K::attitude(m.body));
+                core::array::from_fn(|i| feedback[i] + g[i])
+            }
+            Feedforward::InverseDynamics => {
+                let wanted: [f64; N] = core::array::from_fn(|i| qdd[i] + feedback[i]);
+                kernel.inverse_dynamics(m.state, &wanted, m.body, m.contact)
+            }
+        };
+        core::array::from_fn(|i| if self.driven[i] { tau[i] } else { 0.0 })
+    }
+}
