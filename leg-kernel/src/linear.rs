@@ -20,7 +20,7 @@
 //! use leg_kernel::{linear, wright1999_derived as leg};
 //! // The leg on a level body at rest, held in a posture by its gravity torques.
 //! let body = leg::Body::at_rest(leg::Euler321([0.0; 3]));
-//! let x = leg::JointState { q: [0.1, 0.4, -0.8, 0.3], qd: [0.0; 4] };
+//! let x: leg::JointState<f64> = leg::JointState { q: [0.1, 0.4, -0.8, 0.3], qd: [0.0; 4] };
 //! let hold = leg::gravity_terms(&x.q, &body.attitude);
 //! let lin = linear::linearise(&leg::Kernel, &x, &hold, &body, &leg::GroundForce([0.0; 3]));
 //! assert_eq!(lin.a(0, 4), Some(1.0)); // q̇ is the rate of q
@@ -29,7 +29,7 @@
 //! assert!((step.a(0, 0).unwrap() - 1.0).abs() < 1e-3);
 //! ```
 
-use crate::model::ForwardDynamicsDerivatives;
+use crate::model::{ForwardDynamicsDerivatives, SpringTorque};
 use crate::scalar::finite;
 use crate::{GroundForce, JointState, Scalar};
 
@@ -94,6 +94,42 @@ pub fn linearise<T: Scalar, const N: usize, K: ForwardDynamicsDerivatives<T, N>>
         dqd: kernel.forward_dynamics_dqd(state, tau, body, force),
         dtau: kernel.forward_dynamics_dtau(state, tau, body, force),
     }
+}
+
+/// The linearisation with the leg's springs and dampers acting, as a simulation applies them
+/// (forward dynamics under `tau` + `spring_torque(state)`, `tau` the motors' torques): A's lower
+/// blocks gain H⁻¹ ∂spring/∂q and H⁻¹ ∂spring/∂q̇. The springs are affine in q and q̇
+/// (−k (q − q_rest) − c q̇), so their slopes are unit differences, exact to rounding.
+pub fn linearise_with_springs<T: Scalar, const N: usize, K>(
+    kernel: &K,
+    state: &JointState<T, N>,
+    tau: &[T; N],
+    body: &K::Body,
+    force: &GroundForce<T>,
+) -> Linearisation<T, N>
+where
+    K: ForwardDynamicsDerivatives<T, N> + SpringTorque<T, N>,
+{
+    let spring = kernel.spring_torque(state);
+    let total: [T; N] = core::array::from_fn(|i| tau[i] + spring[i]);
+    let mut lin = linearise(kernel, state, &total, body, force);
+    let one = T::from_f64(1.0);
+    for j in 0..N {
+        let (mut dq, mut dqd) = (*state, *state);
+        dq.q[j] = state.q[j] + one;
+        dqd.qd[j] = state.qd[j] + one;
+        let (sq, sqd) = (kernel.spring_torque(&dq), kernel.spring_torque(&dqd));
+        for i in 0..N {
+            let (mut a, mut b) = (zero(), zero());
+            for (l, (hil, (up_q, up_qd))) in lin.dtau[i].iter().zip(sq.iter().zip(&sqd)).enumerate() {
+                a = a + *hil * (*up_q - spring[l]);
+                b = b + *hil * (*up_qd - spring[l]);
+            }
+            lin.dq[i][j] = lin.dq[i][j] + a;
+            lin.dqd[i][j] = lin.dqd[i][j] + b;
+        }
+    }
+    lin
 }
 
 fn zero<T: Scalar>() -> T {

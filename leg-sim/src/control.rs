@@ -107,3 +107,30 @@ where
         core::array::from_fn(|i| if self.driven[i] { tau[i] } else { 0.0 })
     }
 }
+
+/// Linear state feedback about an operating point, τ = u₀ − K_q (q − q₀) − K_q̇ (q̇ − q̇₀): an
+/// LQR's gain K = [K_q K_q̇] in blocks (rows of joints without a motor are zero).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateFeedback<const N: usize> {
+    /// The operating point's joint state.
+    pub point: JointState<f64, N>,
+    /// The torques that hold it, N·m.
+    pub u0: [f64; N],
+    /// ∂τ/∂q of the feedback (with the minus sign above), N·m/rad.
+    pub kq: [[f64; N]; N],
+    /// ∂τ/∂q̇ likewise, N·m·s/rad.
+    pub kqd: [[f64; N]; N],
+}
+
+impl<K: Leg<f64, N>, const N: usize> Controller<K, N> for StateFeedback<N> {
+    fn torque(&mut self, _: &K, m: &Measured<'_, K, N>) -> [f64; N] {
+        core::array::from_fn(|i| {
+            let mut t = self.u0[i];
+            for j in 0..N {
+                t -= self.kq[i][j] * (m.state.q[j] - self.point.q[j])
+                    + self.kqd[i][j] * (m.state.qd[j] - self.point.qd[j]);
+            }
+            t
+        })
+    }
+}

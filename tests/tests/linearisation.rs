@@ -267,6 +267,39 @@ where
 }
 
 #[test]
+fn the_state_space_form_with_springs_is_the_derivative_of_the_sprung_leg() {
+    // Forward dynamics under τ + spring_torque(x): the rate a simulation integrates. Central
+    // differences at h = 1e-5 as above (tolerance 1e-7 of scale, the same reasons).
+    use wright1999_derived as leg;
+    let (k, h) = (leg::Kernel, 1e-5);
+    let mut worst = Worst::new("paper's leg with its foot spring: A", 1e-7);
+    for (at, x) in samples(&chain_of("wright1999"), 200, 70).iter().enumerate() {
+        let a = typed::<f64, 4, Euler321<f64>>(x);
+        let lin = linear::linearise_with_springs(&k, &a.state, &a.tau, &a.body, &a.force);
+        let rate = |s: &JointState<f64, 4>| -> Vec<f64> {
+            let spring = leg::spring_torque(s);
+            let total: [f64; 4] = std::array::from_fn(|i| a.tau[i] + spring[i]);
+            s.qd.iter().copied().chain(leg::forward_dynamics(s, &total, &a.body, &a.force)).collect()
+        };
+        let entries: Vec<f64> = (0..64).map(|e| lin.a(e / 8, e % 8).expect("in A")).collect();
+        let scale = entries.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        for j in 0..8 {
+            let (mut up, mut down) = (a.state, a.state);
+            if j < 4 {
+                (up.q[j], down.q[j]) = (up.q[j] + h, down.q[j] - h);
+            } else {
+                (up.qd[j - 4], down.qd[j - 4]) = (up.qd[j - 4] + h, down.qd[j - 4] - h);
+            }
+            let (ru, rd) = (rate(&up), rate(&down));
+            for i in 0..8 {
+                worst.see(((ru[i] - rd[i]) / (2.0 * h) - entries[i * 8 + j]).abs() / scale, at);
+            }
+        }
+    }
+    worst.assert();
+}
+
+#[test]
 fn the_state_space_form_is_the_derivative_of_forward_dynamics() {
     let chain = chain_of("wright1999");
     let moving: Vec<Point<wright1999_derived::Body<f64>, 4>> = samples(&chain, 500, 67)
