@@ -21,6 +21,7 @@
 //! ```
 
 pub mod control;
+pub mod gait;
 pub mod ground;
 pub mod pose;
 

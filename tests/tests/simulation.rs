@@ -6,6 +6,8 @@
 //! - RK4's trajectories converge at its order: halving dt divides the difference by 16.
 //! - A leg standing on the ground under PD + gravity feed-forward settles where its torques are
 //!   τ = g G n − A F_G (inverse dynamics at rest with the ground force it feels).
+//! - The gait controller walks the paper's leg under a body moving at 0.3 m/s for 10 strides:
+//!   the foot follows its plan, carries load in stance and stays put on the ground.
 //! - The body's path enters as the kernels' inputs: a body moving at constant velocity leaves a
 //!   foot in the air unaffected (Galilean invariance); Euler angles and quaternions made from a
 //!   pose's rotation are the attitude the kernels read back.
@@ -282,4 +284,87 @@ fn poses_become_the_attitudes_the_kernels_read() {
     assert!(matches!(err, SimError::Pose { .. }), "{err}");
     let mut sim = Simulation::new(&k, Pose::default(), None, Passive, 0.0, Integrator::Rk4);
     assert_eq!(sim.run(&JointState { q: [0.0; 4], qd: [0.0; 4] }, 0.1, |_| {}), Err(SimError::Step));
+}
+
+#[test]
+fn the_gait_controller_walks_the_leg_under_a_moving_body() {
+    use leg_sim::gait::{Gait, GaitController};
+    use leg_sim::pose::BodyPath;
+    let k = wright1999_derived::Kernel;
+    // The paper's leg under a level body moving forward (E1) at 0.3 m/s; z is down, the ground
+    // level with the foot at the neutral posture. At q1 = π/2 the hip and knee swing in the
+    // plane of E1, so the stride needs no yaw; at q1 = 0 it would cross that plane with the foot
+    // 3 cm from the yaw axis, sweeping past it, where the yaw rate grows without bound (37 rad/s
+    // and 86 N·m at the hip were seen).
+    let posture = [std::f64::consts::FRAC_PI_2, 0.6, -1.2, 0.3];
+    let (x0, f): ([f64; 3], [f64; 3]) = (k.shoulder_position(), k.foot_position(&posture));
+    let neutral = [0, 1, 2].map(|i| x0[i] + f[i]);
+    let gait = Gait {
+        period: 0.8,
+        duty: 0.6,
+        speed: 0.3,
+        height: 0.03,
+        neutral,
+        forward: [1.0, 0.0, 0.0],
+        up: [0.0, 0.0, -1.0],
+    };
+    // The ground 1 mm above the stance path: the stance foot presses into it and carries load
+    // (the body's path is prescribed, so nothing else would make it).
+    let surface = [neutral[0], neutral[1], neutral[2] - 1e-3];
+    let ground = Ground { slip: 0.01, ..Ground::new(surface, [0.0, 0.0, -1.0], 2e4, 300.0, 0.8) };
+    let path = Steady { start: Pose { velocity: [0.3, 0.0, 0.0], ..Pose::default() } };
+    let controller = GaitController::new(gait, 400.0, 40.0, [true, true, true, false], posture);
+    let mut sim = Simulation::new(&k, path, Some(ground), controller, 1e-4, Integrator::Rk4);
+    let strides = 10;
+    let mut samples = Vec::new();
+    let start = JointState { q: posture, qd: [0.0; 4] };
+    sim.run(&start, strides as f64 * gait.period, |s| samples.push(*s)).expect("walks");
+    // From the second stride on: the foot against its plan in the world, and how far each
+    // stance foot slides on the ground.
+    let (mut worst, mut sum2, mut n) = (0.0f64, 0.0, 0usize);
+    let mut slide = 0.0f64;
+    let mut stance_start: Option<[f64; 3]> = None;
+    let mut peak = [0.0f64; 4];
+    for s in samples.iter().filter(|s| s.t >= gait.period) {
+        let pose = path.pose(s.t);
+        let (target, _, _) = gait.at(s.t);
+        let planned = [0, 1, 2].map(|i| pose.position[i] + target[i]);
+        let e = (0..3).map(|i| (s.foot[i] - planned[i]).powi(2)).sum::<f64>().sqrt();
+        (worst, sum2, n) = (worst.max(e), sum2 + e * e, n + 1);
+        if gait.in_stance(s.t) {
+            let at = *stance_start.get_or_insert(s.foot);
+            let moved = ((s.foot[0] - at[0]).powi(2) + (s.foot[1] - at[1]).powi(2)).sqrt();
+            slide = slide.max(moved);
+        } else {
+            stance_start = None;
+        }
+        for (p, t) in peak.iter_mut().zip(&s.tau) {
+            *p = p.max(t.abs());
+        }
+    }
+    let rms = (sum2 / n as f64).sqrt();
+    // Loaded in mid-stance, in the air in mid-swing (phase 0 is mid-stance).
+    let at_phase =
+        |phase: f64| samples.iter().filter(move |s| ((s.t / gait.period) - phase).rem_euclid(1.0) < 1e-3);
+    let loaded = at_phase(0.0).skip(1).all(|s| s.ground_force[2] < -10.0);
+    let airborne = at_phase(0.5).all(|s| s.ground_force == [0.0; 3]);
+    let travelled = samples.last().map(|s| s.foot[0] - samples[0].foot[0]).unwrap_or(0.0);
+    eprintln!(
+        "walking, {strides} strides of {:.3} m at 0.3 m/s: foot tracking error RMS {:.2} mm, largest {:.2} mm; stance slide ≤ {:.3} mm; peak torques {peak:.3?} N·m; mid-stance load ≥ {:.1} N; the foot travelled {travelled:.3} m; {} inverse-kinematics misses",
+        gait.stride(),
+        rms * 1e3,
+        worst * 1e3,
+        slide * 1e3,
+        at_phase(0.0).skip(1).map(|s| -s.ground_force[2]).fold(f64::INFINITY, f64::min),
+        sim.controller.misses
+    );
+    assert_eq!(sim.controller.misses, 0, "every foot target reached by the inverse kinematics");
+    assert!(loaded && airborne, "the foot carries load in stance and is in the air in swing");
+    // The plan is followed to a small fraction of the stride (0.144 m): 1.1 mm RMS, the largest
+    // (5.5 mm) just after lift-off, where the unloaded foot spring rings (the foot joint has no
+    // motor; with the stance path on the surface instead of 1 mm into it, 0.31 and 0.71 mm).
+    // The stance foot stays put, and has gone as far as the body: 10 × 0.8 s × 0.3 m/s.
+    assert!(rms < 2e-3 && worst < 1e-2, "tracking error RMS {rms:e} m, largest {worst:e} m");
+    assert!(slide < 2e-3, "the stance foot slid {slide:e} m");
+    assert!((travelled - 2.4).abs() < 2e-3, "the foot travelled {travelled} m");
 }
