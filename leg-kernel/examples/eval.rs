@@ -74,6 +74,7 @@ fn evaluate(s: &State) -> Map<String, Value> {
         put("base_regressor", rows(d::base_regressor(&x, &qdd, &body)));
     }
     put("spring_torque", json!(k::spring_torque(&x)));
+    put("shoulder_position", json!(k::shoulder_position::<f64>()));
     put("foot_position", json!(k::foot_position(&q)));
     put("foot_frame", rows(k::foot_frame(&q)));
     put("foot_jacobian", rows(k::foot_jacobian(&q)));
