@@ -62,6 +62,7 @@ macro_rules! call_all {
             ("shoulder_torque", vec_of(k::shoulder_torque($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
             ("joint_wrenches", flat(k::joint_wrenches($($p,)? &a.state, &a.qdd, &a.body, &a.force))),
             ("spring_torque", vec_of(k::spring_torque($($p,)? &a.state))),
+            ("shoulder_position", vec_of(k::shoulder_position::<$t>($($p)?))),
             ("foot_position", vec_of(k::foot_position($($p,)? &a.q))),
             ("foot_frame", flat(k::foot_frame($($p,)? &a.q))),
             ("foot_jacobian", flat(k::foot_jacobian($($p,)? &a.q))),
