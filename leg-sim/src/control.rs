@@ -21,6 +21,13 @@ pub struct Measured<'a, K: Leg<f64, N>, const N: usize> {
 pub trait Controller<K: Leg<f64, N>, const N: usize> {
     /// The motor torques for the step starting at `m.t`, N·m (the joints' springs act besides).
     fn torque(&mut self, kernel: &K, m: &Measured<'_, K, N>) -> [f64; N];
+
+    /// The joint angles it aims at for the step starting at `t` (after `torque` for that step),
+    /// for the log and its plot; `None` for a controller without one.
+    fn reference(&mut self, t: f64) -> Option<[f64; N]> {
+        let _ = t;
+        None
+    }
 }
 
 /// No motor torque: the passive leg (only its springs and dampers act).
@@ -106,6 +113,10 @@ where
         };
         core::array::from_fn(|i| if self.driven[i] { tau[i] } else { 0.0 })
     }
+
+    fn reference(&mut self, t: f64) -> Option<[f64; N]> {
+        Some(self.reference.at(t).0)
+    }
 }
 
 /// Linear state feedback about an operating point, τ = u₀ − K_q (q − q₀) − K_q̇ (q̇ − q̇₀): an
@@ -132,5 +143,9 @@ impl<K: Leg<f64, N>, const N: usize> Controller<K, N> for StateFeedback<N> {
             }
             t
         })
+    }
+
+    fn reference(&mut self, _: f64) -> Option<[f64; N]> {
+        Some(self.point.q)
     }
 }

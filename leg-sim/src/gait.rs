@@ -196,4 +196,8 @@ where
         let tau = kernel.inverse_dynamics(m.state, &wanted, m.body, m.contact);
         core::array::from_fn(|i| if self.driven[i] { tau[i] } else { 0.0 })
     }
+
+    fn reference(&mut self, _: f64) -> Option<[f64; N]> {
+        Some(self.reference)
+    }
 }

@@ -23,6 +23,7 @@
 pub mod control;
 pub mod gait;
 pub mod ground;
+pub mod plot;
 pub mod pose;
 
 use control::{Controller, Measured};
@@ -53,6 +54,8 @@ pub struct Sample<const N: usize> {
     pub state: JointState<f64, N>,
     /// The motor torques applied over the step that starts here, N·m.
     pub tau: [f64; N],
+    /// The joint angles the controller aims at over that step (`None`: it has none), rad.
+    pub reference: Option<[f64; N]>,
     /// The springs' and dampers' torques, N·m.
     pub spring: [f64; N],
     /// The ground force on the foot tip, world components, N.
@@ -72,8 +75,9 @@ impl<const N: usize> Sample<N> {
                 v.iter().map(|x| if x.is_finite() { format!("{x:?}") } else { "null".into() }).collect();
             format!("[{}]", items.join(","))
         }
+        let reference = self.reference.map_or(String::new(), |r| format!(",\"reference\":{}", list(&r)));
         format!(
-            "{{\"t\":{:?},\"q\":{},\"qd\":{},\"tau\":{},\"spring\":{},\"ground_force\":{},\"foot\":{},\"kinetic_energy\":{:?}}}",
+            "{{\"t\":{:?},\"q\":{},\"qd\":{},\"tau\":{}{reference},\"spring\":{},\"ground_force\":{},\"foot\":{},\"kinetic_energy\":{:?}}}",
             self.t,
             list(&self.state.q),
             list(&self.state.qd),
@@ -199,11 +203,13 @@ impl<'k, K, P, C> Simulation<'k, K, P, C> {
             let measured =
                 Measured { t, state: &x, body: &now.body, contact: &GroundForce(now.pose.to_body(&contact)) };
             let tau = self.controller.torque(self.kernel, &measured);
+            let reference = self.controller.reference(t);
             let spring = self.kernel.spring_torque(&x);
             let sample = Sample {
                 t,
                 state: x,
                 tau,
+                reference,
                 spring,
                 ground_force: contact,
                 foot,

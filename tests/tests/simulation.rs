@@ -367,4 +367,7 @@ fn the_gait_controller_walks_the_leg_under_a_moving_body() {
     assert!(rms < 2e-3 && worst < 1e-2, "tracking error RMS {rms:e} m, largest {worst:e} m");
     assert!(slide < 2e-3, "the stance foot slid {slide:e} m");
     assert!((travelled - 2.4).abs() < 2e-3, "the foot travelled {travelled} m");
+    // The run's picture has every series (each angle with its reference).
+    let svg = leg_sim::plot::svg(&samples, "walking").expect("draws");
+    assert!((1..=4).all(|i| svg.contains(&format!("q{i} reference")) && svg.contains(&format!("τ{i}"))));
 }
