@@ -37,7 +37,7 @@ use crate::{GroundForce, JointState, Scalar};
 type Block<T, const N: usize> = [[T; N]; N];
 
 /// The continuous linearisation of forward dynamics at a state: the lower blocks of
-/// A = [[0, I], [dq, dqd]] and B = [[0], [dtau]].
+/// `A = [[0, I], [dq, dqd]]` and `B = [[0], [dtau]]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Linearisation<T, const N: usize> {
     /// ∂q̈/∂q, 1/s² (`forward_dynamics_dq`).
