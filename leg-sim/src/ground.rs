@@ -90,3 +90,47 @@ impl Ground {
         [0, 1, 2].map(|i| normal * n[i] - self.friction * normal * per_speed * vt[i])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ground() -> Ground {
+        Ground { slip: 0.01, ..Ground::new([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 1e4, 100.0, 0.7) }
+    }
+
+    #[test]
+    fn the_ground_pushes_never_pulls_and_friction_opposes_sliding_within_the_cone() {
+        let g = ground();
+        assert_eq!(g.force(&[0.0, 0.0, 0.01], &[0.3, 0.0, -1.0]), [0.0; 3], "above the surface");
+        // 1 mm in, at rest: k δ along the normal.
+        assert_eq!(g.force(&[0.0, 0.0, -1e-3], &[0.0; 3]), [0.0, 0.0, 10.0]);
+        // Leaving fast: the damper would pull; the ground lets go instead.
+        assert_eq!(g.force(&[0.0, 0.0, -1e-3], &[0.0, 0.0, 1.0]), [0.0; 3]);
+        let mut seed = 3u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..10_000 {
+            let (p, v) = ([next(), next(), -0.01 * next().abs()], [next(), next(), next()]);
+            let f = g.force(&p, &v);
+            let (fn_, ft) = (f[2], [f[0], f[1]]);
+            let tangential = ft[0].hypot(ft[1]);
+            assert!(fn_ >= 0.0, "never pulling: {f:?}");
+            assert!(tangential <= g.friction * fn_ * (1.0 + 1e-12), "inside the friction cone: {f:?}");
+            // Against the sliding velocity: F_t · v_t ≤ 0, parallel to it.
+            assert!(ft[0] * v[0] + ft[1] * v[1] <= 0.0, "friction does work against sliding: {f:?} at {v:?}");
+            assert!((ft[0] * v[1] - ft[1] * v[0]).abs() <= 1e-9 * tangential.max(1.0), "along v_t");
+        }
+    }
+
+    #[test]
+    fn invalid_grounds_are_refused() {
+        assert_eq!(Ground { normal: [0.0, 0.0, 2.0], ..ground() }.check(), Err(GroundError::Normal));
+        assert_eq!(Ground { friction: -0.1, ..ground() }.check(), Err(GroundError::Coefficient));
+        assert_eq!(Ground { slip: 0.0, ..ground() }.check(), Err(GroundError::Coefficient));
+        assert_eq!(Ground { stiffness: f64::NAN, ..ground() }.check(), Err(GroundError::Coefficient));
+        assert_eq!(ground().check(), Ok(()));
+    }
+}
