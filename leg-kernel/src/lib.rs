@@ -20,7 +20,8 @@
 //! dynamics that reports a singular mass matrix (degenerate runtime parameters) as an error.
 //! [`batch`] evaluates a kernel over slices of states, with the `simd` feature on SIMD lanes.
 //! [`model`] has the traits every module's `Kernel` type implements (a kernel as a value, for
-//! generic code); [`linear`] turns any kernel into its continuous and discrete state-space form.
+//! generic code); [`linear`] turns any kernel into its continuous and discrete state-space form;
+//! [`sensitivity`] gives a runtime kernel's outputs' exact derivatives by its parameters.
 //!
 //! Contracts: no generated function can panic (straight-line IEEE arithmetic; the firmware build
 //! in CI proves that no panic machinery is linked) or allocate. A NaN in an input entry a
@@ -64,6 +65,7 @@ pub mod linear;
 pub mod model;
 pub mod output;
 mod scalar;
+pub mod sensitivity;
 pub use input::{
     BodyMotion, Down, Euler321, EulerAccelerations, EulerRates, GroundForce, GroundForceFoot, JointState,
     Quaternion, RotationMatrix,

@@ -20,7 +20,9 @@ use leg_codegen::validate::reference::Chain;
 use leg_codegen::{Form, Spec};
 use leg_kernel::linear::{self, Discrete, Linearisation};
 use leg_kernel::model::{Fixed, ForwardDynamics, ForwardDynamicsDerivatives};
-use leg_kernel::{Euler321, GroundForce, JointState, planar3, quadruped, wright1999_derived};
+use leg_kernel::{
+    Euler321, GroundForce, JointState, planar3, quadruped, wright1999_derived, wright1999_runtime,
+};
 use leg_tests::{Outputs, Worst, against_reference, flat, samples, typed};
 use nalgebra::SMatrix;
 
@@ -391,4 +393,77 @@ fn the_discrete_form_is_the_linear_system_integrated_over_a_step() {
     assert_eq!(lin.discretise(f64::NAN), Err(linear::DiscretiseError::Step));
     let broken = Linearisation { dq: [[f64::INFINITY; 4]; 4], ..lin };
     assert_eq!(broken.discretise(1e-3), Err(linear::DiscretiseError::NotFinite));
+}
+
+leg_derive::leg_kernel!(
+    spec = "../specs/wright1999.yaml",
+    form = derived,
+    params = runtime,
+    module = derived_runtime
+);
+
+/// `sensitivity`'s ∂/∂p (forward-mode dual numbers through the kernel) against central
+/// differences of the f64 kernel, parameter by parameter, at step h = 1e-6 × max(|p|, 1e-2):
+/// truncation ~h² and rounding ~ε/h leave ~1e-10 of scale. Each column is compared as
+/// ∂out/∂p × max(|p|, 1e-2), the change of the output per relative change of p, against the
+/// output's scale; 1e-7, the derivatives' tolerance.
+macro_rules! sensitivities_match_differences {
+    ($k:ident, $name:literal, $seed:literal) => {{
+        use $k as k;
+        const P: usize = k::PARAMETERS;
+        let nominal = k::Params::<f64>::nominal().to_array();
+        let make = |p: [leg_kernel::sensitivity::Dual; P]| k::Kernel { params: k::Params::from_array(p) };
+        let chain = chain_of("wright1999");
+        let mut worst = [
+            Worst::new(concat!($name, ": ∂τ/∂p"), 1e-7),
+            Worst::new(concat!($name, ": ∂H/∂p"), 1e-7),
+            Worst::new(concat!($name, ": ∂(foot)/∂p"), 1e-7),
+        ];
+        for (at, x) in samples(&chain, 50, $seed).iter().enumerate() {
+            let a = typed::<f64, 4, Euler321<f64>>(x);
+            let exact_tau = leg_kernel::sensitivity::inverse_dynamics_dparams(
+                make, &nominal, &a.state, &a.qdd, &a.body, &a.force,
+            );
+            let exact_h = leg_kernel::sensitivity::mass_matrix_dparams(make, &nominal, &a.q);
+            let exact_foot = leg_kernel::sensitivity::foot_position_dparams(make, &nominal, &a.q);
+            let outputs = |p: &[f64; P]| -> [Vec<f64>; 3] {
+                let p = k::Params::from_array(*p);
+                [
+                    k::inverse_dynamics(&p, &a.state, &a.qdd, &a.body, &a.force).to_vec(),
+                    flat(k::mass_matrix(&p, &a.q)),
+                    k::foot_position(&p, &a.q).to_vec(),
+                ]
+            };
+            let at_nominal = outputs(&nominal);
+            let scales = at_nominal.clone().map(|v| v.iter().fold(1e-3f64, |m, x| m.max(x.abs())));
+            for j in 0..P {
+                let size = nominal[j].abs().max(1e-2);
+                let h = 1e-6 * size;
+                let (mut up, mut down) = (nominal, nominal);
+                up[j] += h;
+                down[j] -= h;
+                let (u, d) = (outputs(&up), outputs(&down));
+                let exact: [Vec<f64>; 3] = [
+                    exact_tau.iter().map(|row| row[j]).collect(),
+                    exact_h.iter().flat_map(|row| row.iter().map(|e| e[j])).collect(),
+                    exact_foot.iter().map(|row| row[j]).collect(),
+                ];
+                for m in 0..3 {
+                    for e in 0..exact[m].len() {
+                        let fd = (u[m][e] - d[m][e]) / (2.0 * h);
+                        worst[m].see((fd - exact[m][e]).abs() * size / scales[m], at);
+                    }
+                }
+            }
+        }
+        for w in &worst {
+            w.assert();
+        }
+    }};
+}
+
+#[test]
+fn parameter_sensitivities_match_central_differences() {
+    sensitivities_match_differences!(wright1999_runtime, "paper form", 71);
+    sensitivities_match_differences!(derived_runtime, "derived form", 72);
 }

@@ -390,7 +390,29 @@ fn params_struct(k: &Kernel, opts: &EmitOptions) -> TokenStream {
         quote! { #name: T::from_f64(#v), }
     });
     let doc = format!(" The link parameters of the `{}` spec, read at run time.", k.name);
+    let count = usize_lit(k.parameters.len());
+    let names: Vec<&str> = k.parameters.iter().map(|p| p.name.as_str()).collect();
+    let idents: Vec<Ident> = k.parameters.iter().map(|p| ident(&p.name)).collect();
+    let array = quote! {
+        /// The number of link parameters: `Params`' fields, in the spec's order.
+        pub const PARAMETERS: usize = #count;
+
+        #[allow(non_snake_case)]
+        impl<T: Copy> Params<T> {
+            /// The parameters' names, in the order of [`Params::to_array`].
+            pub const NAMES: [&'static str; #count] = [#(#names),*];
+            /// The parameters as an array, in the spec's order.
+            pub fn to_array(self) -> [T; #count] { [#(self.#idents),*] }
+            /// The parameters from an array in the spec's order.
+            pub fn from_array(values: [T; #count]) -> Self {
+                let [#(#idents),*] = values;
+                Params { #(#idents),* }
+            }
+        }
+    };
     quote! {
+        #array
+
         #[doc = #doc]
         #[allow(non_snake_case)]
         #[derive(Debug, Clone, Copy, PartialEq)]

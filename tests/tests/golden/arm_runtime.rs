@@ -20,6 +20,30 @@ pub type Body<T> = ::leg_kernel::BodyMotion<T, Attitude<T>>;
 pub use ::leg_kernel::Euler321;
 #[allow(unused_imports)]
 pub use ::leg_kernel::{EulerAccelerations, EulerRates};
+/// The number of link parameters: `Params`' fields, in the spec's order.
+pub const PARAMETERS: usize = 7;
+#[allow(non_snake_case)]
+impl<T: Copy> Params<T> {
+    /// The parameters' names, in the order of [`Params::to_array`].
+    pub const NAMES: [&'static str; 7] = ["l1", "lc1", "lc2", "m1", "m2", "i2", "g"];
+    /// The parameters as an array, in the spec's order.
+    pub fn to_array(self) -> [T; 7] {
+        [self.l1, self.lc1, self.lc2, self.m1, self.m2, self.i2, self.g]
+    }
+    /// The parameters from an array in the spec's order.
+    pub fn from_array(values: [T; 7]) -> Self {
+        let [l1, lc1, lc2, m1, m2, i2, g] = values;
+        Params {
+            l1,
+            lc1,
+            lc2,
+            m1,
+            m2,
+            i2,
+            g,
+        }
+    }
+}
 /// The link parameters of the `arm` spec, read at run time.
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, Copy, PartialEq)]
