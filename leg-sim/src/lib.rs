@@ -241,6 +241,9 @@ impl<'k, K, P, C> Simulation<'k, K, P, C> {
     }
 
     /// The ground force on the foot tip and the tip itself, world components.
+    // Not inlined, nor `rate`: the kernels' functions inline into them, and copies in every
+    // stage of every integrator made one test binary take 166 s of optimised compilation.
+    #[inline(never)]
     fn contact<const N: usize>(&self, x: &JointState<f64, N>, at: &Inputs<K::Body>) -> ([f64; 3], [f64; 3])
     where
         K: FootKinematics<f64, N>,
@@ -261,6 +264,7 @@ impl<'k, K, P, C> Simulation<'k, K, P, C> {
     }
 
     /// (q̇, q̈) at `x` under the motor torques `tau`, the springs and the ground.
+    #[inline(never)]
     fn rate<const N: usize>(
         &self,
         x: &JointState<f64, N>,

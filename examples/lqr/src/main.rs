@@ -23,7 +23,14 @@ use leg_sim::{Integrator, Sample, Simulation};
 use nalgebra::{SMatrix, SVector};
 use plotters::prelude::*;
 
-leg_derive::leg_kernel!(spec = "../../specs/wright1999.yaml", form = derived, base = fixed, module = rig);
+use leg_kernel::wright1999_derived as leg;
+
+/// The rig: the body level and at rest, where the moving-base kernel has a fixed-base kernel's
+/// dynamics (the README's example compares the two). Using leg-kernel's kernel spares this crate
+/// expanding and compiling one of its own (37 s of a CI build).
+fn rig() -> leg::Body<f64> {
+    leg::Body::at_rest(leg::Euler321([0.0; 3]))
+}
 
 /// The controller's rate, s.
 const DT: f64 = 1e-3;
@@ -44,10 +51,10 @@ struct Design {
 /// The foot angle q4 at which the foot spring holds the foot against gravity, with the other
 /// joints at `q`: the root of spring_torque₄ − gravity_terms₄ (secant steps from the spring's
 /// rest angle; the spring is stiff, so a handful reach the rounding).
-fn balanced_foot(k: &rig::Kernel, q: [f64; 3]) -> Result<f64, String> {
+fn balanced_foot(k: &leg::Kernel, q: [f64; 3]) -> Result<f64, String> {
     let residual = |q4: f64| {
         let x = JointState { q: [q[0], q[1], q[2], q4], qd: [0.0; 4] };
-        k.spring_torque(&x)[3] - k.gravity_terms(&x.q, &leg_kernel::model::Fixed)[3]
+        k.spring_torque(&x)[3] - k.gravity_terms(&x.q, &rig().attitude)[3]
     };
     let (mut a, mut b) = (0.0, 0.5);
     for _ in 0..60 {
@@ -64,15 +71,14 @@ fn balanced_foot(k: &rig::Kernel, q: [f64; 3]) -> Result<f64, String> {
 }
 
 fn design() -> Result<Design, String> {
-    let k = rig::Kernel;
+    let k = leg::Kernel;
     let (hip, knee) = (0.6, -1.2);
     let q4 = balanced_foot(&k, [0.0, hip, knee])?;
     let point = JointState { q: [0.0, hip, knee, q4], qd: [0.0; 4] };
-    let gravity = k.gravity_terms(&point.q, &leg_kernel::model::Fixed);
+    let gravity = k.gravity_terms(&point.q, &rig().attitude);
     let spring = k.spring_torque(&point);
     let u0: [f64; 4] = std::array::from_fn(|i| if i < 3 { gravity[i] - spring[i] } else { 0.0 });
-    let lin =
-        linear::linearise_with_springs(&k, &point, &u0, &leg_kernel::model::Fixed, &GroundForce([0.0; 3]));
+    let lin = linear::linearise_with_springs(&k, &point, &u0, &rig(), &GroundForce([0.0; 3]));
     let d = lin.discretise(DT).map_err(|e| e.to_string())?;
     let a = A8::from_fn(|i, j| d.a(i, j).unwrap_or(f64::NAN));
     let b = SMatrix::<f64, 8, 3>::from_fn(|i, j| d.b(i, j).unwrap_or(f64::NAN));
@@ -106,11 +112,11 @@ fn design() -> Result<Design, String> {
 
 /// The push and the leg's return: the samples of the simulation.
 fn push(d: &Design) -> Result<Vec<Sample<4>>, String> {
-    let k = rig::Kernel;
+    let k = leg::Kernel;
     // q̇ = H⁻¹ Jᵀ p: the joint rates a foot impulse p gives a leg at rest.
     let impulse = [0.0, 0.3, 0.0];
     let jac: [[f64; 4]; 3] = k.foot_jacobian(&d.point.q);
-    let lin = linear::linearise(&k, &d.point, &d.u0, &leg_kernel::model::Fixed, &GroundForce([0.0; 3]));
+    let lin = linear::linearise(&k, &d.point, &d.u0, &rig(), &GroundForce([0.0; 3]));
     let jt_p: [f64; 4] = std::array::from_fn(|j| (0..3).map(|i| jac[i][j] * impulse[i]).sum());
     let qd: [f64; 4] = std::array::from_fn(|i| (0..4).map(|j| lin.dtau[i][j] * jt_p[j]).sum());
     let kq = std::array::from_fn(|i| std::array::from_fn(|j| if i < 3 { d.gain[(i, j)] } else { 0.0 }));
