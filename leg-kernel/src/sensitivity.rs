@@ -220,14 +220,14 @@ impl<A: Promote> Promote for BodyMotion<f64, A> {
 }
 
 /// Runs `f` on the kernel made by `make` from the parameters `params` once per [`LANES`] of
-/// them, each pass seeding its parameters' derivatives, and collects ∂(each value)/∂p into
-/// `M` values of P columns.
-fn by_parameters<K, const P: usize, const M: usize>(
+/// them, each pass seeding its parameters' derivatives, and collects ∂(each value)/∂p: `R` rows
+/// of `C` values, each of P columns.
+fn by_parameters<K, const P: usize, const R: usize, const C: usize>(
     make: impl Fn([Dual; P]) -> K,
     params: &[f64; P],
-    f: impl Fn(&K) -> [Dual; M],
-) -> [[f64; P]; M] {
-    let mut out = [[0.0; P]; M];
+    f: impl Fn(&K) -> [[Dual; C]; R],
+) -> [[[f64; P]; C]; R] {
+    let mut out = [[[0.0; P]; C]; R];
     for first in (0..P).step_by(LANES) {
         let seeded: [Dual; P] = core::array::from_fn(|i| {
             let mut d = Dual::constant(params[i]);
@@ -237,9 +237,9 @@ fn by_parameters<K, const P: usize, const M: usize>(
             d
         });
         let values = f(&make(seeded));
-        for (row, v) in out.iter_mut().zip(&values) {
+        for (cells, v) in out.iter_mut().flatten().zip(values.iter().flatten()) {
             for (k, slope) in v.d.iter().enumerate() {
-                if let Some(cell) = row.get_mut(first + k) {
+                if let Some(cell) = cells.get_mut(first + k) {
                     *cell = *slope;
                 }
             }
@@ -264,7 +264,8 @@ where
     B: Promote<Dual = K::Body>,
 {
     let (x, a, b, f) = (state.promote(), dual(qdd), body.promote(), force.promote());
-    by_parameters(make, params, |k| k.inverse_dynamics(&x, &a, &b, &f))
+    let [d] = by_parameters(make, params, |k| [k.inverse_dynamics(&x, &a, &b, &f)]);
+    d
 }
 
 /// ∂H/∂p of `mass_matrix`: entry `[i][j][k]` is ∂Hᵢⱼ/∂pₖ.
@@ -277,11 +278,7 @@ where
     K: MassMatrix<Dual, N>,
 {
     let q = dual(q);
-    let mut out = [[[0.0; P]; N]; N];
-    for (i, row) in out.iter_mut().enumerate() {
-        *row = by_parameters(&make, params, |k| k.mass_matrix(&q)[i]);
-    }
-    out
+    by_parameters(make, params, |k| k.mass_matrix(&q))
 }
 
 /// ∂(foot tip)/∂p of `foot_position`: row i, column k is ∂xᵢ/∂pₖ (body components).
@@ -294,5 +291,6 @@ where
     K: FootKinematics<Dual, N>,
 {
     let q = dual(q);
-    by_parameters(make, params, |k| k.foot_position(&q))
+    let [d] = by_parameters(make, params, |k| [k.foot_position(&q)]);
+    d
 }

@@ -44,17 +44,13 @@ fn spring_frequency(p: &leg::Params<f64>, q: &[f64; 4]) -> f64 {
     (p.k_foot * a[3]).sqrt()
 }
 
-fn passive(p: leg::Params<f64>, dt: f64) -> (leg::Kernel<f64>, f64) {
-    (leg::Kernel { params: p }, dt)
-}
-
 /// Over 10 s of the undamped passive leg at time step `dt`: the largest |E(t) − E0| / E0, and
 /// the loss RK4 alone would cause if all the energy were in the spring mode, Σ (ω dt)⁶ / 72
 /// with ω along the trajectory (RK4 multiplies an oscillator's energy by 1 − (ω dt)⁶/72 + … per
 /// step).
 fn drift(dt: f64) -> (f64, f64) {
     let p = leg::Params { g: 0.0, c_foot: 0.0, ..leg::Params::nominal() };
-    let (kernel, dt) = passive(p, dt);
+    let kernel = leg::Kernel { params: p };
     let mut sim = Simulation::new(&kernel, Pose::default(), None, Passive, dt, Integrator::Rk4);
     let (mut e0, mut worst, mut rk4_loss) = (None, 0.0f64, 0.0);
     let end = sim
@@ -97,7 +93,7 @@ fn passive_damped_leg_never_gains_energy() {
     // semi-implicit Euler step is first order, so it is held to the same sign only where its
     // own error is far below the damping's loss (not asserted for it).
     let p = leg::Params { g: 0.0, ..leg::Params::nominal() };
-    let (kernel, dt) = passive(p, 1e-4);
+    let (kernel, dt) = (leg::Kernel { params: p }, 1e-4);
     let mut sim = Simulation::new(&kernel, Pose::default(), None, Passive, dt, Integrator::Rk4);
     let (mut first, mut last, mut worst_rise) = (None, 0.0f64, 0.0f64);
     sim.run(&start(), 10.0, |s| {
@@ -120,7 +116,7 @@ fn passive_damped_leg_never_gains_energy() {
 /// The state after 0.5 s of the undamped passive leg with gravity at step `dt`.
 fn end_state(dt: f64, integrator: Integrator) -> [f64; 8] {
     let p = leg::Params { c_foot: 0.0, ..leg::Params::nominal() };
-    let (kernel, dt) = passive(p, dt);
+    let kernel = leg::Kernel { params: p };
     let mut sim = Simulation::new(&kernel, Pose::default(), None, Passive, dt, integrator);
     let x = sim.run(&start(), 0.5, |_| {}).expect("simulates");
     std::array::from_fn(|i| if i < 4 { x.q[i] } else { x.qd[i - 4] })
