@@ -2,7 +2,7 @@
 //! its line and column, by one renderer that the CLI, `build.rs` and the macro all use.
 
 use crate::formula::FormulaError;
-use crate::problem::{DataProblem, Kernel, Naming, Physics, Schema, Syntax, Urdf};
+use crate::problem::{DataProblem, Kernel, Naming, Physics, Scenario, Schema, Syntax, Urdf};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -33,6 +33,8 @@ pub enum Problem {
     Naming(Naming),
     /// What the kernel asked for cannot have.
     Kernel(Kernel),
+    /// A simulation scenario's content.
+    Scenario(Scenario),
 }
 
 macro_rules! problem_from {
@@ -44,7 +46,7 @@ macro_rules! problem_from {
         }
     )*};
 }
-problem_from!(Syntax, Schema, Physics, Urdf, Naming, Kernel);
+problem_from!(Syntax, Schema, Physics, Urdf, Naming, Kernel, Scenario);
 
 impl From<FormulaError> for Problem {
     fn from(e: FormulaError) -> Problem {
@@ -62,6 +64,7 @@ impl fmt::Display for Problem {
             Problem::Urdf(e) => e.fmt(f),
             Problem::Naming(e) => e.fmt(f),
             Problem::Kernel(e) => e.fmt(f),
+            Problem::Scenario(e) => e.fmt(f),
         }
     }
 }
@@ -171,6 +174,18 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// A simulation stopped (it diverged) or could not start (a body path the kernel cannot
+    /// take).
+    Simulation {
+        /// Why, with the time.
+        message: String,
+    },
+    /// A design task the spec's leg cannot do, or an optimum that leaves the task's
+    /// constraints.
+    Design {
+        /// What is wrong and what to do.
+        message: String,
+    },
     /// An output was asked for by a name the kernel does not have.
     UnknownOutput {
         /// The name asked for.
@@ -228,6 +243,8 @@ impl fmt::Display for Error {
             }
             Error::Identification { message } => write!(f, "cannot identify: {message}"),
             Error::Option { option, message } => write!(f, "option `{option}`: {message}"),
+            Error::Simulation { message } => write!(f, "simulation: {message}"),
+            Error::Design { message } => write!(f, "design: {message}"),
             Error::UnknownOutput { name, available } => {
                 write!(f, "the kernel has no output `{name}`")?;
                 match nearest(name, available.iter().map(String::as_str)) {

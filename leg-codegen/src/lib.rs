@@ -67,10 +67,14 @@ pub mod urdf;
 #[cfg(feature = "reference")]
 pub mod validate;
 
+#[cfg(feature = "cli")]
+pub mod design;
 #[cfg(any(feature = "cli", feature = "identify"))]
 pub mod eval;
 #[cfg(feature = "identify")]
 pub mod identify;
+#[cfg(feature = "cli")]
+pub mod simulate;
 
 pub use emit::{CFiles, EmitOptions};
 pub(crate) use error::Ctxt;

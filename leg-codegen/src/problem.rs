@@ -790,6 +790,72 @@ pub enum Kernel {
     },
 }
 
+/// What is wrong with a simulation scenario (`leg-codegen simulate`), beyond its schema.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Scenario {
+    /// A name that is not one of the choices.
+    Choice {
+        /// What it is.
+        what: String,
+        /// The name given.
+        value: String,
+        /// The names allowed.
+        allowed: &'static [&'static str],
+    },
+    /// Something only a moving base has, given for a leg on a fixed base.
+    FixedBase {
+        /// What it is.
+        what: String,
+    },
+    /// Exactly one of two keys must be given.
+    OneOf {
+        /// Where.
+        what: String,
+        /// The two keys.
+        keys: [&'static str; 2],
+        /// How many of them are given (0 or 2).
+        given: usize,
+    },
+    /// A value the rest of the scenario does not determine.
+    Needs {
+        /// What it is.
+        what: String,
+        /// Why it must be given.
+        why: &'static str,
+    },
+    /// More steps than one run may take.
+    Steps {
+        /// duration / dt.
+        steps: f64,
+        /// The limit.
+        max: f64,
+    },
+}
+
+impl fmt::Display for Scenario {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Scenario::Choice { what, value, allowed } => {
+                write!(f, "{what}: `{value}` is not one of {}", allowed.join(", "))
+            }
+            Scenario::FixedBase { what } => write!(
+                f,
+                "{what}: the spec's leg is on a fixed base (its body is the world), so its scenario has no body motion; remove it, or simulate a spec with a moving base"
+            ),
+            Scenario::OneOf { what, keys: [a, b], given } => {
+                let found = if *given == 0 { "neither is" } else { "both are" };
+                write!(f, "{what}: give exactly one of `{a}` and `{b}` ({found})")
+            }
+            Scenario::Needs { what, why } => write!(f, "{what} must be given: {why}"),
+            Scenario::Steps { steps, max } => write!(
+                f,
+                "duration / dt is {steps:e} steps, more than the {max:e} one run may take: a longer dt or a shorter duration"
+            ),
+        }
+    }
+}
+
 impl fmt::Display for Kernel {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -491,3 +491,106 @@ fn identify_reports_bad_data_by_line() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("log at least"), "{err}");
 }
+
+#[test]
+fn simulate_from_flags_runs_the_passive_leg_and_logs_every_step() {
+    let log = temp_file("simulate", "run.jsonl", "");
+    let svg = temp_file("simulate", "run.svg", "");
+    let args = ["simulate", &spec(), "--q0", "0,0.3,-0.6,0.3", "--qd0", "1,-0.5,0.8,2", "--duration", "0.05"];
+    let out = bin().args(args).args(["--dt", "1e-4", "-o", &log, "--plot", &svg]).output().expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("500 steps of 0.0001 s (RK4)") && text.contains("wrote 501 samples"), "{text}");
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&log)
+        .expect("log")
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("json"))
+        .collect();
+    assert_eq!(lines.len(), 501);
+    assert_eq!(lines[0]["q"], serde_json::json!([0.0, 0.3, -0.6, 0.3]));
+    assert!((lines[500]["t"].as_f64().expect("t") - 0.05).abs() < 1e-12);
+    // No motor, no ground: the torques and the ground force stay zero; the springs act.
+    assert!(lines.iter().all(|l| l["tau"] == serde_json::json!([0.0, 0.0, 0.0, 0.0])));
+    assert!(lines.iter().all(|l| l["ground_force"] == serde_json::json!([0.0, 0.0, 0.0])));
+    assert!(std::fs::read_to_string(&svg).expect("picture").contains("<svg"));
+    // Every 10th step and the last.
+    let out =
+        bin().args(args).args(["--dt", "1e-4", "-o", &log, "--log-every", "10"]).output().expect("runs");
+    assert!(out.status.success());
+    assert_eq!(std::fs::read_to_string(&log).expect("log").lines().count(), 51);
+}
+
+#[test]
+fn simulate_refuses_what_it_cannot_run_and_says_where() {
+    let log = temp_file("simulate-bad", "run.jsonl", "");
+    let run = |args: &[&str]| {
+        let out = bin().args(["simulate", &spec(), "-o", &log]).args(args).output().expect("runs");
+        (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    let (ok, err) = run(&["--duration", "1", "--dt", "1e-3"]);
+    assert!(!ok && err.contains("option `q0`"), "{err}");
+    let (ok, err) = run(&["--q0", "0,0.3,-0.6", "--duration", "1", "--dt", "1e-3"]);
+    assert!(!ok && err.contains("3 numbers given, the spec has 4 joints"), "{err}");
+    let scenario = temp_file(
+        "simulate-bad",
+        "scenario.yaml",
+        "duration: 1\ndt: -1e-3\nintegrator: rk5\nstart: {q: [0, 0.3, -0.6]}\nground: {stifness: 1}\ncontroller: {pd: {kp: 1}, gait: {}}\n",
+    );
+    let (ok, err) = run(&[&scenario]);
+    assert!(!ok, "{err}");
+    for wanted in [
+        "scenario.yaml:2:5: dt: -0.001 is not allowed",
+        "scenario.yaml:3:13: integrator: `rk5` is not one of rk4, semi_implicit_euler",
+        "scenario.yaml:4:12: start q must have 4 entries, found 3",
+        "scenario.yaml:5:10: unknown key `stifness` in `ground` (did you mean `stiffness`?)",
+        "give exactly one of `pd` and `gait` (both are)",
+    ] {
+        assert!(err.contains(wanted), "missing `{wanted}` in\n{err}");
+    }
+    // The paper's leg has a moving base; a fixed-base leg's scenario has no body motion.
+    let rig = temp_file(
+        "simulate-bad",
+        "rig.yaml",
+        &std::fs::read_to_string(spec()).expect("spec").replacen("body:\n", "body:\n  base: fixed\n", 1),
+    );
+    let scenario = temp_file(
+        "simulate-bad",
+        "moving.yaml",
+        "duration: 1\ndt: 1e-3\nstart: {q: [0, 0, 0, 0]}\nbody: {velocity: [1, 0, 0]}\n",
+    );
+    let out = bin().args(["simulate", &rig, &scenario, "-o", &log]).output().expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("moving.yaml:4:7: `body`: the spec's leg is on a fixed base"),
+        "{err}"
+    );
+}
+
+#[test]
+fn design_lowers_the_objective_and_writes_a_spec_that_checks() {
+    let best = temp_file("design", "best.yaml", "");
+    let svg = temp_file("design", "design.svg", "");
+    let task = spec_named("specs/tasks/wright1999_walk.yaml");
+    let out = bin().args(["design", &spec(), &task, "-o", &best, "--plot", &svg]).output().expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
+    // The sensitivity of the objective to every parameter, then the optimum.
+    assert!(
+        text.contains("its sensitivity to each parameter")
+            && text.contains("x_C2")
+            && text.contains("(converged)"),
+        "{text}"
+    );
+    let objective =
+        text.lines().find(|l| l.starts_with("objective: ") && l.contains('→')).expect("before and after");
+    let numbers: Vec<f64> = objective
+        .trim_start_matches("objective: ")
+        .split(['→', '('])
+        .take(2)
+        .map(|v| v.trim().parse().expect("a number"))
+        .collect();
+    assert!(numbers[1] < numbers[0], "{objective}");
+    let out = bin().args(["check", &best, "--samples", "200"]).output().expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
+    assert!(std::fs::read_to_string(&svg).expect("picture").contains("the design"));
+}

@@ -24,7 +24,7 @@
 //! what it reads); this check and [`crate::ik`] report them as errors.
 
 use crate::Scalar;
-use crate::scalar::finite;
+use crate::finite;
 
 /// Why forward dynamics has no answer.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -18,7 +18,7 @@
 //! Ranges: q1, q2, q4 in (−π, π]; q3 in [0, π] for [`Knee::Positive`] and [−π, 0] for
 //! [`Knee::Negative`].
 
-use crate::scalar::finite;
+use crate::finite;
 use crate::{Euler321, Scalar, wright1999, wright1999_runtime};
 
 /// The generated formulas the inverse kinematics needs, from a baked or a runtime kernel.

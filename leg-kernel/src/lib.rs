@@ -30,7 +30,8 @@
 //! calls that can fail, and return `Result`.
 //!
 //! Every generated function is straight-line code, generic over [`Scalar`] (f32, f64 and, with
-//! the `simd` feature, SIMD lanes), whose arguments are the typed values of [`input`]: the
+//! the `simd` feature, SIMD lanes), whose arguments are the typed values of [`input`] (both from
+//! `leg-interface`, re-exported here; generated code names them through this crate): the
 //! signature of each standard output is declared (docs/spec.md, "Standard outputs") and depends
 //! only on the joint count and the spec's base, never on the parameters' values.
 //!
@@ -60,18 +61,20 @@ pub mod batch;
 pub mod checked;
 pub mod flat;
 pub mod ik;
-pub mod input;
 pub mod linear;
 pub mod model;
-pub mod output;
-mod scalar;
 pub mod sensitivity;
-pub use input::{
+pub use leg_interface::input::{
     BodyMotion, Down, Euler321, EulerAccelerations, EulerRates, GroundForce, GroundForceFoot, JointState,
     Quaternion, RotationMatrix,
 };
-pub use output::{ControlStep, InverseDynamicsWrench};
-pub use scalar::Scalar;
+pub use leg_interface::output::{ControlStep, InverseDynamicsWrench};
+pub use leg_interface::{Scalar, input, output};
+
+/// Whether `x` is finite: false for NaN (every comparison is) and for ±∞.
+fn finite<T: Scalar + PartialOrd>(x: T) -> bool {
+    x.abs() < T::from_f64(f64::INFINITY)
+}
 
 // The README's examples are doctests of this crate.
 #[cfg(doctest)]

@@ -29,8 +29,8 @@
 //! assert!((step.a(0, 0).unwrap() - 1.0).abs() < 1e-3);
 //! ```
 
+use crate::finite;
 use crate::model::{ForwardDynamicsDerivatives, SpringTorque};
-use crate::scalar::finite;
 use crate::{GroundForce, JointState, Scalar};
 
 /// An N × N block.

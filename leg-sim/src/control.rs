@@ -1,8 +1,8 @@
 //! Controllers: the motor torques at each step from the measured state (a digital controller,
 //! its torques held over the step).
 
-use leg_kernel::model::{GravityTerms, InverseDynamics, Leg};
-use leg_kernel::{GroundForce, JointState};
+use leg_interface::model::{GravityTerms, InverseDynamics, Leg};
+use leg_interface::{GroundForce, JointState};
 
 /// What a controller sees at the start of a step.
 #[derive(Debug, Clone, Copy)]

@@ -4,8 +4,8 @@
 
 use crate::control::{Controller, Measured};
 use crate::pose::dot;
-use leg_kernel::JointState;
-use leg_kernel::model::{FootKinematics, InverseDynamics};
+use leg_interface::JointState;
+use leg_interface::model::{FootKinematics, InverseDynamics};
 
 /// A periodic stance-and-swing foot path, body components, for a body moving along `forward`
 /// at a constant speed over a flat ground.

@@ -3,7 +3,8 @@
 //! with the body fixed or moving on a prescribed path, a compliant ground under the foot, a
 //! controller, and a log of every step.
 //!
-//! Generic over any kernel through the traits of `leg_kernel::model`: the leg's springs act
+//! Generic over any kernel through the traits of `leg_interface::model` (re-exported by
+//! `leg_kernel::model`), generated or interpreted: the leg's springs act
 //! always (`spring_torque`), the controller's torques are held over each step, and the ground
 //! force is evaluated at every stage of the integrator from the foot tip's position and velocity
 //! in the world.
@@ -28,8 +29,8 @@ pub mod pose;
 
 use control::{Controller, Measured};
 use ground::{Ground, GroundError};
-use leg_kernel::model::{FootKinematics, ForwardDynamics, Leg, MassMatrix, SpringTorque};
-use leg_kernel::{GroundForce, JointState};
+use leg_interface::model::{FootKinematics, ForwardDynamics, Leg, MassMatrix, SpringTorque};
+use leg_interface::{GroundForce, JointState};
 use pose::{BodyPath, FromPose, Pose, PoseError};
 
 /// The most steps one run may take (10⁹: 28 hours at 0.1 ms).

@@ -1,7 +1,7 @@
 //! The body's motion in the world, and its conversion into a kernel's body input.
 
-use leg_kernel::model::Fixed;
-use leg_kernel::{BodyMotion, Euler321, Quaternion, RotationMatrix};
+use leg_interface::model::Fixed;
+use leg_interface::{BodyMotion, Euler321, Quaternion, RotationMatrix};
 
 /// The body's pose and motion at one instant, in the world frame of the kernel's spec (the body
 /// frame at identity attitude; z up or down as the spec's gravity says).

@@ -408,15 +408,16 @@ fn struct_literals(file: &syn::File, ty: &str) -> Vec<Vec<String>> {
 
 #[test]
 fn output_groups_agree_with_the_kernel_crates_structs_field_by_field() {
-    // The interface's table names each group's struct and fields; leg-kernel defines the
-    // structs (output.rs) and packs them into lanes (batch.rs). Each must have the group's
-    // fields in order, each of its member's shape, and every packing must move every field.
+    // The interface's table names each group's struct and fields; leg-interface defines the
+    // structs (output.rs) and leg-kernel packs them into lanes (batch.rs). Each must have the
+    // group's fields in order, each of its member's shape, and every packing must move every
+    // field.
     let read = |p: &str| {
-        let text = std::fs::read_to_string(format!("{}/../leg-kernel/src/{p}", env!("CARGO_MANIFEST_DIR")))
-            .expect("leg-kernel source");
+        let text =
+            std::fs::read_to_string(format!("{}/../{p}", env!("CARGO_MANIFEST_DIR"))).expect("the source");
         syn::parse_file(&text).expect("parses")
     };
-    let (output, batch) = (read("output.rs"), read("batch.rs"));
+    let (output, batch) = (read("leg-interface/src/output.rs"), read("leg-kernel/src/batch.rs"));
     for group in leg_codegen::interface::GROUPS {
         let def = output
             .items

@@ -282,20 +282,16 @@ fn poses_become_the_attitudes_the_kernels_read() {
     assert_eq!(sim.run(&JointState { q: [0.0; 4], qd: [0.0; 4] }, 0.1, |_| {}), Err(SimError::Step));
 }
 
-#[test]
-fn the_gait_controller_walks_the_leg_under_a_moving_body() {
-    use leg_sim::gait::{Gait, GaitController};
-    use leg_sim::pose::BodyPath;
-    let k = wright1999_derived::Kernel;
-    // The paper's leg under a level body moving forward (E1) at 0.3 m/s; z is down, the ground
-    // level with the foot at the neutral posture. At q1 = π/2 the hip and knee swing in the
-    // plane of E1, so the stride needs no yaw; at q1 = 0 it would cross that plane with the foot
-    // 3 cm from the yaw axis, sweeping past it, where the yaw rate grows without bound (37 rad/s
-    // and 86 N·m at the hip were seen).
+/// The walk of docs/simulation.md: the paper's leg under a level body moving forward (E1) at
+/// 0.3 m/s; z is down, the ground level with the foot at the neutral posture. At q1 = π/2 the
+/// hip and knee swing in the plane of E1, so the stride needs no yaw; at q1 = 0 it would cross
+/// that plane with the foot 3 cm from the yaw axis, sweeping past it, where the yaw rate grows
+/// without bound (37 rad/s and 86 N·m at the hip were seen). The posture, gait, ground, path.
+fn walking(k: &impl FootKinematics<f64, 4>) -> ([f64; 4], leg_sim::gait::Gait, Ground, Steady) {
     let posture = [std::f64::consts::FRAC_PI_2, 0.6, -1.2, 0.3];
     let (x0, f): ([f64; 3], [f64; 3]) = (k.shoulder_position(), k.foot_position(&posture));
     let neutral = [0, 1, 2].map(|i| x0[i] + f[i]);
-    let gait = Gait {
+    let gait = leg_sim::gait::Gait {
         period: 0.8,
         duty: 0.6,
         speed: 0.3,
@@ -309,6 +305,15 @@ fn the_gait_controller_walks_the_leg_under_a_moving_body() {
     let surface = [neutral[0], neutral[1], neutral[2] - 1e-3];
     let ground = Ground { slip: 0.01, ..Ground::new(surface, [0.0, 0.0, -1.0], 2e4, 300.0, 0.8) };
     let path = Steady { start: Pose { velocity: [0.3, 0.0, 0.0], ..Pose::default() } };
+    (posture, gait, ground, path)
+}
+
+#[test]
+fn the_gait_controller_walks_the_leg_under_a_moving_body() {
+    use leg_sim::gait::GaitController;
+    use leg_sim::pose::BodyPath;
+    let k = wright1999_derived::Kernel;
+    let (posture, gait, ground, path) = walking(&k);
     let controller = GaitController::new(gait, 400.0, 40.0, [true, true, true, false], posture);
     let mut sim = Simulation::new(&k, path, Some(ground), controller, 1e-4, Integrator::Rk4);
     let strides = 10;
@@ -366,4 +371,94 @@ fn the_gait_controller_walks_the_leg_under_a_moving_body() {
     // The run's picture has every series (each angle with its reference).
     let svg = leg_sim::plot::svg(&samples, "walking").expect("draws");
     assert!((1..=4).all(|i| svg.contains(&format!("q{i} reference")) && svg.contains(&format!("τ{i}"))));
+}
+
+/// The command line's interpreted kernel (`leg-codegen simulate`) steps the same operations in
+/// the same order as the generated one: its runs are the compiled kernel's, bit for bit.
+#[test]
+fn the_interpreted_kernel_simulates_as_the_generated_one_bit_for_bit() {
+    use leg_codegen::simulate::kernel::{Interpreted, Moving};
+    use leg_sim::gait::GaitController;
+    let spec = leg_codegen::load_spec(std::path::Path::new("../specs/wright1999.yaml")).expect("the spec");
+    let bits = |s: &Sample<4>| -> Vec<u64> {
+        let values = s.state.q.iter().chain(&s.state.qd).chain(&s.tau).chain(&s.ground_force).chain(&s.foot);
+        values.map(|v| v.to_bits()).collect()
+    };
+    // Two strides of the walk: the moving base, the ground, the gait controller's inverse
+    // kinematics and computed torque.
+    let interpreted = Interpreted::<4, Moving>::new(&spec).expect("interprets");
+    let compiled = wright1999_derived::Kernel;
+    let (posture, gait, ground, path) = walking(&compiled);
+    let standing = JointState { q: posture, qd: [0.0; 4] };
+    let controller = GaitController::new(gait, 400.0, 40.0, [true, true, true, false], posture);
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    Simulation::new(&compiled, path, Some(ground), controller, 1e-4, Integrator::Rk4)
+        .run(&standing, 1.6, |s| a.push(bits(s)))
+        .expect("walks");
+    Simulation::new(&interpreted, path, Some(ground), controller, 1e-4, Integrator::Rk4)
+        .run(&standing, 1.6, |s| b.push(bits(s)))
+        .expect("walks");
+    assert!(a.len() == 16_001 && a == b, "the interpreted walk differs from the compiled one");
+    // A fixed base (the rig kernel), passive and damped, from a moving start.
+    let interpreted = Interpreted::<4, Fixed>::new(&spec).expect("interprets");
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    Simulation::new(&rig::Kernel, Pose::default(), None, Passive, 1e-4, Integrator::SemiImplicitEuler)
+        .run(&start(), 0.5, |s| a.push(bits(s)))
+        .expect("runs");
+    Simulation::new(&interpreted, Pose::default(), None, Passive, 1e-4, Integrator::SemiImplicitEuler)
+        .run(&start(), 0.5, |s| b.push(bits(s)))
+        .expect("runs");
+    assert!(a.len() == 5_001 && a == b, "the interpreted rig differs from the compiled one");
+}
+
+/// `leg-codegen design`'s gradient is the objective's exact derivative (central differences
+/// agree), and its optimum on the paper's leg is a first-order optimum on the bounds whose spec
+/// passes `check`.
+#[test]
+fn the_design_gradient_is_exact_and_its_optimum_first_order() {
+    use leg_codegen::design::{Design, design, task};
+    use leg_codegen::validate::check::{Settings, check};
+    let path = std::path::Path::new("../specs/wright1999.yaml");
+    let source = std::fs::read_to_string(path).expect("reads");
+    let spec = leg_codegen::parse_spec(&source, path).expect("the spec");
+    let t = task::load(std::path::Path::new("../specs/tasks/wright1999_walk.yaml"), &spec).expect("the task");
+    for objective in [task::Objective::RmsTorque, task::Objective::PositiveWork, task::Objective::PeakTorque]
+    {
+        let d = Design::new(&spec, task::Task { objective, ..t.clone() }).expect("a design");
+        let at = [0.31, 0.28];
+        let e = d.evaluate(&at);
+        assert!(e.unreached == 0 && e.beyond_limits == 0 && e.penalty == 0.0);
+        for i in 0..2 {
+            // h = 1e-6 m: truncation h² f‴ / 6 and rounding 1e-16 f / h, both near 1e-10 of f.
+            let h = 1e-6;
+            let (mut up, mut down) = (at, at);
+            up[i] += h;
+            down[i] -= h;
+            let fd = (d.evaluate(&up).objective - d.evaluate(&down).objective) / (2.0 * h);
+            let error = (fd - e.gradient[i]).abs() / e.gradient[i].abs().max(e.objective);
+            eprintln!(
+                "{objective:?} ∂f/∂p{i}: exact {:.9e}, central {fd:.9e}, relative {error:.1e}",
+                e.gradient[i]
+            );
+            // 1e-7, the tolerance for sensitivities.
+            assert!(error < 1e-7, "{objective:?}: ∂f/∂p{i} {} against {fd}", e.gradient[i]);
+        }
+    }
+    let found = design(&spec, &source, t).expect("designs");
+    eprintln!(
+        "design: {} → {} N·m RMS; L2, L3 {:?} → {:?}; {} PANOC iterations; projected gradient {:.2e}",
+        found.before.objective,
+        found.after.objective,
+        found.start,
+        found.best,
+        found.iterations,
+        found.projected_gradient
+    );
+    assert!(found.converged && found.after.objective < 0.9 * found.before.objective);
+    assert!(found.projected_gradient <= 1e-6, "projected gradient {:e}", found.projected_gradient);
+    let best = leg_codegen::parse_spec(&found.text, path).expect("reads back");
+    for form in [leg_codegen::Options::paper(), leg_codegen::Options::derived()] {
+        let report = check(&best, &form, &Settings::new(1000, 7)).expect("checks");
+        assert!(report.outputs.iter().all(|r| r.passed(&[])), "the designed spec passes check");
+    }
 }

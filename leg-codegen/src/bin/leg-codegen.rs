@@ -100,6 +100,12 @@ enum Command {
     Excite(ExciteArgs),
     /// Evaluate JSON lines of states from standard input with the interpreter.
     Eval(EvalArgs),
+    /// Simulate the leg (its derived form, interpreted) through a scenario, or passively from
+    /// flags, and log every step as JSON lines.
+    Simulate(SimulateArgs),
+    /// Optimise the spec's free parameters for a walking task (docs/design.md) and write the
+    /// improved spec.
+    Design(DesignArgs),
 }
 
 #[derive(Args)]
@@ -289,6 +295,63 @@ struct EvalArgs {
     /// Only these outputs (comma-separated); a line then needs only the fields they read.
     #[arg(long, value_delimiter = ',')]
     outputs: Option<Vec<String>>,
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    /// The spec.
+    spec: PathBuf,
+    /// The scenario (docs/simulation.md, "From the command line"); without one, the passive leg
+    /// (no torque, no ground, the body at rest) from --q0, --qd0, --duration and --dt.
+    scenario: Option<PathBuf>,
+    /// The log to write: one JSON line per logged step.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// A picture of the run (SVG): joint angles and references, torques, ground force, foot
+    /// path, kinetic energy.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Without a scenario: the joint angles at the start, rad (comma-separated, one per joint).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = parse_finite, conflicts_with = "scenario")]
+    q0: Option<Vec<f64>>,
+    /// Without a scenario: the joint rates at the start, rad/s (default zero).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = parse_finite, conflicts_with = "scenario")]
+    qd0: Option<Vec<f64>>,
+    /// Without a scenario: how long, s.
+    #[arg(long, value_parser = parse_finite, conflicts_with = "scenario")]
+    duration: Option<f64>,
+    /// Without a scenario: the time step, s.
+    #[arg(long, value_parser = parse_positive, conflicts_with = "scenario")]
+    dt: Option<f64>,
+    /// Without a scenario: rk4 or semi_implicit_euler.
+    #[arg(long, value_parser = parse_integrator, conflicts_with = "scenario")]
+    integrator: Option<leg_sim::Integrator>,
+    /// Without a scenario: log every k-th step (and the last).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000), conflicts_with = "scenario")]
+    log_every: Option<u64>,
+}
+
+#[derive(Args)]
+struct DesignArgs {
+    /// The spec.
+    spec: PathBuf,
+    /// The task: the gait, the stance force, the moving joints, the free parameters with their
+    /// bounds, the objective (docs/design.md, "The task file").
+    task: PathBuf,
+    /// The spec to write: the same text with the optimum's parameter values.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// A picture of the moving joints' torques over the stride, before and after (SVG).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+fn parse_integrator(s: &str) -> Result<leg_sim::Integrator, String> {
+    match s {
+        "rk4" => Ok(leg_sim::Integrator::Rk4),
+        "semi_implicit_euler" => Ok(leg_sim::Integrator::SemiImplicitEuler),
+        _ => Err("one of rk4, semi_implicit_euler".into()),
+    }
 }
 
 /// Standard output, each failure to write it an error naming it (a closed pipe is told apart
@@ -580,6 +643,194 @@ fn eval(a: EvalArgs, out: &mut Out) -> Result<bool, Error> {
     Ok(bad == 0)
 }
 
+/// The passive scenario of `simulate`'s flags.
+fn passive_scenario(
+    a: &SimulateArgs,
+    joints: usize,
+) -> Result<leg_codegen::simulate::scenario::Scenario, Error> {
+    let missing = |option: &'static str| Error::Option {
+        option,
+        message: "is needed without a scenario file (the passive leg is simulated from the flags)".into(),
+    };
+    let per_joint = |option: &'static str, v: &[f64]| {
+        if v.len() == joints {
+            Ok(v.to_vec())
+        } else {
+            Err(Error::Option {
+                option,
+                message: format!("{} numbers given, the spec has {joints} joints", v.len()),
+            })
+        }
+    };
+    let q = per_joint("q0", a.q0.as_deref().ok_or_else(|| missing("q0"))?)?;
+    let qd = match &a.qd0 {
+        Some(v) => per_joint("qd0", v)?,
+        None => vec![0.0; joints],
+    };
+    let duration = a.duration.ok_or_else(|| missing("duration"))?;
+    let dt = a.dt.ok_or_else(|| missing("dt"))?;
+    if duration < 0.0 {
+        return Err(Error::Option { option: "duration", message: format!("{duration} is negative") });
+    }
+    if duration / dt > leg_sim::MAX_STEPS {
+        return Err(Error::Option {
+            option: "duration",
+            message: format!(
+                "{:e} steps of {dt} s, more than the {:e} one run may take",
+                duration / dt,
+                leg_sim::MAX_STEPS
+            ),
+        });
+    }
+    Ok(leg_codegen::simulate::scenario::Scenario {
+        duration,
+        dt,
+        integrator: a.integrator.unwrap_or(leg_sim::Integrator::Rk4),
+        log_every: a.log_every.unwrap_or(1),
+        q,
+        qd,
+        body: None,
+        ground: None,
+        controller: leg_codegen::simulate::scenario::ControllerSpec::Passive,
+    })
+}
+
+fn simulate(a: SimulateArgs, out: &mut Out) -> Result<bool, Error> {
+    use std::io::IsTerminal;
+    let spec = leg_codegen::load_spec(&a.spec)?;
+    let leg = leg_codegen::simulate::leg_of(&spec);
+    let scenario = match &a.scenario {
+        Some(path) => leg_codegen::simulate::scenario::load(path, leg)?,
+        None => passive_scenario(&a, leg.joints)?,
+    };
+    let io = |source| Error::Io { path: a.output.clone(), source };
+    let file = std::fs::File::create(&a.output).map_err(io)?;
+    let mut log = std::io::BufWriter::new(file);
+    // Progress on a terminal only, at most five times a second.
+    let terminal = std::io::stderr().is_terminal();
+    let (started, mut shown) = (Instant::now(), 0.0f64);
+    let mut progress = |t: f64| {
+        let now = started.elapsed().as_secs_f64();
+        if terminal && now - shown >= 0.2 {
+            shown = now;
+            let _ = write!(std::io::stderr(), "\rsimulated {t:.3} of {} s ({now:.1} s)", scenario.duration);
+        }
+    };
+    let title = format!("{}: simulated (derived form, interpreted)", spec.name);
+    let run = leg_codegen::simulate::simulate(
+        &spec,
+        &scenario,
+        &mut log,
+        a.plot.as_ref().map(|_| title.as_str()),
+        &mut progress,
+    );
+    if terminal && shown > 0.0 {
+        let _ = write!(std::io::stderr(), "\r\x1b[K");
+    }
+    let run = run.map_err(|e| match e {
+        Error::Stream { source, .. } => io(source),
+        e => e,
+    })?;
+    log.flush().map_err(io)?;
+    let seconds = started.elapsed().as_secs_f64();
+    out.line(format!(
+        "{} steps of {} s ({}) in {seconds:.2} s; wrote {} samples to {}",
+        run.steps,
+        scenario.dt,
+        match scenario.integrator {
+            leg_sim::Integrator::Rk4 => "RK4",
+            leg_sim::Integrator::SemiImplicitEuler => "semi-implicit Euler",
+        },
+        run.logged,
+        a.output.display()
+    ))?;
+    out.line(format!(
+        "peak motor torques {:.4?} N·m; peak ground force {:.4} N",
+        run.peak_torque, run.peak_ground_force
+    ))?;
+    out.line(format!("end q {:.6?} rad, qd {:.6?} rad/s", run.end.0, run.end.1))?;
+    out.line(format!(
+        "kinetic energy relative to the body: {:.6e} J at the start, {:.6e} J at the end",
+        run.kinetic_energy[0], run.kinetic_energy[1]
+    ))?;
+    if run.ik_misses > 0 {
+        out.line(format!(
+            "{} steps' foot targets were out of the leg's reach (the nearest point was tracked)",
+            run.ik_misses
+        ))?;
+    }
+    if let (Some(p), Some(svg)) = (&a.plot, &run.svg) {
+        write_file(p, svg)?;
+        out.line(format!("plotted {}", p.display()))?;
+    }
+    Ok(true)
+}
+
+fn design(a: DesignArgs, out: &mut Out) -> Result<bool, Error> {
+    let source = leg_codegen::spec::read::read_source(&a.spec)?;
+    let spec = leg_codegen::parse_spec(&source, &a.spec)?;
+    let task = leg_codegen::design::task::load(&a.task, &spec)?;
+    let started = Instant::now();
+    let what = task.objective.describe();
+    let d = leg_codegen::design::Design::new(&spec, task.clone())?;
+    let s = d.sensitivities();
+    out.line(format!("objective: {what}; the spec's leg: {:.6e}", s.objective))?;
+    out.line(
+        "its sensitivity to each parameter: ∂f/∂p, and (p/f) ∂f/∂p, the change in % per % (largest first)",
+    )?;
+    let mut order: Vec<usize> = (0..spec.parameters.len()).collect();
+    let relative = |i: usize| spec.parameters[i].value * s.gradient[i] / s.objective;
+    order.sort_by(|&i, &j| relative(j).abs().total_cmp(&relative(i).abs()));
+    for i in order {
+        let p = &spec.parameters[i];
+        out.line(format!(
+            "  {:<10} {:>12.6e}  ∂f/∂p {:>13.6e}  relative {:>10.6}",
+            p.name,
+            p.value,
+            s.gradient[i],
+            relative(i)
+        ))?;
+    }
+    let found = leg_codegen::design::design(&spec, &source, task.clone())?;
+    out.line(format!(
+        "PANOC: {} iterations ({}), {:.2} s; projected gradient {:.2e} of the objective per parameter range",
+        found.iterations,
+        if found.converged { "converged" } else { "stopped at its iteration limit" },
+        started.elapsed().as_secs_f64(),
+        found.projected_gradient
+    ))?;
+    for (f, (b, v)) in task.free.iter().zip(found.start.iter().zip(&found.best)) {
+        let name = &spec.parameters[f.index].name;
+        let at = if (*v - f.bounds[0]).abs() < 1e-12 * (f.bounds[1] - f.bounds[0]) {
+            " (at its lower bound)"
+        } else if (*v - f.bounds[1]).abs() < 1e-12 * (f.bounds[1] - f.bounds[0]) {
+            " (at its upper bound)"
+        } else {
+            ""
+        };
+        out.line(format!("  {name}: {b} → {v:.6}{at}"))?;
+    }
+    out.line(format!(
+        "objective: {:.6e} → {:.6e} ({:+.2}%)",
+        found.before.objective,
+        found.after.objective,
+        100.0 * (found.after.objective / found.before.objective - 1.0)
+    ))?;
+    // What is written must read back as a spec.
+    leg_codegen::parse_spec(&found.text, &a.output)?;
+    write_file(&a.output, &found.text)?;
+    out.line(format!("wrote {}", a.output.display()))?;
+    if let Some(p) = &a.plot {
+        let title = format!(
+            "{}: the moving joints' torques over a stride, before and after (minimising the {what})",
+            spec.name
+        );
+        write_file(p, &found.svg(&task, &title)?)?;
+        out.line(format!("plotted {}", p.display()))?;
+    }
+    Ok(true)
+}
+
 /// Prints one form's results against the reference and records the failures.
 fn table(
     out: &mut Out,
@@ -647,6 +898,8 @@ fn main() -> ExitCode {
         Command::Identify(a) => identify(a, &mut out),
         Command::Excite(a) => excite(a, &mut out),
         Command::Eval(a) => eval(a, &mut out),
+        Command::Simulate(a) => simulate(a, &mut out),
+        Command::Design(a) => design(a, &mut out),
     };
     let result = result.and_then(|ok| out.0.flush().map(|()| ok).map_err(stdout_error));
     match result {

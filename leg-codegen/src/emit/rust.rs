@@ -202,10 +202,12 @@ fn kernel_value(model: &Model, plans: &[Plan], opts: &EmitOptions) -> TokenStrea
     };
     out.extend(quote! {
         impl<T: #kc::Scalar> #kc::model::Leg<T, #dof> for #self_ty {
-            const NAME: &'static str = #name;
-            const JOINT_LIMITS: [[f64; 2]; #dof] = JOINT_LIMITS;
             type Attitude = #attitude;
             type Body = #body;
+            #[inline]
+            fn name(&self) -> &str { #name }
+            #[inline]
+            fn joint_limits(&self) -> [[f64; 2]; #dof] { JOINT_LIMITS }
             #[inline]
             fn attitude(body: &Self::Body) -> Self::Attitude { #of_body }
         }

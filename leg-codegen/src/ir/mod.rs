@@ -17,6 +17,7 @@ use std::hash::Hash;
 type Map<K, V> = HashMap<K, V, foldhash::fast::FixedState>;
 
 pub use diff::Rate;
+pub use eval::Tape;
 pub use metrics::{OpCounts, SinCos};
 
 pub mod build;

@@ -13,7 +13,7 @@ use std::path::PathBuf;
 pub mod read;
 pub mod validate;
 pub mod write;
-mod yaml;
+pub(crate) mod yaml;
 
 /// A whole spec, as read from one YAML file.
 #[derive(Debug, Clone)]

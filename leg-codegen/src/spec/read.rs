@@ -74,7 +74,12 @@ const ACTUATOR_KEYS: &[&str] = &[
 const FORMULA_KEYS: &[&str] = &["value", "eq", "doc", "unchecked"];
 
 /// The entries of a mapping node, checking keys against `known` and for duplicates.
-fn entries<'n>(cx: &mut Ctxt, node: &'n Node, what: &str, known: &[&str]) -> HashMap<&'n str, &'n Node> {
+pub(crate) fn entries<'n>(
+    cx: &mut Ctxt,
+    node: &'n Node,
+    what: &str,
+    known: &[&str],
+) -> HashMap<&'n str, &'n Node> {
     let mut out = HashMap::new();
     let Kind::Map(items) = &node.kind else {
         cx.error(
@@ -138,7 +143,7 @@ fn is_identifier(s: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
-fn scalar_text<'n>(cx: &mut Ctxt, node: &'n Node, what: &str) -> Option<&'n str> {
+pub(crate) fn scalar_text<'n>(cx: &mut Ctxt, node: &'n Node, what: &str) -> Option<&'n str> {
     match node.as_scalar() {
         Some(t) => Some(t),
         None => {
@@ -161,7 +166,7 @@ fn scalar_start(node: &Node) -> Loc {
     }
 }
 
-fn number(cx: &mut Ctxt, node: &Node, what: &str) -> Option<f64> {
+pub(crate) fn number(cx: &mut Ctxt, node: &Node, what: &str) -> Option<f64> {
     let text = scalar_text(cx, node, what)?;
     match text.trim().parse::<f64>() {
         Ok(v) if v.is_finite() && !f32_range(v) => {
@@ -180,7 +185,7 @@ fn number(cx: &mut Ctxt, node: &Node, what: &str) -> Option<f64> {
     }
 }
 
-fn list<'n>(cx: &mut Ctxt, node: &'n Node, what: &str, len: usize) -> Option<&'n [Node]> {
+pub(crate) fn list<'n>(cx: &mut Ctxt, node: &'n Node, what: &str, len: usize) -> Option<&'n [Node]> {
     match &node.kind {
         Kind::Seq(items) if items.len() == len => Some(items),
         Kind::Seq(items) => {
@@ -346,7 +351,7 @@ impl Reader<'_> {
     }
 }
 
-fn numbers3(cx: &mut Ctxt, node: &Node, what: &str) -> [f64; 3] {
+pub(crate) fn numbers3(cx: &mut Ctxt, node: &Node, what: &str) -> [f64; 3] {
     let mut v = [0.0; 3];
     if let Some(items) = list(cx, node, what, 3) {
         for (k, item) in items.iter().enumerate() {

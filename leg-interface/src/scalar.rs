@@ -187,8 +187,3 @@ macro_rules! impl_scalar_lanes {
 impl_scalar_lanes!(wide::f64x4, f64, leg_math::lanes::sincos_f64x4);
 #[cfg(feature = "simd")]
 impl_scalar_lanes!(wide::f32x8, f32, leg_math::lanes::sincos_f32x8);
-
-/// Whether `x` is finite: false for NaN (every comparison is) and for ±∞.
-pub(crate) fn finite<T: Scalar + PartialOrd>(x: T) -> bool {
-    x.abs() < T::from_f64(f64::INFINITY)
-}

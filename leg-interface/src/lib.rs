@@ -1,0 +1,23 @@
+//! What a generated leg kernel is called through, without the kernels: the scalar trait the
+//! kernels are generic over ([`Scalar`]), their typed inputs ([`input`]) and grouped outputs
+//! ([`output`]), the traits of a kernel as a value ([`model`]), and dual numbers for exact
+//! derivatives ([`dual`]).
+//!
+//! `leg-kernel` re-exports all of it, and generated code names these items through the kernel
+//! crate (`::leg_kernel::Scalar`); code that is generic over kernels — a simulator, or the
+//! command line's interpreted kernel — depends on this crate alone.
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod dual;
+pub mod input;
+pub mod model;
+pub mod output;
+mod scalar;
+pub use input::{
+    BodyMotion, Down, Euler321, EulerAccelerations, EulerRates, GroundForce, GroundForceFoot, JointState,
+    Quaternion, RotationMatrix,
+};
+pub use output::{ControlStep, InverseDynamicsWrench};
+pub use scalar::Scalar;
