@@ -27,8 +27,10 @@ fn main() {
 }
 
 /// The kernels `tests/c.rs` compares in C and Rust: each as a Rust module with the flat entry
-/// and as C (prefix `c_<name>`), compiled twice: as the bit-for-bit build (C99, every warning
-/// an error, no contraction) and as `<name>_native` with `-O3 -march=native` (FMA allowed).
+/// and as C (prefix `c_<name>`), compiled as the bit-for-bit build (C99, every warning an
+/// error, no contraction; at -O0, as C's IEEE arithmetic gives the same bits at every level
+/// and GCC takes 34 s at -O2 on the TALOS leg's 2.8 MB against 7 s) and, for three of them, as
+/// `<name>_native` with `-O3 -march=native` (FMA allowed).
 /// The sources are also compiled, not linked, as C++17. tests/c.rs runs when they were built
 /// (cfg `c_kernels`): in the test profile, given a C compiler (without one it says so). A
 /// release build of this crate, as the benchmarks' dependency, has no use for them.
@@ -76,14 +78,14 @@ fn c_kernels(out: &std::path::Path) {
             builder.clone().lang(Lang::C).c_prefix(prefix).write().unwrap_or_else(|e| panic!("{e}"))
         };
         let exact = format!("c_{name}");
-        jobs.push((c(&exact), exact, &["-ffp-contract=off"], 2));
+        jobs.push((c(&exact), exact, &["-ffp-contract=off"], 0));
         if NATIVE.contains(&name) {
             let native = format!("c_{name}_native");
             jobs.push((c(&native), native, &["-march=native", "-ffp-contract=fast"], 3));
         }
         if name == "math" {
             // The software square root of targets without one in hardware.
-            jobs.push((c("c_math_soft"), "c_math_soft".into(), &["-ffp-contract=off", "-DLEG_SOFT_MATH"], 2));
+            jobs.push((c("c_math_soft"), "c_math_soft".into(), &["-ffp-contract=off", "-DLEG_SOFT_MATH"], 0));
         }
     }
     println!("cargo:rustc-cfg=c_kernels");

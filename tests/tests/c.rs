@@ -5,7 +5,8 @@
 //! quadruped with a quaternion attitude, and the 6-joint left leg imported from TALOS's URDF)
 //! as Rust modules
 //! and as C, and compiles the C with `-std=c99 -Wall -Wextra -Wpedantic -Werror
-//! -ffp-contract=off -O2`. Both have the flat entry, so one loop calls every function of every
+//! -ffp-contract=off -O0` (the optimised C build is the C example's, in CI, on the host and
+//! the Cortex-M4F). Both have the flat entry, so one loop calls every function of every
 //! kernel on the same 10,000 inputs, in f32 and in f64, and compares the results' bits.
 //!
 //! The C build with `-O3 -march=native` and contraction (FMA) is compared with a tolerance, and

@@ -127,10 +127,16 @@ pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Kernel;
 impl<T: ::leg_kernel::Scalar> ::leg_kernel::model::Leg<T, 2> for Kernel {
-    const NAME: &'static str = "arm";
-    const JOINT_LIMITS: [[f64; 2]; 2] = JOINT_LIMITS;
     type Attitude = Attitude<T>;
     type Body = Body<T>;
+    #[inline]
+    fn name(&self) -> &str {
+        "arm"
+    }
+    #[inline]
+    fn joint_limits(&self) -> [[f64; 2]; 2] {
+        JOINT_LIMITS
+    }
     #[inline]
     fn attitude(body: &Self::Body) -> Self::Attitude {
         body.attitude

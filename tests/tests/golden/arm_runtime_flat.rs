@@ -235,10 +235,16 @@ impl<T: ::leg_kernel::Scalar> Default for Kernel<T> {
     }
 }
 impl<T: ::leg_kernel::Scalar> ::leg_kernel::model::Leg<T, 2> for Kernel<T> {
-    const NAME: &'static str = "arm";
-    const JOINT_LIMITS: [[f64; 2]; 2] = JOINT_LIMITS;
     type Attitude = Attitude<T>;
     type Body = Body<T>;
+    #[inline]
+    fn name(&self) -> &str {
+        "arm"
+    }
+    #[inline]
+    fn joint_limits(&self) -> [[f64; 2]; 2] {
+        JOINT_LIMITS
+    }
     #[inline]
     fn attitude(body: &Self::Body) -> Self::Attitude {
         body.attitude

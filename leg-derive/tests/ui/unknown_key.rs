@@ -1,4 +1,4 @@
 // A spec with a unknown key error: the macro reports it with the YAML file, line and column.
-leg_derive::leg_kernel!(spec = "../../../../tests/tests/ui/specs/unknown_key.yaml");
+leg_derive::leg_kernel!(spec = "../../../../leg-derive/tests/ui/specs/unknown_key.yaml");
 
 fn main() {}
