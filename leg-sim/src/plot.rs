@@ -56,6 +56,12 @@ pub fn svg<const N: usize>(samples: &[Sample<N>], title: &str) -> Result<String,
         Panel { title: "foot path, world axes 1 and 3, m".into(), x_label: "axis 1, m", series: path },
         Panel { title: "kinetic energy relative to the body, J".into(), x_label: "t, s", series: energy },
     ];
+    draw(&panels, title)
+}
+
+/// The panels drawn one under the other: not generic over the joint count, so that plotters'
+/// code is compiled once, not once per leg.
+fn draw(panels: &[Panel], title: &str) -> Result<String, String> {
     let mut text = String::new();
     let failed = |e: &dyn std::fmt::Display| format!("plot: {e}");
     {
@@ -63,7 +69,7 @@ pub fn svg<const N: usize>(samples: &[Sample<N>], title: &str) -> Result<String,
             SVGBackend::with_string(&mut text, (960, 60 + 230 * panels.len() as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| failed(&e))?;
         let root = root.titled(title, ("sans-serif", 18)).map_err(|e| failed(&e))?;
-        for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(&panels) {
+        for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
             let xs = range(panel.series.iter().flat_map(|(_, p, _, _)| p.iter().map(|(x, _)| *x)));
             let ys = range(panel.series.iter().flat_map(|(_, p, _, _)| p.iter().map(|(_, y)| *y)));
             let mut chart = ChartBuilder::on(area)

@@ -12,7 +12,6 @@ use leg_interface::JointState;
 use leg_interface::model::{Fixed, FootKinematics, GravityTerms, InverseDynamics, Leg};
 use leg_sim::control::{Controller, Hold, Measured, Passive, Pd};
 use leg_sim::gait::{Gait, GaitController};
-use leg_sim::ground::Ground;
 use leg_sim::pose::{Pose, Steady};
 use leg_sim::{Sample, Simulation};
 use scenario::{ControllerSpec, Neutral, Scenario};
@@ -158,14 +157,6 @@ where
             Control::Gait(GaitController::new(gait, g.kp, g.kd, flags(&g.driven), start.q))
         }
     };
-    let ground = scenario.ground.map(|g| Ground {
-        point: g.point,
-        normal: g.normal,
-        stiffness: g.stiffness,
-        damping: g.damping,
-        friction: g.friction,
-        slip: g.slip,
-    });
     let path = Steady {
         start: scenario.body.map_or_else(Pose::default, |b| Pose {
             position: b.position,
@@ -174,7 +165,7 @@ where
             ..Pose::default()
         }),
     };
-    let mut sim = Simulation::new(&k, path, ground, controller, scenario.dt, scenario.integrator);
+    let mut sim = Simulation::new(&k, path, scenario.ground, controller, scenario.dt, scenario.integrator);
     let steps = (scenario.duration / scenario.dt).round() as u64;
     let every = scenario.log_every.max(1);
     let logged_count = steps / every + 1;

@@ -7,6 +7,7 @@ use crate::spec::read::{entries, list, number, numbers3, read_source, scalar_tex
 use crate::spec::yaml::{self, Kind, Node};
 use leg_sim::Integrator;
 use leg_sim::control::Feedforward;
+use leg_sim::ground::Ground;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -27,8 +28,8 @@ pub struct Scenario {
     pub qd: Vec<f64>,
     /// The body's motion; `None` at rest at the origin, level (a fixed base's only pose).
     pub body: Option<BodyPath>,
-    /// The ground, if any.
-    pub ground: Option<GroundSpec>,
+    /// The ground, if any (its normal written, or against gravity).
+    pub ground: Option<Ground>,
     /// The controller.
     pub controller: ControllerSpec,
 }
@@ -42,23 +43,6 @@ pub struct BodyPath {
     pub rotation: [[f64; 3]; 3],
     /// The velocity, world components, m/s.
     pub velocity: [f64; 3],
-}
-
-/// A flat compliant ground, as [`leg_sim::ground::Ground`] takes it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GroundSpec {
-    /// A point of the surface, world components, m.
-    pub point: [f64; 3],
-    /// The outward unit normal (written, or against gravity).
-    pub normal: [f64; 3],
-    /// N/m.
-    pub stiffness: f64,
-    /// N·s/m.
-    pub damping: f64,
-    /// μ.
-    pub friction: f64,
-    /// m/s.
-    pub slip: f64,
 }
 
 /// How the torques are made.
@@ -338,7 +322,7 @@ fn read(cx: &mut Ctxt, root: &Node, leg: Leg) -> Scenario {
     });
     let ground = top.get("ground").map(|g| {
         let m = entries(cx, g, "`ground`", GROUND_KEYS);
-        GroundSpec {
+        Ground {
             point: m.get("point").map_or([0.0; 3], |v| numbers3(cx, v, "ground point")),
             normal: match m.get("normal") {
                 Some(v) => unit(cx, v, "ground normal"),
