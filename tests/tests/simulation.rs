@@ -444,7 +444,7 @@ fn the_design_gradient_is_exact_and_its_optimum_first_order() {
             assert!(error < 1e-7, "{objective:?}: ∂f/∂p{i} {} against {fd}", e.gradient[i]);
         }
     }
-    let found = design(&spec, &source, t).expect("designs");
+    let found = design(&Design::new(&spec, t).expect("a design"), &source).expect("designs");
     eprintln!(
         "design: {} → {} N·m RMS; L2, L3 {:?} → {:?}; {} PANOC iterations; projected gradient {:.2e}",
         found.before.objective,

@@ -791,7 +791,7 @@ fn design(a: DesignArgs, out: &mut Out) -> Result<bool, Error> {
             relative(i)
         ))?;
     }
-    let found = leg_codegen::design::design(&spec, &source, task.clone())?;
+    let found = leg_codegen::design::design(&d, &source)?;
     out.line(format!(
         "PANOC: {} iterations ({}), {:.2} s; projected gradient {:.2e} of the objective per parameter range",
         found.iterations,

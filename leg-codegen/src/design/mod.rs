@@ -14,7 +14,7 @@
 pub mod task;
 
 use crate::interface::Id;
-use crate::simulate::kernel::{Functions, Given, Work};
+use crate::simulate::kernel::{Functions, Given, Work, joint_limits};
 use crate::spec::write::{edit_scalars, number};
 use crate::{Error, Options, ParamMode, Spec};
 use leg_interface::Scalar;
@@ -94,17 +94,7 @@ impl<'s> Design<'s> {
         let options = Options { params: ParamMode::Runtime, ..Options::derived().on(base) };
         let model = crate::compile(spec, &options)?;
         let functions = Functions::new(&model, &USED)?;
-        let limits = (0..spec.links.len())
-            .map(|i| {
-                model
-                    .kernel
-                    .joint_limits
-                    .get(i)
-                    .copied()
-                    .flatten()
-                    .unwrap_or([f64::NEG_INFINITY, f64::INFINITY])
-            })
-            .collect();
+        let limits = joint_limits(&model);
         let pose = (!fixed).then(|| Pose { rotation: task.rotation, ..Pose::default() });
         let nominal: Vec<f64> = spec.parameters.iter().map(|p| p.value).collect();
         let mut work = Work::default();
@@ -399,15 +389,14 @@ impl Value for Dual {
 /// A point in scaled coordinates with its cost and gradient there.
 type Scaled = (Vec<f64>, f64, Vec<f64>);
 
-/// Optimises `task` on `spec` (whose text is `source`): PANOC on the box of the free
+/// Optimises the task of `d` on its spec (whose text is `source`): PANOC on the box of the free
 /// parameters' bounds, in coordinates scaled to [0, 1] and the objective relative to its
 /// starting value.
-pub fn design(spec: &Spec, source: &str, task: Task) -> Result<Outcome, Error> {
+pub fn design(d: &Design<'_>, source: &str) -> Result<Outcome, Error> {
     use optimization_engine::constraints::Rectangle;
     use optimization_engine::panoc::{PANOCCache, PANOCOptimizer};
     use optimization_engine::{Problem, SolverError};
-    let d = Design::new(spec, task)?;
-    let free = &d.task.free;
+    let (spec, free) = (d.spec, &d.task.free);
     let start: Vec<f64> = free.iter().map(|f| spec.parameters[f.index].value).collect();
     let before = d.evaluate(&start);
     if before.unreached > 0 || before.beyond_limits > 0 {

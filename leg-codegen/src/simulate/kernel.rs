@@ -203,7 +203,9 @@ impl<const N: usize, B: BodyInput> Interpreted<N, B> {
         }
         Ok(Interpreted {
             name: k.name.clone(),
-            limits: joint_limits(&model),
+            limits: joint_limits(&model).try_into().map_err(|_| Error::Internal {
+                message: format!("{} joint limits for {N} joints", model.kernel.joint_limits.len()),
+            })?,
             functions: Functions::new(&model, &USED)?,
             work: RefCell::new((Vec::new(), Vec::new())),
             body: core::marker::PhantomData,
@@ -216,14 +218,13 @@ impl<const N: usize, B: BodyInput> Interpreted<N, B> {
 }
 
 /// The joints' ranges of motion, ±∞ where the spec gives none.
-pub(crate) fn joint_limits<const N: usize>(model: &Model) -> [[f64; 2]; N] {
-    std::array::from_fn(|i| {
-        model.kernel.joint_limits.get(i).copied().flatten().unwrap_or([f64::NEG_INFINITY, f64::INFINITY])
-    })
+pub(crate) fn joint_limits(model: &Model) -> Vec<[f64; 2]> {
+    let none = [f64::NEG_INFINITY, f64::INFINITY];
+    model.kernel.joint_limits.iter().map(|l| l.unwrap_or(none)).collect()
 }
 
 /// The first `N` entries (NaN past the end).
-fn array<const N: usize>(flat: &[f64]) -> [f64; N] {
+pub(crate) fn array<const N: usize>(flat: &[f64]) -> [f64; N] {
     std::array::from_fn(|i| flat.get(i).copied().unwrap_or(f64::NAN))
 }
 

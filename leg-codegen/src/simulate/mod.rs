@@ -7,7 +7,7 @@ pub mod scenario;
 
 use crate::validate::reference::Chain;
 use crate::{Error, Spec};
-use kernel::{BodyInput, Interpreted, Moving};
+use kernel::{BodyInput, Interpreted, Moving, array};
 use leg_interface::JointState;
 use leg_interface::model::{Fixed, FootKinematics, GravityTerms, InverseDynamics, Leg};
 use leg_sim::control::{Controller, Hold, Measured, Passive, Pd};
@@ -118,10 +118,6 @@ pub(crate) fn gait_of(path: &scenario::GaitPath, foot: impl FnOnce(&[f64]) -> [f
         forward: path.forward,
         up: path.up,
     }
-}
-
-fn array<const N: usize>(v: &[f64]) -> [f64; N] {
-    std::array::from_fn(|i| v.get(i).copied().unwrap_or(f64::NAN))
 }
 
 fn flags<const N: usize>(v: &Option<Vec<bool>>) -> [bool; N] {
