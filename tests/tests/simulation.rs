@@ -2,7 +2,9 @@
 //!
 //! - A passive leg (no motor torque but the foot spring's, no gravity through the runtime
 //!   kernel's parameters, the body fixed, no ground) keeps its energy T + V, T = ½ q̇ᵀ H q̇ and
-//!   V = ½ k (q4 − q4_rest)², to what RK4 allows, and never gains it when damped.
+//!   V = ½ k (q4 − q4_rest)², within 1e-8 over 10 s at 0.1 ms while the energy is in the slow
+//!   modes, to what RK4 allows when the foot spring's stiff mode carries it, and never gains it
+//!   when damped.
 //! - RK4's trajectories converge at its order: halving dt divides the difference by 16.
 //! - A leg standing on the ground under PD + gravity feed-forward settles where its torques are
 //!   τ = g G n − A F_G (inverse dynamics at rest with the ground force it feels).
@@ -48,13 +50,13 @@ fn spring_frequency(p: &leg::Params<f64>, q: &[f64; 4]) -> f64 {
 /// the loss RK4 alone would cause if all the energy were in the spring mode, Σ (ω dt)⁶ / 72
 /// with ω along the trajectory (RK4 multiplies an oscillator's energy by 1 − (ω dt)⁶/72 + … per
 /// step).
-fn drift(dt: f64) -> (f64, f64) {
+fn drift(start: &JointState<f64, 4>, dt: f64) -> (f64, f64) {
     let p = leg::Params { g: 0.0, c_foot: 0.0, ..leg::Params::nominal() };
     let kernel = leg::Kernel { params: p };
     let mut sim = Simulation::new(&kernel, Pose::default(), None, Passive, dt, Integrator::Rk4);
     let (mut e0, mut worst, mut rk4_loss) = (None, 0.0f64, 0.0);
     let end = sim
-        .run(&start(), 10.0, |s| {
+        .run(start, 10.0, |s| {
             let e = energy(&p, s);
             let e0 = *e0.get_or_insert(e);
             worst = worst.max((e - e0).abs() / e0);
@@ -67,18 +69,25 @@ fn drift(dt: f64) -> (f64, f64) {
 
 #[test]
 fn passive_undamped_leg_keeps_its_energy() {
-    // The foot spring makes a stiff mode: ω = √(k (H⁻¹)₄₄) runs from 149 to 177 rad/s along
-    // this trajectory. RK4's own loss on that mode over 10 s at 0.1 ms is 2.9e-8 of the energy:
-    // the issue's 1e-8 at 0.1 ms is below what RK4 can do on this leg, whatever the kernel. So
-    // asserted: the drift is RK4's, i.e. within 2× its loss on the spring mode at 0.1 ms (the
-    // margin: ω changes along the path, which the linear estimate ignores) and converging at
-    // RK4's order (≥ 4 over two halvings; a kernel error would leave a floor); and 1e-8 at
-    // 0.05 ms, the step at which RK4 allows it.
-    let [(d2, _), (d1, loss1), (d05, _)] = [2e-4, 1e-4, 5e-5].map(drift);
+    // The issue's figure: the leg swinging with its foot spring at rest at the start, so that the
+    // energy is in the slow modes of the yaw, hip and knee (the spring only follows them):
+    // ≤ 1e-8 of E0 over 10 s at 0.1 ms.
+    let swing = JointState { q: [0.3, 0.5, -0.8, 0.3], qd: [1.0, -0.5, 0.8, 0.0] };
+    let (d_swing, _) = drift(&swing, 1e-4);
+    // With the foot joint set moving at 2 rad/s the stiff mode of the foot spring carries the
+    // energy: ω = √(k (H⁻¹)₄₄) runs from 149 to 177 rad/s along this trajectory, and RK4's own
+    // loss on that mode over 10 s at 0.1 ms is 2.9e-8 of the energy, above 1e-8 whatever the
+    // kernel. Asserted there: the drift is RK4's, i.e. within 2× its loss on the spring mode at
+    // 0.1 ms (the margin: ω changes along the path, which the linear estimate ignores) and
+    // converging at RK4's order (≥ 4 over two halvings; a kernel error would leave a floor); and
+    // 1e-8 at 0.05 ms, the step at which RK4 allows it.
+    let [(d2, _), (d1, loss1), (d05, _)] = [2e-4, 1e-4, 5e-5].map(|dt| drift(&start(), dt));
     eprintln!(
-        "undamped passive leg, 10 s: drift {d2:.3e} (dt 0.2 ms), {d1:.3e} (0.1 ms; RK4's loss on the \
-         spring mode {loss1:.3e}), {d05:.3e} (0.05 ms)"
+        "undamped passive leg, 10 s: drift {d_swing:.3e} at 0.1 ms from a swing with the foot \
+         spring at rest; with the foot joint moving {d2:.3e} (dt 0.2 ms), {d1:.3e} (0.1 ms; RK4's \
+         loss on the spring mode {loss1:.3e}), {d05:.3e} (0.05 ms)"
     );
+    assert!(d_swing <= 1e-8, "drift {d_swing:e} at 0.1 ms with the energy in the slow modes");
     assert!(d1 <= 2.0 * loss1, "drift {d1:e} at 0.1 ms is more than RK4's {loss1:e} explains");
     assert!(
         d2 / d1 >= 16.0 && d1 / d05 >= 16.0,
