@@ -1,7 +1,8 @@
 //! The paper's leg as C (paper and derived form), for the benchmarks' C rows: written by the
-//! generator's builder and compiled with the system's C compiler as a release build would be
-//! (-O3; no contraction, so it computes the Rust kernels' bits; the baseline x86-64, as the Rust
-//! kernels are built).
+//! generator's builder and compiled with the system's C compiler at the profile's optimisation
+//! level (-O3 under `cargo bench`; CI's test-profile build, which only shows that the benchmarks
+//! build, takes -O0 and 47 s less); no contraction, so it computes the Rust kernels' bits; the
+//! baseline x86-64, as the Rust kernels are built.
 
 fn main() {
     let out = std::path::PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
@@ -14,11 +15,6 @@ fn main() {
             .out_dir(&out)
             .write()
             .unwrap_or_else(|e| panic!("{e}"));
-        cc::Build::new()
-            .file(&source)
-            .opt_level(3)
-            .flag("-std=c99")
-            .flag("-ffp-contract=off")
-            .compile(prefix);
+        cc::Build::new().file(&source).flag("-std=c99").flag("-ffp-contract=off").compile(prefix);
     }
 }

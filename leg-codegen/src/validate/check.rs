@@ -178,9 +178,8 @@ pub fn check(spec: &Spec, kernel: &Options, settings: &Settings) -> Result<Repor
     let chain = Chain::from_spec(spec);
     let ranges = settings.ranges.unwrap_or_else(|| Ranges::for_leg(&chain));
     let states = random_states(&chain, kernel.base_of(spec), &ranges, settings.samples, settings.seed);
-    // The largest |kernel − reference| of each output so far with its entry and state, and
-    // the largest |reference| (at least the floor of its unit).
-    let mut worst: Vec<Option<(f64, usize, usize)>> = vec![None; model.outputs.len()];
+    // The largest |reference| of each output (at least the floor of its unit); below, with the
+    // largest |kernel − reference| and its entry and state.
     let mut scale: Vec<f64> = model
         .outputs
         .iter()
@@ -197,40 +196,71 @@ pub fn check(spec: &Spec, kernel: &Options, settings: &Settings) -> Result<Repor
         })
         .collect();
     let solving = model.outputs.iter().any(|o| o.standard.is_some_and(|s| s.solves_h()));
-    for (k, x) in states.iter().enumerate() {
-        let vals = evaluate(&model, x);
-        let conditioning = if solving { conditioning(&chain, x) } else { 1.0 };
-        for (j, o) in model.outputs.iter().enumerate() {
-            let factor = if o.standard.is_some_and(|s| s.solves_h()) { conditioning } else { 1.0 };
-            let want = match (o.standard, &model.kernel.base_parameters, o.group) {
-                (Some(s), Some(b), _) if s.id == Id::BaseRegressor => {
-                    Some(oracle::base_regressor(&chain, x, &b.columns))
+    // The states in one contiguous chunk per core, merged in order: a later chunk's error
+    // replaces an earlier one only when larger, as one pass over all states would have it, so
+    // the report does not depend on the number of cores.
+    let scan = |first: usize, states: &[State]| {
+        let (mut worst, mut scale) = (vec![None; model.outputs.len()], scale.clone());
+        for (k, x) in states.iter().enumerate() {
+            let k = first + k;
+            let vals = evaluate(&model, x);
+            let conditioning = if solving { conditioning(&chain, x) } else { 1.0 };
+            for (j, o) in model.outputs.iter().enumerate() {
+                let factor = if o.standard.is_some_and(|s| s.solves_h()) { conditioning } else { 1.0 };
+                let want = match (o.standard, &model.kernel.base_parameters, o.group) {
+                    (Some(s), Some(b), _) if s.id == Id::BaseRegressor => {
+                        Some(oracle::base_regressor(&chain, x, &b.columns))
+                    }
+                    (Some(s), _, _) => oracle::value(&chain, s, x),
+                    // A group is its members one after the other.
+                    (None, _, Some(grp)) => grp
+                        .standards()
+                        .map(|s| oracle::value(&chain, s, x))
+                        .collect::<Option<Vec<_>>>()
+                        .map(|parts| parts.concat()),
+                    (None, _, None) => None,
+                };
+                let Some(want) = want else {
+                    continue;
+                };
+                let mut see = |d: f64, e: usize| {
+                    let d = if d.is_nan() { f64::INFINITY } else { d };
+                    if worst[j].is_none_or(|(m, _, _): (f64, usize, usize)| d > m) {
+                        worst[j] = Some((d, e, k));
+                    }
+                };
+                for (e, (g, w)) in vals[j].iter().zip(&want).enumerate() {
+                    scale[j] = scale[j].max(w.abs());
+                    see((g - w).abs() / factor, e);
                 }
-                (Some(s), _, _) => oracle::value(&chain, s, x),
-                // A group is its members one after the other.
-                (None, _, Some(grp)) => grp
-                    .standards()
-                    .map(|s| oracle::value(&chain, s, x))
-                    .collect::<Option<Vec<_>>>()
-                    .map(|parts| parts.concat()),
-                (None, _, None) => None,
-            };
-            let Some(want) = want else {
-                continue;
-            };
-            let mut see = |d: f64, e: usize| {
-                let d = if d.is_nan() { f64::INFINITY } else { d };
-                if worst[j].is_none_or(|(m, _, _)| d > m) {
-                    worst[j] = Some((d, e, k));
+                if want.len() != vals[j].len() {
+                    see(f64::INFINITY, 0);
                 }
-            };
-            for (e, (g, w)) in vals[j].iter().zip(&want).enumerate() {
-                scale[j] = scale[j].max(w.abs());
-                see((g - w).abs() / factor, e);
             }
-            if want.len() != vals[j].len() {
-                see(f64::INFINITY, 0);
+        }
+        (worst, scale)
+    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let chunk = states.len().div_ceil(cores).max(1);
+    let parts: Vec<_> = std::thread::scope(|s| {
+        let scan = &scan;
+        let handles: Vec<_> = states
+            .chunks(chunk)
+            .enumerate()
+            .map(|(i, part)| s.spawn(move || scan(i * chunk, part)))
+            .collect();
+        // A panic in a chunk is the panic a single pass would have raised.
+        handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
+    });
+    let mut worst: Vec<Option<(f64, usize, usize)>> = vec![None; model.outputs.len()];
+    for (part_worst, part_scale) in parts {
+        for (j, w) in part_worst.into_iter().enumerate() {
+            if let Some((d, _, _)) = w
+                && worst[j].is_none_or(|(m, _, _)| d > m)
+            {
+                worst[j] = w;
             }
+            scale[j] = scale[j].max(part_scale[j]);
         }
     }
     let outputs = model
