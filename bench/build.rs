@@ -1,8 +1,8 @@
 //! The paper's leg as C (paper and derived form), for the benchmarks' C rows: written by the
 //! generator's builder and compiled with the system's C compiler at the profile's optimisation
 //! level (-O3 under `cargo bench`; CI's test-profile build, which only shows that the benchmarks
-//! build, takes -O0 and 47 s less); no contraction, so it computes the Rust kernels' bits; the
-//! baseline x86-64, as the Rust kernels are built.
+//! build, takes -O0: 7 s of GCC against 34 s at -O3); no contraction, so it computes the Rust
+//! kernels' bits; the baseline x86-64, as the Rust kernels are built.
 
 fn main() {
     let out = std::path::PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));

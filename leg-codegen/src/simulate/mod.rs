@@ -55,8 +55,9 @@ pub fn leg_of(spec: &Spec) -> scenario::Leg {
 /// logged sample to `log` as a JSON line and calling `progress` with the simulated time; with
 /// `plot`, the picture of the run titled so.
 // `#[inline]` makes this a function the crate that calls it compiles (the command line), not
-// this library: its 24 instantiations of the simulation (12 joint counts × 2 bases) were a
-// third of the library's machine code, compiled again in its unit-test harness.
+// this library: its 24 instantiations of the simulation (12 joint counts × 2 bases) were 43% of
+// the library's LLVM IR (`cargo llvm-lines`: 1.30 M lines, 0.74 M without), compiled again in
+// its unit-test harness.
 #[inline]
 pub fn simulate(
     spec: &Spec,
