@@ -170,6 +170,16 @@ pub fn conditioning(chain: &Chain, x: &State) -> f64 {
     }
 }
 
+/// An output's largest error so far: (error, entry, state).
+type Worst = Option<(f64, usize, usize)>;
+
+/// Keeps `candidate` when it is larger than the error held: on a tie the earlier state stays.
+fn keep_larger(worst: &mut Worst, candidate: (f64, usize, usize)) {
+    if worst.is_none_or(|(m, _, _)| candidate.0 > m) {
+        *worst = Some(candidate);
+    }
+}
+
 /// Checks every output of the kernel of `spec` that `kernel` describes (its form and base;
 /// interpreted, with baked parameters) against the reference.
 pub fn check(spec: &Spec, kernel: &Options, settings: &Settings) -> Result<Report, Error> {
@@ -200,7 +210,7 @@ pub fn check(spec: &Spec, kernel: &Options, settings: &Settings) -> Result<Repor
     // replaces an earlier one only when larger, as one pass over all states would have it, so
     // the report does not depend on the number of cores.
     let scan = |first: usize, states: &[State]| {
-        let (mut worst, mut scale) = (vec![None; model.outputs.len()], scale.clone());
+        let (mut worst, mut scale): (Vec<Worst>, _) = (vec![None; model.outputs.len()], scale.clone());
         for (k, x) in states.iter().enumerate() {
             let k = first + k;
             let vals = evaluate(&model, x);
@@ -224,10 +234,7 @@ pub fn check(spec: &Spec, kernel: &Options, settings: &Settings) -> Result<Repor
                     continue;
                 };
                 let mut see = |d: f64, e: usize| {
-                    let d = if d.is_nan() { f64::INFINITY } else { d };
-                    if worst[j].is_none_or(|(m, _, _): (f64, usize, usize)| d > m) {
-                        worst[j] = Some((d, e, k));
-                    }
+                    keep_larger(&mut worst[j], (if d.is_nan() { f64::INFINITY } else { d }, e, k));
                 };
                 for (e, (g, w)) in vals[j].iter().zip(&want).enumerate() {
                     scale[j] = scale[j].max(w.abs());
@@ -252,13 +259,11 @@ pub fn check(spec: &Spec, kernel: &Options, settings: &Settings) -> Result<Repor
         // A panic in a chunk is the panic a single pass would have raised.
         handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
     });
-    let mut worst: Vec<Option<(f64, usize, usize)>> = vec![None; model.outputs.len()];
+    let mut worst: Vec<Worst> = vec![None; model.outputs.len()];
     for (part_worst, part_scale) in parts {
         for (j, w) in part_worst.into_iter().enumerate() {
-            if let Some((d, _, _)) = w
-                && worst[j].is_none_or(|(m, _, _)| d > m)
-            {
-                worst[j] = w;
+            if let Some(w) = w {
+                keep_larger(&mut worst[j], w);
             }
             scale[j] = scale[j].max(part_scale[j]);
         }
