@@ -17,6 +17,15 @@ leg_derive::leg_kernel!(
     module = derived_matrix
 );
 
+// The paper's leg on a fixed base (a rig: the base frame is the world), derived form: the model
+// of the Pinocchio anchors' fixed-base rows.
+leg_derive::leg_kernel!(
+    spec = "../specs/wright1999.yaml",
+    form = derived,
+    base = fixed,
+    module = derived_fixed
+);
+
 /// The C kernels of the paper's leg (`build.rs`), through leg-kernel's own `repr(C)` values.
 pub mod c {
     use leg_kernel::{BodyMotion, Euler321, GroundForce, JointState};

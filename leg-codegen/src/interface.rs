@@ -762,6 +762,20 @@ pub const GROUPS: &[OutputGroup] = &[
         kernel_type: "ControlStep",
         fields: &["tau", "foot_position", "foot_jacobian", "foot_jacobian_dot_qd"],
     },
+    OutputGroup {
+        name: "inverse_dynamics_derivatives",
+        doc: "The derivatives of inverse dynamics by the joint state and accelerations from shared work: ∂τ/∂q, ∂τ/∂q̇ and ∂τ/∂q̈ = H, what Pinocchio's computeRNEADerivatives gives (inverse_dynamics_dq, inverse_dynamics_dqd, mass_matrix).",
+        members: &[Id::InverseDynamicsDq, Id::InverseDynamicsDqd, Id::MassMatrix],
+        kernel_type: "InverseDynamicsPartials",
+        fields: &["dq", "dqd", "mass_matrix"],
+    },
+    OutputGroup {
+        name: "forward_dynamics_derivatives",
+        doc: "The derivatives of forward dynamics from shared work: ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ = H⁻¹, what Pinocchio's computeABADerivatives gives (forward_dynamics_dq, forward_dynamics_dqd, forward_dynamics_dtau).",
+        members: &[Id::ForwardDynamicsDq, Id::ForwardDynamicsDqd, Id::ForwardDynamicsDtau],
+        kernel_type: "ForwardDynamicsPartials",
+        fields: &["dq", "dqd", "dtau"],
+    },
 ];
 
 impl OutputGroup {

@@ -124,4 +124,11 @@ impl Scalar for Dual {
     fn sign(self) -> Self {
         Dual::constant(<F as Scalar>::sign(self.v))
     }
+    // The value fused as the f64 kernel fuses it; the derivative by the product and sum rules.
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        Dual {
+            v: <F as Scalar>::mul_add(self.v, a.v, b.v),
+            d: core::array::from_fn(|k| self.d[k] * a.v + self.v * a.d[k] + b.d[k]),
+        }
+    }
 }

@@ -19,5 +19,5 @@ pub use input::{
     BodyMotion, Down, Euler321, EulerAccelerations, EulerRates, GroundForce, GroundForceFoot, JointState,
     Quaternion, RotationMatrix,
 };
-pub use output::{ControlStep, InverseDynamicsWrench};
+pub use output::{ControlStep, ForwardDynamicsPartials, InverseDynamicsPartials, InverseDynamicsWrench};
 pub use scalar::Scalar;

@@ -48,3 +48,43 @@ impl<T: Copy + Default, const N: usize> Default for ControlStep<T, N> {
         }
     }
 }
+
+/// The derivatives of inverse dynamics by the joint state and accelerations (what Pinocchio's
+/// `computeRNEADerivatives` gives), from one function.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C)]
+pub struct InverseDynamicsPartials<T, const N: usize> {
+    /// ∂τ/∂q (`inverse_dynamics_dq`): row i, column j is ∂τ_i/∂q_j, N·m/rad.
+    pub dq: [[T; N]; N],
+    /// ∂τ/∂q̇ (`inverse_dynamics_dqd`), N·m·s/rad.
+    pub dqd: [[T; N]; N],
+    /// ∂τ/∂q̈ = H (`mass_matrix`), kg·m².
+    pub mass_matrix: [[T; N]; N],
+}
+
+impl<T: Copy + Default, const N: usize> Default for InverseDynamicsPartials<T, N> {
+    fn default() -> Self {
+        let z = [[T::default(); N]; N];
+        InverseDynamicsPartials { dq: z, dqd: z, mass_matrix: z }
+    }
+}
+
+/// The derivatives of forward dynamics (what Pinocchio's `computeABADerivatives` gives), from
+/// one function: a linearisation's A and B blocks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C)]
+pub struct ForwardDynamicsPartials<T, const N: usize> {
+    /// ∂q̈/∂q (`forward_dynamics_dq`): row i, column j is ∂q̈_i/∂q_j, 1/s².
+    pub dq: [[T; N]; N],
+    /// ∂q̈/∂q̇ (`forward_dynamics_dqd`), 1/s.
+    pub dqd: [[T; N]; N],
+    /// ∂q̈/∂τ = H⁻¹ (`forward_dynamics_dtau`), 1/(kg·m²).
+    pub dtau: [[T; N]; N],
+}
+
+impl<T: Copy + Default, const N: usize> Default for ForwardDynamicsPartials<T, N> {
+    fn default() -> Self {
+        let z = [[T::default(); N]; N];
+        ForwardDynamicsPartials { dq: z, dqd: z, dtau: z }
+    }
+}

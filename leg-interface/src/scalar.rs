@@ -37,10 +37,40 @@ pub trait Scalar:
     /// −1, 0 or 1 as `self` is negative, zero (either sign) or positive; 0 for NaN. Without a
     /// branch: the sign law of Coulomb friction in a straight-line kernel.
     fn sign(self) -> Self;
+    /// The sines and cosines of two angles at once, each bit for bit its `sin_cos` (for f64 one
+    /// SIMD evaluation, `leg_math::lanes::sincos64x4`; `sin_cos` of each otherwise, written out:
+    /// an array map would keep a loop through the stack where `sin_cos` is a call, as on the
+    /// firmware): the generated code's sines and cosines of its input angles, up to four at a
+    /// time.
+    #[inline(always)]
+    fn sin_cos2([a, b]: [Self; 2]) -> ([Self; 2], [Self; 2]) {
+        let ((sa, ca), (sb, cb)) = (a.sin_cos(), b.sin_cos());
+        ([sa, sb], [ca, cb])
+    }
+    /// [`Scalar::sin_cos2`] of three angles.
+    #[inline(always)]
+    fn sin_cos3([a, b, c]: [Self; 3]) -> ([Self; 3], [Self; 3]) {
+        let ((sa, ca), (sb, cb), (sc, cc)) = (a.sin_cos(), b.sin_cos(), c.sin_cos());
+        ([sa, sb, sc], [ca, cb, cc])
+    }
+    /// [`Scalar::sin_cos2`] of four angles.
+    #[inline(always)]
+    fn sin_cos4([a, b, c, d]: [Self; 4]) -> ([Self; 4], [Self; 4]) {
+        let ((sa, ca), (sb, cb)) = (a.sin_cos(), b.sin_cos());
+        let ((sc, cc), (sd, cd)) = (c.sin_cos(), d.sin_cos());
+        ([sa, sb, sc, sd], [ca, cb, cc, cd])
+    }
+    /// `self × a + b`, rounded once where the target has a fused multiply-add instruction
+    /// (`leg_math::mul_add64`), twice (as `self * a + b`) elsewhere: the generated code's sums of
+    /// products that the generator marks fused.
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        self * a + b
+    }
 }
 
 macro_rules! impl_scalar {
-    ($t:ty, $sincos:path, $tan:path, $asin:path, $acos:path, $atan2:path, $sqrt:path, $abs:path, $tanh:path) => {
+    ($t:ty, $(@sin_cos4($sincos4:path))? $sincos:path, $mul_add:path, $tan:path, $asin:path, $acos:path, $atan2:path, $sqrt:path, $abs:path, $tanh:path) => {
         impl Scalar for $t {
             const EPSILON: f64 = <$t>::EPSILON as f64;
             #[inline]
@@ -59,6 +89,28 @@ macro_rules! impl_scalar {
             #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
                 $sincos(self)
+            }
+            // Two or three angles take four lanes too (the others repeat the first, and are
+            // dropped): on AVX one register either way.
+            $(
+                #[inline(always)]
+                fn sin_cos2([a, b]: [Self; 2]) -> ([Self; 2], [Self; 2]) {
+                    let ([sa, sb, ..], [ca, cb, ..]) = $sincos4([a, b, a, a]);
+                    ([sa, sb], [ca, cb])
+                }
+                #[inline(always)]
+                fn sin_cos3([a, b, c]: [Self; 3]) -> ([Self; 3], [Self; 3]) {
+                    let ([sa, sb, sc, _], [ca, cb, cc, _]) = $sincos4([a, b, c, a]);
+                    ([sa, sb, sc], [ca, cb, cc])
+                }
+                #[inline(always)]
+                fn sin_cos4(x: [Self; 4]) -> ([Self; 4], [Self; 4]) {
+                    $sincos4(x)
+                }
+            )?
+            #[inline(always)]
+            fn mul_add(self, a: Self, b: Self) -> Self {
+                $mul_add(self, a, b)
             }
             #[inline]
             fn tan(self) -> Self {
@@ -99,7 +151,9 @@ macro_rules! impl_scalar {
 
 impl_scalar!(
     f64,
+    @sin_cos4(leg_math::lanes::sincos64x4)
     leg_math::sincos64,
+    leg_math::mul_add64,
     libm::tan,
     libm::asin,
     libm::acos,
@@ -111,6 +165,7 @@ impl_scalar!(
 impl_scalar!(
     f32,
     leg_math::sincos32,
+    leg_math::mul_add32,
     libm::tanf,
     libm::asinf,
     libm::acosf,
@@ -144,6 +199,12 @@ macro_rules! impl_scalar_lanes {
             #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
                 $sincos(self)
+            }
+            // wide's: fused exactly where `leg_math::mul_add64` and `mul_add32` are (the `fma`
+            // target feature, AArch64), so each lane rounds as the scalar kernel does.
+            #[inline(always)]
+            fn mul_add(self, a: Self, b: Self) -> Self {
+                <$t>::mul_add(self, a, b)
             }
             #[inline]
             fn tan(self) -> Self {

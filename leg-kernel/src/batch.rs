@@ -251,6 +251,52 @@ mod inputs {
         }
     }
 
+    impl<const W: usize, T: Lanes<W>, const N: usize> Lanes<W> for crate::InverseDynamicsPartials<T, N>
+    where
+        [[T; N]; N]: Lanes<W, Wide = [[T::Wide; N]; N]>,
+    {
+        type Wide = crate::InverseDynamicsPartials<T::Wide, N>;
+        #[inline]
+        fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+            crate::InverseDynamicsPartials {
+                dq: <[[T; N]; N]>::gather(|j| item(j).dq),
+                dqd: <[[T; N]; N]>::gather(|j| item(j).dqd),
+                mass_matrix: <[[T; N]; N]>::gather(|j| item(j).mass_matrix),
+            }
+        }
+        #[inline]
+        fn lane(wide: &Self::Wide, j: usize) -> Self {
+            crate::InverseDynamicsPartials {
+                dq: <[[T; N]; N]>::lane(&wide.dq, j),
+                dqd: <[[T; N]; N]>::lane(&wide.dqd, j),
+                mass_matrix: <[[T; N]; N]>::lane(&wide.mass_matrix, j),
+            }
+        }
+    }
+
+    impl<const W: usize, T: Lanes<W>, const N: usize> Lanes<W> for crate::ForwardDynamicsPartials<T, N>
+    where
+        [[T; N]; N]: Lanes<W, Wide = [[T::Wide; N]; N]>,
+    {
+        type Wide = crate::ForwardDynamicsPartials<T::Wide, N>;
+        #[inline]
+        fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+            crate::ForwardDynamicsPartials {
+                dq: <[[T; N]; N]>::gather(|j| item(j).dq),
+                dqd: <[[T; N]; N]>::gather(|j| item(j).dqd),
+                dtau: <[[T; N]; N]>::gather(|j| item(j).dtau),
+            }
+        }
+        #[inline]
+        fn lane(wide: &Self::Wide, j: usize) -> Self {
+            crate::ForwardDynamicsPartials {
+                dq: <[[T; N]; N]>::lane(&wide.dq, j),
+                dqd: <[[T; N]; N]>::lane(&wide.dqd, j),
+                dtau: <[[T; N]; N]>::lane(&wide.dtau, j),
+            }
+        }
+    }
+
     impl<const W: usize, T: Lanes<W>, A: Lanes<W>> Lanes<W> for BodyMotion<T, A>
     where
         [T; 3]: Lanes<W, Wide = [T::Wide; 3]>,

@@ -68,7 +68,9 @@ pub use leg_interface::input::{
     BodyMotion, Down, Euler321, EulerAccelerations, EulerRates, GroundForce, GroundForceFoot, JointState,
     Quaternion, RotationMatrix,
 };
-pub use leg_interface::output::{ControlStep, InverseDynamicsWrench};
+pub use leg_interface::output::{
+    ControlStep, ForwardDynamicsPartials, InverseDynamicsPartials, InverseDynamicsWrench,
+};
 pub use leg_interface::{Scalar, input, output};
 
 /// Whether `x` is finite: false for NaN (every comparison is) and for ±∞.

@@ -38,6 +38,16 @@ pub fn sincos_f64x4(x: f64x4) -> (f64x4, f64x4) {
     quadrant_f64x4(n, cast(s), cast(co))
 }
 
+/// Sine and cosine of four f64 angles in one evaluation of [`sincos_f64x4`] (one AVX register,
+/// or two SSE2 ones; branch-free where [`sincos64`] branches on the quadrant): each result has
+/// the bits [`sincos64`] gives its angle. The kernels compute the sines and cosines of their
+/// inputs (the joint angles, the Euler angles) this way, four at a time.
+#[inline(always)]
+pub fn sincos64x4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+    let (s, c) = sincos_f64x4(f64x4::new(x));
+    (s.to_array(), c.to_array())
+}
+
 /// Sine and cosine of eight f32 lanes.
 #[inline(always)]
 pub fn sincos_f32x8(x: f32x8) -> (f32x8, f32x8) {

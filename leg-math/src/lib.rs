@@ -1,7 +1,8 @@
 //! The floating-point functions of the kernels that `libm` does not give them as they need:
 //! sine and cosine for f64 cheap enough to inline (no call, around which a kernel must save
 //! every live register) and for f32 in single precision only (a Cortex-M4F has no
-//! double-precision FPU), and an f32 square root by the M4F's VSQRT instruction.
+//! double-precision FPU), an f32 square root by the M4F's VSQRT instruction, and the fused
+//! multiply-add of the target where it has one.
 //!
 //! One crate for the generated kernels (`leg-kernel`) and the generator's interpreter
 //! (`leg-codegen`), so that both compute the same bits. Accuracy is tested in
@@ -282,5 +283,69 @@ pub fn sqrt32(x: f32) -> f32 {
     }
 }
 
-#[cfg(feature = "simd")]
+/// a × b + c, with one rounding where the target has a fused multiply-add instruction (x86-64
+/// with the `fma` target feature, as `-C target-cpu=native` on any x86-64 since 2013 enables;
+/// AArch64 always), else as `a * b + c` with two. The generated kernels compute the sums of
+/// products the generator marks fused (`leg-codegen`'s IR) with it: on a target with FMA one
+/// instruction for two and one latency for two, and as before elsewhere, bit for bit.
+///
+/// Rust does not fuse `a * b + c` by itself (it changes the rounding), and `f64::mul_add` needs
+/// `std` (its software fallback is slow, which a kernel without FMA must not pay): hence the
+/// target's own instruction where it has one.
+#[inline(always)]
+pub fn mul_add64(a: f64, b: f64, c: f64) -> f64 {
+    #[cfg(all(target_arch = "x86_64", target_feature = "fma"))]
+    {
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_fmadd_sd, _mm_set_sd};
+        // SAFETY: the build enables the `fma` target feature (the cfg above), so every CPU it
+        // runs on has VFMADD; the intrinsics touch no memory.
+        #[allow(unsafe_code)]
+        unsafe {
+            _mm_cvtsd_f64(_mm_fmadd_sd(_mm_set_sd(a), _mm_set_sd(b), _mm_set_sd(c)))
+        }
+    }
+    #[cfg(target_arch = "aarch64")]
+    {
+        use core::arch::aarch64::{vdup_n_f64, vfma_f64, vget_lane_f64};
+        // SAFETY: NEON (with FMLA) is part of every AArch64 target; no memory is touched.
+        #[allow(unsafe_code)]
+        unsafe {
+            vget_lane_f64::<0>(vfma_f64(vdup_n_f64(c), vdup_n_f64(a), vdup_n_f64(b)))
+        }
+    }
+    #[cfg(not(any(all(target_arch = "x86_64", target_feature = "fma"), target_arch = "aarch64")))]
+    {
+        a * b + c
+    }
+}
+
+/// [`mul_add64`] in single precision (a Cortex-M4F's VFMA is not used: stable Rust has no
+/// scalar intrinsic for it there, so the firmware keeps two roundings).
+#[inline(always)]
+pub fn mul_add32(a: f32, b: f32, c: f32) -> f32 {
+    #[cfg(all(target_arch = "x86_64", target_feature = "fma"))]
+    {
+        use core::arch::x86_64::{_mm_cvtss_f32, _mm_fmadd_ss, _mm_set_ss};
+        // SAFETY: the build enables the `fma` target feature (the cfg above), so every CPU it
+        // runs on has VFMADD; the intrinsics touch no memory.
+        #[allow(unsafe_code)]
+        unsafe {
+            _mm_cvtss_f32(_mm_fmadd_ss(_mm_set_ss(a), _mm_set_ss(b), _mm_set_ss(c)))
+        }
+    }
+    #[cfg(target_arch = "aarch64")]
+    {
+        use core::arch::aarch64::{vdup_n_f32, vfma_f32, vget_lane_f32};
+        // SAFETY: NEON (with FMLA) is part of every AArch64 target; no memory is touched.
+        #[allow(unsafe_code)]
+        unsafe {
+            vget_lane_f32::<0>(vfma_f32(vdup_n_f32(c), vdup_n_f32(a), vdup_n_f32(b)))
+        }
+    }
+    #[cfg(not(any(all(target_arch = "x86_64", target_feature = "fma"), target_arch = "aarch64")))]
+    {
+        a * b + c
+    }
+}
+
 pub mod lanes;

@@ -26,6 +26,33 @@ macro_rules! same_as_singles {
     }};
 }
 
+// The derivative groups, on the kernels that derive the derivatives.
+macro_rules! derivatives_same_as_singles {
+    ($k:path, $t:ty, $n:literal, $chain:expr) => {{
+        use $k as k;
+        for x in samples(&$chain, 300, 6) {
+            let a = typed::<$t, $n, Euler321<$t>>(&x);
+            let d = k::inverse_dynamics_derivatives(&a.state, &a.qdd, &a.body, &a.force);
+            assert_eq!(d.dq, k::inverse_dynamics_dq(&a.state, &a.qdd, &a.body, &a.force));
+            assert_eq!(d.dqd, k::inverse_dynamics_dqd(&a.state, &a.qdd, &a.body, &a.force));
+            assert_eq!(d.mass_matrix, k::mass_matrix(&a.q));
+            let f = k::forward_dynamics_derivatives(&a.state, &a.tau, &a.body, &a.force);
+            assert_eq!(f.dq, k::forward_dynamics_dq(&a.state, &a.tau, &a.body, &a.force));
+            assert_eq!(f.dqd, k::forward_dynamics_dqd(&a.state, &a.tau, &a.body, &a.force));
+            assert_eq!(f.dtau, k::forward_dynamics_dtau(&a.state, &a.tau, &a.body, &a.force));
+        }
+    }};
+}
+
+#[test]
+fn derivative_groups_give_their_members_bit_for_bit() {
+    let chain = leg_codegen::validate::reference::Chain::from_spec(&wright());
+    derivatives_same_as_singles!(wright1999_derived, f64, 4, chain);
+    derivatives_same_as_singles!(wright1999_derived, f32, 4, chain);
+    let chain = leg_codegen::validate::reference::Chain::from_spec(&leg_tests::spec("quadruped"));
+    derivatives_same_as_singles!(quadruped, f64, 3, chain);
+}
+
 #[test]
 fn groups_give_their_members_bit_for_bit() {
     let chain = leg_codegen::validate::reference::Chain::from_spec(&wright());
@@ -49,6 +76,12 @@ fn a_fixed_base_has_the_groups_without_the_body() {
         assert_eq!(c.foot_jacobian, rig::foot_jacobian(&a.q));
         let w = rig::inverse_dynamics_wrench(&a.state, &a.qdd, &a.force);
         assert_eq!(w.shoulder_torque, rig::shoulder_torque(&a.state, &a.qdd, &a.force));
+        let d = rig::inverse_dynamics_derivatives(&a.state, &a.qdd, &a.force);
+        assert_eq!(d.dq, rig::inverse_dynamics_dq(&a.state, &a.qdd, &a.force));
+        assert_eq!(d.mass_matrix, rig::mass_matrix(&a.q));
+        let f = rig::forward_dynamics_derivatives(&a.state, &a.tau, &a.force);
+        assert_eq!(f.dq, rig::forward_dynamics_dq(&a.state, &a.tau, &a.force));
+        assert_eq!(f.dtau, rig::forward_dynamics_dtau(&a.state, &a.tau, &a.force));
     }
 }
 

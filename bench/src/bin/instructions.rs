@@ -18,6 +18,9 @@ const KERNELS: &[&str] = &[
     "control_step_derived",
     "control_step_singles",
     "inverse_dynamics_paper",
+    "inverse_dynamics_fixed",
+    "inverse_derivatives_group",
+    "forward_derivatives_group",
     "forward_dynamics_derived",
     "forward_dynamics_paper",
     "mass_matrix_paper",
@@ -92,6 +95,18 @@ fn main() {
         "inverse_dynamics_paper" => repeat(calls, |i| {
             let a = arg(i);
             black_box(paper::inverse_dynamics(&a.state, &a.qdd, &a.body, &a.force));
+        }),
+        "inverse_dynamics_fixed" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(leg_bench::derived_fixed::inverse_dynamics(&a.state, &a.qdd, &a.force));
+        }),
+        "inverse_derivatives_group" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(derived::inverse_dynamics_derivatives(&a.state, &a.qdd, &a.body, &a.force));
+        }),
+        "forward_derivatives_group" => repeat(calls, |i| {
+            let a = arg(i);
+            black_box(derived::forward_dynamics_derivatives(&a.state, &a.tau, &a.body, &a.force));
         }),
         "forward_dynamics_derived" => repeat(calls, |i| {
             let a = arg(i);

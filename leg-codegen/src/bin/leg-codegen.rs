@@ -840,8 +840,8 @@ fn table(
     prefix: &str,
 ) -> Result<(), Error> {
     out.line(format!(
-        "{:<26} {:>6} {:>5} {:>5} {:>5} {:>6} {:>12} {:>8}  status",
-        "output", "ops", "add", "mul", "trig", "depth", "max error", "tol"
+        "{:<26} {:>6} {:>5} {:>5} {:>5} {:>5} {:>6} {:>6} {:>12} {:>8}  status",
+        "output", "ops", "add", "mul", "fma", "trig", "depth", "cycles", "max error", "tol"
     ))?;
     for r in &report.outputs {
         let (err, tol, status) = match &r.verdict {
@@ -868,13 +868,15 @@ fn table(
             }
         };
         out.line(format!(
-            "{:<26} {:>6} {:>5} {:>5} {:>5} {:>6} {:>12} {:>8}  {status}",
+            "{:<26} {:>6} {:>5} {:>5} {:>5} {:>5} {:>6} {:>6} {:>12} {:>8}  {status}",
             r.name,
             r.ops.total(),
             r.ops.add,
             r.ops.mul,
+            r.ops.fma,
             r.ops.trig,
             r.depth,
+            r.cycles,
             err,
             tol
         ))?;

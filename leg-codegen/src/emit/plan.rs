@@ -60,6 +60,9 @@ pub(crate) enum Statement {
     One(NodeId),
     /// `(sin, cos) = sin_cos(angle)`.
     SinCos(NodeId, NodeId, NodeId),
+    /// Two to four of those at once (`T::sin_cos2` to `T::sin_cos4`), for angles that are
+    /// inputs: the first `len` of the (sin, cos, angle) triples.
+    SinCos4([(NodeId, NodeId, NodeId); 4], usize),
 }
 
 impl Statement {
@@ -67,6 +70,7 @@ impl Statement {
     pub fn width(&self) -> usize {
         match self {
             Statement::SinCos(..) => 2,
+            Statement::SinCos4(_, len) => 2 * len,
             Statement::One(_) => 1,
         }
     }
@@ -206,7 +210,8 @@ pub(crate) fn plan<'m>(model: &'m Model, output: &'m Output) -> Plan<'m> {
     let k = &model.kernel;
     let g: &Graph = &model.graph;
     let roots = &output.value.nodes;
-    let live = g.reachable(roots);
+    // What the body computes: a product fused into every multiply-add that reads it is not.
+    let live = g.computed(roots);
     let used = g.used_inputs(roots);
     let args = output
         .args
@@ -256,6 +261,7 @@ pub(crate) fn plan<'m>(model: &'m Model, output: &'m Output) -> Plan<'m> {
             }
         }
     }
+    let statements = batch_sin_cos(g, statements);
     let returns = match output.group {
         Some(grp) => {
             let mut at = 0;
@@ -294,6 +300,45 @@ pub(crate) fn plan<'m>(model: &'m Model, output: &'m Output) -> Plan<'m> {
         returns,
         inputs_read,
     }
+}
+
+/// The statements with the sin/cos pairs of input angles four at a time, each batch where its
+/// first pair was (the angles are inputs: every batch member's value is ready there).
+fn batch_sin_cos(g: &Graph, statements: Vec<Statement>) -> Vec<Statement> {
+    let of_input =
+        |st: &Statement| matches!(st, Statement::SinCos(_, _, a) if matches!(g.node(*a), Node::Input(_)));
+    let pairs: Vec<(NodeId, NodeId, NodeId)> = statements
+        .iter()
+        .filter(|st| of_input(st))
+        .map(|st| match *st {
+            Statement::SinCos(s, c, a) => (s, c, a),
+            _ => unreachable!("filtered to sin/cos pairs"),
+        })
+        .collect();
+    if pairs.len() < 2 {
+        return statements;
+    }
+    let mut batches = pairs.chunks(4).map(|chunk| {
+        let mut lanes = [chunk[0]; 4];
+        lanes[..chunk.len()].copy_from_slice(chunk);
+        match chunk.len() {
+            1 => Statement::SinCos(chunk[0].0, chunk[0].1, chunk[0].2),
+            n => Statement::SinCos4(lanes, n),
+        }
+    });
+    let mut seen = 0;
+    let mut out = Vec::with_capacity(statements.len());
+    for st in statements {
+        if !of_input(&st) {
+            out.push(st);
+            continue;
+        }
+        if seen % 4 == 0 {
+            out.extend(batches.next());
+        }
+        seen += 1;
+    }
+    out
 }
 
 /// A function's documentation: what it is, where its value comes from, its cost.

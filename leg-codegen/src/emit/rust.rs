@@ -571,6 +571,9 @@ fn statements(g: &Graph, plan: &Plan) -> String {
         for statement in chunk {
             match *statement {
                 Statement::SinCos(s, c, _) => write!(text, "t{}, t{},", s.0, c.0),
+                Statement::SinCos4(lanes, len) => {
+                    lanes[..len].iter().try_for_each(|(s, c, _)| write!(text, "t{}, t{},", s.0, c.0))
+                }
                 Statement::One(id) => write!(text, "t{},", id.0),
             }
             .expect("writes to a String");
@@ -600,9 +603,41 @@ fn statement(text: &mut String, g: &Graph, plan: &Plan, statement: &Statement) {
             text.push_str(".sin_cos();");
             return;
         }
+        Statement::SinCos4(lanes, len) => {
+            // ([s…], [c…]) = T::sin_cosN([angle…]).
+            let lanes = &lanes[..len];
+            text.push_str("([");
+            lanes.iter().for_each(|(s, _, _)| write!(text, "t{},", s.0).expect("writes to a String"));
+            text.push_str("], [");
+            lanes.iter().for_each(|(_, c, _)| write!(text, "t{},", c.0).expect("writes to a String"));
+            write!(text, "]) = T::sin_cos{len}([").expect("writes to a String");
+            for (_, _, a) in lanes {
+                write_name(text, plan, *a);
+                text.push(',');
+            }
+            text.push_str("]);");
+            return;
+        }
         Statement::One(id) => id,
     };
     write!(text, "t{} = ", id.0).expect("writes to a String");
+    if let Some(m) = g.fused(id) {
+        // (−a).mul_add(b, c) and a.mul_add(b, −c): the negations are exact, and LLVM folds them
+        // into the FNMADD and FMSUB forms.
+        if m.negate_product {
+            text.push_str("(-");
+            write_name(text, plan, m.a);
+            text.push(')');
+        } else {
+            write_name(text, plan, m.a);
+        }
+        text.push_str(".mul_add(");
+        write_name(text, plan, m.b);
+        text.push_str(if m.negate_addend { ", -" } else { ", " });
+        write_name(text, plan, m.c);
+        text.push_str(");");
+        return;
+    }
     let (a, b, sep, end) = match g.node(id) {
         Node::Const(bits) => {
             write!(text, "T::from_f64({});", lit_text(f64::from_bits(bits))).expect("writes to a String");

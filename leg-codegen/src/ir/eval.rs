@@ -1,12 +1,21 @@
 //! The interpreter: evaluates a graph in f64 with the kernels' own sine and cosine
-//! (`leg-math`) and `libm` for the rest, as the generated kernels do, so both round alike.
+//! (`leg-math`) and `libm` for the rest, and the nodes marked fused as multiply-adds, as the
+//! generated kernels do, so both round alike.
 
-use super::{Graph, Key, Node, NodeId};
+use super::{Graph, Key, MulAdd, Node, NodeId};
 use leg_interface::Scalar;
 
 /// One operation's value, from its children's (`at`) and an input's (`input`, by index), in
 /// the scalar the kernels are generic over (f64: `leg-math`'s sine and cosine, `libm`'s rest).
-fn op<T: Scalar>(node: Node, at: impl Fn(NodeId) -> T, input: impl FnOnce(u32) -> T) -> T {
+fn op<T: Scalar>(step: Step, at: impl Fn(NodeId) -> T, input: impl FnOnce(u32) -> T) -> T {
+    let node = match step {
+        Step::Node(node) => node,
+        Step::MulAdd(m) => {
+            let a = if m.negate_product { -at(m.a) } else { at(m.a) };
+            let c = if m.negate_addend { -at(m.c) } else { at(m.c) };
+            return a.mul_add(at(m.b), c);
+        }
+    };
     match node {
         Node::Const(bits) => T::from_f64(f64::from_bits(bits)),
         Node::Input(k) => input(k),
@@ -28,13 +37,26 @@ fn op<T: Scalar>(node: Node, at: impl Fn(NodeId) -> T, input: impl FnOnce(u32) -
     }
 }
 
+/// What the interpreter computes for a node: its operation, or its multiply-add form.
+#[derive(Debug, Clone, Copy)]
+enum Step {
+    Node(Node),
+    MulAdd(MulAdd),
+}
+
 impl<K: Key> Graph<K> {
+    /// How `id` is computed.
+    fn step(&self, id: NodeId) -> Step {
+        self.fused(id).map_or(Step::Node(self.node(id)), Step::MulAdd)
+    }
+
     /// Evaluates every node up to the largest root, with `input` giving the inputs' values.
     pub fn eval(&self, roots: &[NodeId], input: &dyn Fn(K) -> f64) -> Vec<f64> {
         let end = roots.iter().map(|r| r.index() + 1).max().unwrap_or(0);
         let mut v = vec![0.0f64; end];
         for i in 0..end {
-            let x = op::<f64>(self.nodes()[i], |id| v[id.index()], |k| input(self.inputs()[k as usize]));
+            let id = NodeId(i as u32);
+            let x = op::<f64>(self.step(id), |id| v[id.index()], |k| input(self.inputs()[k as usize]));
             v[i] = x;
         }
         roots.iter().map(|r| v[r.index()]).collect()
@@ -46,7 +68,7 @@ impl<K: Key> Graph<K> {
 /// keys of their inputs. Evaluates as [`Graph::eval`] does, operation for operation.
 #[derive(Debug, Clone)]
 pub struct Tape<K> {
-    nodes: Vec<Node>,
+    steps: Vec<Step>,
     keys: Vec<K>,
     roots: Vec<NodeId>,
 }
@@ -54,20 +76,22 @@ pub struct Tape<K> {
 impl<K: Key> Graph<K> {
     /// The tape of `roots`.
     pub fn tape(&self, roots: &[NodeId]) -> Tape<K> {
-        let live = self.reachable(roots);
+        let live = self.computed(roots);
         let mut new_id = vec![NodeId(0); live.len()];
-        let (mut nodes, mut keys) = (Vec::new(), Vec::new());
-        for (i, node) in self.nodes().iter().enumerate().filter(|&(i, _)| live.get(i) == Some(&true)) {
-            new_id[i] = NodeId(nodes.len() as u32);
-            nodes.push(match *node {
-                Node::Input(k) => {
+        let (mut steps, mut keys) = (Vec::new(), Vec::new());
+        for i in (0..live.len()).filter(|&i| live[i]) {
+            new_id[i] = NodeId(steps.len() as u32);
+            let at = |c: NodeId| new_id[c.index()];
+            steps.push(match self.step(NodeId(i as u32)) {
+                Step::Node(Node::Input(k)) => {
                     keys.push(self.inputs()[k as usize]);
-                    Node::Input(keys.len() as u32 - 1)
+                    Step::Node(Node::Input(keys.len() as u32 - 1))
                 }
-                n => n.map(|c| new_id[c.index()]),
+                Step::Node(n) => Step::Node(n.map(at)),
+                Step::MulAdd(m) => Step::MulAdd(MulAdd { a: at(m.a), b: at(m.b), c: at(m.c), ..m }),
             });
         }
-        Tape { nodes, keys, roots: roots.iter().map(|r| new_id[r.index()]).collect() }
+        Tape { steps, keys, roots: roots.iter().map(|r| new_id[r.index()]).collect() }
     }
 }
 
@@ -82,8 +106,8 @@ impl<K: Key> Tape<K> {
     /// [`Graph::eval`] does; in [`leg_interface::dual::Dual`] numbers, also the derivatives.
     pub fn eval<T: Scalar>(&self, inputs: &[T], work: &mut Vec<T>, out: &mut [T]) {
         work.clear();
-        for node in &self.nodes {
-            let x = op(*node, |id| work[id.index()], |k| inputs[k as usize]);
+        for step in &self.steps {
+            let x = op(*step, |id| work[id.index()], |k| inputs[k as usize]);
             work.push(x);
         }
         for (o, r) in out.iter_mut().zip(&self.roots) {

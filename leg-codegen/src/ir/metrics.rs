@@ -1,5 +1,6 @@
-//! How much code a set of outputs costs: operation counts, the critical path, and which sines
-//! and cosines pair up into one `sin_cos` call (the emitter pairs them the same way).
+//! How much code a set of outputs costs: operation counts, the critical path (in operations,
+//! and in cycles of a latency model), and which sines and cosines pair up into one `sin_cos`
+//! call (the emitter pairs them the same way).
 
 use super::{Graph, Key, Node, NodeId};
 use std::collections::BTreeMap;
@@ -7,10 +8,13 @@ use std::collections::BTreeMap;
 /// Operation counts of the code that computes a set of outputs.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct OpCounts {
-    /// Additions and subtractions.
+    /// Additions and subtractions (not fused).
     pub add: usize,
-    /// Multiplications.
+    /// Multiplications (not fused away).
     pub mul: usize,
+    /// Multiply-adds: an addition or subtraction with a product fused into it (one instruction
+    /// where the target has FMA, a multiplication and an addition elsewhere).
+    pub fma: usize,
     /// Divisions.
     pub div: usize,
     /// Negations, absolute values and signs.
@@ -25,7 +29,7 @@ pub struct OpCounts {
 impl OpCounts {
     /// All arithmetic operations and calls.
     pub fn total(&self) -> usize {
-        self.add + self.mul + self.div + self.neg + self.sqrt + self.trig
+        self.add + self.mul + self.fma + self.div + self.neg + self.sqrt + self.trig
     }
 }
 
@@ -33,10 +37,11 @@ impl std::fmt::Display for OpCounts {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "{} ops ({} add, {} mul, {} div, {} neg, {} sqrt, {} trig)",
+            "{} ops ({} add, {} mul, {} fma, {} div, {} neg, {} sqrt, {} trig)",
             self.total(),
             self.add,
             self.mul,
+            self.fma,
             self.div,
             self.neg,
             self.sqrt,
@@ -75,12 +80,14 @@ impl<K: Key> Graph<K> {
         by_angle
     }
 
-    /// Operation counts of the code computing `roots`.
+    /// Operation counts of the code computing `roots` (the nodes it computes: a product
+    /// fused into every node that reads it is not one).
     pub fn op_counts(&self, roots: &[NodeId]) -> OpCounts {
-        let live = self.reachable(roots);
+        let live = self.computed(roots);
         let mut c = OpCounts::default();
-        for (n, _) in self.nodes().iter().zip(&live).filter(|(_, l)| **l) {
+        for (i, (n, _)) in self.nodes().iter().zip(&live).enumerate().filter(|(_, (_, l))| **l) {
             match *n {
+                _ if self.fused(NodeId(i as u32)).is_some() => c.fma += 1,
                 Node::Const(_) | Node::Input(_) | Node::Sin(_) | Node::Cos(_) => {}
                 Node::Add(..) | Node::Sub(..) => c.add += 1,
                 Node::Mul(..) => c.mul += 1,
@@ -102,5 +109,32 @@ impl<K: Key> Graph<K> {
             d[i] = if leaf { 0 } else { 1 + n.children().map(|c| d[c.index()]).max().unwrap_or(0) };
         }
         roots.iter().map(|r| d[r.index()]).max().unwrap_or(0)
+    }
+
+    /// The critical path of the code computing `roots` in cycles: the latest of their ready
+    /// times in the model of [`latency`], every operation starting as soon as its operands
+    /// are ready (unbounded issue width: a lower bound on the time of one call).
+    pub fn critical_path(&self, roots: &[NodeId]) -> u32 {
+        roots.iter().map(|r| self.ready[r.index()]).max().unwrap_or(0)
+    }
+}
+
+/// The latency of an operation in cycles, in the model of the critical path: a current x86-64
+/// core's (AMD Zen 3 and 4, Intel since Skylake, from Agner Fog's instruction tables; a
+/// Cortex-M4F's are about a third as many cycles for add and multiply, 14 for divide and root).
+/// `fused`: the node is computed as a multiply-add. sin and cos are `leg_math::sincos64`'s
+/// chain of 19 dependent operations (the reduction and polynomial, inlined); the other
+/// transcendental functions are calls of that order.
+pub fn latency(node: Node, fused: bool) -> u32 {
+    match node {
+        Node::Const(_) | Node::Input(_) => 0,
+        Node::Add(..) | Node::Sub(..) if fused => 4,
+        Node::Add(..) | Node::Sub(..) | Node::Mul(..) => 3,
+        Node::Div(..) => 13,
+        Node::Sqrt(_) => 20,
+        Node::Neg(_) | Node::Abs(_) => 1,
+        Node::Sign(_) => 6,
+        Node::Sin(_) | Node::Cos(_) => 60,
+        Node::Tan(_) | Node::Asin(_) | Node::Acos(_) | Node::Atan2(..) | Node::Tanh(_) => 90,
     }
 }

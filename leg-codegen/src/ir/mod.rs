@@ -7,7 +7,13 @@
 //! order; an identical node is stored once (the memo table), which is the common-subexpression
 //! elimination. Constants are keyed by `f64::to_bits`. The simplifying constructors
 //! (`add`, `mul`, `sin`, …) are in [`build`], time derivatives in `diff`, the interpreter in
-//! `eval` and operation counts in `metrics`.
+//! `eval` and operation counts and the critical path in `metrics`.
+//!
+//! Each addition or subtraction with a product among its operands is marked, as it is stored,
+//! to be computed as one multiply-add ([`MulAdd`]): fused, one instruction and one rounding,
+//! where the target has FMA, and exactly `a * b + c` elsewhere. The mark depends only on the
+//! node and its operands, so the emitters and the interpreter, which all follow it, compute
+//! the same bits.
 
 use std::collections::HashMap;
 use std::fmt::Debug;
@@ -18,7 +24,7 @@ type Map<K, V> = HashMap<K, V, foldhash::fast::FixedState>;
 
 pub use diff::Rate;
 pub use eval::Tape;
-pub use metrics::{OpCounts, SinCos};
+pub use metrics::{OpCounts, SinCos, latency};
 
 pub mod build;
 mod diff;
@@ -126,6 +132,22 @@ impl Node {
     }
 }
 
+/// An addition or subtraction computed as one multiply-add `(±a) b + (±c)` with a product
+/// among its operands (`Scalar::mul_add`): one rounding where the target has FMA.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct MulAdd {
+    /// The product's first factor.
+    pub a: NodeId,
+    /// The product's second factor.
+    pub b: NodeId,
+    /// The addend.
+    pub c: NodeId,
+    /// The product is subtracted, c − a b: computed as (−a) b + c (exactly the same value).
+    pub negate_product: bool,
+    /// The addend is subtracted, a b − c: computed as a b + (−c).
+    pub negate_addend: bool,
+}
+
 /// A value per node of a graph, for the nodes that have one: a side table indexed by node id
 /// (cranelift's `SecondaryMap`), so that passes do not index raw vectors by `.index()`.
 #[derive(Debug, Clone)]
@@ -169,6 +191,10 @@ impl<T: Copy> NodeMap<T> {
 #[derive(Debug, Clone)]
 pub struct Graph<K> {
     nodes: Vec<Node>,
+    /// Per node, its multiply-add form if it has one.
+    fused: Vec<Option<MulAdd>>,
+    /// Per node, when its value is ready in the latency model of `metrics` (cycles).
+    ready: Vec<u32>,
     memo: Map<Node, NodeId>,
     inputs: Vec<K>,
     input_ids: Map<K, u32>,
@@ -176,7 +202,14 @@ pub struct Graph<K> {
 
 impl<K> Default for Graph<K> {
     fn default() -> Self {
-        Graph { nodes: Vec::new(), memo: Map::default(), inputs: Vec::new(), input_ids: Map::default() }
+        Graph {
+            nodes: Vec::new(),
+            fused: Vec::new(),
+            ready: Vec::new(),
+            memo: Map::default(),
+            inputs: Vec::new(),
+            input_ids: Map::default(),
+        }
     }
 }
 
@@ -234,9 +267,68 @@ impl<K: Key> Graph<K> {
             return id;
         }
         let id = NodeId(u32::try_from(self.nodes.len()).expect("more than 2^32 IR nodes"));
+        let (fused, ready) = self.schedule(node);
         self.nodes.push(node);
+        self.fused.push(fused);
+        self.ready.push(ready);
         self.memo.insert(node, id);
         id
+    }
+
+    /// A new node's multiply-add form and when it is ready. An addition or subtraction with a
+    /// product among its operands is always fused (it never costs an instruction more: a
+    /// product that other nodes read is computed for them anyway); of two products, the one
+    /// that gives the earlier result (on a tie, the first operand).
+    fn schedule(&self, node: Node) -> (Option<MulAdd>, u32) {
+        let ready = |id: NodeId| self.ready[id.index()];
+        let product = |id: NodeId| match self.node(id) {
+            Node::Mul(a, b) => Some((a, b)),
+            _ => None,
+        };
+        let candidates = match node {
+            Node::Add(x, y) => [(x, y, false, false), (y, x, false, false)],
+            Node::Sub(x, y) => [(x, y, false, true), (y, x, true, false)],
+            _ => {
+                let after = node.children().map(ready).max().unwrap_or(0);
+                return (None, after + latency(node, false));
+            }
+        };
+        let fused = candidates
+            .into_iter()
+            .filter_map(|(p, c, negate_product, negate_addend)| {
+                let (a, b) = product(p)?;
+                let at = ready(a).max(ready(b)).max(ready(c)) + latency(node, true);
+                Some((at, MulAdd { a, b, c, negate_product, negate_addend }))
+            })
+            .min_by_key(|(at, _)| *at);
+        match fused {
+            Some((at, m)) => (Some(m), at),
+            None => (None, node.children().map(ready).max().unwrap_or(0) + latency(node, false)),
+        }
+    }
+
+    /// The multiply-add form of a node, if it has one.
+    pub fn fused(&self, id: NodeId) -> Option<MulAdd> {
+        self.fused[id.index()]
+    }
+
+    /// The nodes the code computing `roots` evaluates: those reachable from them, a product
+    /// only if something other than the multiply-adds it is fused into reads it.
+    pub fn computed(&self, roots: &[NodeId]) -> Vec<bool> {
+        let mut live = vec![false; self.nodes.len()];
+        for r in roots {
+            live[r.index()] = true;
+        }
+        for i in (0..self.nodes.len()).rev() {
+            if !live[i] {
+                continue;
+            }
+            match self.fused[i] {
+                Some(m) => [m.a, m.b, m.c].into_iter().for_each(|c| live[c.index()] = true),
+                None => self.nodes[i].children().for_each(|c| live[c.index()] = true),
+            }
+        }
+        live
     }
 
     /// A constant node.

@@ -66,6 +66,9 @@ pub struct OutputCheck {
     pub ops: OpCounts,
     /// Its critical path: the longest chain of dependent operations (a sin or cos counts one).
     pub depth: usize,
+    /// Its critical path in cycles, weighted by the latency of each operation (multiply-adds
+    /// fused; `ir::latency`).
+    pub cycles: u32,
     /// What the check found.
     pub verdict: Verdict,
 }
@@ -296,6 +299,7 @@ pub fn check(spec: &Spec, kernel: &Options, settings: &Settings) -> Result<Repor
                 name: o.name.clone(),
                 ops: model.graph.op_counts(&o.value.nodes),
                 depth: model.graph.depth(&o.value.nodes),
+                cycles: model.graph.critical_path(&o.value.nodes),
                 verdict,
             }
         })

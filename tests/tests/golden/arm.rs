@@ -24,7 +24,7 @@ pub use ::leg_kernel::{EulerAccelerations, EulerRates};
 ///
 /// Paper form: the spec's formula.
 /// The 2×2 mass matrix.
-/// Generated from `arm` by leg-codegen: 5 ops (2 add, 2 mul, 0 div, 0 neg, 0 sqrt, 1 trig).
+/// Generated from `arm` by leg-codegen: 3 ops (0 add, 0 mul, 2 fma, 0 div, 0 neg, 0 sqrt, 1 trig).
 ///
 /// # Arguments
 /// - `q`: joint angles q, rad
@@ -36,23 +36,21 @@ pub use ::leg_kernel::{EulerAccelerations, EulerRates};
 #[must_use]
 pub fn mass_matrix<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [[T; 2]; 2] {
     let [_, q2] = *q;
-    let [t5, t10, t18, t21, t22, t23, t24, t25, t26]: [T; 9];
+    let [t5, t10, t18, t21, t23, t24, t26]: [T; 7];
     t5 = T::from_f64(0.5);
     t10 = q2.cos();
     t18 = T::from_f64(0.3);
     t21 = T::from_f64(0.15);
-    t22 = t10 * t21;
     t23 = T::from_f64(0.12);
-    t24 = t22 + t23;
-    t25 = t10 * t18;
-    t26 = t5 + t25;
+    t24 = t10.mul_add(t21, t23);
+    t26 = t10.mul_add(t18, t5);
     [[t26, t24], [t24, t23]]
 }
 /// The gravity torques g G n of eq 18 (eq 24): the joint torques that hold the leg still against gravity.
 ///
 /// Paper form: the spec's formula.
 /// Gravity torques.
-/// Generated from `arm` by leg-codegen: 10 ops (2 add, 6 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
+/// Generated from `arm` by leg-codegen: 8 ops (0 add, 4 mul, 2 fma, 0 div, 0 neg, 0 sqrt, 2 trig).
 ///
 /// # Arguments
 /// - `q`: joint angles q, rad
@@ -69,19 +67,15 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 ) -> [T; 2] {
     let [q1, q2] = *q;
     let _ = attitude;
-    let [t0, t3, t4, t9, t10, t11, t12, t13, t18, t27, t28, t30, t31, t32, t33, t34,
-    ]: [T; 16];
+    let [t0, t3, t4, t9, t10, t12, t13, t18, t27, t28, t31, t32, t33, t34]: [T; 14];
     t0 = T::from_f64(9.81);
-    (t3, t4) = q1.sin_cos();
-    (t9, t10) = q2.sin_cos();
-    t11 = t3 * t10;
+    ([t3, t9], [t4, t10]) = T::sin_cos2([q1, q2]);
     t12 = t4 * t9;
-    t13 = t11 + t12;
+    t13 = t3.mul_add(t10, t12);
     t18 = T::from_f64(0.3);
     t27 = T::from_f64(0.9);
     t28 = t3 * t27;
-    t30 = t13 * t18;
-    t31 = t28 + t30;
+    t31 = t13.mul_add(t18, t28);
     t32 = t0 * t31;
     t33 = T::from_f64(2.943);
     t34 = t13 * t33;
@@ -90,7 +84,7 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 /// The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components.
 ///
 /// Paper form: the spec's formula.
-/// Generated from `arm` by leg-codegen: 14 ops (4 add, 8 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
+/// Generated from `arm` by leg-codegen: 10 ops (0 add, 4 mul, 4 fma, 0 div, 0 neg, 0 sqrt, 2 trig).
 ///
 /// # Arguments
 /// - `q`: joint angles q, rad
@@ -102,25 +96,19 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 #[must_use]
 pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
     let [q1, q2] = *q;
-    let [t1, t3, t4, t5, t6, t7, t9, t10, t11, t12, t13, t14, t15, t16, t17, t19, t20,
-    t35, t36]: [T; 19];
+    let [t1, t3, t4, t9, t10, t5, t6, t7, t12, t13, t15, t16, t17, t35, t36]: [T; 15];
     t1 = T::from_f64(0.0);
-    (t3, t4) = q1.sin_cos();
+    ([t3, t9], [t4, t10]) = T::sin_cos2([q1, q2]);
     t5 = T::from_f64(0.5);
     t6 = t3 * t5;
     t7 = t4 * t5;
-    (t9, t10) = q2.sin_cos();
-    t11 = t3 * t10;
     t12 = t4 * t9;
-    t13 = t11 + t12;
-    t14 = t4 * t10;
+    t13 = t3.mul_add(t10, t12);
     t15 = t3 * t9;
-    t16 = t14 - t15;
+    t16 = t4.mul_add(t10, -t15);
     t17 = T::from_f64(0.6);
-    t19 = t13 * t17;
-    t20 = t16 * t17;
-    t35 = t6 + t19;
-    t36 = t7 + t20;
+    t35 = t13.mul_add(t17, t6);
+    t36 = t16.mul_add(t17, t7);
     [t35, t1, t36]
 }
 /// The `arm` kernel as a value (`leg_kernel::model`), zero-sized: its trait methods are this module's functions.

@@ -88,7 +88,7 @@ impl<T: ::leg_kernel::Scalar> Default for Params<T> {
 ///
 /// Paper form: the spec's formula.
 /// The 2×2 mass matrix.
-/// Generated from `arm` by leg-codegen: 21 ops (8 add, 12 mul, 0 div, 0 neg, 0 sqrt, 1 trig).
+/// Generated from `arm` by leg-codegen: 15 ops (1 add, 6 mul, 7 fma, 0 div, 0 neg, 0 sqrt, 1 trig).
 ///
 /// # Arguments
 /// - `p`: the link parameters
@@ -107,38 +107,32 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [[T; 2
     let m1 = p.m1;
     let m2 = p.m2;
     let i2 = p.i2;
-    let [t9, t13, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35, t36, t37, t38, t39,
-    t40, t41, t42, t43, t44, t45, t46]: [T; 23];
+    let [t9, t13, t26, t27, t29, t31, t32, t33, t35, t36, t37, t38, t39, t40, t42, t44,
+    t46]: [T; 17];
     t9 = T::from_f64(0.05);
     t13 = q2.cos();
     t26 = lc2 * lc2;
     t27 = l1 * lc2;
-    t28 = t13 * t27;
-    t29 = t26 + t28;
-    t30 = m2 * t29;
-    t31 = i2 + t30;
+    t29 = t13.mul_add(t27, t26);
+    t31 = m2.mul_add(t29, i2);
     t32 = t9 + i2;
     t33 = lc1 * lc1;
-    t34 = m1 * t33;
-    t35 = t32 + t34;
+    t35 = m1.mul_add(t33, t32);
     t36 = l1 * l1;
-    t37 = t26 + t36;
+    t37 = lc2.mul_add(lc2, t36);
     t38 = T::from_f64(2.0);
     t39 = l1 * t38;
     t40 = lc2 * t39;
-    t41 = t13 * t40;
-    t42 = t37 + t41;
-    t43 = m2 * t42;
-    t44 = t35 + t43;
-    t45 = m2 * t26;
-    t46 = i2 + t45;
+    t42 = t13.mul_add(t40, t37);
+    t44 = m2.mul_add(t42, t35);
+    t46 = m2.mul_add(t26, i2);
     [[t44, t31], [t31, t46]]
 }
 /// The gravity torques g G n of eq 18 (eq 24): the joint torques that hold the leg still against gravity.
 ///
 /// Paper form: the spec's formula.
 /// Gravity torques.
-/// Generated from `arm` by leg-codegen: 16 ops (3 add, 11 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
+/// Generated from `arm` by leg-codegen: 13 ops (0 add, 8 mul, 3 fma, 0 div, 0 neg, 0 sqrt, 2 trig).
 ///
 /// # Arguments
 /// - `p`: the link parameters
@@ -163,20 +157,16 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
     let m1 = p.m1;
     let m2 = p.m2;
     let g = p.g;
-    let [t3, t4, t12, t13, t14, t15, t16, t47, t48, t49, t50, t51, t53, t54, t55, t56,
-    t57, t58]: [T; 18];
-    (t3, t4) = q1.sin_cos();
-    (t12, t13) = q2.sin_cos();
-    t14 = t3 * t13;
+    let [t3, t4, t12, t13, t15, t16, t48, t49, t50, t51, t54, t55, t56, t57, t58,
+    ]: [T; 15];
+    ([t3, t12], [t4, t13]) = T::sin_cos2([q1, q2]);
     t15 = t4 * t12;
-    t16 = t14 + t15;
-    t47 = lc1 * m1;
+    t16 = t3.mul_add(t13, t15);
     t48 = l1 * m2;
-    t49 = t47 + t48;
+    t49 = lc1.mul_add(m1, t48);
     t50 = t3 * t49;
     t51 = lc2 * m2;
-    t53 = t16 * t51;
-    t54 = t50 + t53;
+    t54 = t16.mul_add(t51, t50);
     t55 = g * t54;
     t56 = g * m2;
     t57 = lc2 * t56;
@@ -186,7 +176,7 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 /// The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components.
 ///
 /// Paper form: the spec's formula.
-/// Generated from `arm` by leg-codegen: 14 ops (4 add, 8 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
+/// Generated from `arm` by leg-codegen: 10 ops (0 add, 4 mul, 4 fma, 0 div, 0 neg, 0 sqrt, 2 trig).
 ///
 /// # Arguments
 /// - `p`: the link parameters
@@ -200,24 +190,18 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 pub fn foot_position<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 3] {
     let [q1, q2] = *q;
     let l1 = p.l1;
-    let [t1, t3, t4, t7, t8, t12, t13, t14, t15, t16, t17, t18, t19, t20, t22, t23, t59,
-    t60]: [T; 18];
+    let [t1, t3, t4, t12, t13, t7, t8, t15, t16, t18, t19, t20, t59, t60]: [T; 14];
     t1 = T::from_f64(0.0);
-    (t3, t4) = q1.sin_cos();
+    ([t3, t12], [t4, t13]) = T::sin_cos2([q1, q2]);
     t7 = t3 * l1;
     t8 = t4 * l1;
-    (t12, t13) = q2.sin_cos();
-    t14 = t3 * t13;
     t15 = t4 * t12;
-    t16 = t14 + t15;
-    t17 = t4 * t13;
+    t16 = t3.mul_add(t13, t15);
     t18 = t3 * t12;
-    t19 = t17 - t18;
+    t19 = t4.mul_add(t13, -t18);
     t20 = T::from_f64(0.6);
-    t22 = t16 * t20;
-    t23 = t19 * t20;
-    t59 = t7 + t22;
-    t60 = t8 + t23;
+    t59 = t16.mul_add(t20, t7);
+    t60 = t19.mul_add(t20, t8);
     [t59, t1, t60]
 }
 /// The `arm` kernel as a value (`leg_kernel::model`): its trait methods are this module's functions evaluated with `params`.

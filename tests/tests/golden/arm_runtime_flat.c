@@ -73,6 +73,28 @@ static inline float leg_fabs32(float x) {
     return leg_from_bits32(leg_bits32(x) & 0x7fffffffU);
 }
 
+/* a b + c as leg-math's mul_add64 computes it: one rounding where the compiler targets FMA on
+ * x86-64 (__FMA__: -mfma, or -march=native on any x86-64 since 2013) or on AArch64, as rustc
+ * with the `fma` target feature does; else a * b + c. (Elsewhere, compile with
+ * -ffp-contract=off for the Rust kernels' bits: GCC fuses a * b + c by default where the
+ * target can.) */
+LEG_ALWAYS_INLINE double leg_mul_add64(double a, double b, double c) {
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__FMA__) || defined(__aarch64__))
+    return __builtin_fma(a, b, c);
+#else
+    return a * b + c;
+#endif
+}
+
+/* leg_mul_add64 in single precision. */
+LEG_ALWAYS_INLINE float leg_mul_add32(float a, float b, float c) {
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__FMA__) || defined(__aarch64__))
+    return __builtin_fmaf(a, b, c);
+#else
+    return a * b + c;
+#endif
+}
+
 /* x 2^n (musl's scalbn). */
 static inline double leg_scalbn64(double x, int n) {
     double y = x;
@@ -726,25 +748,19 @@ void arm_runtime_flat_mass_matrix_f32(const arm_runtime_flat_params_f32_t *ARM_R
     leg_sincos32(q2, &t13_other, &t13);
     const float t26 = lc2 * lc2;
     const float t27 = l1 * lc2;
-    const float t28 = t13 * t27;
-    const float t29 = t26 + t28;
-    const float t30 = m2 * t29;
-    const float t31 = i2 + t30;
+    const float t29 = leg_mul_add32(t13, t27, t26);
+    const float t31 = leg_mul_add32(m2, t29, i2);
     const float t32 = t9 + i2;
     const float t33 = lc1 * lc1;
-    const float t34 = m1 * t33;
-    const float t35 = t32 + t34;
+    const float t35 = leg_mul_add32(m1, t33, t32);
     const float t36 = l1 * l1;
-    const float t37 = t26 + t36;
+    const float t37 = leg_mul_add32(lc2, lc2, t36);
     const float t38 = 2.0f;
     const float t39 = l1 * t38;
     const float t40 = lc2 * t39;
-    const float t41 = t13 * t40;
-    const float t42 = t37 + t41;
-    const float t43 = m2 * t42;
-    const float t44 = t35 + t43;
-    const float t45 = m2 * t26;
-    const float t46 = i2 + t45;
+    const float t42 = leg_mul_add32(t13, t40, t37);
+    const float t44 = leg_mul_add32(m2, t42, t35);
+    const float t46 = leg_mul_add32(m2, t26, i2);
     out[0][0] = t44;
     out[0][1] = t31;
     out[1][0] = t31;
@@ -765,16 +781,13 @@ void arm_runtime_flat_gravity_terms_f32(const arm_runtime_flat_params_f32_t *ARM
     leg_sincos32(q1, &t3, &t4);
     float t12, t13;
     leg_sincos32(q2, &t12, &t13);
-    const float t14 = t3 * t13;
     const float t15 = t4 * t12;
-    const float t16 = t14 + t15;
-    const float t47 = lc1 * m1;
+    const float t16 = leg_mul_add32(t3, t13, t15);
     const float t48 = l1 * m2;
-    const float t49 = t47 + t48;
+    const float t49 = leg_mul_add32(lc1, m1, t48);
     const float t50 = t3 * t49;
     const float t51 = lc2 * m2;
-    const float t53 = t16 * t51;
-    const float t54 = t50 + t53;
+    const float t54 = leg_mul_add32(t16, t51, t50);
     const float t55 = g * t54;
     const float t56 = g * m2;
     const float t57 = lc2 * t56;
@@ -790,21 +803,17 @@ void arm_runtime_flat_foot_position_f32(const arm_runtime_flat_params_f32_t *ARM
     const float t1 = 0.0f;
     float t3, t4;
     leg_sincos32(q1, &t3, &t4);
-    const float t7 = t3 * l1;
-    const float t8 = t4 * l1;
     float t12, t13;
     leg_sincos32(q2, &t12, &t13);
-    const float t14 = t3 * t13;
+    const float t7 = t3 * l1;
+    const float t8 = t4 * l1;
     const float t15 = t4 * t12;
-    const float t16 = t14 + t15;
-    const float t17 = t4 * t13;
+    const float t16 = leg_mul_add32(t3, t13, t15);
     const float t18 = t3 * t12;
-    const float t19 = t17 - t18;
+    const float t19 = leg_mul_add32(t4, t13, -t18);
     const float t20 = 0.6f;
-    const float t22 = t16 * t20;
-    const float t23 = t19 * t20;
-    const float t59 = t7 + t22;
-    const float t60 = t8 + t23;
+    const float t59 = leg_mul_add32(t16, t20, t7);
+    const float t60 = leg_mul_add32(t19, t20, t8);
     out[0] = t59;
     out[1] = t1;
     out[2] = t60;
@@ -823,25 +832,19 @@ void arm_runtime_flat_mass_matrix_f64(const arm_runtime_flat_params_f64_t *ARM_R
     leg_sincos64(q2, &t13_other, &t13);
     const double t26 = lc2 * lc2;
     const double t27 = l1 * lc2;
-    const double t28 = t13 * t27;
-    const double t29 = t26 + t28;
-    const double t30 = m2 * t29;
-    const double t31 = i2 + t30;
+    const double t29 = leg_mul_add64(t13, t27, t26);
+    const double t31 = leg_mul_add64(m2, t29, i2);
     const double t32 = t9 + i2;
     const double t33 = lc1 * lc1;
-    const double t34 = m1 * t33;
-    const double t35 = t32 + t34;
+    const double t35 = leg_mul_add64(m1, t33, t32);
     const double t36 = l1 * l1;
-    const double t37 = t26 + t36;
+    const double t37 = leg_mul_add64(lc2, lc2, t36);
     const double t38 = 2.0;
     const double t39 = l1 * t38;
     const double t40 = lc2 * t39;
-    const double t41 = t13 * t40;
-    const double t42 = t37 + t41;
-    const double t43 = m2 * t42;
-    const double t44 = t35 + t43;
-    const double t45 = m2 * t26;
-    const double t46 = i2 + t45;
+    const double t42 = leg_mul_add64(t13, t40, t37);
+    const double t44 = leg_mul_add64(m2, t42, t35);
+    const double t46 = leg_mul_add64(m2, t26, i2);
     out[0][0] = t44;
     out[0][1] = t31;
     out[1][0] = t31;
@@ -862,16 +865,13 @@ void arm_runtime_flat_gravity_terms_f64(const arm_runtime_flat_params_f64_t *ARM
     leg_sincos64(q1, &t3, &t4);
     double t12, t13;
     leg_sincos64(q2, &t12, &t13);
-    const double t14 = t3 * t13;
     const double t15 = t4 * t12;
-    const double t16 = t14 + t15;
-    const double t47 = lc1 * m1;
+    const double t16 = leg_mul_add64(t3, t13, t15);
     const double t48 = l1 * m2;
-    const double t49 = t47 + t48;
+    const double t49 = leg_mul_add64(lc1, m1, t48);
     const double t50 = t3 * t49;
     const double t51 = lc2 * m2;
-    const double t53 = t16 * t51;
-    const double t54 = t50 + t53;
+    const double t54 = leg_mul_add64(t16, t51, t50);
     const double t55 = g * t54;
     const double t56 = g * m2;
     const double t57 = lc2 * t56;
@@ -887,21 +887,17 @@ void arm_runtime_flat_foot_position_f64(const arm_runtime_flat_params_f64_t *ARM
     const double t1 = 0.0;
     double t3, t4;
     leg_sincos64(q1, &t3, &t4);
-    const double t7 = t3 * l1;
-    const double t8 = t4 * l1;
     double t12, t13;
     leg_sincos64(q2, &t12, &t13);
-    const double t14 = t3 * t13;
+    const double t7 = t3 * l1;
+    const double t8 = t4 * l1;
     const double t15 = t4 * t12;
-    const double t16 = t14 + t15;
-    const double t17 = t4 * t13;
+    const double t16 = leg_mul_add64(t3, t13, t15);
     const double t18 = t3 * t12;
-    const double t19 = t17 - t18;
+    const double t19 = leg_mul_add64(t4, t13, -t18);
     const double t20 = 0.6;
-    const double t22 = t16 * t20;
-    const double t23 = t19 * t20;
-    const double t59 = t7 + t22;
-    const double t60 = t8 + t23;
+    const double t59 = leg_mul_add64(t16, t20, t7);
+    const double t60 = leg_mul_add64(t19, t20, t8);
     out[0] = t59;
     out[1] = t1;
     out[2] = t60;

@@ -133,7 +133,7 @@ extern const arm_runtime_flat_params_f64_t arm_runtime_flat_params_nominal_f64;
  *
  * Paper form: the spec's formula.
  * The 2×2 mass matrix.
- * Generated from `arm` by leg-codegen: 21 ops (8 add, 12 mul, 0 div, 0 neg, 0 sqrt, 1 trig).
+ * Generated from `arm` by leg-codegen: 15 ops (1 add, 6 mul, 7 fma, 0 div, 0 neg, 0 sqrt, 1 trig).
  *
  * Arguments (arrays and structs must not overlap):
  * - `p`: the link parameters
@@ -149,7 +149,7 @@ void arm_runtime_flat_mass_matrix_f32(const arm_runtime_flat_params_f32_t *ARM_R
  *
  * Paper form: the spec's formula.
  * Gravity torques.
- * Generated from `arm` by leg-codegen: 16 ops (3 add, 11 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
+ * Generated from `arm` by leg-codegen: 13 ops (0 add, 8 mul, 3 fma, 0 div, 0 neg, 0 sqrt, 2 trig).
  *
  * Arguments (arrays and structs must not overlap):
  * - `p`: the link parameters
@@ -165,7 +165,7 @@ void arm_runtime_flat_gravity_terms_f32(const arm_runtime_flat_params_f32_t *ARM
  * The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components.
  *
  * Paper form: the spec's formula.
- * Generated from `arm` by leg-codegen: 14 ops (4 add, 8 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
+ * Generated from `arm` by leg-codegen: 10 ops (0 add, 4 mul, 4 fma, 0 div, 0 neg, 0 sqrt, 2 trig).
  *
  * Arguments (arrays and structs must not overlap):
  * - `p`: the link parameters
@@ -181,7 +181,7 @@ void arm_runtime_flat_foot_position_f32(const arm_runtime_flat_params_f32_t *ARM
  *
  * Paper form: the spec's formula.
  * The 2×2 mass matrix.
- * Generated from `arm` by leg-codegen: 21 ops (8 add, 12 mul, 0 div, 0 neg, 0 sqrt, 1 trig).
+ * Generated from `arm` by leg-codegen: 15 ops (1 add, 6 mul, 7 fma, 0 div, 0 neg, 0 sqrt, 1 trig).
  *
  * Arguments (arrays and structs must not overlap):
  * - `p`: the link parameters
@@ -197,7 +197,7 @@ void arm_runtime_flat_mass_matrix_f64(const arm_runtime_flat_params_f64_t *ARM_R
  *
  * Paper form: the spec's formula.
  * Gravity torques.
- * Generated from `arm` by leg-codegen: 16 ops (3 add, 11 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
+ * Generated from `arm` by leg-codegen: 13 ops (0 add, 8 mul, 3 fma, 0 div, 0 neg, 0 sqrt, 2 trig).
  *
  * Arguments (arrays and structs must not overlap):
  * - `p`: the link parameters
@@ -213,7 +213,7 @@ void arm_runtime_flat_gravity_terms_f64(const arm_runtime_flat_params_f64_t *ARM
  * The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components.
  *
  * Paper form: the spec's formula.
- * Generated from `arm` by leg-codegen: 14 ops (4 add, 8 mul, 0 div, 0 neg, 0 sqrt, 2 trig).
+ * Generated from `arm` by leg-codegen: 10 ops (0 add, 4 mul, 4 fma, 0 div, 0 neg, 0 sqrt, 2 trig).
  *
  * Arguments (arrays and structs must not overlap):
  * - `p`: the link parameters

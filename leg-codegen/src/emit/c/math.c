@@ -76,6 +76,32 @@ static inline float leg_fabs32(float x) {
 }
 /*@ end */
 
+/*@ mul_add64 */
+/* a b + c as leg-math's mul_add64 computes it: one rounding where the compiler targets FMA on
+ * x86-64 (__FMA__: -mfma, or -march=native on any x86-64 since 2013) or on AArch64, as rustc
+ * with the `fma` target feature does; else a * b + c. (Elsewhere, compile with
+ * -ffp-contract=off for the Rust kernels' bits: GCC fuses a * b + c by default where the
+ * target can.) */
+LEG_ALWAYS_INLINE double leg_mul_add64(double a, double b, double c) {
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__FMA__) || defined(__aarch64__))
+    return __builtin_fma(a, b, c);
+#else
+    return a * b + c;
+#endif
+}
+/*@ end */
+
+/*@ mul_add32 */
+/* leg_mul_add64 in single precision. */
+LEG_ALWAYS_INLINE float leg_mul_add32(float a, float b, float c) {
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__FMA__) || defined(__aarch64__))
+    return __builtin_fmaf(a, b, c);
+#else
+    return a * b + c;
+#endif
+}
+/*@ end */
+
 /*@ sqrt64 needs bits64 */
 /* √x for f64, correctly rounded. */
 static inline double leg_sqrt64(double x) {

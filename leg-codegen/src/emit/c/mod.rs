@@ -553,6 +553,36 @@ fn statement(g: &crate::mechanics::Graph, plan: &Plan, st: &Statement, p: Precis
         Statement::SinCos(s, c, a) => {
             format!("{t} t{}, t{};\n    {}({}, &t{}, &t{});", s.0, c.0, math("sincos", p), o(a), s.0, c.0)
         }
+        // The Rust kernel's four lanes give each angle sincos's bits: one call per angle here.
+        Statement::SinCos4(lanes, len) => lanes[..len]
+            .iter()
+            .map(|(s, c, a)| {
+                format!(
+                    "{t} t{}, t{};\n    {}({}, &t{}, &t{});",
+                    s.0,
+                    c.0,
+                    math("sincos", p),
+                    o(*a),
+                    s.0,
+                    c.0
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("\n    "),
+        Statement::One(id) if g.fused(id).is_some() => {
+            let m = g.fused(id).expect("a multiply-add");
+            let neg = |n: bool| if n { "-" } else { "" };
+            format!(
+                "const {t} t{} = {}({}{}, {}, {}{});",
+                id.0,
+                math("mul_add", p),
+                neg(m.negate_product),
+                o(m.a),
+                o(m.b),
+                neg(m.negate_addend),
+                o(m.c)
+            )
+        }
         Statement::One(id) => {
             let value = match g.node(id) {
                 Node::Const(bits) => p.literal(f64::from_bits(bits)),
@@ -657,13 +687,14 @@ fn math_functions(model: &Model) -> String {
     const TEMPLATE: &str = include_str!("math.c");
     let g = &model.graph;
     let roots: Vec<NodeId> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
-    let live = g.reachable(&roots);
+    let live = g.computed(&roots);
     let mut wanted: Vec<&str> = Vec::new();
     for (i, node) in g.nodes().iter().enumerate() {
         if !live[i] {
             continue;
         }
         let uses: &[&str] = match node {
+            _ if g.fused(NodeId(i as u32)).is_some() => &["mul_add32", "mul_add64"],
             Node::Sin(_) | Node::Cos(_) => &["sincos32", "sincos64"],
             Node::Tan(_) => &["tan32", "tan64"],
             Node::Asin(_) => &["asin32", "asin64"],
