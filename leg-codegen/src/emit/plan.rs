@@ -305,16 +305,11 @@ pub(crate) fn plan<'m>(model: &'m Model, output: &'m Output) -> Plan<'m> {
 /// The statements with the sin/cos pairs of input angles four at a time, each batch where its
 /// first pair was (the angles are inputs: every batch member's value is ready there).
 fn batch_sin_cos(g: &Graph, statements: Vec<Statement>) -> Vec<Statement> {
-    let of_input =
-        |st: &Statement| matches!(st, Statement::SinCos(_, _, a) if matches!(g.node(*a), Node::Input(_)));
-    let pairs: Vec<(NodeId, NodeId, NodeId)> = statements
-        .iter()
-        .filter(|st| of_input(st))
-        .map(|st| match *st {
-            Statement::SinCos(s, c, a) => (s, c, a),
-            _ => unreachable!("filtered to sin/cos pairs"),
-        })
-        .collect();
+    let of_input = |st: &Statement| match *st {
+        Statement::SinCos(s, c, a) if matches!(g.node(a), Node::Input(_)) => Some((s, c, a)),
+        _ => None,
+    };
+    let pairs: Vec<(NodeId, NodeId, NodeId)> = statements.iter().filter_map(of_input).collect();
     if pairs.len() < 2 {
         return statements;
     }
@@ -329,7 +324,7 @@ fn batch_sin_cos(g: &Graph, statements: Vec<Statement>) -> Vec<Statement> {
     let mut seen = 0;
     let mut out = Vec::with_capacity(statements.len());
     for st in statements {
-        if !of_input(&st) {
+        if of_input(&st).is_none() {
             out.push(st);
             continue;
         }

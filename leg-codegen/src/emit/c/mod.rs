@@ -549,26 +549,15 @@ fn math(name: &str, p: Precision) -> String {
 fn statement(g: &crate::mechanics::Graph, plan: &Plan, st: &Statement, p: Precision, out: &mut String) {
     let t = p.ty();
     let o = |id: NodeId| operand(plan, id);
+    let sincos = |s: NodeId, c: NodeId, a: NodeId| {
+        format!("{t} t{}, t{};\n    {}({}, &t{}, &t{});", s.0, c.0, math("sincos", p), o(a), s.0, c.0)
+    };
     let line = match *st {
-        Statement::SinCos(s, c, a) => {
-            format!("{t} t{}, t{};\n    {}({}, &t{}, &t{});", s.0, c.0, math("sincos", p), o(a), s.0, c.0)
-        }
+        Statement::SinCos(s, c, a) => sincos(s, c, a),
         // The Rust kernel's four lanes give each angle sincos's bits: one call per angle here.
-        Statement::SinCos4(lanes, len) => lanes[..len]
-            .iter()
-            .map(|(s, c, a)| {
-                format!(
-                    "{t} t{}, t{};\n    {}({}, &t{}, &t{});",
-                    s.0,
-                    c.0,
-                    math("sincos", p),
-                    o(*a),
-                    s.0,
-                    c.0
-                )
-            })
-            .collect::<Vec<_>>()
-            .join("\n    "),
+        Statement::SinCos4(lanes, len) => {
+            lanes[..len].iter().map(|&(s, c, a)| sincos(s, c, a)).collect::<Vec<_>>().join("\n    ")
+        }
         Statement::One(id) if g.fused(id).is_some() => {
             let m = g.fused(id).expect("a multiply-add");
             let neg = |n: bool| if n { "-" } else { "" };
