@@ -425,7 +425,10 @@ fn generate(a: GenerateArgs, out: &mut Out) -> Result<bool, Error> {
 fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
     let t0 = Instant::now();
     let spec = a.kernel.load()?;
-    for form in [Form::Paper, Form::Derived] {
+    // `--derived` checks that form alone: a fixed base or an attitude the spec's formulas do not
+    // read leaves the paper form ungenerable, and the error says to ask for the derived one.
+    let forms: &[Form] = if a.kernel.derived { &[Form::Derived] } else { &[Form::Paper, Form::Derived] };
+    for &form in forms {
         if form == Form::Paper && spec.has_actuators() {
             continue;
         }
@@ -435,7 +438,7 @@ fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
     }
     let gen_time = t0.elapsed();
     let t1 = Instant::now();
-    let base = match a.kernel.options(Form::Paper, ParamMode::Baked).base_of(&spec) {
+    let base = match a.kernel.options(a.kernel.form(), ParamMode::Baked).base_of(&spec) {
         Base::Fixed => "fixed base".to_string(),
         Base::Moving(a) => format!("moving base, attitude `{}`", a.name()),
     };
@@ -444,7 +447,7 @@ fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
         spec.name,
         spec.dof(),
         spec.leg_mass(),
-        if spec.has_actuators() { "derived form" } else { "paper and derived form" },
+        if a.kernel.derived || spec.has_actuators() { "derived form" } else { "paper and derived form" },
         gen_time.as_secs_f64() * 1e3
     ))?;
     let mut ranges = Ranges::for_leg(&Chain::from_spec(&spec));
@@ -462,6 +465,9 @@ fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
     let mut failed = Vec::new();
     for (form, title) in [(Form::Paper, "paper form (the spec's formulas)"), (Form::Derived, "derived form")]
     {
+        if !forms.contains(&form) {
+            continue;
+        }
         if form == Form::Paper && spec.outputs.is_empty() {
             out.line(format!("\n{title}: the spec writes no formula outputs"))?;
             continue;
@@ -478,11 +484,15 @@ fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
         let prefix = if form == Form::Derived { "derived " } else { "" };
         table(out, &report, &a.allow_unchecked, &mut failed, prefix)?;
     }
-    let diffs = leg_codegen::validate::check::compare_forms(
-        &spec,
-        &a.kernel.options(Form::Paper, ParamMode::Baked),
-        &settings,
-    )?;
+    let diffs = if a.kernel.derived {
+        Vec::new()
+    } else {
+        leg_codegen::validate::check::compare_forms(
+            &spec,
+            &a.kernel.options(Form::Paper, ParamMode::Baked),
+            &settings,
+        )?
+    };
     if !diffs.is_empty() {
         out.line("\npaper form against derived form, entry by entry")?;
         out.line(format!(
