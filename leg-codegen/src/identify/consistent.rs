@@ -266,6 +266,7 @@ pub fn nearest(
     for (p, s) in prior.iter().zip(&scale).skip(links * PER_LINK) {
         theta0.push(p.max(1e-3 * s).sqrt());
     }
+    let theta0 = DVector::from_vec(theta0);
     // Stage 1: the best consistent fit, the spec's set only breaking ties.
     let weight = chi2_weights(fit, &beta_scale);
     let best = Nearest {
@@ -278,51 +279,54 @@ pub fn nearest(
         mu: 1e-8,
         rho: 1.0,
         lambda: vec![0.0; base.count()],
-        theta: DVector::from_vec(theta0),
+        theta: theta0.clone(),
     }
     .solve()
     .solve();
     let beta_star = base.of(&best.pi(&best.theta));
-    // Stage 2: nearest the spec's set with P π = β*, by an augmented Lagrangian.
-    let mut problem = Nearest {
-        base,
-        links,
-        target: beta_star.clone(),
-        weight: beta_scale,
-        prior,
-        scale,
-        mu: 1.0,
-        rho: 1e4,
-        lambda: vec![0.0; base.count()],
-        theta: best.theta.clone(),
+    // Stage 2: nearest the spec's set with P π = β*, by an augmented Lagrangian, from stage 1's
+    // set and from the spec's own. Stage 1's set already meets the constraint, but its
+    // unidentifiable parameters go where the fit left them (a link's mass near zero, where the
+    // coordinates' exponentials stall the search); from the spec's set they stay home.
+    let distance = |pi: &[f64]| -> f64 {
+        pi.iter().zip(prior).zip(&scale).map(|((a, b), s)| ((a - b) / s).powi(2)).sum()
     };
-    // Stage 1's set already meets the constraint; keep the nearest that does (the search can
-    // stall where a moment of a link tends to zero, deep in the coordinates' exponentials).
-    let distance = |p: &Nearest, pi: &[f64]| -> f64 {
-        pi.iter().zip(p.prior).zip(&p.scale).map(|((a, b), s)| ((a - b) / s).powi(2)).sum()
-    };
-    let start = problem.pi(&problem.theta);
-    let mut kept = (distance(&problem, &start), start, 0.0);
-    let mut reproduction = f64::INFINITY;
-    for _ in 0..20 {
-        let before = reproduction;
-        problem = problem.solve();
-        let pi = problem.pi(&problem.theta);
-        let c = problem.constraint(&pi);
-        reproduction = c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let d = distance(&problem, &pi);
-        if reproduction <= 1e-12 && d < kept.0 {
-            kept = (d, pi, reproduction);
-        }
-        if reproduction <= 1e-12 {
-            break;
-        }
-        for (l, c) in problem.lambda.iter_mut().zip(&c) {
-            *l += problem.rho * c;
-        }
-        // Slow progress: weigh the constraint more.
-        if reproduction > 0.1 * before {
-            problem.rho = (problem.rho * 10.0).min(1e12);
+    let start = best.pi(&best.theta);
+    let mut kept = (distance(&start), start, 0.0);
+    for theta in [best.theta.clone(), theta0] {
+        let mut problem = Nearest {
+            base,
+            links,
+            target: beta_star.clone(),
+            weight: beta_scale.clone(),
+            prior,
+            scale: scale.clone(),
+            mu: 1.0,
+            rho: 1e4,
+            lambda: vec![0.0; base.count()],
+            theta,
+        };
+        let mut reproduction = f64::INFINITY;
+        for _ in 0..20 {
+            let before = reproduction;
+            problem = problem.solve();
+            let pi = problem.pi(&problem.theta);
+            let c = problem.constraint(&pi);
+            reproduction = c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let d = distance(&pi);
+            if reproduction <= 1e-12 && d < kept.0 {
+                kept = (d, pi, reproduction);
+            }
+            if reproduction <= 1e-12 {
+                break;
+            }
+            for (l, c) in problem.lambda.iter_mut().zip(&c) {
+                *l += problem.rho * c;
+            }
+            // Slow progress: weigh the constraint more.
+            if reproduction > 0.1 * before {
+                problem.rho = (problem.rho * 10.0).min(1e12);
+            }
         }
     }
     let (_, pi, reproduction) = kept;
