@@ -62,6 +62,27 @@ fn check_passes_on_the_paper_and_prints_op_counts() {
 }
 
 #[test]
+fn check_derived_on_a_fixed_base_checks_that_form_alone() {
+    // The paper's formulas read the body's motion, so on a fixed base only the derived form
+    // exists: `--derived` must check it instead of failing on the paper form.
+    let out = bin()
+        .args(["check", &spec(), "--derived", "--fixed-base", "--samples", "50"])
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        text.contains("fixed base") && text.contains("derived form against the Newton–Euler reference"),
+        "{text}"
+    );
+    assert!(!text.contains("paper form"), "{text}");
+    // Without `--derived` the error names the way out.
+    let out = bin().args(["check", &spec(), "--fixed-base", "--samples", "50"]).output().expect("runs");
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--derived"));
+}
+
+#[test]
 fn check_fails_on_a_wrong_formula_and_names_it() {
     let path = edited(
         "wrong",
