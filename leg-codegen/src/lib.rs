@@ -164,18 +164,21 @@ pub fn requested_base(fixed_base: bool, attitude: Option<Attitude>) -> Option<Ba
 /// A generated kernel.
 #[derive(Debug, Clone)]
 pub struct Generated {
-    /// The simplified model: one graph for all outputs, sin/cos of angle sums expanded.
+    /// The simplified model: one graph for all outputs, sin/cos of angle sums expanded, sums
+    /// re-associated by readiness.
     pub model: Model,
     /// The generated items, as Rust source text (not formatted: see [`generate_file`]).
     pub source: String,
 }
 
-/// Lowers a spec as `opts` say and simplifies it: the model both the emitter and the
-/// interpreter use (`opts.emit` plays no part).
+/// Lowers a spec as `opts` say and simplifies it (sin/cos of angle sums expanded, then sums
+/// re-associated so that their latest terms come last, [`ir::balance`]): the model both the
+/// emitter and the interpreter use (`opts.emit` plays no part).
 pub fn compile(spec: &Spec, opts: &Options) -> Result<Model, Error> {
     let mut model = lower::lower(spec, opts)?;
     let roots: Vec<ir::NodeId> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let (graph, new_roots) = ir::build::expand_angle_sums(&model.graph, &roots);
+    let (graph, new_roots) = ir::balance(&graph, &new_roots);
     let mut it = new_roots.into_iter();
     for o in &mut model.outputs {
         o.value.nodes = it.by_ref().take(o.value.nodes.len()).collect();

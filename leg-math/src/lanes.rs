@@ -13,6 +13,10 @@ impl Arith for f64x4 {
     fn c(v: f64) -> Self {
         f64x4::splat(v)
     }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        f64x4::mul_add(self, b, c)
+    }
 }
 
 impl Arith for f32x8 {
@@ -20,6 +24,10 @@ impl Arith for f32x8 {
     #[inline(always)]
     fn c(v: f32) -> Self {
         f32x8::splat(v)
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        f32x8::mul_add(self, b, c)
     }
 }
 

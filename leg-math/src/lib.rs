@@ -11,7 +11,7 @@
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
-use core::ops::{Add, Mul, Sub};
+use core::ops::{Add, Mul, Neg, Sub};
 
 // fdlibm's constants, bit for bit (Sun Microsystems, 1993; "Permission to use, copy, modify,
 // and distribute this software is freely granted, provided that this notice is preserved"), as
@@ -73,11 +73,14 @@ pub fn sincos64(x: f64) -> (f64, f64) {
 
 /// The arithmetic the reductions and polynomials need, so that one body serves a scalar and
 /// (feature `simd`) its lanes, which must give the same bits.
-trait Arith: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
+trait Arith: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self> {
     /// The element type.
     type E;
     /// A constant.
     fn c(v: Self::E) -> Self;
+    /// self × b + c, fused exactly where [`mul_add64`] is (the lanes' `mul_add` fuses under the
+    /// same target features).
+    fn mul_add(self, b: Self, c: Self) -> Self;
 }
 
 impl Arith for f64 {
@@ -85,6 +88,10 @@ impl Arith for f64 {
     #[inline(always)]
     fn c(v: f64) -> f64 {
         v
+    }
+    #[inline(always)]
+    fn mul_add(self, b: f64, c: f64) -> f64 {
+        mul_add64(self, b, c)
     }
 }
 
@@ -94,24 +101,34 @@ impl Arith for f32 {
     fn c(v: f32) -> f32 {
         v
     }
+    #[inline(always)]
+    fn mul_add(self, b: f32, c: f32) -> f32 {
+        mul_add32(self, b, c)
+    }
 }
 
-/// k = the integer nearest x/(π/2), and x − k (P1 + P1T) in one round.
+/// k = the integer nearest x/(π/2), and x − k (P1 + P1T) in one round. The products go
+/// through multiply-adds: k × P1 is exact either way, and where the target fuses, the nearest
+/// integer is that of the exact x × 2/π and the P1T term loses one rounding.
 #[inline(always)]
 fn remainder64<T: Arith<E = f64>>(x: T) -> (T, T) {
-    let k = (x * T::c(INV_PIO2) + T::c(TO_INT)) - T::c(TO_INT);
-    let r = x - k * T::c(PIO2_1);
-    (k, r - k * T::c(PIO2_1T))
+    let k = x.mul_add(T::c(INV_PIO2), T::c(TO_INT)) - T::c(TO_INT);
+    let r = (-k).mul_add(T::c(PIO2_1), x);
+    (k, (-k).mul_add(T::c(PIO2_1T), r))
 }
 
-/// fdlibm's minimax polynomials of sin and cos on [−π/4, π/4], in fdlibm's Horner order.
+/// fdlibm's minimax polynomials of sin and cos on [−π/4, π/4], in fdlibm's Horner order, each
+/// step a multiply-add: on a target with FMA the polynomials' dependency chains (the sine and
+/// cosine are on every kernel's critical path) take one latency per step instead of two, and
+/// round once per step.
 #[inline(always)]
 fn poly64<T: Arith<E = f64>>(y: T) -> (T, T) {
     let c = T::c;
     let z = y * y;
-    let rs = c(S2) + z * (c(S3) + z * (c(S4) + z * (c(S5) + z * c(S6))));
-    let rc = z * (c(C1) + z * (c(C2) + z * (c(C3) + z * (c(C4) + z * (c(C5) + z * c(C6))))));
-    (y + (z * y) * (c(S1) + z * rs), (c(1.0) - c(0.5) * z) + z * rc)
+    let rs = z.mul_add(z.mul_add(z.mul_add(z.mul_add(c(S6), c(S5)), c(S4)), c(S3)), c(S2));
+    let rc =
+        z.mul_add(z.mul_add(z.mul_add(z.mul_add(z.mul_add(c(C6), c(C5)), c(C4)), c(C3)), c(C2)), c(C1)) * z;
+    ((z * y).mul_add(z.mul_add(rs, c(S1)), y), z.mul_add(rc, c(-0.5).mul_add(z, c(1.0))))
 }
 
 /// x − k π/2 for x near a multiple of π/2, as fdlibm's second and third rounds with the finer

@@ -6,8 +6,9 @@
 //! Nodes live in a `Vec` with children before parents, so index order is a valid evaluation
 //! order; an identical node is stored once (the memo table), which is the common-subexpression
 //! elimination. Constants are keyed by `f64::to_bits`. The simplifying constructors
-//! (`add`, `mul`, `sin`, …) are in [`build`], time derivatives in `diff`, the interpreter in
-//! `eval` and operation counts and the critical path in `metrics`.
+//! (`add`, `mul`, `sin`, …) are in [`build`], the re-association of sums by readiness in
+//! `balance`, time derivatives in `diff`, the interpreter in `eval` and operation counts and
+//! the critical path in `metrics`.
 //!
 //! Each addition or subtraction with a product among its operands is marked, as it is stored,
 //! to be computed as one multiply-add ([`MulAdd`]): fused, one instruction and one rounding,
@@ -22,10 +23,12 @@ use std::hash::Hash;
 /// A fixed-seed fast hash (the keys are the generator's own nodes, not adversarial input).
 type Map<K, V> = HashMap<K, V, foldhash::fast::FixedState>;
 
+pub use balance::balance;
 pub use diff::Rate;
 pub use eval::Tape;
 pub use metrics::{OpCounts, SinCos, latency};
 
+mod balance;
 pub mod build;
 mod diff;
 mod eval;
@@ -305,6 +308,11 @@ impl<K: Key> Graph<K> {
             Some((at, m)) => (Some(m), at),
             None => (None, node.children().map(ready).max().unwrap_or(0) + latency(node, false)),
         }
+    }
+
+    /// When `id`'s value is ready in the latency model (cycles from the inputs).
+    pub(crate) fn ready(&self, id: NodeId) -> u32 {
+        self.ready[id.index()]
     }
 
     /// The multiply-add form of a node, if it has one.

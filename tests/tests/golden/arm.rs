@@ -67,7 +67,7 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 ) -> [T; 2] {
     let [q1, q2] = *q;
     let _ = attitude;
-    let [t0, t3, t4, t9, t10, t12, t13, t18, t27, t28, t31, t32, t33, t34]: [T; 14];
+    let [t0, t3, t4, t9, t10, t12, t13, t18, t27, t28, t30, t31, t32, t33]: [T; 14];
     t0 = T::from_f64(9.81);
     ([t3, t9], [t4, t10]) = T::sin_cos2([q1, q2]);
     t12 = t4 * t9;
@@ -75,11 +75,11 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
     t18 = T::from_f64(0.3);
     t27 = T::from_f64(0.9);
     t28 = t3 * t27;
-    t31 = t13.mul_add(t18, t28);
-    t32 = t0 * t31;
-    t33 = T::from_f64(2.943);
-    t34 = t13 * t33;
-    [t32, t34]
+    t30 = t13.mul_add(t18, t28);
+    t31 = t0 * t30;
+    t32 = T::from_f64(2.943);
+    t33 = t13 * t32;
+    [t31, t33]
 }
 /// The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components.
 ///
@@ -96,7 +96,7 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 #[must_use]
 pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
     let [q1, q2] = *q;
-    let [t1, t3, t4, t9, t10, t5, t6, t7, t12, t13, t15, t16, t17, t35, t36]: [T; 15];
+    let [t1, t3, t4, t9, t10, t5, t6, t7, t12, t13, t15, t16, t17, t34, t35]: [T; 15];
     t1 = T::from_f64(0.0);
     ([t3, t9], [t4, t10]) = T::sin_cos2([q1, q2]);
     t5 = T::from_f64(0.5);
@@ -107,9 +107,9 @@ pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
     t15 = t3 * t9;
     t16 = t4.mul_add(t10, -t15);
     t17 = T::from_f64(0.6);
-    t35 = t13.mul_add(t17, t6);
-    t36 = t16.mul_add(t17, t7);
-    [t35, t1, t36]
+    t34 = t13.mul_add(t17, t6);
+    t35 = t16.mul_add(t17, t7);
+    [t34, t1, t35]
 }
 /// The `arm` kernel as a value (`leg_kernel::model`), zero-sized: its trait methods are this module's functions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -750,16 +750,16 @@ void arm_runtime_flat_mass_matrix_f32(const arm_runtime_flat_params_f32_t *ARM_R
     const float t27 = l1 * lc2;
     const float t29 = leg_mul_add32(t13, t27, t26);
     const float t31 = leg_mul_add32(m2, t29, i2);
-    const float t32 = t9 + i2;
-    const float t33 = lc1 * lc1;
-    const float t35 = leg_mul_add32(m1, t33, t32);
-    const float t36 = l1 * l1;
-    const float t37 = leg_mul_add32(lc2, lc2, t36);
-    const float t38 = 2.0f;
-    const float t39 = l1 * t38;
-    const float t40 = lc2 * t39;
-    const float t42 = leg_mul_add32(t13, t40, t37);
-    const float t44 = leg_mul_add32(m2, t42, t35);
+    const float t32 = lc1 * lc1;
+    const float t34 = l1 * l1;
+    const float t35 = 2.0f;
+    const float t36 = l1 * t35;
+    const float t37 = lc2 * t36;
+    const float t39 = leg_mul_add32(lc2, lc2, t34);
+    const float t40 = leg_mul_add32(t13, t37, t39);
+    const float t42 = t9 + i2;
+    const float t43 = leg_mul_add32(m1, t32, t42);
+    const float t44 = leg_mul_add32(m2, t40, t43);
     const float t46 = leg_mul_add32(m2, t26, i2);
     out[0][0] = t44;
     out[0][1] = t31;
@@ -787,13 +787,13 @@ void arm_runtime_flat_gravity_terms_f32(const arm_runtime_flat_params_f32_t *ARM
     const float t49 = leg_mul_add32(lc1, m1, t48);
     const float t50 = t3 * t49;
     const float t51 = lc2 * m2;
-    const float t54 = leg_mul_add32(t16, t51, t50);
-    const float t55 = g * t54;
-    const float t56 = g * m2;
-    const float t57 = lc2 * t56;
-    const float t58 = t16 * t57;
-    out[0] = t55;
-    out[1] = t58;
+    const float t53 = leg_mul_add32(t16, t51, t50);
+    const float t54 = g * t53;
+    const float t55 = g * m2;
+    const float t56 = lc2 * t55;
+    const float t57 = t16 * t56;
+    out[0] = t54;
+    out[1] = t57;
 }
 
 void arm_runtime_flat_foot_position_f32(const arm_runtime_flat_params_f32_t *ARM_RUNTIME_FLAT_RESTRICT p, const float q[2], float out[3]) {
@@ -812,11 +812,11 @@ void arm_runtime_flat_foot_position_f32(const arm_runtime_flat_params_f32_t *ARM
     const float t18 = t3 * t12;
     const float t19 = leg_mul_add32(t4, t13, -t18);
     const float t20 = 0.6f;
-    const float t59 = leg_mul_add32(t16, t20, t7);
-    const float t60 = leg_mul_add32(t19, t20, t8);
-    out[0] = t59;
+    const float t58 = leg_mul_add32(t16, t20, t7);
+    const float t59 = leg_mul_add32(t19, t20, t8);
+    out[0] = t58;
     out[1] = t1;
-    out[2] = t60;
+    out[2] = t59;
 }
 
 void arm_runtime_flat_mass_matrix_f64(const arm_runtime_flat_params_f64_t *ARM_RUNTIME_FLAT_RESTRICT p, const double q[2], double out[2][2]) {
@@ -834,16 +834,16 @@ void arm_runtime_flat_mass_matrix_f64(const arm_runtime_flat_params_f64_t *ARM_R
     const double t27 = l1 * lc2;
     const double t29 = leg_mul_add64(t13, t27, t26);
     const double t31 = leg_mul_add64(m2, t29, i2);
-    const double t32 = t9 + i2;
-    const double t33 = lc1 * lc1;
-    const double t35 = leg_mul_add64(m1, t33, t32);
-    const double t36 = l1 * l1;
-    const double t37 = leg_mul_add64(lc2, lc2, t36);
-    const double t38 = 2.0;
-    const double t39 = l1 * t38;
-    const double t40 = lc2 * t39;
-    const double t42 = leg_mul_add64(t13, t40, t37);
-    const double t44 = leg_mul_add64(m2, t42, t35);
+    const double t32 = lc1 * lc1;
+    const double t34 = l1 * l1;
+    const double t35 = 2.0;
+    const double t36 = l1 * t35;
+    const double t37 = lc2 * t36;
+    const double t39 = leg_mul_add64(lc2, lc2, t34);
+    const double t40 = leg_mul_add64(t13, t37, t39);
+    const double t42 = t9 + i2;
+    const double t43 = leg_mul_add64(m1, t32, t42);
+    const double t44 = leg_mul_add64(m2, t40, t43);
     const double t46 = leg_mul_add64(m2, t26, i2);
     out[0][0] = t44;
     out[0][1] = t31;
@@ -871,13 +871,13 @@ void arm_runtime_flat_gravity_terms_f64(const arm_runtime_flat_params_f64_t *ARM
     const double t49 = leg_mul_add64(lc1, m1, t48);
     const double t50 = t3 * t49;
     const double t51 = lc2 * m2;
-    const double t54 = leg_mul_add64(t16, t51, t50);
-    const double t55 = g * t54;
-    const double t56 = g * m2;
-    const double t57 = lc2 * t56;
-    const double t58 = t16 * t57;
-    out[0] = t55;
-    out[1] = t58;
+    const double t53 = leg_mul_add64(t16, t51, t50);
+    const double t54 = g * t53;
+    const double t55 = g * m2;
+    const double t56 = lc2 * t55;
+    const double t57 = t16 * t56;
+    out[0] = t54;
+    out[1] = t57;
 }
 
 void arm_runtime_flat_foot_position_f64(const arm_runtime_flat_params_f64_t *ARM_RUNTIME_FLAT_RESTRICT p, const double q[2], double out[3]) {
@@ -896,11 +896,11 @@ void arm_runtime_flat_foot_position_f64(const arm_runtime_flat_params_f64_t *ARM
     const double t18 = t3 * t12;
     const double t19 = leg_mul_add64(t4, t13, -t18);
     const double t20 = 0.6;
-    const double t59 = leg_mul_add64(t16, t20, t7);
-    const double t60 = leg_mul_add64(t19, t20, t8);
-    out[0] = t59;
+    const double t58 = leg_mul_add64(t16, t20, t7);
+    const double t59 = leg_mul_add64(t19, t20, t8);
+    out[0] = t58;
     out[1] = t1;
-    out[2] = t60;
+    out[2] = t59;
 }
 
 const arm_runtime_flat_function_t arm_runtime_flat_functions[ARM_RUNTIME_FLAT_FUNCTIONS] = {{"mass_matrix", 7, 9, 4}, {"gravity_terms", 7, 12, 2}, {"foot_position", 7, 9, 3}};
