@@ -52,11 +52,13 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
         [InputGroup::Omega0, InputGroup::Alpha0, InputGroup::R0dd, InputGroup::Fg, InputGroup::FgFoot]
             .map(&mut three);
     let chain = kin.chain();
-    let foot_from_body = kin.foot_rotation();
     let mut al = Algebra { g };
     let base_acc = al.sub(r0dd, kin.body.g_body);
     let no_gravity = al.neg(kin.body.g_body);
-    let fg_tip = al.mul(&foot_from_body, fg);
+    // The ground force into the foot frame one joint's rotation at a time, A_{i,i-1} ⋯ A_{1,0} F:
+    // n rotations of a vector cost fewer operations than the composed A_{n,0} (n − 1 products of
+    // matrices, which inverse dynamics needs for nothing else).
+    let fg_tip = kin.links.iter().fold(fg, |v, l| al.mul(&l.rotation, v));
     let (fg_tip_push, fg_foot_push) = (al.neg(fg_tip), al.neg(fg_foot));
     let motion = |qd: &[NodeId], qdd: &[NodeId], w: V3, wd: V3, r0dd_minus_g: V3, f: V3| Motion {
         qd: qd.to_vec(),
