@@ -44,11 +44,11 @@ const C6: f64 = f64::from_bits(0xBDA8_FAE9_BE88_38D4);
 /// |x| ≤ 1e5 rad: k = the integer nearest x/(π/2); one round of fdlibm's "medium" reduction,
 /// y0 + y1 = x − k (P1 + P1T) with x − k P1 exact (Sterbenz), good to 85 bits; where that
 /// cancelled more than 16 bits (x within 2^-16 |x| of a multiple of π/2, rare) the two finer
-/// rounds of fdlibm (`near_a_multiple_of_half_pi`); then fdlibm's minimax polynomials on the
-/// remainder rounded to one double (fdlibm also carries its tail y1 through the polynomials;
-/// dropping it costs up to half an ulp more): ≤ 2 ulp, as tested against a double-double
-/// reference (`tests/tests/trig.rs`: 1.53 ulp found, libm 0.77 on the same arguments). Beyond
-/// 1e5 rad, and for NaN and ±∞, it is `libm::sincos`.
+/// rounds of fdlibm (`near_a_multiple_of_half_pi`); then fdlibm's minimax polynomials, by
+/// Estrin's scheme, on the remainder rounded to one double (fdlibm also carries its tail y1
+/// through the polynomials; dropping it costs up to half an ulp more): ≤ 2 ulp, as tested
+/// against a double-double reference (`tests/tests/trig.rs`: 1.54 ulp found, libm 0.77 on the
+/// same arguments). Beyond 1e5 rad, and for NaN and ±∞, it is `libm::sincos`.
 #[inline(always)]
 pub fn sincos64(x: f64) -> (f64, f64) {
     // NaN too, in one comparison: hence the negation.
@@ -117,18 +117,21 @@ fn remainder64<T: Arith<E = f64>>(x: T) -> (T, T) {
     (k, (-k).mul_add(T::c(PIO2_1T), r))
 }
 
-/// fdlibm's minimax polynomials of sin and cos on [−π/4, π/4], in fdlibm's Horner order, each
-/// step a multiply-add: on a target with FMA the polynomials' dependency chains (the sine and
-/// cosine are on every kernel's critical path) take one latency per step instead of two, and
-/// round once per step.
+/// fdlibm's minimax polynomials of sin and cos on [−π/4, π/4], y + y³ P(z) and 1 − z/2 + z² Q(z)
+/// in z = y², each degree-5 polynomial by Estrin's scheme: three independent multiply-adds
+/// (c0 + c1 z, c2 + c3 z, c4 + c5 z) joined by z² and z⁴. The sine and cosine are on every
+/// kernel's critical path: Horner's order is five dependent steps after z, Estrin's two after
+/// z², which on an FMA target takes the polynomials from 27 and 30 cycles of latency after y
+/// to 19 (each step rounds once; the error bound is unchanged, `tests/tests/trig.rs`).
 #[inline(always)]
 fn poly64<T: Arith<E = f64>>(y: T) -> (T, T) {
     let c = T::c;
     let z = y * y;
-    let rs = z.mul_add(z.mul_add(z.mul_add(z.mul_add(c(S6), c(S5)), c(S4)), c(S3)), c(S2));
-    let rc =
-        z.mul_add(z.mul_add(z.mul_add(z.mul_add(z.mul_add(c(C6), c(C5)), c(C4)), c(C3)), c(C2)), c(C1)) * z;
-    ((z * y).mul_add(z.mul_add(rs, c(S1)), y), z.mul_add(rc, c(-0.5).mul_add(z, c(1.0))))
+    let (z2, pair) = (z * z, |lo: f64, hi: f64| z.mul_add(c(hi), c(lo)));
+    let z4 = z2 * z2;
+    let p = z4.mul_add(pair(S5, S6), z2.mul_add(pair(S3, S4), pair(S1, S2)));
+    let q = z4.mul_add(pair(C5, C6), z2.mul_add(pair(C3, C4), pair(C1, C2)));
+    ((z * y).mul_add(p, y), z2.mul_add(q, c(-0.5).mul_add(z, c(1.0))))
 }
 
 /// x − k π/2 for x near a multiple of π/2, as fdlibm's second and third rounds with the finer

@@ -13,8 +13,8 @@
 //! - Lanes (`wide`'s f64x4 and f32x8, as the batches use them): each lane's bits are the scalar
 //!   kernel's, NaN and ±∞ and arguments beyond the fast ranges mixed into the vectors.
 //!
-//! Measured on 2026-12-15: f64 1.533 ulp at worst over 777,330 arguments (libm 0.765 against the
-//! same reference); f32 1.562 ulp and 1.118e-8 absolute over all 419,430,402 arguments to 8192
+//! Measured on 2026-12-22 (baseline x86-64; the polynomials by Estrin's scheme, 1.533 in Horner's
+//! order): f64 1.541 ulp at worst over 777,330 arguments (libm 0.765 against the same reference); f32 1.562 ulp and 1.118e-8 absolute over all 419,430,402 arguments to 8192
 //! rad, 1.532 ulp and 1.119e-8 beyond.
 
 use leg_codegen::rng::Rng;

@@ -123,8 +123,9 @@ impl<K: Key> Graph<K> {
 /// core's (AMD Zen 3 and 4, Intel since Skylake, from Agner Fog's instruction tables; a
 /// Cortex-M4F's are about a third as many cycles for add and multiply, 14 for divide and root).
 /// `fused`: the node is computed as a multiply-add. sin and cos are `leg_math::sincos64`'s
-/// chain of 19 dependent operations (the reduction and polynomial, inlined); the other
-/// transcendental functions are calls of that order.
+/// chain of 16 dependent operations (the reduction, the polynomials by Estrin's scheme and the
+/// quadrant's selection, inlined); the other transcendental functions are calls, of about twice
+/// that.
 pub fn latency(node: Node, fused: bool) -> u32 {
     match node {
         Node::Const(_) | Node::Input(_) => 0,
@@ -134,7 +135,7 @@ pub fn latency(node: Node, fused: bool) -> u32 {
         Node::Sqrt(_) => 20,
         Node::Neg(_) | Node::Abs(_) => 1,
         Node::Sign(_) => 6,
-        Node::Sin(_) | Node::Cos(_) => 60,
+        Node::Sin(_) | Node::Cos(_) => 48,
         Node::Tan(_) | Node::Asin(_) | Node::Acos(_) | Node::Atan2(..) | Node::Tanh(_) => 90,
     }
 }

@@ -669,7 +669,7 @@ LEG_COLD void leg_sincos64_libm(double x, double *sin, double *cos) {
 }
 /*@ end */
 
-/*@ sincos64 needs bits64 fabs64 sincos64_libm */
+/*@ sincos64 needs bits64 fabs64 mul_add64 sincos64_libm */
 /* Sine and cosine in double precision (leg-math's sincos64): for |x| <= 1e5 one round of
  * fdlibm's medium reduction (two more where it cancelled more than 16 bits) and fdlibm's
  * polynomials on the remainder, ≤ 2 ulp; musl's sincos beyond. */
@@ -699,21 +699,26 @@ LEG_ALWAYS_INLINE void leg_sincos64(double x, double *sin, double *cos) {
     static const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
                         C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                         C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-    double k, y, z, rs, rc, s, c;
+    double k, y, z, z2, z4, p, q, s, c;
     if (!(leg_fabs64(x) <= 1e5)) {
         leg_sincos64_libm(x, sin, cos);
         return;
     }
-    k = (x * INV_PIO2 + TO_INT) - TO_INT;
-    y = (x - k * P1) - k * P1T;
+    k = leg_mul_add64(x, INV_PIO2, TO_INT) - TO_INT;
+    y = leg_mul_add64(-k, P1T, leg_mul_add64(-k, P1, x));
     if (!(leg_fabs64(y) >= leg_fabs64(x) * (1.0 / 65536.0))) {
         y = leg_near_a_multiple_of_half_pi(x, k);
     }
+    /* the polynomials by Estrin's scheme, each step a multiply-add as leg-math's poly64 */
     z = y * y;
-    rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-    rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-    s = y + (z * y) * (S1 + z * rs);
-    c = (1.0 - 0.5 * z) + z * rc;
+    z2 = z * z;
+    z4 = z2 * z2;
+    p = leg_mul_add64(z4, leg_mul_add64(z, S6, S5),
+                      leg_mul_add64(z2, leg_mul_add64(z, S4, S3), leg_mul_add64(z, S2, S1)));
+    q = leg_mul_add64(z4, leg_mul_add64(z, C6, C5),
+                      leg_mul_add64(z2, leg_mul_add64(z, C4, C3), leg_mul_add64(z, C2, C1)));
+    s = leg_mul_add64(z * y, p, y);
+    c = leg_mul_add64(z2, q, leg_mul_add64(-0.5, z, 1.0));
     switch (leg_bits64(k + TO_INT) & 3) {
     case 0:
         *sin = s;
