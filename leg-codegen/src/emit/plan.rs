@@ -205,6 +205,15 @@ pub(crate) fn arg_layout(k: &Kernel, arg: Arg) -> (String, String, Vec<(InputGro
     }
 }
 
+/// The largest function (in operations) whose statements go in order of their earliest start
+/// in the latency model; larger ones keep the graph's order. Measured against Pinocchio's
+/// generated code (docs/performance.md): in start order fixed-base inverse dynamics (179
+/// operations) took 6% less time and the inverse dynamics + wrench group 10% less, but the
+/// derivative groups (700 operations and more), whose many values then live at once, 9–15%
+/// more; the control step (428) took 58 instructions more (860 → 918) and stays in the
+/// graph's order.
+const BY_START_UP_TO: usize = 400;
+
 /// The plan of `output`'s function.
 pub(crate) fn plan<'m>(model: &'m Model, output: &'m Output) -> Plan<'m> {
     let k = &model.kernel;
@@ -241,10 +250,17 @@ pub(crate) fn plan<'m>(model: &'m Model, output: &'m Output) -> Plan<'m> {
     let pairs = g.sin_cos(&live);
     let mut names: NodeMap<Name> = NodeMap::new(g.nodes().len());
     let mut statements = Vec::new();
-    for (i, node) in g.nodes().iter().enumerate() {
-        if !live[i] {
-            continue;
-        }
+    let mut order: Vec<usize> = (0..g.nodes().len()).filter(|&i| live[i]).collect();
+    if g.op_counts(roots).total() <= BY_START_UP_TO {
+        // Each statement where the latency model can start it: the compiler's scheduler then
+        // starts the sines and cosines and every chain as early as they can go.
+        order.sort_by_key(|&i| {
+            let id = NodeId(i as u32);
+            (g.ready(id).saturating_sub(crate::ir::latency(g.node(id), g.fused(id).is_some())), i)
+        });
+    }
+    for i in order {
+        let node = &g.nodes()[i];
         let id = NodeId(i as u32);
         match *node {
             Node::Input(key) => names.insert(id, Name::Input(key)),

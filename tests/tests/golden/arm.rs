@@ -67,18 +67,18 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 ) -> [T; 2] {
     let [q1, q2] = *q;
     let _ = attitude;
-    let [t0, t3, t4, t9, t10, t12, t13, t18, t27, t28, t30, t31, t32, t33]: [T; 14];
+    let [t0, t3, t4, t9, t10, t18, t27, t32, t12, t28, t13, t30, t33, t31]: [T; 14];
     t0 = T::from_f64(9.81);
     ([t3, t9], [t4, t10]) = T::sin_cos2([q1, q2]);
-    t12 = t4 * t9;
-    t13 = t3.mul_add(t10, t12);
     t18 = T::from_f64(0.3);
     t27 = T::from_f64(0.9);
-    t28 = t3 * t27;
-    t30 = t13.mul_add(t18, t28);
-    t31 = t0 * t30;
     t32 = T::from_f64(2.943);
+    t12 = t4 * t9;
+    t28 = t3 * t27;
+    t13 = t3.mul_add(t10, t12);
+    t30 = t13.mul_add(t18, t28);
     t33 = t13 * t32;
+    t31 = t0 * t30;
     [t31, t33]
 }
 /// The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components.
@@ -96,17 +96,17 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 #[must_use]
 pub fn foot_position<T: ::leg_kernel::Scalar>(q: &[T; 2]) -> [T; 3] {
     let [q1, q2] = *q;
-    let [t1, t3, t4, t9, t10, t5, t6, t7, t12, t13, t15, t16, t17, t34, t35]: [T; 15];
+    let [t1, t3, t4, t9, t10, t5, t17, t6, t7, t12, t15, t13, t16, t34, t35]: [T; 15];
     t1 = T::from_f64(0.0);
     ([t3, t9], [t4, t10]) = T::sin_cos2([q1, q2]);
     t5 = T::from_f64(0.5);
+    t17 = T::from_f64(0.6);
     t6 = t3 * t5;
     t7 = t4 * t5;
     t12 = t4 * t9;
-    t13 = t3.mul_add(t10, t12);
     t15 = t3 * t9;
+    t13 = t3.mul_add(t10, t12);
     t16 = t4.mul_add(t10, -t15);
-    t17 = T::from_f64(0.6);
     t34 = t13.mul_add(t17, t6);
     t35 = t16.mul_add(t17, t7);
     [t34, t1, t35]

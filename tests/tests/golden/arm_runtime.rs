@@ -107,25 +107,25 @@ pub fn mass_matrix<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [[T; 2
     let m1 = p.m1;
     let m2 = p.m2;
     let i2 = p.i2;
-    let [t9, t13, t26, t27, t29, t31, t32, t34, t35, t36, t37, t39, t40, t42, t43, t44,
-    t46]: [T; 17];
+    let [t9, t13, t26, t27, t32, t34, t35, t36, t42, t37, t39, t43, t46, t29, t40, t31,
+    t44]: [T; 17];
     t9 = T::from_f64(0.05);
     t13 = q2.cos();
     t26 = lc2 * lc2;
     t27 = l1 * lc2;
-    t29 = t13.mul_add(t27, t26);
-    t31 = m2.mul_add(t29, i2);
     t32 = lc1 * lc1;
     t34 = l1 * l1;
     t35 = T::from_f64(2.0);
     t36 = l1 * t35;
+    t42 = t9 + i2;
     t37 = lc2 * t36;
     t39 = lc2.mul_add(lc2, t34);
-    t40 = t13.mul_add(t37, t39);
-    t42 = t9 + i2;
     t43 = m1.mul_add(t32, t42);
-    t44 = m2.mul_add(t40, t43);
     t46 = m2.mul_add(t26, i2);
+    t29 = t13.mul_add(t27, t26);
+    t40 = t13.mul_add(t37, t39);
+    t31 = m2.mul_add(t29, i2);
+    t44 = m2.mul_add(t40, t43);
     [[t44, t31], [t31, t46]]
 }
 /// The gravity torques g G n of eq 18 (eq 24): the joint torques that hold the leg still against gravity.
@@ -157,20 +157,20 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
     let m1 = p.m1;
     let m2 = p.m2;
     let g = p.g;
-    let [t3, t4, t12, t13, t15, t16, t48, t49, t50, t51, t53, t54, t55, t56, t57,
+    let [t3, t4, t12, t13, t48, t51, t55, t49, t56, t15, t50, t16, t53, t57, t54,
     ]: [T; 15];
     ([t3, t12], [t4, t13]) = T::sin_cos2([q1, q2]);
-    t15 = t4 * t12;
-    t16 = t3.mul_add(t13, t15);
     t48 = l1 * m2;
-    t49 = lc1.mul_add(m1, t48);
-    t50 = t3 * t49;
     t51 = lc2 * m2;
-    t53 = t16.mul_add(t51, t50);
-    t54 = g * t53;
     t55 = g * m2;
+    t49 = lc1.mul_add(m1, t48);
     t56 = lc2 * t55;
+    t15 = t4 * t12;
+    t50 = t3 * t49;
+    t16 = t3.mul_add(t13, t15);
+    t53 = t16.mul_add(t51, t50);
     t57 = t16 * t56;
+    t54 = g * t53;
     [t54, t57]
 }
 /// The foot tip relative to the shoulder, x1 + … + xn (eq 42), body components.
@@ -190,16 +190,16 @@ pub fn gravity_terms<T: ::leg_kernel::Scalar>(
 pub fn foot_position<T: ::leg_kernel::Scalar>(p: &Params<T>, q: &[T; 2]) -> [T; 3] {
     let [q1, q2] = *q;
     let l1 = p.l1;
-    let [t1, t3, t4, t12, t13, t7, t8, t15, t16, t18, t19, t20, t58, t59]: [T; 14];
+    let [t1, t3, t4, t12, t13, t20, t7, t8, t15, t18, t16, t19, t58, t59]: [T; 14];
     t1 = T::from_f64(0.0);
     ([t3, t12], [t4, t13]) = T::sin_cos2([q1, q2]);
+    t20 = T::from_f64(0.6);
     t7 = t3 * l1;
     t8 = t4 * l1;
     t15 = t4 * t12;
-    t16 = t3.mul_add(t13, t15);
     t18 = t3 * t12;
+    t16 = t3.mul_add(t13, t15);
     t19 = t4.mul_add(t13, -t18);
-    t20 = T::from_f64(0.6);
     t58 = t16.mul_add(t20, t7);
     t59 = t19.mul_add(t20, t8);
     [t58, t1, t59]
