@@ -3,7 +3,7 @@
 //! masks. A vector with any lane the scalar functions treat apart (NaN, ±∞, |x| beyond their
 //! fast range, an f64 remainder that cancelled) goes lane by lane through the scalar function.
 
-use super::{Arith, poly32, poly64, remainder32, remainder64, sincos32, sincos64};
+use super::{Arith, Fused, poly32, poly64, remainder32, remainder64, sincos32, sincos64};
 use wide::bytemuck::cast;
 use wide::{f32x8, f64x4, i32x8, u32x8, u64x4};
 
@@ -13,6 +13,9 @@ impl Arith for f64x4 {
     fn c(v: f64) -> Self {
         f64x4::splat(v)
     }
+}
+
+impl Fused for f64x4 {
     #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {
         f64x4::mul_add(self, b, c)
@@ -24,10 +27,6 @@ impl Arith for f32x8 {
     #[inline(always)]
     fn c(v: f32) -> Self {
         f32x8::splat(v)
-    }
-    #[inline(always)]
-    fn mul_add(self, b: Self, c: Self) -> Self {
-        f32x8::mul_add(self, b, c)
     }
 }
 

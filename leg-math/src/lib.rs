@@ -73,11 +73,16 @@ pub fn sincos64(x: f64) -> (f64, f64) {
 
 /// The arithmetic the reductions and polynomials need, so that one body serves a scalar and
 /// (feature `simd`) its lanes, which must give the same bits.
-trait Arith: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self> {
+trait Arith: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
     /// The element type.
     type E;
     /// A constant.
     fn c(v: Self::E) -> Self;
+}
+
+/// What the f64 reduction and polynomials need besides: negation and multiply-adds (the f32
+/// ones, Cephes' order, use neither).
+trait Fused: Arith + Neg<Output = Self> {
     /// self × b + c, fused exactly where [`mul_add64`] is (the lanes' `mul_add` fuses under the
     /// same target features).
     fn mul_add(self, b: Self, c: Self) -> Self;
@@ -89,6 +94,9 @@ impl Arith for f64 {
     fn c(v: f64) -> f64 {
         v
     }
+}
+
+impl Fused for f64 {
     #[inline(always)]
     fn mul_add(self, b: f64, c: f64) -> f64 {
         mul_add64(self, b, c)
@@ -101,17 +109,13 @@ impl Arith for f32 {
     fn c(v: f32) -> f32 {
         v
     }
-    #[inline(always)]
-    fn mul_add(self, b: f32, c: f32) -> f32 {
-        mul_add32(self, b, c)
-    }
 }
 
 /// k = the integer nearest x/(π/2), and x − k (P1 + P1T) in one round. The products go
 /// through multiply-adds: k × P1 is exact either way, and where the target fuses, the nearest
 /// integer is that of the exact x × 2/π and the P1T term loses one rounding.
 #[inline(always)]
-fn remainder64<T: Arith<E = f64>>(x: T) -> (T, T) {
+fn remainder64<T: Fused<E = f64>>(x: T) -> (T, T) {
     let k = x.mul_add(T::c(INV_PIO2), T::c(TO_INT)) - T::c(TO_INT);
     let r = (-k).mul_add(T::c(PIO2_1), x);
     (k, (-k).mul_add(T::c(PIO2_1T), r))
@@ -124,7 +128,7 @@ fn remainder64<T: Arith<E = f64>>(x: T) -> (T, T) {
 /// z², which on an FMA target takes the polynomials from 27 and 30 cycles of latency after y
 /// to 19 (each step rounds once; the error bound is unchanged, `tests/tests/trig.rs`).
 #[inline(always)]
-fn poly64<T: Arith<E = f64>>(y: T) -> (T, T) {
+fn poly64<T: Fused<E = f64>>(y: T) -> (T, T) {
     let c = T::c;
     let z = y * y;
     let (z2, pair) = (z * z, |lo: f64, hi: f64| z.mul_add(c(hi), c(lo)));

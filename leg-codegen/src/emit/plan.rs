@@ -250,8 +250,9 @@ pub(crate) fn plan<'m>(model: &'m Model, output: &'m Output) -> Plan<'m> {
     let pairs = g.sin_cos(&live);
     let mut names: NodeMap<Name> = NodeMap::new(g.nodes().len());
     let mut statements = Vec::new();
+    let counts = g.op_counts(roots);
     let mut order: Vec<usize> = (0..g.nodes().len()).filter(|&i| live[i]).collect();
-    if g.op_counts(roots).total() <= BY_START_UP_TO {
+    if counts.total() <= BY_START_UP_TO {
         // Each statement where the latency model can start it: the compiler's scheduler then
         // starts the sines and cosines and every chain as early as they can go.
         order.sort_by_key(|&i| {
@@ -301,7 +302,6 @@ pub(crate) fn plan<'m>(model: &'m Model, output: &'m Output) -> Plan<'m> {
                 .is_some_and(|s| s.id == crate::interface::Id::BaseRegressor),
         },
     };
-    let counts = g.op_counts(roots);
     let inputs_read =
         used.iter().filter(|key| matches!(key, InputKey::State(..))).map(|&key| input_name(k, key)).collect();
     Plan {
