@@ -2,7 +2,7 @@
 //! its line and column, by one renderer that the CLI, `build.rs` and the macro all use.
 
 use crate::formula::FormulaError;
-use crate::problem::{DataProblem, Kernel, Naming, Physics, Scenario, Schema, Syntax, Urdf};
+use crate::problem::{DataProblem, Kernel, Naming, Physics, Scenario, Schema, Syntax, Urdf, Vehicle};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -35,6 +35,8 @@ pub enum Problem {
     Kernel(Kernel),
     /// A simulation scenario's content.
     Scenario(Scenario),
+    /// A vehicle spec's legs (docs/spec.md, "Vehicles").
+    Vehicle(Vehicle),
 }
 
 macro_rules! problem_from {
@@ -46,7 +48,7 @@ macro_rules! problem_from {
         }
     )*};
 }
-problem_from!(Syntax, Schema, Physics, Urdf, Naming, Kernel, Scenario);
+problem_from!(Syntax, Schema, Physics, Urdf, Naming, Kernel, Scenario, Vehicle);
 
 impl From<FormulaError> for Problem {
     fn from(e: FormulaError) -> Problem {
@@ -65,6 +67,7 @@ impl fmt::Display for Problem {
             Problem::Naming(e) => e.fmt(f),
             Problem::Kernel(e) => e.fmt(f),
             Problem::Scenario(e) => e.fmt(f),
+            Problem::Vehicle(e) => e.fmt(f),
         }
     }
 }
@@ -301,6 +304,11 @@ impl Ctxt {
     /// Records a prepared diagnostic.
     pub fn push(&mut self, d: Diagnostic) {
         self.diagnostics.push(d);
+    }
+
+    /// How many problems were recorded.
+    pub fn len(&self) -> usize {
+        self.diagnostics.len()
     }
 
     /// Whether nothing was recorded.

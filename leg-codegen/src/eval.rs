@@ -225,6 +225,8 @@ impl Evaluator {
                     s.declared.resize(i as usize + 1, Vec::new());
                     s.declared[i as usize] = values;
                 }
+                // A leg kernel's arguments carry no vehicle input.
+                InputGroup::V0 | InputGroup::V0d | InputGroup::Contact(_) => {}
             }
         }
         if !fg_foot_given {

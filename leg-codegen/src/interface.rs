@@ -37,6 +37,15 @@ pub enum InputGroup {
     Fg,
     /// Ground force on the foot tip, foot-frame components (the paper's F_G).
     FgFoot,
+    /// A vehicle's body velocity v: the body frame origin's velocity, body components
+    /// (Pinocchio's free-flyer: the linear part of the body-frame spatial velocity).
+    V0,
+    /// A vehicle's v̇: the time derivative of v (body components; the origin's classical
+    /// acceleration is v̇ + ω × v).
+    V0d,
+    /// A vehicle's contact force on the tip of leg `k`'s foot (legs in declared order), world
+    /// components.
+    Contact(u8),
     /// An input the spec declares, by index into `Spec::inputs`.
     Declared(u16),
 }
@@ -121,7 +130,10 @@ pub fn group_name(group: InputGroup, base: Base) -> Option<&'static str> {
         InputGroup::R0dd => "r0dd",
         InputGroup::Fg => "fg",
         InputGroup::FgFoot => "fg_foot",
-        InputGroup::Declared(_) => return None,
+        InputGroup::V0 => "v0",
+        InputGroup::V0d => "v0d",
+        // Named by the leg they act on (`contact_LF`).
+        InputGroup::Contact(_) | InputGroup::Declared(_) => return None,
     })
 }
 
@@ -184,6 +196,9 @@ pub fn group_doc(group: InputGroup, base: Base) -> &'static str {
         InputGroup::R0dd => "inertial acceleration of the body frame's origin R̈0, body components, m/s²",
         InputGroup::Fg => "ground force on the foot tip, body components, N",
         InputGroup::FgFoot => "ground force on the foot tip F_G, foot-frame components (e41, e42, e43), N",
+        InputGroup::V0 => "body velocity v: the body frame origin's velocity, body components, m/s",
+        InputGroup::V0d => "v̇, the time derivative of the body velocity v (body components), m/s²",
+        InputGroup::Contact(_) => "the ground's force on the foot tip, world components, N",
         InputGroup::Declared(_) => "",
     }
 }

@@ -790,6 +790,74 @@ pub enum Kernel {
     },
 }
 
+/// What is wrong with a vehicle spec's legs (docs/spec.md, "Vehicles").
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Vehicle {
+    /// A leg's spec file that cannot be read, or that has errors of its own.
+    LegSpec {
+        /// The leg.
+        leg: String,
+        /// The file, as the vehicle names it.
+        file: String,
+        /// What reading it said (its own errors, located in it).
+        message: String,
+    },
+    /// A leg gives neither or both of `spec` and `mirror`.
+    Source {
+        /// The leg.
+        leg: String,
+    },
+    /// `mirror` names no leg declared before this one.
+    MirrorOf {
+        /// The name written.
+        name: String,
+        /// The nearest leg declared before.
+        suggestion: Option<String>,
+    },
+    /// More legs, or joints in all, than a vehicle kernel may have.
+    TooLarge {
+        /// What is counted.
+        what: &'static str,
+        /// How many there are.
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// A leg spec whose kernel a vehicle cannot take yet.
+    LegUnsupported {
+        /// The leg.
+        leg: String,
+        /// Why.
+        because: &'static str,
+    },
+}
+
+impl fmt::Display for Vehicle {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Vehicle::LegSpec { leg, file, message } => {
+                write!(f, "leg `{leg}`: its spec `{file}` cannot be used: {message}")
+            }
+            Vehicle::Source { leg } => write!(
+                f,
+                "leg `{leg}` needs exactly one of `spec` (a leg spec's file, or the spec inline) and `mirror` (the name of a leg declared before it, reflected in the body's sagittal plane)"
+            ),
+            Vehicle::MirrorOf { name, suggestion } => {
+                write!(f, "`mirror: {name}` names no leg declared before this one")?;
+                match suggestion {
+                    Some(s) => write!(f, "; did you mean `{s}`?"),
+                    None => write!(f, "; declare the leg it reflects first"),
+                }
+            }
+            Vehicle::TooLarge { what, count, max } => {
+                write!(f, "the vehicle has {count} {what}; a vehicle kernel may have at most {max}")
+            }
+            Vehicle::LegUnsupported { leg, because } => write!(f, "leg `{leg}`: {because}"),
+        }
+    }
+}
+
 /// What is wrong with a simulation scenario (`leg-codegen simulate`), beyond its schema.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]

@@ -165,6 +165,8 @@ impl State {
             InputGroup::Fg => self.fg.get(i).copied(),
             InputGroup::FgFoot => self.fg_foot.get(i).copied(),
             InputGroup::Declared(d) => self.declared.get(d as usize).and_then(|v| v.get(i)).copied(),
+            // A vehicle's inputs: a leg's state has none.
+            InputGroup::V0 | InputGroup::V0d | InputGroup::Contact(_) => None,
         }
     }
 }

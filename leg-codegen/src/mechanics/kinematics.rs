@@ -216,6 +216,11 @@ fn v3(v: &[NodeId]) -> V3 {
 impl Kinematics {
     /// The kinematics of `spec`'s chain on `base`, parameters entering as `params`.
     pub fn build(g: &mut Graph, spec: &Spec, params: ParamMode, base: Base) -> Kinematics {
+        Kinematics::build_at(g, spec, params, base, 0)
+    }
+
+    /// The same, its joints entries `first..` of the joint inputs (a leg of a vehicle).
+    pub fn build_at(g: &mut Graph, spec: &Spec, params: ParamMode, base: Base, first: usize) -> Kinematics {
         let q = |g: &mut Graph, x: &Quantity| quantity(g, spec, params, x);
         let q3 = |g: &mut Graph, v: &[Quantity; 3]| v.map(|x| quantity(g, spec, params, &x));
         let (gravity, g_world) = match &spec.body.gravity {
@@ -274,7 +279,7 @@ impl Kinematics {
         // Eqs 13 and 15: A_{i,i-1}(q) = R_passive(axis_i, q_i) · A_{i,i-1}(0); A_{i,0} chains them.
         let mut links: Vec<LinkNodes> = Vec::with_capacity(spec.dof());
         for (idx, link) in spec.links.iter().enumerate() {
-            let angle = g.input(InputKey::State(InputGroup::Q, idx as u8));
+            let angle = g.input(InputKey::State(InputGroup::Q, (first + idx) as u8));
             let mut al = Algebra { g };
             let turn = al.passive_rotation(link.axis, angle);
             let fixed = fixed_rotation(g, spec, params, &link.rotation);
@@ -292,7 +297,7 @@ impl Kinematics {
             let x = al.mul(&to_body, tip);
             let xc = al.mul(&to_body, com);
             let z = al.mul(&to_body, axis);
-            let rate = al.g.input(InputKey::State(InputGroup::Qd, idx as u8));
+            let rate = al.g.input(InputKey::State(InputGroup::Qd, (first + idx) as u8));
             let omega = al.scale(rate, z);
             let inertia: M3 = std::array::from_fn(|i| q(g, &link.inertia[i / 3][i % 3]));
             let mass = q(g, &link.mass);
@@ -361,7 +366,7 @@ impl Kinematics {
 }
 
 /// The rotation matrix of a unit quaternion (w, x, y, z): body → world components.
-fn quaternion_matrix(g: &mut Graph, [w, x, y, z]: [NodeId; 4]) -> M3 {
+pub(crate) fn quaternion_matrix(g: &mut Graph, [w, x, y, z]: [NodeId; 4]) -> M3 {
     let two = g.constant(2.0);
     let one = g.constant(1.0);
     let mut p = |a: NodeId, b: NodeId| {

@@ -10,6 +10,7 @@ pub mod kinematics;
 pub mod linalg;
 pub mod regressor;
 pub mod rnea;
+pub mod vehicle;
 
 use crate::interface::{InputKey, rate};
 use crate::ir::Rate;

@@ -12,6 +12,7 @@ use std::path::PathBuf;
 
 pub mod read;
 pub mod validate;
+pub mod vehicle;
 pub mod write;
 pub(crate) mod yaml;
 

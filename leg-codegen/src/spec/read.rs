@@ -361,7 +361,7 @@ pub(crate) fn numbers3(cx: &mut Ctxt, node: &Node, what: &str) -> [f64; 3] {
     v
 }
 
-fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Spec {
+pub(crate) fn read_spec(cx: &mut Ctxt, root: &Node, path: &Path, lines: &[Vec<char>]) -> Spec {
     let top = entries(cx, root, "the spec", TOP_KEYS);
     let name = match top.get("name") {
         Some(n) => match scalar_text(cx, n, "`name`") {

@@ -6,3 +6,4 @@ pub mod check;
 pub mod oracle;
 pub mod reference;
 pub mod sample;
+pub mod vehicle;

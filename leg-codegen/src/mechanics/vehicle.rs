@@ -1,0 +1,349 @@
+//! The whole vehicle on the IR: a floating body and its legs, in the conventions of
+//! Pinocchio's free-flyer joint (docs/spec.md, "Vehicles").
+//!
+//! The generalized velocity is ν = [v, ω, q̇]: the body-frame spatial velocity (v the body
+//! frame origin's velocity and ω the angular velocity, both in body components), then the
+//! legs' joint rates in declared order; its derivative is [v̇, ω̇, q̈], and the origin's
+//! classical acceleration is v̇ + ω × v. The attitude is a unit quaternion (body → world) and
+//! the world's gravity a vector; the feet's contact forces are in world components.
+//!
+//! The legs couple only through the body. One Newton–Euler pass per leg, each with the body's
+//! motion carried into its mount frame, gives the leg's joint torques and the wrench its
+//! shoulder needs; the body's own Newton–Euler equations close the system. Every output is
+//! that pass with only its inputs switched on (those off fold to zeros, as for a leg).
+
+use super::kinematics::{Kinematics, inputs, quaternion_matrix};
+use super::linalg::{Algebra, M3, V3, solve_symmetric};
+use super::rnea::{Geometry, Motion};
+use crate::ParamMode;
+use crate::interface::{InputGroup, InputKey};
+use crate::ir::NodeId;
+use crate::mechanics::Graph;
+use crate::spec::Base;
+use crate::spec::vehicle::Vehicle;
+
+/// The whole-body outputs of a vehicle, each row-major.
+#[derive(Debug, Clone)]
+pub struct WholeBody {
+    /// M(q), (6 + n) × (6 + n).
+    pub mass_matrix: Vec<NodeId>,
+    /// b(q, ν): Coriolis, centrifugal and gravity forces, 6 + n.
+    pub bias_forces: Vec<NodeId>,
+    /// M ν̇ + b − Σ Jᵀ f: the body wrench residual [force, moment] (body components, about the
+    /// body frame's origin) and every joint torque, 6 + n.
+    pub inverse_dynamics: Vec<NodeId>,
+    /// ν̇ = [v̇, ω̇, q̈] from the joint torques and the contact forces, 6 + n.
+    pub forward_dynamics: Vec<NodeId>,
+    /// Each foot tip's Jacobian, world components, stacked: 3·legs × (6 + n).
+    pub contact_jacobians: Vec<NodeId>,
+    /// Each foot tip's J̇ ν: its classical acceleration at ν̇ = 0, world components, 3·legs.
+    pub contact_jacobians_dot_v: Vec<NodeId>,
+}
+
+/// One leg as the whole-body recursion reads it.
+struct Leg {
+    kin: Kinematics,
+    /// Joint 1 from the body frame's origin, leg components.
+    shoulder: V3,
+    /// Leg components → body components.
+    mount: M3,
+    /// The leg frame's origin, body components.
+    origin: V3,
+    /// Its first joint among the vehicle's.
+    first: usize,
+}
+
+impl Leg {
+    fn dof(&self) -> usize {
+        self.kin.links.len()
+    }
+
+    fn chain(&self) -> Geometry<'_> {
+        Geometry { links: &self.kin.links, shoulder: self.shoulder }
+    }
+}
+
+/// The body's motion for one pass, body components; the legs' rates and accelerations, and
+/// the contact forces (body components), all vehicle-wide.
+struct Pass {
+    w: V3,
+    wd: V3,
+    /// The body frame origin's classical acceleration minus gravity.
+    a_minus_g: V3,
+    qd: Vec<NodeId>,
+    qdd: Vec<NodeId>,
+    /// Per leg, the ground's force on its foot tip, body components.
+    contacts: Vec<V3>,
+}
+
+struct Model<'v> {
+    vehicle: &'v Vehicle,
+    legs: Vec<Leg>,
+    mass: NodeId,
+    com: V3,
+    inertia: M3,
+}
+
+impl Model<'_> {
+    fn dof(&self) -> usize {
+        self.vehicle.dof()
+    }
+
+    /// One Newton–Euler pass: the wrench the body needs from outside ([force, moment] about its
+    /// origin, body components) and every joint torque (friction not included).
+    fn rnea(&self, g: &mut Graph, p: &Pass) -> Vec<NodeId> {
+        let mut al = Algebra { g };
+        // The body's own: f = m (a_C − g), n = I_C ω̇ + ω × I_C ω + c × f about the origin.
+        let ac = al.carried(p.a_minus_g, p.w, p.wd, self.com);
+        let mut force = al.scale(self.mass, ac);
+        let iw = al.mul(&self.inertia, p.w);
+        let iwd = al.mul(&self.inertia, p.wd);
+        let gyro = al.cross(p.w, iw);
+        let about_com = al.add(iwd, gyro);
+        let lever = al.cross(self.com, force);
+        let mut moment = al.add(about_com, lever);
+        let mut tau = Vec::with_capacity(self.dof());
+        for (k, leg) in self.legs.iter().enumerate() {
+            let mut al = Algebra { g: &mut *al.g };
+            let to_leg = |al: &mut Algebra, v: V3| al.mul_t(&leg.mount, v);
+            let tip_force =
+                leg.kin.links.iter().fold(to_leg(&mut al, p.contacts[k]), |v, l| al.mul(&l.rotation, v));
+            let motion = Motion {
+                qd: p.qd[leg.first..leg.first + leg.dof()].to_vec(),
+                qdd: p.qdd[leg.first..leg.first + leg.dof()].to_vec(),
+                omega0: to_leg(&mut al, p.w),
+                alpha0: to_leg(&mut al, p.wd),
+                r0dd_minus_g: to_leg(&mut al, p.a_minus_g),
+                tip_force,
+            };
+            let pass = leg.chain().rnea(al.g, &motion);
+            tau.extend(pass.tau);
+            // What the body applies to link 1, about the body's origin, in body components.
+            let mut al = Algebra { g: &mut *al.g };
+            let (f, n) = pass.root;
+            let arm = al.cross(leg.shoulder, f);
+            let n = al.add(n, arm);
+            let (f, n) = (al.mul(&leg.mount, f), al.mul(&leg.mount, n));
+            force = al.add(force, f);
+            moment = al.add(moment, n);
+        }
+        force.into_iter().chain(moment).chain(tau).collect()
+    }
+}
+
+/// The whole-body outputs of `vehicle` (baked parameters).
+pub fn derive(g: &mut Graph, vehicle: &Vehicle) -> WholeBody {
+    let n = vehicle.dof();
+    let legs: Vec<Leg> = vehicle
+        .legs
+        .iter()
+        .zip(vehicle.offsets())
+        .map(|(m, first)| {
+            let kin = Kinematics::build_at(g, &m.spec, ParamMode::Baked, Base::Fixed, first);
+            let mut al = Algebra { g: &mut *g };
+            let mount = al.constants(&m.rotation);
+            let origin = m.xyz.map(|x| al.g.constant(x));
+            let in_leg = al.mul_t(&mount, origin);
+            let shoulder = al.add(in_leg, kin.body.shoulder);
+            Leg { kin, shoulder, mount, origin, first }
+        })
+        .collect();
+    let b = &vehicle.body;
+    let mut al = Algebra { g: &mut *g };
+    let model = Model {
+        vehicle,
+        legs,
+        mass: al.g.constant(b.mass),
+        com: b.com.map(|x| al.g.constant(x)),
+        inertia: al.constants(&b.inertia),
+    };
+    let three = |g: &mut Graph, grp: InputGroup| -> V3 {
+        let v = inputs(g, grp, 3);
+        [v[0], v[1], v[2]]
+    };
+    let [v, w, vd, wd] =
+        [InputGroup::V0, InputGroup::Omega0, InputGroup::V0d, InputGroup::Alpha0].map(|grp| three(g, grp));
+    let (qd, qdd, tau) =
+        (inputs(g, InputGroup::Qd, n), inputs(g, InputGroup::Qdd, n), inputs(g, InputGroup::Tau, n));
+    let quat = [0, 1, 2, 3].map(|i| g.input(InputKey::State(InputGroup::Attitude, i)));
+    // Body → world; its transpose takes world components into the body's.
+    let r = quaternion_matrix(g, quat);
+    let mut al = Algebra { g: &mut *g };
+    let gravity = vehicle.gravity.map(|x| al.g.constant(x));
+    let g_body = al.mul_t(&r, gravity);
+    let contacts: Vec<V3> = (0..vehicle.legs.len())
+        .map(|k| {
+            let f = three(al.g, InputGroup::Contact(k as u8));
+            al.mul_t(&r, f)
+        })
+        .collect();
+    let zero = al.g.constant(0.0);
+    let one = al.g.constant(1.0);
+    let (z3, zn) = ([zero; 3], vec![zero; n]);
+    let no_contacts = vec![z3; vehicle.legs.len()];
+    let wv = al.cross(w, v);
+    let a0 = al.add(vd, wv);
+    let a_minus_g = al.sub(a0, g_body);
+    let wv_minus_g = al.sub(wv, g_body);
+    // Friction is in the torque the drives deliver, as in a leg's inverse dynamics.
+    let friction: Vec<NodeId> = model
+        .legs
+        .iter()
+        .flat_map(|l| l.kin.links.iter().zip(&qd[l.first..l.first + l.dof()]))
+        .map(|(link, &rate)| link.actuator.map_or(zero, |a| a.friction(g, rate)))
+        .collect();
+    let with_friction = |g: &mut Graph, mut out: Vec<NodeId>| {
+        for (t, &f) in out[6..].iter_mut().zip(&friction) {
+            *t = g.add(*t, f);
+        }
+        out
+    };
+    let full = Pass { w, wd, a_minus_g, qd: qd.clone(), qdd: qdd.clone(), contacts: contacts.clone() };
+    let inverse_dynamics = model.rnea(g, &full);
+    let inverse_dynamics = with_friction(g, inverse_dynamics);
+    let bias = Pass {
+        w,
+        wd: z3,
+        a_minus_g: wv_minus_g,
+        qd: qd.clone(),
+        qdd: zn.clone(),
+        contacts: no_contacts.clone(),
+    };
+    // Coriolis, centrifugal and gravity forces only, as Pinocchio's nonLinearEffects.
+    let bias_forces = model.rnea(g, &bias);
+    // M column by column from unit accelerations, at rest and without gravity; the lower
+    // triangle mirrored, so that M is symmetric to the last bit.
+    let size = 6 + n;
+    let mut mass_matrix = vec![zero; size * size];
+    for j in 0..size {
+        let unit = |i: usize| if i == j { one } else { zero };
+        let (a, alpha) = ([unit(0), unit(1), unit(2)], [unit(3), unit(4), unit(5)]);
+        let qdd_unit: Vec<NodeId> = (0..n).map(|i| unit(6 + i)).collect();
+        let pass = Pass {
+            w: z3,
+            wd: alpha,
+            a_minus_g: a,
+            qd: zn.clone(),
+            qdd: qdd_unit,
+            contacts: no_contacts.clone(),
+        };
+        let col = model.rnea(g, &pass);
+        for i in j..size {
+            mass_matrix[i * size + j] = col[i];
+            mass_matrix[j * size + i] = col[i];
+        }
+    }
+    // M ν̇ = [0; τ] − (b − Σ Jᵀ f): the right-hand side is minus the inverse dynamics at ν̇ = 0.
+    let at_rest = Pass { qdd: zn.clone(), wd: z3, a_minus_g: wv_minus_g, ..full };
+    let residual = model.rnea(g, &at_rest);
+    let residual = with_friction(g, residual);
+    let rhs: Vec<NodeId> =
+        (0..size).map(|i| if i < 6 { g.neg(residual[i]) } else { g.sub(tau[i - 6], residual[i]) }).collect();
+    let forward_dynamics = arrowhead_solve(g, &mass_matrix, &rhs, size);
+    let (contact_jacobians, contact_jacobians_dot_v) = contact_kinematics(g, &model, &r, v, w, &qd);
+    WholeBody {
+        mass_matrix,
+        bias_forces,
+        inverse_dynamics,
+        forward_dynamics,
+        contact_jacobians,
+        contact_jacobians_dot_v,
+    }
+}
+
+/// Solves M x = b with the legs' coordinates eliminated before the body's: M is an arrowhead
+/// (the legs couple only through the body), and factoring it legs first makes no fill-in, so
+/// the unrolled LDLᵀ is each leg's own block solve and one 6 × 6 Schur complement of the body.
+/// (Body first, the 6 body columns would fill every leg-leg block.)
+fn arrowhead_solve(g: &mut Graph, m: &[NodeId], b: &[NodeId], size: usize) -> Vec<NodeId> {
+    // Position in the elimination order → coordinate: the joints, then the body's six.
+    let order: Vec<usize> = (6..size).chain(0..6).collect();
+    let permuted: Vec<NodeId> =
+        order.iter().flat_map(|&i| order.iter().map(move |&j| m[i * size + j])).collect();
+    let rhs: Vec<NodeId> = order.iter().map(|&i| b[i]).collect();
+    let x = solve_symmetric(g, &permuted, &rhs, size);
+    let mut out = vec![x[0]; size];
+    for (k, &i) in order.iter().enumerate() {
+        out[i] = x[k];
+    }
+    out
+}
+
+/// Each foot tip's Jacobian and J̇ ν, world components. With p the tip in body components and
+/// ṗ = M J_leg q̇ its velocity relative to the body: ẋ = R (v + ω × p + ṗ), and
+/// J̇ ν = R (ω × v + ω × (ω × p) + 2 ω × ṗ + M J̇_leg q̇).
+fn contact_kinematics(
+    g: &mut Graph,
+    model: &Model,
+    r: &M3,
+    v: V3,
+    w: V3,
+    qd: &[NodeId],
+) -> (Vec<NodeId>, Vec<NodeId>) {
+    let n = model.dof();
+    let size = 6 + n;
+    let zero = g.constant(0.0);
+    let one = g.constant(1.0);
+    let mut jac = Vec::with_capacity(3 * model.legs.len() * size);
+    let mut jdot_v = Vec::with_capacity(3 * model.legs.len());
+    for leg in &model.legs {
+        let mut al = Algebra { g: &mut *g };
+        let links = &leg.kin.links;
+        // The tip from each joint, outermost first, leg components.
+        let mut from = vec![al.zero(); links.len()];
+        let mut acc = al.zero();
+        for i in (0..links.len()).rev() {
+            acc = al.add(acc, links[i].x);
+            from[i] = acc;
+        }
+        let tip_leg = al.add(leg.kin.body.shoulder, acc);
+        let tip_in_mount = al.mul(&leg.mount, tip_leg);
+        let p = al.add(leg.origin, tip_in_mount);
+        // Body-component columns: v, ω, then this leg's joints.
+        let mut cols: Vec<V3> = Vec::with_capacity(size);
+        for k in 0..3 {
+            let mut e = [zero; 3];
+            e[k] = one;
+            cols.push(e);
+        }
+        for k in 0..3 {
+            let mut e = [zero; 3];
+            e[k] = one;
+            cols.push(al.cross(e, p));
+        }
+        let mut rate = al.zero();
+        for (c, &rate_c) in qd.iter().enumerate() {
+            let local = c.checked_sub(leg.first).filter(|&i| i < links.len());
+            let col = match local {
+                Some(i) => {
+                    let c_leg = al.cross(links[i].z, from[i]);
+                    al.mul(&leg.mount, c_leg)
+                }
+                None => [zero; 3],
+            };
+            let t = al.scale(rate_c, col);
+            rate = al.add(rate, t);
+            cols.push(col);
+        }
+        let world: Vec<V3> = cols.iter().map(|&c| al.mul(r, c)).collect();
+        jac.extend((0..3).flat_map(|row| world.iter().map(move |c| c[row])));
+        // M J̇_leg q̇: the time derivative of the joint columns, by q → q̇.
+        let mut jdot_qd = al.zero();
+        for (c, col) in cols[6..].iter().enumerate() {
+            let d: V3 = col
+                .map(|e| al.g.time_derivative(e, &super::rate_on(Base::Fixed)).expect("J depends on q only"));
+            let t = al.scale(qd[c], d);
+            jdot_qd = al.add(jdot_qd, t);
+        }
+        let wv = al.cross(w, v);
+        let wp = al.cross(w, p);
+        let wwp = al.cross(w, wp);
+        let wr = al.cross(w, rate);
+        let two_wr = al.add(wr, wr);
+        let s = al.add(wv, wwp);
+        let s = al.add(s, two_wr);
+        let s = al.add(s, jdot_qd);
+        jdot_v.extend(al.mul(r, s));
+    }
+    (jac, jdot_v)
+}

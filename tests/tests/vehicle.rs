@@ -1,0 +1,242 @@
+//! The whole vehicle (docs/spec.md, "Vehicles"): the generator's whole-body derivation against
+//! the spatial-vector reference (RNEA and CRBA over the tree, `validate::vehicle`), the
+//! physics it must satisfy, and the mirrored legs against legs written out by hand.
+
+use leg_codegen::interface::{InputGroup, InputKey};
+use leg_codegen::mechanics::Graph;
+use leg_codegen::mechanics::vehicle::{WholeBody, derive};
+use leg_codegen::rng::Rng;
+use leg_codegen::spec::vehicle::{Vehicle, load_vehicle, parse_vehicle};
+use leg_codegen::validate::vehicle::{Tree, VehicleState};
+use leg_tests::{Worst, spec_path};
+use nalgebra::{DMatrix, DVector, Vector3};
+
+/// Both sides are exact to a few hundred ulps of an output's scale in f64; a tree of 30
+/// coordinates sums a few hundred products per entry.
+const EXACT: f64 = 1e-12;
+
+fn vehicle(name: &str) -> Vehicle {
+    load_vehicle(&spec_path(name)).expect("the vehicle spec reads")
+}
+
+/// A random state: a random unit quaternion, body motion of order 1, joint angles over the
+/// circle, contact forces of order the body's weight.
+fn random_state(v: &Vehicle, rng: &mut Rng) -> VehicleState {
+    let n = v.dof();
+    let q4: [f64; 4] = std::array::from_fn(|_| rng.sym(1.0));
+    let norm = q4.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let vec = |rng: &mut Rng, len: usize, r: f64| DVector::from_fn(len, |_, _| rng.sym(r));
+    VehicleState {
+        quaternion: q4.map(|x| x / norm),
+        nu: vec(rng, 6 + n, 2.0),
+        nu_dot: vec(rng, 6 + n, 5.0),
+        q: vec(rng, n, std::f64::consts::PI),
+        tau: vec(rng, n, 10.0),
+        contacts: (0..v.legs.len()).map(|_| Vector3::from(rng.sym3(50.0))).collect(),
+    }
+}
+
+/// The value of one of the graph's inputs in state `s`.
+fn input(s: &VehicleState, key: InputKey) -> f64 {
+    let InputKey::State(group, i) = key else { panic!("a baked vehicle has no parameter inputs") };
+    let i = i as usize;
+    match group {
+        InputGroup::Q => s.q[i],
+        InputGroup::Qd => s.nu[6 + i],
+        InputGroup::Qdd => s.nu_dot[6 + i],
+        InputGroup::Tau => s.tau[i],
+        InputGroup::Attitude => s.quaternion[i],
+        InputGroup::V0 => s.nu[i],
+        InputGroup::Omega0 => s.nu[3 + i],
+        InputGroup::V0d => s.nu_dot[i],
+        InputGroup::Alpha0 => s.nu_dot[3 + i],
+        InputGroup::Contact(k) => s.contacts[k as usize][i],
+        other => panic!("a vehicle has no input {other:?}"),
+    }
+}
+
+/// Every whole-body output in one graph, evaluated at a state.
+struct Evaluated {
+    mass_matrix: DMatrix<f64>,
+    bias_forces: DVector<f64>,
+    inverse_dynamics: DVector<f64>,
+    forward_dynamics: DVector<f64>,
+    jacobians: DMatrix<f64>,
+    jdot_v: DVector<f64>,
+}
+
+struct Derived {
+    graph: Graph,
+    out: WholeBody,
+    size: usize,
+    feet: usize,
+}
+
+impl Derived {
+    fn new(v: &Vehicle) -> Derived {
+        let mut graph = Graph::new();
+        let out = derive(&mut graph, v);
+        Derived { graph, out, size: 6 + v.dof(), feet: v.legs.len() }
+    }
+
+    fn eval(&self, s: &VehicleState) -> Evaluated {
+        let at = |nodes: &[leg_codegen::ir::NodeId]| self.graph.eval(nodes, &|k| input(s, k));
+        let (n, f) = (self.size, self.feet);
+        Evaluated {
+            mass_matrix: DMatrix::from_row_slice(n, n, &at(&self.out.mass_matrix)),
+            bias_forces: DVector::from_vec(at(&self.out.bias_forces)),
+            inverse_dynamics: DVector::from_vec(at(&self.out.inverse_dynamics)),
+            forward_dynamics: DVector::from_vec(at(&self.out.forward_dynamics)),
+            jacobians: DMatrix::from_row_slice(3 * f, n, &at(&self.out.contact_jacobians)),
+            jdot_v: DVector::from_vec(at(&self.out.contact_jacobians_dot_v)),
+        }
+    }
+}
+
+/// The largest |a − b| over the largest |b| (at least `floor`).
+fn relative(a: &[f64], b: &[f64], floor: f64) -> f64 {
+    let scale = b.iter().fold(floor, |m, x| m.max(x.abs()));
+    a.iter().zip(b).fold(0.0, |m, (x, y)| m.max((x - y).abs() / scale))
+}
+
+fn against_reference(name: &str) {
+    let v = vehicle(name);
+    let (derived, tree) = (Derived::new(&v), Tree::new(&v));
+    let mut rng = Rng::new(0x5eed_0025);
+    let mut worst: Vec<Worst> = [
+        "mass_matrix",
+        "bias_forces",
+        "inverse_dynamics",
+        "forward_dynamics",
+        "contact_jacobians",
+        "contact_jacobians_dot_v",
+    ]
+    .iter()
+    .map(|o| Worst::new(format!("{name} {o} vs spatial reference"), EXACT))
+    .collect();
+    for k in 0..1000 {
+        let s = random_state(&v, &mut rng);
+        let e = derived.eval(&s);
+        let fd = tree.forward_dynamics(&s).expect("the reference's M is positive definite");
+        let pairs: [(&[f64], DVector<f64>); 6] = [
+            (e.mass_matrix.as_slice(), DVector::from_column_slice(tree.mass_matrix(&s.q).as_slice())),
+            (e.bias_forces.as_slice(), tree.bias_forces(&s)),
+            (e.inverse_dynamics.as_slice(), tree.inverse_dynamics(&s)),
+            (e.forward_dynamics.as_slice(), fd),
+            (e.jacobians.as_slice(), DVector::from_column_slice(tree.contact_jacobians(&s).as_slice())),
+            (e.jdot_v.as_slice(), tree.contact_jacobians_dot_v(&s)),
+        ];
+        for (w, (got, want)) in worst.iter_mut().zip(pairs) {
+            // Relative to the output's largest entry; 1e-3 keeps a vanishing output honest.
+            w.see(relative(got, want.as_slice(), 1e-3), k);
+        }
+    }
+    let ok: Vec<bool> = worst.iter().map(Worst::report).collect();
+    assert!(ok.iter().all(|&b| b), "{name}: an output is beyond its tolerance");
+}
+
+#[test]
+fn hexapod_agrees_with_the_spatial_reference() {
+    against_reference("hexapod.yaml");
+}
+
+#[test]
+fn quadruped_vehicle_agrees_with_the_spatial_reference() {
+    against_reference("quadruped_vehicle.yaml");
+}
+
+/// Physics the whole body must satisfy: M symmetric positive definite; forward dynamics
+/// inverts inverse dynamics (a free body: no residual wrench); and the power balance
+/// νᵀ (τ_full − M ν̇ − b + Σ Jᵀ f) = 0 at the accelerations forward dynamics gives.
+#[test]
+fn whole_body_physics() {
+    for name in ["hexapod.yaml", "quadruped_vehicle.yaml"] {
+        let v = vehicle(name);
+        let derived = Derived::new(&v);
+        let mut rng = Rng::new(25);
+        let mut fd_id = Worst::new(format!("{name} ID(FD(τ, f)) = [0; τ]"), 1e-11);
+        let mut spd = Worst::new(format!("{name} M − Mᵀ, and M's Cholesky fails"), 0.0);
+        for k in 0..300 {
+            let mut s = random_state(&v, &mut rng);
+            let e = derived.eval(&s);
+            spd.see((&e.mass_matrix - e.mass_matrix.transpose()).amax(), k);
+            spd.see(if e.mass_matrix.clone().cholesky().is_some() { 0.0 } else { 1.0 }, k);
+            s.nu_dot = e.forward_dynamics.clone();
+            let back = derived.eval(&s).inverse_dynamics;
+            let mut want = DVector::zeros(6 + v.dof());
+            want.rows_mut(6, v.dof()).copy_from(&s.tau);
+            // FD's error is M's condition number times f64's: relative to the torques' scale.
+            fd_id.see(relative(back.as_slice(), want.as_slice(), 1.0), k);
+        }
+        assert!(fd_id.report() && spd.report());
+    }
+}
+
+/// The mirrored legs of a vehicle equal the same legs written out by hand: the quadruped's
+/// left legs as `tests/specs/quadruped_left.yaml` writes them, every whole-body output.
+#[test]
+fn mirrored_legs_equal_legs_written_by_hand() {
+    let by_mirror = vehicle("quadruped_vehicle.yaml");
+    let text = std::fs::read_to_string(spec_path("quadruped_vehicle.yaml")).expect("readable");
+    let by_hand_text = text
+        .replace("{ name: LF, mirror: RF }", "{ name: LF, spec: ../tests/specs/quadruped_left.yaml, origin: { rpy: [-3.141592653589793, 0, 0] } }")
+        .replace("{ name: LH, mirror: RH }", "{ name: LH, spec: ../tests/specs/quadruped_left.yaml, origin: { xyz: [-0.38, 0, 0], rpy: [-3.141592653589793, 0, 0] } }");
+    assert_ne!(text, by_hand_text, "the test replaces the mirrors");
+    let by_hand = parse_vehicle(&by_hand_text, &spec_path("quadruped_vehicle.yaml")).expect("reads");
+    let (a, b) = (Derived::new(&by_mirror), Derived::new(&by_hand));
+    let mut rng = Rng::new(7);
+    let mut w = Worst::new("mirrored vs written by hand, every output", 1e-15);
+    for k in 0..200 {
+        let s = random_state(&by_mirror, &mut rng);
+        let (x, y) = (a.eval(&s), b.eval(&s));
+        w.see(relative(x.mass_matrix.as_slice(), y.mass_matrix.as_slice(), 1e-3), k);
+        w.see(relative(x.bias_forces.as_slice(), y.bias_forces.as_slice(), 1e-3), k);
+        w.see(relative(x.inverse_dynamics.as_slice(), y.inverse_dynamics.as_slice(), 1e-3), k);
+        w.see(relative(x.forward_dynamics.as_slice(), y.forward_dynamics.as_slice(), 1e-3), k);
+        w.see(relative(x.jacobians.as_slice(), y.jacobians.as_slice(), 1e-3), k);
+        w.see(relative(x.jdot_v.as_slice(), y.jdot_v.as_slice(), 1e-3), k);
+    }
+    w.assert();
+}
+
+/// A mirror image moves as the mirror image: with the same joint angles, rates and
+/// accelerations on both sides and a body motion symmetric about the sagittal plane, each left
+/// torque equals its right one.
+#[test]
+fn a_symmetric_motion_has_symmetric_torques() {
+    let v = vehicle("quadruped_vehicle.yaml");
+    let derived = Derived::new(&v);
+    let mut rng = Rng::new(11);
+    let mut w = Worst::new("left torques − right torques, symmetric motion", 1e-13);
+    let offsets = v.offsets();
+    for k in 0..200 {
+        let mut s = random_state(&v, &mut rng);
+        // A motion the reflection y → −y keeps: v_y = 0, ω_x = ω_z = 0 (ω is a pseudovector),
+        // gravity along z (a level body), no contact forces' y.
+        s.quaternion = [1.0, 0.0, 0.0, 0.0];
+        for i in [1, 3, 5] {
+            s.nu[i] = 0.0;
+            s.nu_dot[i] = 0.0;
+        }
+        for c in &mut s.contacts {
+            c.y = 0.0;
+        }
+        for (left, right) in [(2, 0), (3, 1)] {
+            for j in 0..3 {
+                let (l, r) = (offsets[left] + j, offsets[right] + j);
+                s.q[l] = s.q[r];
+                s.nu[6 + l] = s.nu[6 + r];
+                s.nu_dot[6 + l] = s.nu_dot[6 + r];
+            }
+            s.contacts[left] = s.contacts[right];
+        }
+        let tau = derived.eval(&s).inverse_dynamics;
+        let scale = tau.amax().max(1e-3);
+        for (left, right) in [(2, 0), (3, 1)] {
+            for j in 0..3 {
+                w.see((tau[6 + offsets[left] + j] - tau[6 + offsets[right] + j]).abs() / scale, k);
+            }
+        }
+    }
+    w.assert();
+}
