@@ -1,7 +1,8 @@
-//! Generates two kernels for the tests: the paper's leg with other link parameters, as a design
-//! study would (`changing_a_parameter_changes_the_kernel`), and a kernel of seeded random
-//! formulas, which `tests/properties.rs` compares with the interpreter. Both through the
-//! `Builder` a user's build script calls, from specs held in memory.
+//! Generates kernels for the tests: the paper's leg with other link parameters, as a design
+//! study would (`changing_a_parameter_changes_the_kernel`), a kernel of seeded random
+//! formulas, which `tests/properties.rs` compares with the interpreter (both from specs held in
+//! memory), and the vehicles' whole-body kernels, all through the `Builder` a user's build
+//! script calls.
 
 use std::path::PathBuf;
 
@@ -22,6 +23,13 @@ fn main() {
     let spec = leg_codegen::parse_spec(&yaml, &path).unwrap_or_else(|e| panic!("{e}"));
     leg_codegen::Builder::from_spec(spec).write().unwrap_or_else(|e| panic!("{e}"));
     println!("cargo:rerun-if-changed=src/random_formulas.rs");
+
+    // The vehicles' whole-body kernels (tests/vehicle.rs calls them).
+    for vehicle in ["hexapod", "quadruped_vehicle"] {
+        leg_codegen::Builder::from_vehicle(format!("../specs/{vehicle}.yaml"))
+            .write()
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
 
     c_kernels(&out);
 }

@@ -158,6 +158,7 @@ pub fn entry_names(group: InputGroup, n: usize, base: Base) -> Vec<String> {
         (InputGroup::Attitude, Base::Moving(Attitude::RotationMatrix)) => {
             (1..=3).flat_map(|r| (1..=3).map(move |c| format!("rot_{r}{c}"))).collect()
         }
+        (InputGroup::Contact(k), _) => (1..=3).map(|i| format!("contact{}_{i}", k + 1)).collect(),
         (InputGroup::EulerD, _) => fixed(&["phi_d", "theta_d", "psi_d"]),
         (InputGroup::EulerDd, _) => fixed(&["phi_dd", "theta_dd", "psi_dd"]),
         (g, _) if g.per_joint() => {
@@ -228,6 +229,12 @@ pub enum Arg {
     EulerAccelerations,
     /// A spec-declared input, by index into `Spec::inputs` (its own generated newtype).
     Declared(u16),
+    /// `base: &FreeFlyer<T>`: a vehicle's attitude and body-frame velocity [v, ω].
+    FreeFlyer,
+    /// `base_acceleration: &BaseAcceleration<T>`: a vehicle's [v̇, ω̇].
+    BaseAcceleration,
+    /// `contacts: &Contacts<T>`: the ground's force on each of a vehicle's feet (their count).
+    Contacts(u8),
 }
 
 impl Arg {
@@ -245,6 +252,9 @@ impl Arg {
             Arg::EulerRates => vec![InputGroup::EulerD],
             Arg::EulerAccelerations => vec![InputGroup::EulerDd],
             Arg::Declared(i) => vec![InputGroup::Declared(i)],
+            Arg::FreeFlyer => vec![InputGroup::Attitude, InputGroup::V0, InputGroup::Omega0],
+            Arg::BaseAcceleration => vec![InputGroup::V0d, InputGroup::Alpha0],
+            Arg::Contacts(feet) => (0..feet).map(InputGroup::Contact).collect(),
         }
     }
 
@@ -261,6 +271,9 @@ impl Arg {
             Arg::EulerRates => "rates",
             Arg::EulerAccelerations => "accelerations",
             Arg::Declared(_) => "",
+            Arg::FreeFlyer => "base",
+            Arg::BaseAcceleration => "base_acceleration",
+            Arg::Contacts(_) => "contacts",
         }
     }
 
@@ -276,6 +289,9 @@ impl Arg {
             Arg::GroundForceFoot => Some("ground_force_foot"),
             Arg::EulerRates => Some("euler_rates"),
             Arg::EulerAccelerations => Some("euler_accelerations"),
+            Arg::FreeFlyer => Some("free_flyer"),
+            Arg::BaseAcceleration => Some("base_acceleration"),
+            Arg::Contacts(_) => Some("contacts"),
         }
     }
 
@@ -292,6 +308,9 @@ impl Arg {
             Arg::EulerRates => "&EulerRates<T>".into(),
             Arg::EulerAccelerations => "&EulerAccelerations<T>".into(),
             Arg::Declared(_) => "&Input<T>".into(),
+            Arg::FreeFlyer => "&FreeFlyer<T>".into(),
+            Arg::BaseAcceleration => "&BaseAcceleration<T>".into(),
+            Arg::Contacts(_) => "&Contacts<T>".into(),
         }
     }
 
@@ -369,6 +388,14 @@ pub enum ShapeRule {
     Products,
     /// n × n(n + 1)/2.
     JointsByProducts,
+    /// A vehicle's 6 + n generalized coordinates.
+    Coordinates,
+    /// (6 + n) × (6 + n).
+    CoordinatesSquared,
+    /// 3 per foot × (6 + n) (the foot count is the vehicle's).
+    FeetByCoordinates,
+    /// 3 per foot.
+    Feet,
 }
 
 impl ShapeRule {
@@ -387,10 +414,15 @@ impl ShapeRule {
             ShapeRule::ThreeByThree => "[[T; 3]; 3]",
             ShapeRule::Products => "[T; N(N+1)/2]",
             ShapeRule::JointsByProducts => "[[T; N(N+1)/2]; N]",
+            ShapeRule::Coordinates => "[T; 6+N]",
+            ShapeRule::CoordinatesSquared => "[[T; 6+N]; 6+N]",
+            ShapeRule::FeetByCoordinates => "[[T; 6+N]; 3F]",
+            ShapeRule::Feet => "[T; 3F]",
         }
     }
 
-    /// The shape for n joints; `None` for the base regressor, whose width the derivation finds.
+    /// The shape for n joints; `None` for the base regressor, whose width the derivation finds,
+    /// and for a vehicle's per-foot shapes, which the vehicle's foot count gives.
     pub fn shape(self, n: usize) -> Option<Shape> {
         let p = n * (n + 1) / 2;
         Some(match self {
@@ -406,6 +438,9 @@ impl ShapeRule {
             ShapeRule::ThreeByThree => Shape::Matrix(3, 3),
             ShapeRule::Products => Shape::Vector(p),
             ShapeRule::JointsByProducts => Shape::Matrix(n, p),
+            ShapeRule::Coordinates => Shape::Vector(6 + n),
+            ShapeRule::CoordinatesSquared => Shape::Matrix(6 + n, 6 + n),
+            ShapeRule::FeetByCoordinates | ShapeRule::Feet => return None,
         })
     }
 }
@@ -523,6 +558,12 @@ pub enum Id {
     GravityDirection,
     GravityMatrix,
     EulerRatesFromOmega0,
+    VehicleMassMatrix,
+    VehicleBiasForces,
+    VehicleInverseDynamics,
+    VehicleForwardDynamics,
+    ContactJacobians,
+    ContactJacobiansDotV,
 }
 
 /// One standard output.
@@ -554,12 +595,12 @@ const DIFFERENCED: (f64, &str) =
     (1e-7, "the reference differentiates by five-point central differences (h = 1e-3): error ~h⁴ + ε/h");
 
 macro_rules! standard {
-    ($id:ident $name:literal, $shape:ident, $unit:ident, [$($arg:ident),*], $needs:ident, $derived:literal, $doc:literal $(, $tol:expr)?) => {
+    ($id:ident $name:literal, $shape:ident, $unit:ident, [$($arg:ident $(($count:literal))?),*], $needs:ident, $derived:literal, $doc:literal $(, $tol:expr)?) => {
         Standard {
             id: Id::$id,
             name: $name,
             doc: $doc,
-            args: &[$(Arg::$arg),*],
+            args: &[$(Arg::$arg $(($count))?),*],
             shape: ShapeRule::$shape,
             unit: Unit::$unit,
             needs: Needs::$needs,
@@ -663,6 +704,36 @@ pub const STANDARD: &[Standard] = &[
         (1e-8, "the reference differentiates A01 by central differences, h = 1e-6: error ~h² + ε/h")),
 ];
 
+const WHOLE_BODY: (f64, &str) = (
+    1e-12,
+    "both sides are exact to a few hundred ulps of the output's scale (f64): the tree sums a few hundred products per entry",
+);
+
+/// A vehicle's whole-body outputs (docs/spec.md, "Vehicles"), in the order its kernels list
+/// them: ν = [v, ω, q̇] in the conventions of Pinocchio's free-flyer joint, the coordinates the
+/// body's six and then each leg's joints in declared order. `Contacts(0)` stands for the
+/// vehicle's feet, whose count a vehicle's lowering puts in ([`Standard::vehicle_args`]).
+pub const VEHICLE: &[Standard] = &[
+    standard!(VehicleMassMatrix "mass_matrix", CoordinatesSquared, Mixed, [Positions], Any, true,
+        "The whole-body mass matrix M(q) of M ν̇ + b = [0; τ] + Σ Jᵀ f (Pinocchio's crba): symmetric positive definite, the body's 6 × 6 block first.",
+        WHOLE_BODY),
+    standard!(VehicleBiasForces "bias_forces", Coordinates, Mixed, [FreeFlyer, State], Any, true,
+        "The bias forces b(q, ν): Coriolis, centrifugal and gravity forces, the body's wrench [force, moment] (body components, about the body frame's origin) then the joints' torques (Pinocchio's nonLinearEffects).",
+        WHOLE_BODY),
+    standard!(VehicleInverseDynamics "inverse_dynamics", Coordinates, Mixed, [FreeFlyer, State, BaseAcceleration, Accelerations, Contacts(0)], Any, true,
+        "Inverse dynamics M ν̇ + b − Σ Jᵀ f: the wrench [force, moment] the body would need from outside (body components, about its origin; zero for a motion the legs and contacts produce) and every joint torque (Pinocchio's rnea with the contact forces as external forces).",
+        WHOLE_BODY),
+    standard!(VehicleForwardDynamics "forward_dynamics", Coordinates, Mixed, [FreeFlyer, State, Torques, Contacts(0)], Any, true,
+        "Forward dynamics of the floating vehicle: ν̇ = [v̇, ω̇, q̈] = M⁻¹ ([0; τ] − b + Σ Jᵀ f), by an unrolled LDLᵀ solve that eliminates each leg before the body (no fill-in: one Schur complement of 6 × 6).",
+        WHOLE_BODY),
+    standard!(ContactJacobians "contact_jacobians", FeetByCoordinates, Mixed, [Attitude, Positions], Any, true,
+        "Each foot tip's Jacobian, world components, stacked three rows per leg: ẋ_foot = J ν (Pinocchio's LOCAL_WORLD_ALIGNED frame Jacobian at the foot tip).",
+        WHOLE_BODY),
+    standard!(ContactJacobiansDotV "contact_jacobians_dot_v", Feet, LinearAcceleration, [FreeFlyer, State], Any, true,
+        "J̇ ν: each foot tip's classical acceleration at ν̇ = 0, world components, three per leg (so that ẍ_foot = J ν̇ + J̇ ν).",
+        WHOLE_BODY),
+];
+
 impl Standard {
     /// The standard output called `name`.
     pub fn get(name: &str) -> Option<&'static Standard> {
@@ -733,6 +804,14 @@ impl Standard {
             self.id,
             Id::ForwardDynamics | Id::ForwardDynamicsDq | Id::ForwardDynamicsDqd | Id::ForwardDynamicsDtau
         )
+    }
+
+    /// Its arguments in a vehicle of `feet` feet.
+    pub fn vehicle_args(&self, feet: usize) -> Vec<Arg> {
+        self.args
+            .iter()
+            .map(|&a| if let Arg::Contacts(_) = a { Arg::Contacts(feet as u8) } else { a })
+            .collect()
     }
 
     /// Its arguments on `base`.

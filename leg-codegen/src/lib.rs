@@ -82,6 +82,7 @@ pub use error::{Diagnostic, Error, Loc, Problem, Stream};
 pub use ir::OpCounts;
 pub use lower::{Model, Shape};
 pub use spec::read::{load_spec, parse_spec};
+pub use spec::vehicle::{Vehicle, load_vehicle};
 pub use spec::{Attitude, Base, Spec};
 
 use std::path::{Path, PathBuf};
@@ -175,7 +176,22 @@ pub struct Generated {
 /// re-associated so that their latest terms come last, [`ir::balance`]): the model both the
 /// emitter and the interpreter use (`opts.emit` plays no part).
 pub fn compile(spec: &Spec, opts: &Options) -> Result<Model, Error> {
-    let mut model = lower::lower(spec, opts)?;
+    let model = simplified(lower::lower(spec, opts)?);
+    constants_fit(&model, &spec.path)?;
+    Ok(model)
+}
+
+/// The model of a vehicle's whole-body kernel (docs/spec.md, "Vehicles"), simplified as
+/// [`compile`] simplifies a leg's.
+pub fn compile_vehicle(vehicle: &Vehicle) -> Result<Model, Error> {
+    let model = simplified(lower::lower_vehicle(vehicle));
+    constants_fit(&model, &vehicle.path)?;
+    Ok(model)
+}
+
+/// `model` with the sines and cosines of angle sums expanded and its sums re-associated by
+/// readiness.
+fn simplified(mut model: Model) -> Model {
     let roots: Vec<ir::NodeId> = model.outputs.iter().flat_map(|o| o.value.nodes.iter().copied()).collect();
     let (graph, new_roots) = ir::build::expand_angle_sums(&model.graph, &roots);
     let (graph, new_roots) = ir::balance(&graph, &new_roots);
@@ -184,8 +200,7 @@ pub fn compile(spec: &Spec, opts: &Options) -> Result<Model, Error> {
         o.value.nodes = it.by_ref().take(o.value.nodes.len()).collect();
     }
     model.graph = graph;
-    constants_fit(&model, &spec.path)?;
-    Ok(model)
+    model
 }
 
 /// Every constant a kernel holds must be finite and fit f32 (the formulas' own are reported
@@ -219,6 +234,19 @@ pub fn generate(spec: &Spec, opts: &Options) -> Result<Generated, Error> {
     let model = compile(spec, opts)?;
     let source = emit::items(&model, &opts.emit);
     Ok(Generated { model, source })
+}
+
+/// The pure core for a vehicle: its whole-body kernel's items.
+pub fn generate_vehicle(vehicle: &Vehicle, emit: &EmitOptions) -> Result<Generated, Error> {
+    let model = compile_vehicle(vehicle)?;
+    let source = emit::items(&model, emit);
+    Ok(Generated { model, source })
+}
+
+/// The formatted source file of a vehicle's whole-body kernel, with the `@generated` header.
+pub fn generate_vehicle_file(vehicle: &Vehicle, emit: &EmitOptions) -> Result<String, Error> {
+    let g = generate_vehicle(vehicle, emit)?;
+    emit::file(&g.model.kernel, &g.source)
 }
 
 /// The formatted source file of a kernel, with the `@generated` header.
@@ -340,6 +368,8 @@ enum Source {
     File(Input),
     /// A spec built in memory (a design study, a spec with changed parameters).
     Spec(Box<Spec>),
+    /// A vehicle spec's file (docs/spec.md, "Vehicles"), watched with its legs' files.
+    Vehicle(PathBuf),
 }
 
 /// Generates a kernel from `build.rs`, as prost-build does for protobuf.
@@ -368,6 +398,13 @@ impl Builder {
         let source = Source::File(Input::Urdf(urdf.into(), Box::new(import)));
         let opts = Options { form: Form::Derived, ..Options::default() };
         Builder::with(source, opts)
+    }
+
+    /// A builder for a vehicle's whole-body kernel (docs/spec.md, "Vehicles"): Rust, its
+    /// parameters baked, the derived form; its file and its legs' files are watched.
+    pub fn from_vehicle(vehicle: impl Into<PathBuf>) -> Self {
+        let opts = Options { form: Form::Derived, ..Options::default() };
+        Builder::with(Source::Vehicle(vehicle.into()), opts)
     }
 
     /// A builder for a spec already in memory, such as a loaded spec with other parameters
@@ -439,6 +476,13 @@ impl Builder {
     /// Generates the kernel, writes it if its content changed, prints `cargo:rerun-if-changed`
     /// for a spec file, and returns the path written (for C, the `.c`; the `.h` is beside it).
     pub fn write(&self) -> Result<PathBuf, Error> {
+        let dir = match &self.out_dir {
+            Some(d) => d.clone(),
+            None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or_else(|| Error::Option {
+                option: "out_dir",
+                message: "not given, and OUT_DIR is not set: call from build.rs or give out_dir".into(),
+            })?,
+        };
         let loaded;
         let spec = match &self.source {
             Source::File(input) => {
@@ -447,13 +491,7 @@ impl Builder {
                 &loaded
             }
             Source::Spec(spec) => spec.as_ref(),
-        };
-        let dir = match &self.out_dir {
-            Some(d) => d.clone(),
-            None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or_else(|| Error::Option {
-                option: "out_dir",
-                message: "not given, and OUT_DIR is not set: call from build.rs or give out_dir".into(),
-            })?,
+            Source::Vehicle(path) => return self.write_vehicle(path, &dir),
         };
         match self.lang {
             Lang::Rust => {
@@ -470,6 +508,41 @@ impl Builder {
                 Ok(path)
             }
         }
+    }
+}
+
+impl Builder {
+    /// [`Builder::write`] for a vehicle: what the builder was asked that a vehicle kernel
+    /// cannot be is an error, not ignored.
+    fn write_vehicle(&self, path: &Path, dir: &Path) -> Result<PathBuf, Error> {
+        let refuse =
+            |option: &'static str, message: &str| Err(Error::Option { option, message: message.into() });
+        if self.lang == Lang::C {
+            return refuse("lang", "a vehicle's kernel is written in Rust only (C is generated for legs)");
+        }
+        if self.opts.params == ParamMode::Runtime {
+            return refuse(
+                "params",
+                "a vehicle's kernel bakes its legs' parameters (runtime parameters are for legs)",
+            );
+        }
+        if self.opts.base.is_some() || self.opts.form != Form::Derived {
+            return refuse(
+                "base",
+                "a vehicle floats, with a quaternion attitude, in the derived form: no base or form to choose",
+            );
+        }
+        println!("cargo:rerun-if-changed={}", path.display());
+        let vehicle = load_vehicle(path)?;
+        let mut watched: Vec<&Path> = vehicle.legs.iter().map(|l| l.spec.path.as_path()).collect();
+        watched.sort();
+        watched.dedup();
+        for leg in watched.into_iter().filter(|p| *p != path) {
+            println!("cargo:rerun-if-changed={}", leg.display());
+        }
+        let out = dir.join(self.file_name.clone().unwrap_or_else(|| format!("{}.rs", vehicle.name)));
+        write_if_changed(&out, &generate_vehicle_file(&vehicle, &self.opts.emit)?)?;
+        Ok(out)
     }
 }
 

@@ -120,3 +120,47 @@ pub struct EulerRates<T>(pub [T; 3]);
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[repr(transparent)]
 pub struct EulerAccelerations<T>(pub [T; 3]);
+
+/// A vehicle's floating base (Pinocchio's free-flyer joint): its attitude, and its body-frame
+/// spatial velocity [v, ω].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[repr(C)]
+pub struct FreeFlyer<T> {
+    /// The body's orientation in the world, body → world.
+    pub attitude: Quaternion<T>,
+    /// v: the body frame origin's velocity, body components, m/s.
+    pub v: [T; 3],
+    /// ω: the body's angular velocity, body components, rad/s.
+    pub omega: [T; 3],
+}
+
+impl<T: Scalar> FreeFlyer<T> {
+    /// A base at rest in `attitude`.
+    pub fn at_rest(attitude: Quaternion<T>) -> Self {
+        let z = [T::from_f64(0.0); 3];
+        FreeFlyer { attitude, v: z, omega: z }
+    }
+}
+
+/// A vehicle's base acceleration: the time derivative [v̇, ω̇] of the body-frame spatial
+/// velocity (the origin's classical acceleration is v̇ + ω × v).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[repr(C)]
+pub struct BaseAcceleration<T> {
+    /// v̇, body components, m/s².
+    pub v_dot: [T; 3],
+    /// ω̇, body components, rad/s².
+    pub omega_dot: [T; 3],
+}
+
+/// The ground's force on each of a vehicle's F foot tips, world components, N: row k is leg k's
+/// (legs in declared order).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(transparent)]
+pub struct Contacts<T, const F: usize>(pub [[T; 3]; F]);
+
+impl<T: Copy + Default, const F: usize> Default for Contacts<T, F> {
+    fn default() -> Self {
+        Contacts([[T::default(); 3]; F])
+    }
+}

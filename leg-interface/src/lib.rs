@@ -16,8 +16,8 @@ pub mod model;
 pub mod output;
 mod scalar;
 pub use input::{
-    BodyMotion, Down, Euler321, EulerAccelerations, EulerRates, GroundForce, GroundForceFoot, JointState,
-    Quaternion, RotationMatrix,
+    BaseAcceleration, BodyMotion, Contacts, Down, Euler321, EulerAccelerations, EulerRates, FreeFlyer,
+    GroundForce, GroundForceFoot, JointState, Quaternion, RotationMatrix,
 };
 pub use output::{ControlStep, ForwardDynamicsPartials, InverseDynamicsPartials, InverseDynamicsWrench};
 pub use scalar::Scalar;

@@ -297,6 +297,65 @@ mod inputs {
         }
     }
 
+    impl<const W: usize, T: Lanes<W>> Lanes<W> for FreeFlyer<T>
+    where
+        [T; 3]: Lanes<W, Wide = [T::Wide; 3]>,
+    {
+        type Wide = FreeFlyer<T::Wide>;
+        #[inline]
+        fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+            FreeFlyer {
+                attitude: Quaternion::gather(|j| item(j).attitude),
+                v: <[T; 3]>::gather(|j| item(j).v),
+                omega: <[T; 3]>::gather(|j| item(j).omega),
+            }
+        }
+        #[inline]
+        fn lane(wide: &Self::Wide, j: usize) -> Self {
+            FreeFlyer {
+                attitude: Quaternion::lane(&wide.attitude, j),
+                v: <[T; 3]>::lane(&wide.v, j),
+                omega: <[T; 3]>::lane(&wide.omega, j),
+            }
+        }
+    }
+
+    impl<const W: usize, T: Lanes<W>> Lanes<W> for BaseAcceleration<T>
+    where
+        [T; 3]: Lanes<W, Wide = [T::Wide; 3]>,
+    {
+        type Wide = BaseAcceleration<T::Wide>;
+        #[inline]
+        fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+            BaseAcceleration {
+                v_dot: <[T; 3]>::gather(|j| item(j).v_dot),
+                omega_dot: <[T; 3]>::gather(|j| item(j).omega_dot),
+            }
+        }
+        #[inline]
+        fn lane(wide: &Self::Wide, j: usize) -> Self {
+            BaseAcceleration {
+                v_dot: <[T; 3]>::lane(&wide.v_dot, j),
+                omega_dot: <[T; 3]>::lane(&wide.omega_dot, j),
+            }
+        }
+    }
+
+    impl<const W: usize, T: Lanes<W>, const F: usize> Lanes<W> for Contacts<T, F>
+    where
+        [[T; 3]; F]: Lanes<W, Wide = [[T::Wide; 3]; F]>,
+    {
+        type Wide = Contacts<T::Wide, F>;
+        #[inline]
+        fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+            Contacts(<[[T; 3]; F]>::gather(|j| item(j).0))
+        }
+        #[inline]
+        fn lane(wide: &Self::Wide, j: usize) -> Self {
+            Contacts(<[[T; 3]; F]>::lane(&wide.0, j))
+        }
+    }
+
     impl<const W: usize, T: Lanes<W>, A: Lanes<W>> Lanes<W> for BodyMotion<T, A>
     where
         [T; 3]: Lanes<W, Wide = [T::Wide; 3]>,

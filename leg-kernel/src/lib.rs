@@ -65,8 +65,8 @@ pub mod linear;
 pub mod model;
 pub mod sensitivity;
 pub use leg_interface::input::{
-    BodyMotion, Down, Euler321, EulerAccelerations, EulerRates, GroundForce, GroundForceFoot, JointState,
-    Quaternion, RotationMatrix,
+    BaseAcceleration, BodyMotion, Contacts, Down, Euler321, EulerAccelerations, EulerRates, FreeFlyer,
+    GroundForce, GroundForceFoot, JointState, Quaternion, RotationMatrix,
 };
 pub use leg_interface::output::{
     ControlStep, ForwardDynamicsPartials, InverseDynamicsPartials, InverseDynamicsWrench,

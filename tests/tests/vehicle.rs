@@ -240,3 +240,150 @@ fn a_symmetric_motion_has_symmetric_torques() {
     }
     w.assert();
 }
+
+mod hexapod {
+    include!(concat!(env!("OUT_DIR"), "/hexapod.rs"));
+}
+mod quadruped_vehicle {
+    include!(concat!(env!("OUT_DIR"), "/quadruped_vehicle.rs"));
+}
+
+/// The generated kernel of a vehicle module `$k` against the reference, and its f64x4 lanes
+/// against its scalar calls, in a module `$m`.
+macro_rules! generated_kernel_tests {
+    ($k:ident, $m:ident, $spec:literal) => {
+        mod $m {
+            use super::*;
+            use $k as k;
+
+            /// The typed arguments of one call: the base, the joints, the base's acceleration,
+            /// q̈, τ and the contact forces.
+            type Args<T> = (
+                k::FreeFlyer<T>,
+                k::JointState<T>,
+                k::BaseAcceleration<T>,
+                [T; k::DOF],
+                [T; k::DOF],
+                k::Contacts<T>,
+            );
+
+            fn args(s: &VehicleState) -> Args<f64> {
+                let [w, x, y, z] = s.quaternion;
+                let three = |v: &DVector<f64>, at: usize| [v[at], v[at + 1], v[at + 2]];
+                let base = k::FreeFlyer {
+                    attitude: k::Quaternion { w, x, y, z },
+                    v: three(&s.nu, 0),
+                    omega: three(&s.nu, 3),
+                };
+                let state = k::JointState {
+                    q: std::array::from_fn(|i| s.q[i]),
+                    qd: std::array::from_fn(|i| s.nu[6 + i]),
+                };
+                let acc = k::BaseAcceleration { v_dot: three(&s.nu_dot, 0), omega_dot: three(&s.nu_dot, 3) };
+                let qdd = std::array::from_fn(|i| s.nu_dot[6 + i]);
+                let tau = std::array::from_fn(|i| s.tau[i]);
+                let contacts = leg_kernel::Contacts(std::array::from_fn(|f| {
+                    [s.contacts[f].x, s.contacts[f].y, s.contacts[f].z]
+                }));
+                (base, state, acc, qdd, tau, contacts)
+            }
+
+            fn id<T: leg_kernel::Scalar>(a: &Args<T>) -> [T; 6 + k::DOF] {
+                k::inverse_dynamics(&a.0, &a.1, &a.2, &a.3, &a.5)
+            }
+
+            fn fd<T: leg_kernel::Scalar>(a: &Args<T>) -> [T; 6 + k::DOF] {
+                k::forward_dynamics(&a.0, &a.1, &a.4, &a.5)
+            }
+
+            #[test]
+            fn generated_kernel_agrees_with_the_reference() {
+                let v = vehicle($spec);
+                let tree = Tree::new(&v);
+                let mut rng = Rng::new(0x6e6e);
+                let names = [
+                    "mass_matrix",
+                    "bias_forces",
+                    "inverse_dynamics",
+                    "forward_dynamics",
+                    "contact_jacobians",
+                    "contact_jacobians_dot_v",
+                ];
+                let mut worst: Vec<Worst> = names
+                    .iter()
+                    .map(|o| Worst::new(format!("generated {} {o} vs spatial reference", $spec), EXACT))
+                    .collect();
+                let flat = |m: &[[f64; 6 + k::DOF]]| m.iter().flatten().copied().collect::<Vec<f64>>();
+                for i in 0..1000 {
+                    let s = random_state(&v, &mut rng);
+                    let a = args(&s);
+                    let got: [Vec<f64>; 6] = [
+                        flat(&k::mass_matrix(&a.1.q)),
+                        k::bias_forces(&a.0, &a.1).to_vec(),
+                        id(&a).to_vec(),
+                        fd(&a).to_vec(),
+                        flat(&k::contact_jacobians(&a.0.attitude, &a.1.q)),
+                        k::contact_jacobians_dot_v(&a.0, &a.1).to_vec(),
+                    ];
+                    let want: [Vec<f64>; 6] = [
+                        tree.mass_matrix(&s.q).transpose().as_slice().to_vec(),
+                        tree.bias_forces(&s).as_slice().to_vec(),
+                        tree.inverse_dynamics(&s).as_slice().to_vec(),
+                        tree.forward_dynamics(&s).expect("M is positive definite").as_slice().to_vec(),
+                        tree.contact_jacobians(&s).transpose().as_slice().to_vec(),
+                        tree.contact_jacobians_dot_v(&s).as_slice().to_vec(),
+                    ];
+                    for (w, (g, r)) in worst.iter_mut().zip(got.iter().zip(&want)) {
+                        w.see(relative(g, r, 1e-3), i);
+                    }
+                }
+                let ok: Vec<bool> = worst.iter().map(Worst::report).collect();
+                assert!(ok.iter().all(|&b| b), "{}: an output is beyond its tolerance", $spec);
+            }
+
+            /// The module's constants are the vehicle's: its legs in order, where each one's
+            /// joints start, their names and limits.
+            #[test]
+            fn constants_describe_the_vehicle() {
+                let v = vehicle($spec);
+                assert_eq!(k::FEET, v.legs.len());
+                assert_eq!(k::LEGS.to_vec(), v.legs.iter().map(|l| l.name.as_str()).collect::<Vec<_>>());
+                assert_eq!(k::FIRST_JOINT.to_vec(), v.offsets());
+                let names: Vec<String> = v
+                    .legs
+                    .iter()
+                    .flat_map(|l| l.spec.links.iter().map(move |j| format!("{}_{}", l.name, j.name)))
+                    .collect();
+                assert_eq!(k::JOINT_NAMES.to_vec(), names);
+                let limits: Vec<[f64; 2]> = v
+                    .legs
+                    .iter()
+                    .flat_map(|l| {
+                        l.spec.links.iter().map(move |j| {
+                            j.limits.map_or([f64::NEG_INFINITY, f64::INFINITY], |[a, b]| {
+                                [l.spec.value(&a), l.spec.value(&b)]
+                            })
+                        })
+                    })
+                    .collect();
+                assert_eq!(k::JOINT_LIMITS.to_vec(), limits);
+            }
+
+            /// The lanes run the scalar body with IEEE lane arithmetic and the kernels' own
+            /// sin/cos, so each lane is its scalar call to the last bit.
+            #[test]
+            fn lanes_are_the_scalar_kernel() {
+                let v = vehicle($spec);
+                let mut rng = Rng::new(3);
+                let x: Vec<Args<f64>> = (0..101).map(|_| args(&random_state(&v, &mut rng))).collect();
+                let want: Vec<_> = x.iter().map(|a| (id(a), fd(a))).collect();
+                let mut got = vec![([f64::NAN; 6 + k::DOF], [f64::NAN; 6 + k::DOF]); x.len()];
+                leg_kernel::batch::map_lanes(&x, &mut got, |w| (id(&w), fd(&w))).expect("equal lengths");
+                assert!(got == want, "{}: inverse and forward dynamics, f64x4 lanes vs scalar", $spec);
+            }
+        }
+    };
+}
+
+generated_kernel_tests!(hexapod, generated_hexapod, "hexapod.yaml");
+generated_kernel_tests!(quadruped_vehicle, generated_quadruped_vehicle, "quadruped_vehicle.yaml");

@@ -18,6 +18,8 @@ pub(crate) enum Place {
     Field(&'static str),
     /// The argument's one wrapped value (`GroundForce(f)`, a declared input).
     Inner,
+    /// Row `k` of the argument's wrapped rows (`contacts.0[k]`: one foot's force).
+    Row(usize),
 }
 
 /// One group an argument carries, and which of its entries the function reads.
@@ -202,6 +204,30 @@ pub(crate) fn arg_layout(k: &Kernel, arg: Arg) -> (String, String, Vec<(InputGro
             let d = &k.inputs[i as usize];
             (d.name.clone(), d.doc.clone().unwrap_or_default(), one(G::Declared(i), Place::Inner))
         }
+        Arg::FreeFlyer => (
+            p,
+            format!(
+                "the floating base: `attitude`, {}; `v`, {}; `omega`, {}",
+                doc(G::Attitude),
+                doc(G::V0),
+                doc(G::Omega0)
+            ),
+            vec![
+                (G::Attitude, Place::Field("attitude")),
+                (G::V0, Place::Field("v")),
+                (G::Omega0, Place::Field("omega")),
+            ],
+        ),
+        Arg::BaseAcceleration => (
+            p,
+            format!("the base's acceleration: `v_dot`, {}; `omega_dot`, {}", doc(G::V0d), doc(G::Alpha0)),
+            vec![(G::V0d, Place::Field("v_dot")), (G::Alpha0, Place::Field("omega_dot"))],
+        ),
+        Arg::Contacts(feet) => (
+            p,
+            format!("row k: {} of leg k (legs in declared order)", doc(G::Contact(0))),
+            (0..feet).map(|f| (G::Contact(f), Place::Row(f as usize))).collect(),
+        ),
     }
 }
 

@@ -51,6 +51,9 @@ fn attitude_type(a: Attitude) -> &'static str {
 /// The whole generated item list of a model, as Rust source text.
 pub(crate) fn items(model: &Model, opts: &EmitOptions) -> String {
     let k = &model.kernel;
+    if let Some(legs) = &k.vehicle {
+        return vehicle_items(model, legs, opts);
+    }
     let kc = &opts.kernel_crate;
     let dof = usize_lit(k.dof);
     let mut out = TokenStream::new();
@@ -154,6 +157,64 @@ pub(crate) fn items(model: &Model, opts: &EmitOptions) -> String {
         source.push_str(&flat(k, &plans, opts));
     }
     source
+}
+
+/// A vehicle's items: its sizes, legs and joints, the input types its signatures name, and its
+/// whole-body functions.
+fn vehicle_items(model: &Model, legs: &crate::lower::VehicleLegs, opts: &EmitOptions) -> String {
+    let k = &model.kernel;
+    let kc = &opts.kernel_crate;
+    let (dof, feet) = (usize_lit(k.dof), usize_lit(legs.names.len()));
+    let names = &legs.names;
+    let firsts = legs.offsets.iter().map(|&o| usize_lit(o));
+    let joints = &k.joint_names;
+    let limits = k.joint_limits.iter().map(|l| match l {
+        Some([lo, hi]) => {
+            let (lo, hi) = (lit(*lo), lit(*hi));
+            quote! { [#lo, #hi] }
+        }
+        None => quote! { [f64::NEG_INFINITY, f64::INFINITY] },
+    });
+    let docs = [
+        format!(
+            " Number of joints of the `{}` vehicle, all legs: its generalized velocity has 6 + DOF entries.",
+            k.name
+        ),
+        " The legs, in declared order (the order of the joints and of the contacts).".to_string(),
+    ];
+    let (dof_doc, legs_doc) = (&docs[0], &docs[1]);
+    let mut out = quote! {
+        #[doc = #dof_doc]
+        pub const DOF: usize = #dof;
+        /// The number of legs (and feet).
+        pub const FEET: usize = #feet;
+        #[doc = #legs_doc]
+        pub const LEGS: [&str; #feet] = [#(#names),*];
+        /// Each leg's first joint among the vehicle's (its joints follow in its chain's order).
+        pub const FIRST_JOINT: [usize; #feet] = [#(#firsts),*];
+        /// Each joint's name, `LEG_link`.
+        pub const JOINT_NAMES: [&str; #dof] = [#(#joints),*];
+        /// The joints' ranges of motion [lower, upper] from the legs' specs, rad (±∞ where none is given).
+        #[allow(clippy::approx_constant)]
+        pub const JOINT_LIMITS: [[f64; 2]; #dof] = [#(#limits),*];
+        /// The joints' angles `q` (rad) and rates `qd` (rad/s), all legs.
+        pub type JointState<T> = #kc::JointState<T, #dof>;
+        /// The ground's force on each foot tip, world components, N (row k: leg k's).
+        pub type Contacts<T> = #kc::Contacts<T, #feet>;
+        /// The body's attitude, a unit quaternion, body → world.
+        pub type Attitude<T> = #kc::Quaternion<T>;
+        #[allow(unused_imports)]
+        pub use #kc::{BaseAcceleration, FreeFlyer, Quaternion};
+    }
+    .to_string();
+    let plans: Vec<Plan> = model.outputs.iter().map(|o| plan::plan(model, o)).collect();
+    for plan in &plans {
+        out.push_str(&function(model, plan, opts));
+    }
+    if opts.flat {
+        out.push_str(&flat(k, &plans, opts));
+    }
+    out
 }
 
 /// The kernel as a value (`leg_kernel::model`): the type `Kernel` (zero-sized with baked
@@ -360,6 +421,19 @@ fn flat_arg(k: &Kernel, arg: Arg, kc: &str, next: &mut impl FnMut(usize) -> Vec<
             let v = if d.size == 1 { v[0].clone() } else { array(v) };
             format!("{}({v})", camel_case(&d.name))
         }
+        Arg::FreeFlyer => {
+            let a = attitude(next);
+            let (v, w) = (array(next(3)), array(next(3)));
+            format!("FreeFlyer {{ attitude: {a}, v: {v}, omega: {w} }}")
+        }
+        Arg::BaseAcceleration => {
+            let (v, w) = (array(next(3)), array(next(3)));
+            format!("BaseAcceleration {{ v_dot: {v}, omega_dot: {w} }}")
+        }
+        Arg::Contacts(feet) => {
+            let rows: Vec<String> = (0..feet).map(|_| array(next(3))).collect();
+            format!("Contacts([{}])", rows.join(", "))
+        }
     }
 }
 
@@ -452,6 +526,7 @@ fn place(arg: &str, read: &Read) -> String {
         (Place::Field(f), _) => format!("{arg}.{f}"),
         (Place::Inner, InputGroup::Attitude) => arg.to_string(),
         (Place::Inner, _) => format!("{arg}.0"),
+        (Place::Row(k), _) => format!("{arg}.0[{k}]"),
     }
 }
 

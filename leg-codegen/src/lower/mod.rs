@@ -12,10 +12,12 @@
 mod formula;
 mod functions;
 mod names;
+mod vehicle;
 
 pub use crate::formula::Shape;
 use crate::{Form, ParamMode};
 pub(crate) use formula::fits_f32;
+pub use vehicle::lower_vehicle;
 
 use crate::error::{Ctxt, Diagnostic, Error};
 use crate::formula::FormulaError;
@@ -110,13 +112,24 @@ pub struct Kernel {
     pub joint_limits: Vec<Option<[f64; 2]>>,
     /// The chain's base parameters on this kernel's base (derived form).
     pub base_parameters: Option<BaseParameters>,
-    /// Each joint's name (its link's).
     /// The joints with a drive (docs/spec.md, "Actuators"), from 1.
     pub drives: Vec<usize>,
+    /// Each joint's name (its link's; a vehicle's prefixed with its leg's, `LF_knee`).
     pub joint_names: Vec<String>,
+    /// A vehicle's legs (names, first joints), `None` for a leg's kernel.
+    pub vehicle: Option<VehicleLegs>,
     /// FNV-1a (64 bits) of the spec as the spec writer writes it: the same for the same leg,
     /// whatever its file's comments and layout.
     pub spec_hash: u64,
+}
+
+/// What a vehicle kernel knows of its legs.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct VehicleLegs {
+    /// The legs' names, in declared order.
+    pub names: Vec<String>,
+    /// Each leg's first joint among the vehicle's.
+    pub offsets: Vec<usize>,
 }
 
 /// All outputs of a kernel in one graph, so that work is shared across them.
@@ -480,6 +493,7 @@ fn metadata(
         base_parameters,
         joint_names: spec.links.iter().map(|l| l.name.clone()).collect(),
         drives: (1..=spec.dof()).filter(|&j| spec.links[j - 1].actuator.is_some()).collect(),
+        vehicle: None,
         spec_hash: fnv1a(
             spec.to_yaml(crate::spec::write::Placement::Origins, &Default::default()).as_bytes(),
         ),
@@ -487,6 +501,6 @@ fn metadata(
 }
 
 /// The 64-bit FNV-1a hash.
-fn fnv1a(bytes: &[u8]) -> u64 {
+pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }

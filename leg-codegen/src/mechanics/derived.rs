@@ -238,6 +238,13 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
                 | Id::GravityDirection
                 | Id::GravityMatrix
                 | Id::EulerRatesFromOmega0 => return None,
+                // A vehicle's (`VEHICLE`, `mechanics::vehicle`), never a leg's.
+                Id::VehicleMassMatrix
+                | Id::VehicleBiasForces
+                | Id::VehicleInverseDynamics
+                | Id::VehicleForwardDynamics
+                | Id::ContactJacobians
+                | Id::ContactJacobiansDotV => return None,
             };
             let shape = match s.id {
                 // 10 per link, and 3 per drive.

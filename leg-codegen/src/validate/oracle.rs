@@ -192,6 +192,13 @@ pub fn value(chain: &Chain, s: &Standard, x: &State) -> Option<Vec<f64>> {
     let foot = kin.frames.last().copied().unwrap_or_else(Matrix3::identity);
     let euler = x.attitude.euler();
     Some(match s.id {
+        // A vehicle's: its own reference is the tree's (`validate::vehicle`).
+        Id::VehicleMassMatrix
+        | Id::VehicleBiasForces
+        | Id::VehicleInverseDynamics
+        | Id::VehicleForwardDynamics
+        | Id::ContactJacobians
+        | Id::ContactJacobiansDotV => return None,
         Id::MassMatrix => flat(&chain.mass_matrix(&x.q)),
         Id::VelocityTerms => chain.velocity_terms(&x.q, &x.qd),
         Id::VelocityProducts => velocity_products(&x.qd),

@@ -496,6 +496,7 @@ fn place(arg: &str, read: &Read) -> String {
         Place::Whole => arg.to_string(),
         Place::Field(f) => format!("{arg}->{f}"),
         Place::Inner => format!("{arg}->v"),
+        Place::Row(k) => format!("{arg}->f[{k}]"),
     }
 }
 
