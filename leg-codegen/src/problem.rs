@@ -624,6 +624,29 @@ pub enum Urdf {
         /// The chain's links.
         links: Vec<String>,
     },
+    /// A moving joint on a vehicle's body that leads to none of its feet.
+    BodyBranch {
+        /// The joint.
+        joint: String,
+        /// Its kind.
+        kind: &'static str,
+        /// The body link it hangs from.
+        parent: String,
+    },
+    /// A link with mass outside the subtree of a vehicle's base.
+    AboveBase {
+        /// The link.
+        link: String,
+        /// Its mass, kg.
+        mass: f64,
+        /// The base.
+        base: String,
+    },
+    /// A vehicle's foot given twice.
+    FootTwice {
+        /// The foot link.
+        foot: String,
+    },
     /// A joint with a zero axis.
     ZeroAxis {
         /// The joint.
@@ -698,6 +721,15 @@ impl fmt::Display for Urdf {
                 "the chain from `{base}` to `{foot}` has no mass: none of its links ({}) has an <inertial> with a mass",
                 links.iter().map(|l| format!("`{l}`")).collect::<Vec<_>>().join(", ")
             ),
+            Urdf::BodyBranch { joint, kind, parent } => write!(
+                f,
+                "joint `{joint}` ({kind}) moves on the vehicle's body (at link `{parent}`) but leads to none of the feet: give a foot beyond it (`--feet`), or lock it (`--lock {joint}`, or `--lock` alone for every such joint)"
+            ),
+            Urdf::AboveBase { link, mass, base } => write!(
+                f,
+                "link `{link}` ({mass} kg) is not below the base `{base}`: a vehicle is its base's subtree; give the URDF's root as the base"
+            ),
+            Urdf::FootTwice { foot } => write!(f, "foot `{foot}` is given twice"),
             Urdf::ZeroAxis { joint } => write!(f, "joint `{joint}` has a zero axis"),
         }
     }

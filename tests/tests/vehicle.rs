@@ -2,14 +2,13 @@
 //! the spatial-vector reference (RNEA and CRBA over the tree, `validate::vehicle`), the
 //! physics it must satisfy, and the mirrored legs against legs written out by hand.
 
-use leg_codegen::interface::{InputGroup, InputKey};
 use leg_codegen::mechanics::Graph;
 use leg_codegen::mechanics::vehicle::{WholeBody, derive};
 use leg_codegen::rng::Rng;
 use leg_codegen::spec::vehicle::{Vehicle, load_vehicle, parse_vehicle};
 use leg_codegen::validate::vehicle::{Tree, VehicleState};
 use leg_tests::{Worst, spec_path};
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector};
 
 /// Both sides are exact to a few hundred ulps of an output's scale in f64; a tree of 30
 /// coordinates sums a few hundred products per entry.
@@ -17,42 +16,6 @@ const EXACT: f64 = 1e-12;
 
 fn vehicle(name: &str) -> Vehicle {
     load_vehicle(&spec_path(name)).expect("the vehicle spec reads")
-}
-
-/// A random state: a random unit quaternion, body motion of order 1, joint angles over the
-/// circle, contact forces of order the body's weight.
-fn random_state(v: &Vehicle, rng: &mut Rng) -> VehicleState {
-    let n = v.dof();
-    let q4: [f64; 4] = std::array::from_fn(|_| rng.sym(1.0));
-    let norm = q4.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let vec = |rng: &mut Rng, len: usize, r: f64| DVector::from_fn(len, |_, _| rng.sym(r));
-    VehicleState {
-        quaternion: q4.map(|x| x / norm),
-        nu: vec(rng, 6 + n, 2.0),
-        nu_dot: vec(rng, 6 + n, 5.0),
-        q: vec(rng, n, std::f64::consts::PI),
-        tau: vec(rng, n, 10.0),
-        contacts: (0..v.legs.len()).map(|_| Vector3::from(rng.sym3(50.0))).collect(),
-    }
-}
-
-/// The value of one of the graph's inputs in state `s`.
-fn input(s: &VehicleState, key: InputKey) -> f64 {
-    let InputKey::State(group, i) = key else { panic!("a baked vehicle has no parameter inputs") };
-    let i = i as usize;
-    match group {
-        InputGroup::Q => s.q[i],
-        InputGroup::Qd => s.nu[6 + i],
-        InputGroup::Qdd => s.nu_dot[6 + i],
-        InputGroup::Tau => s.tau[i],
-        InputGroup::Attitude => s.quaternion[i],
-        InputGroup::V0 => s.nu[i],
-        InputGroup::Omega0 => s.nu[3 + i],
-        InputGroup::V0d => s.nu_dot[i],
-        InputGroup::Alpha0 => s.nu_dot[3 + i],
-        InputGroup::Contact(k) => s.contacts[k as usize][i],
-        other => panic!("a vehicle has no input {other:?}"),
-    }
 }
 
 /// Every whole-body output in one graph, evaluated at a state.
@@ -80,7 +43,9 @@ impl Derived {
     }
 
     fn eval(&self, s: &VehicleState) -> Evaluated {
-        let at = |nodes: &[leg_codegen::ir::NodeId]| self.graph.eval(nodes, &|k| input(s, k));
+        let at = |nodes: &[leg_codegen::ir::NodeId]| {
+            self.graph.eval(nodes, &|k| s.input(k).expect("a vehicle's input"))
+        };
         let (n, f) = (self.size, self.feet);
         Evaluated {
             mass_matrix: DMatrix::from_row_slice(n, n, &at(&self.out.mass_matrix)),
@@ -115,7 +80,7 @@ fn against_reference(name: &str) {
     .map(|o| Worst::new(format!("{name} {o} vs spatial reference"), EXACT))
     .collect();
     for k in 0..1000 {
-        let s = random_state(&v, &mut rng);
+        let s = VehicleState::random(&v, &mut rng);
         let e = derived.eval(&s);
         let fd = tree.forward_dynamics(&s).expect("the reference's M is positive definite");
         let pairs: [(&[f64], DVector<f64>); 6] = [
@@ -157,7 +122,7 @@ fn whole_body_physics() {
         let mut fd_id = Worst::new(format!("{name} ID(FD(τ, f)) = [0; τ]"), 1e-11);
         let mut spd = Worst::new(format!("{name} M − Mᵀ, and M's Cholesky fails"), 0.0);
         for k in 0..300 {
-            let mut s = random_state(&v, &mut rng);
+            let mut s = VehicleState::random(&v, &mut rng);
             let e = derived.eval(&s);
             spd.see((&e.mass_matrix - e.mass_matrix.transpose()).amax(), k);
             spd.see(if e.mass_matrix.clone().cholesky().is_some() { 0.0 } else { 1.0 }, k);
@@ -187,7 +152,7 @@ fn mirrored_legs_equal_legs_written_by_hand() {
     let mut rng = Rng::new(7);
     let mut w = Worst::new("mirrored vs written by hand, every output", 1e-15);
     for k in 0..200 {
-        let s = random_state(&by_mirror, &mut rng);
+        let s = VehicleState::random(&by_mirror, &mut rng);
         let (x, y) = (a.eval(&s), b.eval(&s));
         w.see(relative(x.mass_matrix.as_slice(), y.mass_matrix.as_slice(), 1e-3), k);
         w.see(relative(x.bias_forces.as_slice(), y.bias_forces.as_slice(), 1e-3), k);
@@ -210,7 +175,7 @@ fn a_symmetric_motion_has_symmetric_torques() {
     let mut w = Worst::new("left torques − right torques, symmetric motion", 1e-13);
     let offsets = v.offsets();
     for k in 0..200 {
-        let mut s = random_state(&v, &mut rng);
+        let mut s = VehicleState::random(&v, &mut rng);
         // A motion the reflection y → −y keeps: v_y = 0, ω_x = ω_z = 0 (ω is a pseudovector),
         // gravity along z (a level body), no contact forces' y.
         s.quaternion = [1.0, 0.0, 0.0, 0.0];
@@ -315,7 +280,7 @@ macro_rules! generated_kernel_tests {
                     .collect();
                 let flat = |m: &[[f64; 6 + k::DOF]]| m.iter().flatten().copied().collect::<Vec<f64>>();
                 for i in 0..1000 {
-                    let s = random_state(&v, &mut rng);
+                    let s = VehicleState::random(&v, &mut rng);
                     let a = args(&s);
                     let got: [Vec<f64>; 6] = [
                         flat(&k::mass_matrix(&a.1.q)),
@@ -375,7 +340,7 @@ macro_rules! generated_kernel_tests {
             fn lanes_are_the_scalar_kernel() {
                 let v = vehicle($spec);
                 let mut rng = Rng::new(3);
-                let x: Vec<Args<f64>> = (0..101).map(|_| args(&random_state(&v, &mut rng))).collect();
+                let x: Vec<Args<f64>> = (0..101).map(|_| args(&VehicleState::random(&v, &mut rng))).collect();
                 let want: Vec<_> = x.iter().map(|a| (id(a), fd(a))).collect();
                 let mut got = vec![([f64::NAN; 6 + k::DOF], [f64::NAN; 6 + k::DOF]); x.len()];
                 leg_kernel::batch::map_lanes(&x, &mut got, |w| (id(&w), fd(&w))).expect("equal lengths");

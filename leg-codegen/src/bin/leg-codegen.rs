@@ -75,6 +75,22 @@ impl Kernel {
         leg_codegen::load_spec(&self.spec)
     }
 
+    /// The vehicle, if the file is a vehicle spec (its top-level key is `vehicle`); the flags
+    /// that choose a leg's kernel are refused for it.
+    fn vehicle(&self) -> Result<Option<leg_codegen::Vehicle>, Error> {
+        let text = leg_codegen::spec::read::read_source(&self.spec)?;
+        if !leg_codegen::spec::vehicle::is_vehicle(&text) {
+            return Ok(None);
+        }
+        if self.fixed_base || self.attitude.is_some() {
+            return Err(Error::Option {
+                option: if self.fixed_base { "fixed-base" } else { "attitude" },
+                message: "a vehicle floats, its attitude a quaternion: the flag is for a leg's kernel".into(),
+            });
+        }
+        leg_codegen::spec::vehicle::parse_vehicle(&text, &self.spec).map(Some)
+    }
+
     fn form(&self) -> Form {
         if self.derived { Form::Derived } else { Form::Paper }
     }
@@ -192,7 +208,14 @@ struct ImportArgs {
     base: String,
     /// The link at the end of the leg.
     #[arg(long)]
-    foot: String,
+    foot: Option<String>,
+    /// Import the whole robot as a vehicle: the body on `--base` (everything fixed to it
+    /// merged) and one leg to each of `--feet`.
+    #[arg(long)]
+    vehicle: bool,
+    /// A vehicle's feet, one leg each, in this order: LINK,LINK,…
+    #[arg(long, value_delimiter = ',')]
+    feet: Vec<String>,
     /// The foot point from the foot link's origin, in its frame, m: X,Y,Z.
     #[arg(long, value_parser = parse_vector, allow_hyphen_values = true)]
     foot_offset: Option<[f64; 3]>,
@@ -382,6 +405,22 @@ fn write_file(path: &PathBuf, text: &str) -> Result<(), Error> {
 }
 
 fn generate(a: GenerateArgs, out: &mut Out) -> Result<bool, Error> {
+    if let Some(vehicle) = a.kernel.vehicle()? {
+        let refused = [(a.runtime, "runtime"), (a.lang == Lang::C, "lang"), (a.prefix.is_some(), "prefix")];
+        if let Some((_, option)) = refused.into_iter().find(|(on, _)| *on) {
+            return Err(Error::Option {
+                option,
+                message: "a vehicle's kernel is Rust with its parameters baked (runtime parameters and C are for legs)".into(),
+            });
+        }
+        let emit = leg_codegen::EmitOptions { flat: a.flat, ..Default::default() };
+        let text = leg_codegen::generate_vehicle_file(&vehicle, &emit)?;
+        match a.output {
+            Some(path) => write_file(&path, &text)?,
+            None => out.text(&text)?,
+        }
+        return Ok(true);
+    }
     let spec = a.kernel.load()?;
     let params = if a.runtime { ParamMode::Runtime } else { ParamMode::Baked };
     let opts = a.kernel.options(a.kernel.form(), params);
@@ -424,6 +463,9 @@ fn generate(a: GenerateArgs, out: &mut Out) -> Result<bool, Error> {
 
 fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
     let t0 = Instant::now();
+    if let Some(vehicle) = a.kernel.vehicle()? {
+        return check_vehicle(&a, &vehicle, out);
+    }
     let spec = a.kernel.load()?;
     // `--derived` checks that form alone: a fixed base or an attitude the spec's formulas do not
     // read leaves the paper form ungenerable, and the error says to ask for the derived one.
@@ -526,8 +568,82 @@ fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
     }
 }
 
+/// `check` of a vehicle: every whole-body output of its kernel against the spatial-vector
+/// reference of the whole tree.
+fn check_vehicle(a: &CheckArgs, vehicle: &leg_codegen::Vehicle, out: &mut Out) -> Result<bool, Error> {
+    let ranges = [
+        a.ground_force,
+        a.body_acceleration,
+        a.body_angular_acceleration,
+        a.body_rate,
+        a.joint_rate,
+        a.joint_acceleration,
+    ];
+    if ranges.iter().any(Option::is_some) {
+        return Err(Error::Option {
+            option: "ranges",
+            message: "a vehicle's states have fixed ranges (docs/spec.md, \"Vehicles\"); the range flags are for legs".into(),
+        });
+    }
+    let t0 = Instant::now();
+    leg_codegen::generate_vehicle(vehicle, &leg_codegen::EmitOptions::default())?;
+    let legs: Vec<String> = vehicle.legs.iter().map(|l| format!("{} ({})", l.name, l.spec.dof())).collect();
+    out.line(format!(
+        "vehicle `{}`: {} legs, {} joints ({}), body {:.4} kg; derived and generated in {:.1} ms",
+        vehicle.name,
+        vehicle.legs.len(),
+        vehicle.dof(),
+        legs.join(", "),
+        vehicle.body.mass,
+        t0.elapsed().as_secs_f64() * 1e3
+    ))?;
+    let t1 = Instant::now();
+    let samples = a.samples as usize;
+    let report = leg_codegen::validate::vehicle::check_vehicle(vehicle, samples, a.seed)?;
+    out.line(format!(
+        "{samples} random states (seed {}), against the spatial-vector reference (RNEA, CRBA over the tree)",
+        a.seed
+    ))?;
+    out.line("errors relative to each output's largest entry")?;
+    out.line(format!("{:<26} {:>8} {:>12} {:>8}  verdict", "output", "ops", "max error", "tol"))?;
+    let mut failed = Vec::new();
+    for c in &report {
+        let verdict = if c.passes() { "ok" } else { "FAIL" };
+        out.line(format!(
+            "{:<26} {:>8} {:>12.2e} {:>8.0e}  {verdict} (worst at state {})",
+            c.name,
+            c.ops.total(),
+            c.max,
+            c.tolerance,
+            c.at
+        ))?;
+        if !c.passes() {
+            failed.push(c.name);
+        }
+    }
+    out.line(format!("\nchecked in {:.1} ms", t1.elapsed().as_secs_f64() * 1e3))?;
+    if failed.is_empty() {
+        Ok(true)
+    } else {
+        note(format!("error: outputs that fail the check: {}", failed.join(", ")));
+        Ok(false)
+    }
+}
+
 fn import(a: ImportArgs, out: &mut Out) -> Result<bool, Error> {
-    let mut opts = leg_codegen::urdf::ImportOptions::new(a.base, a.foot);
+    if a.vehicle {
+        return import_vehicle(a, out);
+    }
+    let Some(foot) = a.foot.clone() else {
+        return Err(Error::Option { option: "foot", message: "the leg's foot link is required (`--foot LINK`), or import a whole robot with `--vehicle --feet LINK,…`".into() });
+    };
+    if !a.feet.is_empty() {
+        return Err(Error::Option {
+            option: "feet",
+            message: "names a vehicle's feet: add `--vehicle`, or give one leg's `--foot`".into(),
+        });
+    }
+    let mut opts = leg_codegen::urdf::ImportOptions::new(a.base, foot);
     opts.foot_offset = a.foot_offset.unwrap_or(opts.foot_offset);
     opts.gravity = a.gravity.unwrap_or(opts.gravity);
     (opts.fixed_base, opts.attitude, opts.name) = (a.fixed_base, a.attitude, a.name);
@@ -544,6 +660,42 @@ fn import(a: ImportArgs, out: &mut Out) -> Result<bool, Error> {
         spec.links.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", "),
         imported.moving_mass
     ));
+    for w in &imported.warnings {
+        note(format!("warning: {w}"));
+    }
+    for n in &imported.notes {
+        note(format!("note: {n}"));
+    }
+    match a.output {
+        Some(path) => write_file(&path, &imported.yaml)?,
+        None => out.text(&imported.yaml)?,
+    }
+    Ok(true)
+}
+
+/// `import --vehicle`: the body on `--base` and a leg to each of `--feet`.
+fn import_vehicle(a: ImportArgs, out: &mut Out) -> Result<bool, Error> {
+    let leg_only = [
+        (a.foot.is_some(), "foot", "a vehicle has a leg to each of `--feet`"),
+        (a.foot_offset.is_some(), "foot-offset", "is for one leg's import"),
+        (a.fixed_base, "fixed-base", "a vehicle floats"),
+        (a.attitude.is_some(), "attitude", "a vehicle's attitude is a quaternion"),
+    ];
+    if let Some((_, option, why)) = leg_only.into_iter().find(|(on, ..)| *on) {
+        return Err(Error::Option { option, message: format!("not with `--vehicle`: {why}") });
+    }
+    let mut opts = leg_codegen::urdf::VehicleOptions::new(a.base, a.feet);
+    opts.name = a.name;
+    let legs = &mut opts.legs;
+    legs.gravity = a.gravity.unwrap_or(legs.gravity);
+    legs.lock.branches = a.lock.iter().any(Vec::is_empty);
+    legs.lock.joints = a.lock.into_iter().flatten().collect();
+    (legs.repair_inertia, legs.no_friction) = (a.repair_inertia, a.no_friction);
+    (legs.srdf, legs.actuators) = (a.srdf, a.actuators);
+    let imported = leg_codegen::urdf::import_vehicle(&a.urdf, &opts)?;
+    let v = &imported.vehicle;
+    let legs: Vec<String> = v.legs.iter().map(|l| format!("{} ({} joints)", l.name, l.spec.dof())).collect();
+    note(format!("imported vehicle `{}`: body {:.6} kg, legs {}", v.name, v.body.mass, legs.join(", ")));
     for w in &imported.warnings {
         note(format!("warning: {w}"));
     }

@@ -75,7 +75,7 @@ pub struct Serial<'r> {
 
 /// A joint's pose at `value`: its origin, then turned about (revolute) or moved along
 /// (prismatic) its axis.
-fn locked_pose(j: &Joint, value: f64) -> Pose {
+pub(super) fn locked_pose(j: &Joint, value: f64) -> Pose {
     let norm = j.axis.iter().map(|v| v * v).sum::<f64>().sqrt();
     let axis = if norm > 0.0 { j.axis.map(|v| v / norm) } else { [1.0, 0.0, 0.0] };
     let motion = match j.kind {

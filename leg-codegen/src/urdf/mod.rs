@@ -17,8 +17,10 @@ mod build;
 mod chain;
 pub mod geometry;
 mod model;
+mod vehicle;
 
 pub use chain::Locks;
+pub use vehicle::{ImportedVehicle, VehicleOptions, import_vehicle};
 
 use crate::error::{Ctxt, Error};
 use crate::spec::validate::limits;

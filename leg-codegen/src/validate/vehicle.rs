@@ -9,7 +9,10 @@
 //! velocity, a unit quaternion (w, x, y, z) body → world, contact forces in world components.
 
 use super::reference::{Chain, ChainLink, Drive};
+use crate::interface::{Id, InputGroup, InputKey};
+use crate::rng::Rng;
 use crate::spec::vehicle::Vehicle;
+use crate::{Error, OpCounts};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
 
 /// A state of a vehicle.
@@ -27,6 +30,106 @@ pub struct VehicleState {
     pub tau: DVector<f64>,
     /// The ground's force on each foot tip, world components.
     pub contacts: Vec<Vector3<f64>>,
+}
+
+impl VehicleState {
+    /// A random state of `v`: a uniformly random attitude, body velocities of up to 2 (m/s,
+    /// rad/s) and accelerations of up to 5, joint angles over the circle, torques of up to
+    /// 10 N·m, contact forces of up to 50 N per component.
+    pub fn random(v: &Vehicle, rng: &mut Rng) -> VehicleState {
+        let n = v.dof();
+        // Four normal deviates make a uniformly random unit quaternion (Box–Muller).
+        let mut normal = || {
+            let (u1, u2) = (rng.unit().max(f64::MIN_POSITIVE), rng.unit());
+            (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        };
+        let q4: [f64; 4] = std::array::from_fn(|_| normal());
+        let norm = q4.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let mut vec = |len: usize, r: f64| DVector::from_fn(len, |_, _| rng.sym(r));
+        VehicleState {
+            quaternion: q4.map(|x| x / norm),
+            nu: vec(6 + n, 2.0),
+            nu_dot: vec(6 + n, 5.0),
+            q: vec(n, std::f64::consts::PI),
+            tau: vec(n, 10.0),
+            contacts: (0..v.legs.len()).map(|_| Vector3::from(rng.sym3(50.0))).collect(),
+        }
+    }
+
+    /// The value of a vehicle kernel's input in this state; `None` for what a vehicle does
+    /// not take (parameters, a leg's inputs).
+    pub fn input(&self, key: InputKey) -> Option<f64> {
+        let InputKey::State(group, i) = key else { return None };
+        let i = i as usize;
+        Some(match group {
+            InputGroup::Q => self.q[i],
+            InputGroup::Qd => self.nu[6 + i],
+            InputGroup::Qdd => self.nu_dot[6 + i],
+            InputGroup::Tau => self.tau[i],
+            InputGroup::Attitude => self.quaternion[i],
+            InputGroup::V0 => self.nu[i],
+            InputGroup::Omega0 => self.nu[3 + i],
+            InputGroup::V0d => self.nu_dot[i],
+            InputGroup::Alpha0 => self.nu_dot[3 + i],
+            InputGroup::Contact(k) => self.contacts.get(k as usize)?[i],
+            _ => return None,
+        })
+    }
+}
+
+/// How one whole-body output compared with the reference.
+#[derive(Debug, Clone)]
+pub struct OutputCheck {
+    /// The output.
+    pub name: &'static str,
+    /// Its operations.
+    pub ops: OpCounts,
+    /// The largest error relative to the output's largest reference entry (at least 1e-3).
+    pub max: f64,
+    /// The state it is at.
+    pub at: usize,
+    /// The table's tolerance.
+    pub tolerance: f64,
+}
+
+impl OutputCheck {
+    /// Whether it is within its tolerance.
+    pub fn passes(&self) -> bool {
+        self.max <= self.tolerance
+    }
+}
+
+/// Each whole-body output of `vehicle`'s kernel (its compiled model, the graph the kernel is
+/// emitted from) against the tree's reference at `samples` random states.
+pub fn check_vehicle(vehicle: &Vehicle, samples: usize, seed: u64) -> Result<Vec<OutputCheck>, Error> {
+    let model = crate::compile_vehicle(vehicle)?;
+    let tree = Tree::new(vehicle);
+    let mut rng = Rng::new(seed);
+    let mut out: Vec<OutputCheck> = model
+        .outputs
+        .iter()
+        .map(|o| OutputCheck {
+            name: o.standard.map_or("", |s| s.name),
+            ops: model.graph.op_counts(&o.value.nodes),
+            max: 0.0,
+            at: 0,
+            tolerance: o.standard.map_or(0.0, |s| s.tolerance.0),
+        })
+        .collect();
+    for k in 0..samples {
+        let s = VehicleState::random(vehicle, &mut rng);
+        for (o, c) in model.outputs.iter().zip(&mut out) {
+            let got = model.graph.eval(&o.value.nodes, &|key| s.input(key).unwrap_or(f64::NAN));
+            let want = o.standard.map_or_else(Vec::new, |st| tree.value(st.id, &s));
+            let scale = want.iter().fold(1e-3f64, |m, x| m.max(x.abs()));
+            let err = got.iter().zip(&want).fold(0.0f64, |m, (a, b)| m.max((a - b).abs() / scale));
+            let err = if err.is_nan() || got.len() != want.len() { f64::INFINITY } else { err };
+            if err > c.max {
+                (c.max, c.at) = (err, k);
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// One body of the tree.
@@ -360,6 +463,23 @@ impl Tree {
             }
         }
         j
+    }
+
+    /// The reference value of whole-body output `id` at `s`, row-major (empty for an output
+    /// that is not a vehicle's, or a singular M).
+    pub fn value(&self, id: Id, s: &VehicleState) -> Vec<f64> {
+        let rows = |m: DMatrix<f64>| m.transpose().as_slice().to_vec();
+        match id {
+            Id::VehicleMassMatrix => rows(self.mass_matrix(&s.q)),
+            Id::VehicleBiasForces => self.bias_forces(s).as_slice().to_vec(),
+            Id::VehicleInverseDynamics => self.inverse_dynamics(s).as_slice().to_vec(),
+            Id::VehicleForwardDynamics => {
+                self.forward_dynamics(s).map_or_else(Vec::new, |a| a.as_slice().to_vec())
+            }
+            Id::ContactJacobians => rows(self.contact_jacobians(s)),
+            Id::ContactJacobiansDotV => self.contact_jacobians_dot_v(s).as_slice().to_vec(),
+            _ => Vec::new(),
+        }
     }
 
     /// Each foot tip's classical acceleration at ν̇ = 0 (J̇ ν), world components, stacked.
