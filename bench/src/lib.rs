@@ -1,5 +1,6 @@
 //! The benchmark peers of the generated kernels, set up on the paper's leg: the numeric
-//! reference (`leg_codegen::reference`) and dynibo (from `wright1999.urdf`).
+//! reference (`leg_codegen::reference`) and dynibo (from `wright1999.urdf`); and Solo-12 whole
+//! as a vehicle (its kernel from its URDF, `build.rs`) beside dynibo's floating robot.
 
 use dynibo::{Frame, Robot};
 use k::InverseKinematicsSolver;
@@ -291,4 +292,81 @@ pub fn fixed_base_states(n: usize, seed: u64) -> Vec<State> {
 /// force), for the kernels and the reference.
 pub fn full_states(n: usize, seed: u64) -> Vec<State> {
     leg_tests::samples(&reference_chain(), n, seed)
+}
+
+/// Solo-12 whole (`build.rs`): its whole-body kernel.
+pub mod solo {
+    include!(concat!(env!("OUT_DIR"), "/solo.rs"));
+}
+
+/// Solo-12's URDF.
+pub const SOLO_URDF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/urdf/solo12.urdf");
+
+/// Solo-12's feet, in the order of its legs.
+pub const SOLO_FEET: [&str; 4] = ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"];
+
+/// The typed arguments of one vehicle call: the base, the joints, the base's acceleration, q̈,
+/// τ and the contact forces.
+pub type SoloArgs = (
+    solo::FreeFlyer<f64>,
+    solo::JointState<f64>,
+    solo::BaseAcceleration<f64>,
+    [f64; solo::DOF],
+    [f64; solo::DOF],
+    solo::Contacts<f64>,
+);
+
+/// One state for the vehicle rows: the kernel's arguments, and dynibo's inputs with its loads.
+pub struct SoloCase {
+    /// The kernel's arguments.
+    pub args: SoloArgs,
+    /// dynibo's state.
+    pub dynibo: leg_tests::vehicle::DyniboState,
+    /// dynibo's contact loads (the foot frames computed outside the timed calls).
+    pub loads: Vec<dynibo::IndexedLoad>,
+}
+
+/// dynibo's Solo-12 and `n` seeded random states of it.
+pub fn solo_cases(n: usize, seed: u64) -> (leg_tests::vehicle::DyniboVehicle, Vec<SoloCase>) {
+    use leg_codegen::validate::vehicle::VehicleState;
+    let feet = SOLO_FEET.map(String::from).to_vec();
+    let mut opts = leg_codegen::urdf::VehicleOptions::new("base_link", feet);
+    (opts.legs.gravity, opts.legs.no_friction) = (leg_tests::vehicle::DYNIBO_GRAVITY, true);
+    let vehicle =
+        leg_codegen::urdf::import_vehicle(SOLO_URDF.as_ref(), &opts).expect("Solo-12 imports").vehicle;
+    let mut peer = leg_tests::vehicle::DyniboVehicle::new(SOLO_URDF, &vehicle, &SOLO_FEET);
+    let mut rng = leg_codegen::rng::Rng::new(seed);
+    let cases = (0..n)
+        .map(|_| {
+            let s = VehicleState::random(&vehicle, &mut rng);
+            let d = peer.state(&s);
+            let loads = peer.set_loads(&s, &d).to_vec();
+            let [w, x, y, z] = s.quaternion;
+            let three = |v: &nalgebra::DVector<f64>, at: usize| [v[at], v[at + 1], v[at + 2]];
+            let base = solo::FreeFlyer {
+                attitude: solo::Quaternion { w, x, y, z },
+                v: three(&s.nu, 0),
+                omega: three(&s.nu, 3),
+            };
+            let state = solo::JointState {
+                q: std::array::from_fn(|i| s.q[i]),
+                qd: std::array::from_fn(|i| s.nu[6 + i]),
+            };
+            let acc = solo::BaseAcceleration { v_dot: three(&s.nu_dot, 0), omega_dot: three(&s.nu_dot, 3) };
+            let contacts = leg_kernel::Contacts(std::array::from_fn(|f| {
+                let c = s.contacts[f];
+                [c.x, c.y, c.z]
+            }));
+            let args = (
+                base,
+                state,
+                acc,
+                std::array::from_fn(|i| s.nu_dot[6 + i]),
+                std::array::from_fn(|i| s.tau[i]),
+                contacts,
+            );
+            SoloCase { args, dynibo: d, loads }
+        })
+        .collect();
+    (peer, cases)
 }

@@ -370,6 +370,9 @@ enum Source {
     Spec(Box<Spec>),
     /// A vehicle spec's file (docs/spec.md, "Vehicles"), watched with its legs' files.
     Vehicle(PathBuf),
+    /// A whole robot's URDF imported as a vehicle, watched.
+    #[cfg(feature = "urdf")]
+    UrdfVehicle(PathBuf, Box<urdf::VehicleOptions>),
 }
 
 /// Generates a kernel from `build.rs`, as prost-build does for protobuf.
@@ -405,6 +408,14 @@ impl Builder {
     pub fn from_vehicle(vehicle: impl Into<PathBuf>) -> Self {
         let opts = Options { form: Form::Derived, ..Options::default() };
         Builder::with(Source::Vehicle(vehicle.into()), opts)
+    }
+
+    /// A builder for the whole-body kernel of a robot's URDF imported as a vehicle (`import
+    /// --vehicle` shows it), so that the URDF stays the single source.
+    #[cfg(feature = "urdf")]
+    pub fn from_urdf_vehicle(urdf: impl Into<PathBuf>, import: urdf::VehicleOptions) -> Self {
+        let opts = Options { form: Form::Derived, ..Options::default() };
+        Builder::with(Source::UrdfVehicle(urdf.into(), Box::new(import)), opts)
     }
 
     /// A builder for a spec already in memory, such as a loaded spec with other parameters
@@ -491,7 +502,17 @@ impl Builder {
                 &loaded
             }
             Source::Spec(spec) => spec.as_ref(),
-            Source::Vehicle(path) => return self.write_vehicle(path, &dir),
+            Source::Vehicle(path) => {
+                self.vehicle_options()?;
+                println!("cargo:rerun-if-changed={}", path.display());
+                return self.write_vehicle(&load_vehicle(path)?, &dir);
+            }
+            #[cfg(feature = "urdf")]
+            Source::UrdfVehicle(path, import) => {
+                self.vehicle_options()?;
+                println!("cargo:rerun-if-changed={}", path.display());
+                return self.write_vehicle(&urdf::import_vehicle(path, import)?.vehicle, &dir);
+            }
         };
         match self.lang {
             Lang::Rust => {
@@ -512,9 +533,8 @@ impl Builder {
 }
 
 impl Builder {
-    /// [`Builder::write`] for a vehicle: what the builder was asked that a vehicle kernel
-    /// cannot be is an error, not ignored.
-    fn write_vehicle(&self, path: &Path, dir: &Path) -> Result<PathBuf, Error> {
+    /// What the builder was asked that a vehicle kernel cannot be is an error, not ignored.
+    fn vehicle_options(&self) -> Result<(), Error> {
         let refuse =
             |option: &'static str, message: &str| Err(Error::Option { option, message: message.into() });
         if self.lang == Lang::C {
@@ -532,16 +552,19 @@ impl Builder {
                 "a vehicle floats, with a quaternion attitude, in the derived form: no base or form to choose",
             );
         }
-        println!("cargo:rerun-if-changed={}", path.display());
-        let vehicle = load_vehicle(path)?;
+        Ok(())
+    }
+
+    /// [`Builder::write`] for a vehicle, its legs' spec files watched too.
+    fn write_vehicle(&self, vehicle: &Vehicle, dir: &Path) -> Result<PathBuf, Error> {
         let mut watched: Vec<&Path> = vehicle.legs.iter().map(|l| l.spec.path.as_path()).collect();
         watched.sort();
         watched.dedup();
-        for leg in watched.into_iter().filter(|p| *p != path) {
+        for leg in watched.into_iter().filter(|p| *p != vehicle.path) {
             println!("cargo:rerun-if-changed={}", leg.display());
         }
         let out = dir.join(self.file_name.clone().unwrap_or_else(|| format!("{}.rs", vehicle.name)));
-        write_if_changed(&out, &generate_vehicle_file(&vehicle, &self.opts.emit)?)?;
+        write_if_changed(&out, &generate_vehicle_file(vehicle, &self.opts.emit)?)?;
         Ok(out)
     }
 }

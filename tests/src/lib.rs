@@ -426,6 +426,8 @@ pub fn against_reference(
 }
 
 /// Seeded random formulas (the same code the build script uses for its kernel).
+pub mod vehicle;
+
 pub mod random {
     include!("random_formulas.rs");
 }

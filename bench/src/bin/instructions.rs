@@ -37,6 +37,12 @@ const KERNELS: &[&str] = &[
     "batch_64_states_f64x4",
     "batch_64_states_f32",
     "batch_64_states_f32x8",
+    "vehicle_mass_matrix",
+    "vehicle_inverse_dynamics",
+    "vehicle_forward_dynamics",
+    "dynibo_vehicle_crba",
+    "dynibo_vehicle_rnea",
+    "dynibo_vehicle_aba",
 ];
 
 fn main() {
@@ -59,6 +65,10 @@ fn main() {
     let (arm, k_solver) = (k_leg(), KSolver::default());
     let (mut out4, mut out16) = (vec![0.0; 4], vec![0.0; 16]);
     let arg = |i: usize| black_box(&args[i % args.len()]);
+    if kernel.starts_with("vehicle_") || kernel.starts_with("dynibo_vehicle_") {
+        vehicle(&kernel, calls);
+        return;
+    }
     match kernel.as_str() {
         "inverse_dynamics_derived" => repeat(calls, |i| {
             let a = arg(i);
@@ -212,5 +222,43 @@ fn id<T: leg_kernel::Scalar>(x: &IdInputs<T>) -> [T; 4] {
 fn repeat(calls: usize, mut f: impl FnMut(usize)) {
     for i in 0..calls {
         f(i);
+    }
+}
+
+/// The vehicle rows: Solo-12 whole, the generated kernels and dynibo's floating robot.
+fn vehicle(kernel: &str, calls: usize) {
+    use leg_bench::{SoloCase, solo};
+    let (mut peer, cases) = leg_bench::solo_cases(64, 25);
+    let case = |i: usize| black_box(&cases[i % cases.len()]);
+    let g = 6 + solo::DOF;
+    let (mut m, mut v) = (vec![0.0; g * g], vec![0.0; g]);
+    match kernel {
+        "vehicle_mass_matrix" => repeat(calls, |i| {
+            black_box(solo::mass_matrix(&case(i).args.1.q));
+        }),
+        "vehicle_inverse_dynamics" => repeat(calls, |i| {
+            let a = &case(i).args;
+            black_box(solo::inverse_dynamics(&a.0, &a.1, &a.2, &a.3, &a.5));
+        }),
+        "vehicle_forward_dynamics" => repeat(calls, |i| {
+            let a = &case(i).args;
+            black_box(solo::forward_dynamics(&a.0, &a.1, &a.4, &a.5));
+        }),
+        "dynibo_vehicle_crba" => repeat(calls, |i| {
+            let d = &case(i).dynibo;
+            peer.robot.mass_matrix(&d.base, &d.q, &mut m).expect("crba");
+            black_box(&m);
+        }),
+        "dynibo_vehicle_rnea" => repeat(calls, |i| {
+            let SoloCase { dynibo: d, loads, .. } = case(i);
+            peer.robot.inverse_dynamics(&d.base, &d.q, &d.qd, &d.qdd, loads, &mut v).expect("rnea");
+            black_box(&v);
+        }),
+        "dynibo_vehicle_aba" => repeat(calls, |i| {
+            let SoloCase { dynibo: d, loads, .. } = case(i);
+            peer.robot.forward_dynamics(&d.base, &d.q, &d.qd, &d.forces, loads, &mut v).expect("aba");
+            black_box(&v);
+        }),
+        _ => unreachable!("the caller dispatched a vehicle kernel"),
     }
 }

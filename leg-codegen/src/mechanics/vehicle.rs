@@ -178,7 +178,6 @@ pub fn derive(g: &mut Graph, vehicle: &Vehicle) -> WholeBody {
         })
         .collect();
     let zero = al.g.constant(0.0);
-    let one = al.g.constant(1.0);
     let (z3, zn) = ([zero; 3], vec![zero; n]);
     let no_contacts = vec![z3; vehicle.legs.len()];
     let wv = al.cross(w, v);
@@ -211,28 +210,8 @@ pub fn derive(g: &mut Graph, vehicle: &Vehicle) -> WholeBody {
     };
     // Coriolis, centrifugal and gravity forces only, as Pinocchio's nonLinearEffects.
     let bias_forces = model.rnea(g, &bias);
-    // M column by column from unit accelerations, at rest and without gravity; the lower
-    // triangle mirrored, so that M is symmetric to the last bit.
     let size = 6 + n;
-    let mut mass_matrix = vec![zero; size * size];
-    for j in 0..size {
-        let unit = |i: usize| if i == j { one } else { zero };
-        let (a, alpha) = ([unit(0), unit(1), unit(2)], [unit(3), unit(4), unit(5)]);
-        let qdd_unit: Vec<NodeId> = (0..n).map(|i| unit(6 + i)).collect();
-        let pass = Pass {
-            w: z3,
-            wd: alpha,
-            a_minus_g: a,
-            qd: zn.clone(),
-            qdd: qdd_unit,
-            contacts: no_contacts.clone(),
-        };
-        let col = model.rnea(g, &pass);
-        for i in j..size {
-            mass_matrix[i * size + j] = col[i];
-            mass_matrix[j * size + i] = col[i];
-        }
-    }
+    let mass_matrix = model.crba(g);
     // M ν̇ = [0; τ] − (b − Σ Jᵀ f): the right-hand side is minus the inverse dynamics at ν̇ = 0.
     let at_rest = Pass { qdd: zn.clone(), wd: z3, a_minus_g: wv_minus_g, ..full };
     let residual = model.rnea(g, &at_rest);
@@ -249,6 +228,167 @@ pub fn derive(g: &mut Graph, vehicle: &Vehicle) -> WholeBody {
         contact_jacobians,
         contact_jacobians_dot_v,
     }
+}
+
+/// A rigid body (or a subtree of them) as the composite-rigid-body algorithm carries it: its
+/// mass, first moment h = m c and inertia J about a frame's origin, in that frame's components
+/// (J full, symmetric).
+#[derive(Debug, Clone, Copy)]
+struct Composite {
+    m: NodeId,
+    h: V3,
+    j: M3,
+}
+
+impl Composite {
+    /// A body of mass `m`, centre of mass `c` and inertia `ic` about it: J = I_C + m (|c|² 1 − c cᵀ).
+    fn of(al: &mut Algebra, m: NodeId, c: V3, ic: &M3) -> Composite {
+        let h = al.scale(m, c);
+        let shift = parallel_axes(al, m, c);
+        Composite { m, h, j: std::array::from_fn(|k| al.g.add(ic[k], shift[k])) }
+    }
+
+    /// The same body in a parent frame whose components are `a`ᵀ times this one's and where
+    /// this frame's origin sits at `o`: h' = Aᵀh + m o, and, with h̃ = Aᵀh, J' = Aᵀ J A +
+    /// m (|o|² 1 − o oᵀ) + 2 (o·h̃) 1 − o h̃ᵀ − h̃ oᵀ.
+    fn to_parent(&self, al: &mut Algebra, a: &M3, o: V3) -> Composite {
+        let ht = al.mul_t(a, self.h);
+        let mo = al.scale(self.m, o);
+        let h = al.add(ht, mo);
+        let ja = super::linalg::matmul(al.g, &self.j, (3, 3), a, 3);
+        let at = super::linalg::transpose(a, 3, 3);
+        let rot = super::linalg::matmul(al.g, &at, (3, 3), &ja, 3);
+        let shift = parallel_axes(al, self.m, o);
+        let oh = al.dot(o, ht);
+        let two_oh = al.g.add(oh, oh);
+        let j = std::array::from_fn(|k| {
+            let (r, c) = (k / 3, k % 3);
+            // Symmetric: the upper triangle mirrored.
+            let (r, c) = (r.min(c), r.max(c));
+            let mut e = al.g.add(rot[3 * r + c], shift[3 * r + c]);
+            if r == c {
+                e = al.g.add(e, two_oh);
+            }
+            let (p, q) = (al.g.mul(o[r], ht[c]), al.g.mul(ht[r], o[c]));
+            let pq = al.g.add(p, q);
+            al.g.sub(e, pq)
+        });
+        Composite { m: self.m, h, j }
+    }
+
+    /// This body turned by the constant rotation `r` (this frame's components → `r` times
+    /// them), about the same origin.
+    fn turned(&self, al: &mut Algebra, r: &M3) -> Composite {
+        let h = al.mul(r, self.h);
+        let jr = super::linalg::matmul(al.g, &self.j, (3, 3), &super::linalg::transpose(r, 3, 3), 3);
+        let j = super::linalg::matmul(al.g, r, (3, 3), &jr, 3);
+        Composite { m: self.m, h, j: std::array::from_fn(|k| j[k]) }
+    }
+
+    fn add(&self, al: &mut Algebra, o: &Composite) -> Composite {
+        Composite {
+            m: al.g.add(self.m, o.m),
+            h: al.add(self.h, o.h),
+            j: std::array::from_fn(|k| al.g.add(self.j[k], o.j[k])),
+        }
+    }
+}
+
+/// m (|c|² 1 − c cᵀ): a point mass's inertia about the origin.
+fn parallel_axes(al: &mut Algebra, m: NodeId, c: V3) -> M3 {
+    let cc = al.dot(c, c);
+    std::array::from_fn(|k| {
+        let (r, col) = (k / 3, k % 3);
+        let p = al.g.mul(c[r], c[col]);
+        let e = if r == col { al.g.sub(cc, p) } else { al.g.neg(p) };
+        al.g.mul(m, e)
+    })
+}
+
+impl Model<'_> {
+    /// The mass matrix by the composite-rigid-body algorithm: each leg's subtrees' composite
+    /// inertias inwards, link by link through the sparse joint rotations; the body's 6 × 6
+    /// block is the whole vehicle's composite at the body frame; a joint's column is the
+    /// momentum of its subtree turning at unit rate, carried inwards (each joint it passes
+    /// takes its row from it) and into the body. The lower triangle is mirrored, so that M is
+    /// symmetric to the last bit.
+    fn crba(&self, g: &mut Graph) -> Vec<NodeId> {
+        let size = 6 + self.dof();
+        let zero = g.constant(0.0);
+        let mut out = vec![zero; size * size];
+        let mut al = Algebra { g };
+        let mut total = Composite::of(&mut al, self.mass, self.com, &self.inertia);
+        let mut set = |r: usize, c: usize, v: NodeId| {
+            out[r * size + c] = v;
+            out[c * size + r] = v;
+        };
+        for leg in &self.legs {
+            let links = &leg.kin.links;
+            let chain = leg.chain();
+            // Each link's subtree, about its joint, in its frame: outermost first.
+            let mut composites: Vec<Composite> = Vec::with_capacity(links.len());
+            for (i, l) in links.iter().enumerate().rev() {
+                let own = Composite::of(&mut al, l.mass, l.com, &l.inertia);
+                let c = match composites.last() {
+                    Some(child) => child
+                        .to_parent(&mut al, &links[i + 1].rotation, chain_origin(&chain, i + 1))
+                        .add(&mut al, &own),
+                    None => own,
+                };
+                composites.push(c);
+            }
+            composites.reverse();
+            let armature: Vec<NodeId> =
+                links.iter().map(|l| l.actuator.map_or(zero, |a| a.inertia)).collect();
+            for (j, (l, c)) in links.iter().zip(&composites).enumerate() {
+                // The momentum of subtree j turning at unit rate about its axis, about joint j.
+                let mut lin = al.cross(l.axis, c.h);
+                let mut ang = al.mul(&c.j, l.axis);
+                let diag = al.dot(l.axis, ang);
+                set(6 + leg.first + j, 6 + leg.first + j, al.g.add(diag, armature[j]));
+                for i in (0..=j).rev() {
+                    // Into frame i − 1 (the leg's frame, about the body's origin, for i = 0).
+                    lin = al.mul_t(&links[i].rotation, lin);
+                    let turned = al.mul_t(&links[i].rotation, ang);
+                    let arm = al.cross(chain_origin(&chain, i), lin);
+                    ang = al.add(turned, arm);
+                    if i > 0 {
+                        set(6 + leg.first + j, 6 + leg.first + i - 1, al.dot(links[i - 1].axis, ang));
+                    }
+                }
+                let (lin, ang) = (al.mul(&leg.mount, lin), al.mul(&leg.mount, ang));
+                for k in 0..3 {
+                    set(6 + leg.first + j, k, lin[k]);
+                    set(6 + leg.first + j, 3 + k, ang[k]);
+                }
+            }
+            let first = &links[0];
+            let in_leg = composites[0].to_parent(&mut al, &first.rotation, leg.shoulder);
+            let in_body = in_leg.turned(&mut al, &leg.mount);
+            total = total.add(&mut al, &in_body);
+        }
+        // [m 1, −[h]×; [h]×, J] in the free-flyer's [v, ω] order.
+        let Composite { m, h, j } = total;
+        for k in 0..3 {
+            set(k, k, m);
+            for c in 0..3 {
+                set(3 + k, 3 + c, j[3 * k + c]);
+            }
+        }
+        let (h1, h2, h3) = (h[0], h[1], h[2]);
+        let (n1, n2, n3) = (al.g.neg(h1), al.g.neg(h2), al.g.neg(h3));
+        // Rows v, columns ω: −[h]× = [[0, h3, −h2], [−h3, 0, h1], [h2, −h1, 0]].
+        for (r, c, v) in [(0, 4, h3), (0, 5, n2), (1, 3, n3), (1, 5, h1), (2, 3, h2), (2, 4, n1)] {
+            set(r, c, v);
+        }
+        out
+    }
+}
+
+/// Where joint `i` sits in the previous frame (joint 1: from the body frame's origin, leg
+/// components).
+fn chain_origin(chain: &Geometry, i: usize) -> V3 {
+    if i == 0 { chain.shoulder } else { chain.links[i - 1].tip }
 }
 
 /// Solves M x = b with the legs' coordinates eliminated before the body's: M is an arrowhead
