@@ -251,7 +251,7 @@ impl Composite {
     /// The same body in a parent frame whose components are `a`ᵀ times this one's and where
     /// this frame's origin sits at `o`: h' = Aᵀh + m o, and, with h̃ = Aᵀh, J' = Aᵀ J A +
     /// m (|o|² 1 − o oᵀ) + 2 (o·h̃) 1 − o h̃ᵀ − h̃ oᵀ.
-    fn to_parent(&self, al: &mut Algebra, a: &M3, o: V3) -> Composite {
+    fn in_parent(&self, al: &mut Algebra, a: &M3, o: V3) -> Composite {
         let ht = al.mul_t(a, self.h);
         let mo = al.scale(self.m, o);
         let h = al.add(ht, mo);
@@ -331,7 +331,7 @@ impl Model<'_> {
                 let own = Composite::of(&mut al, l.mass, l.com, &l.inertia);
                 let c = match composites.last() {
                     Some(child) => child
-                        .to_parent(&mut al, &links[i + 1].rotation, chain_origin(&chain, i + 1))
+                        .in_parent(&mut al, &links[i + 1].rotation, chain_origin(&chain, i + 1))
                         .add(&mut al, &own),
                     None => own,
                 };
@@ -363,7 +363,7 @@ impl Model<'_> {
                 }
             }
             let first = &links[0];
-            let in_leg = composites[0].to_parent(&mut al, &first.rotation, leg.shoulder);
+            let in_leg = composites[0].in_parent(&mut al, &first.rotation, leg.shoulder);
             let in_body = in_leg.turned(&mut al, &leg.mount);
             total = total.add(&mut al, &in_body);
         }
