@@ -226,7 +226,7 @@ impl Evaluator {
                     s.declared[i as usize] = values;
                 }
                 // A leg kernel's arguments carry no vehicle input.
-                InputGroup::V0 | InputGroup::V0d | InputGroup::Contact(_) => {}
+                InputGroup::V0 | InputGroup::V0d | InputGroup::Contact(_) | InputGroup::Stance(_) => {}
             }
         }
         if !fg_foot_given {

@@ -46,6 +46,8 @@ pub enum InputGroup {
     /// A vehicle's contact force on the tip of leg `k`'s foot (legs in declared order), world
     /// components.
     Contact(u8),
+    /// Whether leg `k`'s foot is held (1) or free (0), for contact-constrained dynamics.
+    Stance(u8),
     /// An input the spec declares, by index into `Spec::inputs`.
     Declared(u16),
 }
@@ -132,8 +134,8 @@ pub fn group_name(group: InputGroup, base: Base) -> Option<&'static str> {
         InputGroup::FgFoot => "fg_foot",
         InputGroup::V0 => "v0",
         InputGroup::V0d => "v0d",
-        // Named by the leg they act on (`contact_LF`).
-        InputGroup::Contact(_) | InputGroup::Declared(_) => return None,
+        // Numbered by their leg (`contact1_1`, `stance1`).
+        InputGroup::Contact(_) | InputGroup::Stance(_) | InputGroup::Declared(_) => return None,
     })
 }
 
@@ -143,6 +145,7 @@ pub fn group_len(group: InputGroup, n: usize, base: Base) -> usize {
         (g, _) if g.per_joint() => n,
         (InputGroup::Attitude, Base::Moving(Attitude::Quaternion)) => 4,
         (InputGroup::Attitude, Base::Moving(Attitude::RotationMatrix)) => 9,
+        (InputGroup::Stance(_), _) => 1,
         _ => 3,
     }
 }
@@ -159,6 +162,7 @@ pub fn entry_names(group: InputGroup, n: usize, base: Base) -> Vec<String> {
             (1..=3).flat_map(|r| (1..=3).map(move |c| format!("rot_{r}{c}"))).collect()
         }
         (InputGroup::Contact(k), _) => (1..=3).map(|i| format!("contact{}_{i}", k + 1)).collect(),
+        (InputGroup::Stance(k), _) => vec![format!("stance{}", k + 1)],
         (InputGroup::EulerD, _) => fixed(&["phi_d", "theta_d", "psi_d"]),
         (InputGroup::EulerDd, _) => fixed(&["phi_dd", "theta_dd", "psi_dd"]),
         (g, _) if g.per_joint() => {
@@ -200,6 +204,9 @@ pub fn group_doc(group: InputGroup, base: Base) -> &'static str {
         InputGroup::V0 => "body velocity v: the body frame origin's velocity, body components, m/s",
         InputGroup::V0d => "v̇, the time derivative of the body velocity v (body components), m/s²",
         InputGroup::Contact(_) => "the ground's force on the foot tip, world components, N",
+        InputGroup::Stance(_) => {
+            "1 where the foot is held on the ground, 0 where it is free (exactly 0 or 1)"
+        }
         InputGroup::Declared(_) => "",
     }
 }
@@ -235,6 +242,8 @@ pub enum Arg {
     BaseAcceleration,
     /// `contacts: &Contacts<T>`: the ground's force on each of a vehicle's feet (their count).
     Contacts(u8),
+    /// `stance: &Stance<T>`: which of a vehicle's feet (their count) are held.
+    Stance(u8),
 }
 
 impl Arg {
@@ -255,6 +264,7 @@ impl Arg {
             Arg::FreeFlyer => vec![InputGroup::Attitude, InputGroup::V0, InputGroup::Omega0],
             Arg::BaseAcceleration => vec![InputGroup::V0d, InputGroup::Alpha0],
             Arg::Contacts(feet) => (0..feet).map(InputGroup::Contact).collect(),
+            Arg::Stance(feet) => (0..feet).map(InputGroup::Stance).collect(),
         }
     }
 
@@ -274,6 +284,7 @@ impl Arg {
             Arg::FreeFlyer => "base",
             Arg::BaseAcceleration => "base_acceleration",
             Arg::Contacts(_) => "contacts",
+            Arg::Stance(_) => "stance",
         }
     }
 
@@ -292,6 +303,7 @@ impl Arg {
             Arg::FreeFlyer => Some("free_flyer"),
             Arg::BaseAcceleration => Some("base_acceleration"),
             Arg::Contacts(_) => Some("contacts"),
+            Arg::Stance(_) => Some("stance"),
         }
     }
 
@@ -311,6 +323,7 @@ impl Arg {
             Arg::FreeFlyer => "&FreeFlyer<T>".into(),
             Arg::BaseAcceleration => "&BaseAcceleration<T>".into(),
             Arg::Contacts(_) => "&Contacts<T>".into(),
+            Arg::Stance(_) => "&Stance<T>".into(),
         }
     }
 
@@ -396,6 +409,10 @@ pub enum ShapeRule {
     FeetByCoordinates,
     /// 3 per foot.
     Feet,
+    /// 6 × (6 + n).
+    SixByCoordinates,
+    /// 6 + n, then 3 per foot.
+    CoordinatesAndFeet,
 }
 
 impl ShapeRule {
@@ -418,6 +435,8 @@ impl ShapeRule {
             ShapeRule::CoordinatesSquared => "[[T; 6+N]; 6+N]",
             ShapeRule::FeetByCoordinates => "[[T; 6+N]; 3F]",
             ShapeRule::Feet => "[T; 3F]",
+            ShapeRule::SixByCoordinates => "[[T; 6+N]; 6]",
+            ShapeRule::CoordinatesAndFeet => "[T; 6+N+3F]",
         }
     }
 
@@ -440,7 +459,8 @@ impl ShapeRule {
             ShapeRule::JointsByProducts => Shape::Matrix(n, p),
             ShapeRule::Coordinates => Shape::Vector(6 + n),
             ShapeRule::CoordinatesSquared => Shape::Matrix(6 + n, 6 + n),
-            ShapeRule::FeetByCoordinates | ShapeRule::Feet => return None,
+            ShapeRule::SixByCoordinates => Shape::Matrix(6, 6 + n),
+            ShapeRule::FeetByCoordinates | ShapeRule::Feet | ShapeRule::CoordinatesAndFeet => return None,
         })
     }
 }
@@ -564,6 +584,9 @@ pub enum Id {
     VehicleForwardDynamics,
     ContactJacobians,
     ContactJacobiansDotV,
+    VehicleCentreOfMass,
+    CentroidalMomentumMatrix,
+    ContactForwardDynamics,
 }
 
 /// One standard output.
@@ -732,6 +755,15 @@ pub const VEHICLE: &[Standard] = &[
     standard!(ContactJacobiansDotV "contact_jacobians_dot_v", Feet, LinearAcceleration, [FreeFlyer, State], Any, true,
         "J̇ ν: each foot tip's classical acceleration at ν̇ = 0, world components, three per leg (so that ẍ_foot = J ν̇ + J̇ ν).",
         WHOLE_BODY),
+    standard!(VehicleCentreOfMass "centre_of_mass", Three, Length, [Attitude, Positions], Any, true,
+        "The whole vehicle's centre of mass from the body frame's origin, world components (add the body's position for Pinocchio's centerOfMass).",
+        WHOLE_BODY),
+    standard!(CentroidalMomentumMatrix "centroidal_momentum_matrix", SixByCoordinates, Mixed, [Attitude, Positions], Any, true,
+        "The centroidal momentum matrix A_G: h_G = A_G ν, the linear momentum and the angular momentum about the centre of mass, world components (Pinocchio's computeCentroidalMap).",
+        WHOLE_BODY),
+    standard!(ContactForwardDynamics "contact_forward_dynamics", CoordinatesAndFeet, Mixed, [FreeFlyer, State, Torques, Stance(0)], Any, true,
+        "Contact-constrained forward dynamics: ν̇ (the first 6 + n entries) and the contact forces λ (world components, three per leg, zero for a free foot) of M ν̇ = [0; τ] − b + Σ Jᵀ λ with every held foot's J ν̇ + J̇ ν = 0: λ from the operational-space system (J M⁻¹ Jᵀ on the held feet, the identity on the free ones), solved in the generated code.",
+        (1e-10, "the reference solves the KKT system by LU: both are the condition number of J M⁻¹ Jᵀ times f64's")),
 ];
 
 impl Standard {
@@ -808,9 +840,14 @@ impl Standard {
 
     /// Its arguments in a vehicle of `feet` feet.
     pub fn vehicle_args(&self, feet: usize) -> Vec<Arg> {
+        let feet = feet as u8;
         self.args
             .iter()
-            .map(|&a| if let Arg::Contacts(_) = a { Arg::Contacts(feet as u8) } else { a })
+            .map(|&a| match a {
+                Arg::Contacts(_) => Arg::Contacts(feet),
+                Arg::Stance(_) => Arg::Stance(feet),
+                a => a,
+            })
             .collect()
     }
 

@@ -166,7 +166,7 @@ impl State {
             InputGroup::FgFoot => self.fg_foot.get(i).copied(),
             InputGroup::Declared(d) => self.declared.get(d as usize).and_then(|v| v.get(i)).copied(),
             // A vehicle's inputs: a leg's state has none.
-            InputGroup::V0 | InputGroup::V0d | InputGroup::Contact(_) => None,
+            InputGroup::V0 | InputGroup::V0d | InputGroup::Contact(_) | InputGroup::Stance(_) => None,
         }
     }
 }

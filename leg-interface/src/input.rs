@@ -164,3 +164,28 @@ impl<T: Copy + Default, const F: usize> Default for Contacts<T, F> {
         Contacts([[T::default(); 3]; F])
     }
 }
+
+/// Which of a vehicle's F feet are held on the ground: entry k is 1 where leg k's foot is held
+/// and 0 where it is free (exactly 0 or 1: the constrained dynamics blends otherwise).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(transparent)]
+pub struct Stance<T, const F: usize>(pub [T; F]);
+
+impl<T: Copy + Default, const F: usize> Default for Stance<T, F> {
+    /// Every entry `T::default()` (zero: every foot free).
+    fn default() -> Self {
+        Stance([T::default(); F])
+    }
+}
+
+impl<T: Scalar, const F: usize> Stance<T, F> {
+    /// Every foot held.
+    pub fn all() -> Self {
+        Stance([T::from_f64(1.0); F])
+    }
+
+    /// The feet of `held` held, the others free.
+    pub fn of(held: [bool; F]) -> Self {
+        Stance(held.map(|h| T::from_f64(if h { 1.0 } else { 0.0 })))
+    }
+}

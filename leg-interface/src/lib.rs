@@ -17,7 +17,7 @@ pub mod output;
 mod scalar;
 pub use input::{
     BaseAcceleration, BodyMotion, Contacts, Down, Euler321, EulerAccelerations, EulerRates, FreeFlyer,
-    GroundForce, GroundForceFoot, JointState, Quaternion, RotationMatrix,
+    GroundForce, GroundForceFoot, JointState, Quaternion, RotationMatrix, Stance,
 };
 pub use output::{ControlStep, ForwardDynamicsPartials, InverseDynamicsPartials, InverseDynamicsWrench};
 pub use scalar::Scalar;

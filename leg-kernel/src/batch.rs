@@ -356,6 +356,21 @@ mod inputs {
         }
     }
 
+    impl<const W: usize, T: Lanes<W>, const F: usize> Lanes<W> for Stance<T, F>
+    where
+        [T; F]: Lanes<W, Wide = [T::Wide; F]>,
+    {
+        type Wide = Stance<T::Wide, F>;
+        #[inline]
+        fn gather(item: impl Fn(usize) -> Self) -> Self::Wide {
+            Stance(<[T; F]>::gather(|j| item(j).0))
+        }
+        #[inline]
+        fn lane(wide: &Self::Wide, j: usize) -> Self {
+            Stance(<[T; F]>::lane(&wide.0, j))
+        }
+    }
+
     impl<const W: usize, T: Lanes<W>, A: Lanes<W>> Lanes<W> for BodyMotion<T, A>
     where
         [T; 3]: Lanes<W, Wide = [T::Wide; 3]>,

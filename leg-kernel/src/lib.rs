@@ -66,7 +66,7 @@ pub mod model;
 pub mod sensitivity;
 pub use leg_interface::input::{
     BaseAcceleration, BodyMotion, Contacts, Down, Euler321, EulerAccelerations, EulerRates, FreeFlyer,
-    GroundForce, GroundForceFoot, JointState, Quaternion, RotationMatrix,
+    GroundForce, GroundForceFoot, JointState, Quaternion, RotationMatrix, Stance,
 };
 pub use leg_interface::output::{
     ControlStep, ForwardDynamicsPartials, InverseDynamicsPartials, InverseDynamicsWrench,

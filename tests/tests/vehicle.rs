@@ -2,17 +2,14 @@
 //! the spatial-vector reference (RNEA and CRBA over the tree, `validate::vehicle`), the
 //! physics it must satisfy, and the mirrored legs against legs written out by hand.
 
+use leg_codegen::interface::{Id, VEHICLE};
 use leg_codegen::mechanics::Graph;
 use leg_codegen::mechanics::vehicle::{WholeBody, derive};
 use leg_codegen::rng::Rng;
 use leg_codegen::spec::vehicle::{Vehicle, load_vehicle, parse_vehicle};
-use leg_codegen::validate::vehicle::{Tree, VehicleState};
+use leg_codegen::validate::vehicle::{Tree, VehicleState, check_vehicle};
 use leg_tests::{Worst, spec_path};
 use nalgebra::{DMatrix, DVector};
-
-/// Both sides are exact to a few hundred ulps of an output's scale in f64; a tree of 30
-/// coordinates sums a few hundred products per entry.
-const EXACT: f64 = 1e-12;
 
 fn vehicle(name: &str) -> Vehicle {
     load_vehicle(&spec_path(name)).expect("the vehicle spec reads")
@@ -26,6 +23,10 @@ struct Evaluated {
     forward_dynamics: DVector<f64>,
     jacobians: DMatrix<f64>,
     jdot_v: DVector<f64>,
+    centre_of_mass: DVector<f64>,
+    centroidal: DVector<f64>,
+    /// ν̇, then the contact forces.
+    constrained: DVector<f64>,
 }
 
 struct Derived {
@@ -54,6 +55,9 @@ impl Derived {
             forward_dynamics: DVector::from_vec(at(&self.out.forward_dynamics)),
             jacobians: DMatrix::from_row_slice(3 * f, n, &at(&self.out.contact_jacobians)),
             jdot_v: DVector::from_vec(at(&self.out.contact_jacobians_dot_v)),
+            centre_of_mass: DVector::from_vec(at(&self.out.centre_of_mass)),
+            centroidal: DVector::from_vec(at(&self.out.centroidal_momentum_matrix)),
+            constrained: DVector::from_vec(at(&self.out.contact_forward_dynamics)),
         }
     }
 }
@@ -64,40 +68,21 @@ fn relative(a: &[f64], b: &[f64], floor: f64) -> f64 {
     a.iter().zip(b).fold(0.0, |m, (x, y)| m.max((x - y).abs() / scale))
 }
 
+/// Every whole-body output (the graph the kernel is emitted from) against the spatial
+/// reference at 1,000 states, each within the table's tolerance.
 fn against_reference(name: &str) {
-    let v = vehicle(name);
-    let (derived, tree) = (Derived::new(&v), Tree::new(&v));
-    let mut rng = Rng::new(0x5eed_0025);
-    let mut worst: Vec<Worst> = [
-        "mass_matrix",
-        "bias_forces",
-        "inverse_dynamics",
-        "forward_dynamics",
-        "contact_jacobians",
-        "contact_jacobians_dot_v",
-    ]
-    .iter()
-    .map(|o| Worst::new(format!("{name} {o} vs spatial reference"), EXACT))
-    .collect();
-    for k in 0..1000 {
-        let s = VehicleState::random(&v, &mut rng);
-        let e = derived.eval(&s);
-        let fd = tree.forward_dynamics(&s).expect("the reference's M is positive definite");
-        let pairs: [(&[f64], DVector<f64>); 6] = [
-            (e.mass_matrix.as_slice(), DVector::from_column_slice(tree.mass_matrix(&s.q).as_slice())),
-            (e.bias_forces.as_slice(), tree.bias_forces(&s)),
-            (e.inverse_dynamics.as_slice(), tree.inverse_dynamics(&s)),
-            (e.forward_dynamics.as_slice(), fd),
-            (e.jacobians.as_slice(), DVector::from_column_slice(tree.contact_jacobians(&s).as_slice())),
-            (e.jdot_v.as_slice(), tree.contact_jacobians_dot_v(&s)),
-        ];
-        for (w, (got, want)) in worst.iter_mut().zip(pairs) {
-            // Relative to the output's largest entry; 1e-3 keeps a vanishing output honest.
-            w.see(relative(got, want.as_slice(), 1e-3), k);
-        }
+    let report = check_vehicle(&vehicle(name), 1000, 0x5eed_0025).expect("compiles");
+    for c in &report {
+        eprintln!(
+            "{name} {:<28} {:>6} ops, max error {:.3e} (tol {:.0e}) at state {}",
+            c.name,
+            c.ops.total(),
+            c.max,
+            c.tolerance,
+            c.at
+        );
     }
-    let ok: Vec<bool> = worst.iter().map(Worst::report).collect();
-    assert!(ok.iter().all(|&b| b), "{name}: an output is beyond its tolerance");
+    assert!(report.iter().all(|c| c.passes()), "{name}: an output is beyond its tolerance");
 }
 
 #[test]
@@ -137,6 +122,48 @@ fn whole_body_physics() {
     }
 }
 
+/// Contact-constrained forward dynamics holds the held feet, J ν̇ + J̇ ν = 0, its forces are zero
+/// on the free feet, and with them inverse dynamics gives back [0; τ]: the forces reproduce the
+/// accelerations.
+#[test]
+fn contact_forward_dynamics_holds_the_feet_and_its_forces_reproduce_it() {
+    for name in ["hexapod.yaml", "quadruped_vehicle.yaml"] {
+        let v = vehicle(name);
+        let derived = Derived::new(&v);
+        let (size, feet) = (6 + v.dof(), v.legs.len());
+        let mut rng = Rng::new(0xfee7);
+        let mut held = Worst::new(format!("{name} held feet: |J ν̇ + J̇ ν| / scale"), 1e-12);
+        let mut reproduced = Worst::new(format!("{name} ID(ν̇, λ) − [0; τ]"), 1e-12);
+        let mut free = Worst::new(format!("{name} a free foot's force"), 0.0);
+        for k in 0..300 {
+            let mut s = VehicleState::random(&v, &mut rng);
+            let e = derived.eval(&s);
+            let (acc, forces) =
+                (e.constrained.rows(0, size).into_owned(), e.constrained.rows(size, 3 * feet).into_owned());
+            let foot_acc = &e.jacobians * &acc + &e.jdot_v;
+            // Relative to the feet's free accelerations' scale, J̇ ν.
+            let scale = e.jdot_v.amax().max(1.0);
+            for f in 0..feet {
+                let part = foot_acc.rows(3 * f, 3).amax();
+                if s.stance[f] == 1.0 {
+                    held.see(part / scale, k);
+                } else {
+                    free.see(forces.rows(3 * f, 3).amax(), k);
+                }
+            }
+            s.nu_dot = acc;
+            s.contacts = (0..feet)
+                .map(|f| nalgebra::Vector3::new(forces[3 * f], forces[3 * f + 1], forces[3 * f + 2]))
+                .collect();
+            let back = derived.eval(&s).inverse_dynamics;
+            let mut want = DVector::zeros(size);
+            want.rows_mut(6, v.dof()).copy_from(&s.tau);
+            reproduced.see(relative(back.as_slice(), want.as_slice(), 1.0), k);
+        }
+        assert!(held.report() & reproduced.report() & free.report());
+    }
+}
+
 /// The mirrored legs of a vehicle equal the same legs written out by hand: the quadruped's
 /// left legs as `tests/specs/quadruped_left.yaml` writes them, every whole-body output.
 #[test]
@@ -160,6 +187,9 @@ fn mirrored_legs_equal_legs_written_by_hand() {
         w.see(relative(x.forward_dynamics.as_slice(), y.forward_dynamics.as_slice(), 1e-3), k);
         w.see(relative(x.jacobians.as_slice(), y.jacobians.as_slice(), 1e-3), k);
         w.see(relative(x.jdot_v.as_slice(), y.jdot_v.as_slice(), 1e-3), k);
+        w.see(relative(x.centre_of_mass.as_slice(), y.centre_of_mass.as_slice(), 1e-3), k);
+        w.see(relative(x.centroidal.as_slice(), y.centroidal.as_slice(), 1e-3), k);
+        w.see(relative(x.constrained.as_slice(), y.constrained.as_slice(), 1e-3), k);
     }
     w.assert();
 }
@@ -230,6 +260,7 @@ macro_rules! generated_kernel_tests {
                 [T; k::DOF],
                 [T; k::DOF],
                 k::Contacts<T>,
+                k::Stance<T>,
             );
 
             fn args(s: &VehicleState) -> Args<f64> {
@@ -250,7 +281,8 @@ macro_rules! generated_kernel_tests {
                 let contacts = leg_kernel::Contacts(std::array::from_fn(|f| {
                     [s.contacts[f].x, s.contacts[f].y, s.contacts[f].z]
                 }));
-                (base, state, acc, qdd, tau, contacts)
+                let stance = leg_kernel::Stance(std::array::from_fn(|f| s.stance[f]));
+                (base, state, acc, qdd, tau, contacts, stance)
             }
 
             fn id<T: leg_kernel::Scalar>(a: &Args<T>) -> [T; 6 + k::DOF] {
@@ -266,40 +298,41 @@ macro_rules! generated_kernel_tests {
                 let v = vehicle($spec);
                 let tree = Tree::new(&v);
                 let mut rng = Rng::new(0x6e6e);
-                let names = [
-                    "mass_matrix",
-                    "bias_forces",
-                    "inverse_dynamics",
-                    "forward_dynamics",
-                    "contact_jacobians",
-                    "contact_jacobians_dot_v",
-                ];
-                let mut worst: Vec<Worst> = names
+                let mut worst: Vec<Worst> = VEHICLE
                     .iter()
-                    .map(|o| Worst::new(format!("generated {} {o} vs spatial reference", $spec), EXACT))
+                    .map(|o| {
+                        Worst::new(
+                            format!("generated {} {} vs spatial reference", $spec, o.name),
+                            o.tolerance.0,
+                        )
+                    })
                     .collect();
                 let flat = |m: &[[f64; 6 + k::DOF]]| m.iter().flatten().copied().collect::<Vec<f64>>();
                 for i in 0..1000 {
                     let s = VehicleState::random(&v, &mut rng);
                     let a = args(&s);
-                    let got: [Vec<f64>; 6] = [
-                        flat(&k::mass_matrix(&a.1.q)),
-                        k::bias_forces(&a.0, &a.1).to_vec(),
-                        id(&a).to_vec(),
-                        fd(&a).to_vec(),
-                        flat(&k::contact_jacobians(&a.0.attitude, &a.1.q)),
-                        k::contact_jacobians_dot_v(&a.0, &a.1).to_vec(),
-                    ];
-                    let want: [Vec<f64>; 6] = [
-                        tree.mass_matrix(&s.q).transpose().as_slice().to_vec(),
-                        tree.bias_forces(&s).as_slice().to_vec(),
-                        tree.inverse_dynamics(&s).as_slice().to_vec(),
-                        tree.forward_dynamics(&s).expect("M is positive definite").as_slice().to_vec(),
-                        tree.contact_jacobians(&s).transpose().as_slice().to_vec(),
-                        tree.contact_jacobians_dot_v(&s).as_slice().to_vec(),
-                    ];
-                    for (w, (g, r)) in worst.iter_mut().zip(got.iter().zip(&want)) {
-                        w.see(relative(g, r, 1e-3), i);
+                    for (w, o) in worst.iter_mut().zip(VEHICLE) {
+                        let got: Vec<f64> = match o.id {
+                            Id::VehicleMassMatrix => flat(&k::mass_matrix(&a.1.q)),
+                            Id::VehicleBiasForces => k::bias_forces(&a.0, &a.1).to_vec(),
+                            Id::VehicleInverseDynamics => id(&a).to_vec(),
+                            Id::VehicleForwardDynamics => fd(&a).to_vec(),
+                            Id::ContactJacobians => flat(&k::contact_jacobians(&a.0.attitude, &a.1.q)),
+                            Id::ContactJacobiansDotV => k::contact_jacobians_dot_v(&a.0, &a.1).to_vec(),
+                            Id::VehicleCentreOfMass => k::centre_of_mass(&a.0.attitude, &a.1.q).to_vec(),
+                            Id::CentroidalMomentumMatrix => {
+                                k::centroidal_momentum_matrix(&a.0.attitude, &a.1.q)
+                                    .iter()
+                                    .flatten()
+                                    .copied()
+                                    .collect()
+                            }
+                            Id::ContactForwardDynamics => {
+                                k::contact_forward_dynamics(&a.0, &a.1, &a.4, &a.6).to_vec()
+                            }
+                            other => panic!("{other:?} is not a vehicle's output"),
+                        };
+                        w.see(relative(&got, &tree.value(o.id, &s), 1e-3), i);
                     }
                 }
                 let ok: Vec<bool> = worst.iter().map(Worst::report).collect();

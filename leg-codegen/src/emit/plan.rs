@@ -228,6 +228,11 @@ pub(crate) fn arg_layout(k: &Kernel, arg: Arg) -> (String, String, Vec<(InputGro
             format!("row k: {} of leg k (legs in declared order)", doc(G::Contact(0))),
             (0..feet).map(|f| (G::Contact(f), Place::Row(f as usize))).collect(),
         ),
+        Arg::Stance(feet) => (
+            p,
+            format!("entry k: {} (leg k's foot, legs in declared order)", doc(G::Stance(0))),
+            (0..feet).map(|f| (G::Stance(f), Place::Row(f as usize))).collect(),
+        ),
     }
 }
 

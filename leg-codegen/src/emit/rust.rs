@@ -203,6 +203,8 @@ fn vehicle_items(model: &Model, legs: &crate::lower::VehicleLegs, opts: &EmitOpt
         pub type Contacts<T> = #kc::Contacts<T, #feet>;
         /// The body's attitude, a unit quaternion, body → world.
         pub type Attitude<T> = #kc::Quaternion<T>;
+        /// Which feet are held (1) and which are free (0), for `contact_forward_dynamics`.
+        pub type Stance<T> = #kc::Stance<T, #feet>;
         #[allow(unused_imports)]
         pub use #kc::{BaseAcceleration, FreeFlyer, Quaternion};
     }
@@ -434,6 +436,7 @@ fn flat_arg(k: &Kernel, arg: Arg, kc: &str, next: &mut impl FnMut(usize) -> Vec<
             let rows: Vec<String> = (0..feet).map(|_| array(next(3))).collect();
             format!("Contacts([{}])", rows.join(", "))
         }
+        Arg::Stance(feet) => format!("Stance({})", array(next(feet as usize))),
     }
 }
 
@@ -554,6 +557,7 @@ fn bind(k: &Kernel, arg: &str, read: &Read) -> String {
         (InputGroup::Declared(i), _) if k.inputs[i as usize].size == 1 => {
             format!("let {} = {place};", names[0])
         }
+        (InputGroup::Stance(_), _) => format!("let {} = {place};", names[0]),
         _ => format!("let [{}] = {place};", (0..names.len()).map(name_of).collect::<Vec<_>>().join(", ")),
     }
 }

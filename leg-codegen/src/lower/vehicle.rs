@@ -22,6 +22,9 @@ pub fn lower_vehicle(vehicle: &Vehicle) -> Model {
         Value::vector(w.forward_dynamics),
         Value::matrix(3 * feet, size, w.contact_jacobians),
         Value::vector(w.contact_jacobians_dot_v),
+        Value::vector(w.centre_of_mass),
+        Value::matrix(6, size, w.centroidal_momentum_matrix),
+        Value::vector(w.contact_forward_dynamics),
     ];
     let outputs = VEHICLE
         .iter()

@@ -244,7 +244,10 @@ pub fn derive(g: &mut Graph, kin: &Kinematics, base: Base, params: &[f64]) -> De
                 | Id::VehicleInverseDynamics
                 | Id::VehicleForwardDynamics
                 | Id::ContactJacobians
-                | Id::ContactJacobiansDotV => return None,
+                | Id::ContactJacobiansDotV
+                | Id::VehicleCentreOfMass
+                | Id::CentroidalMomentumMatrix
+                | Id::ContactForwardDynamics => return None,
             };
             let shape = match s.id {
                 // 10 per link, and 3 per drive.

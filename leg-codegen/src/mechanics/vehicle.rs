@@ -38,6 +38,13 @@ pub struct WholeBody {
     pub contact_jacobians: Vec<NodeId>,
     /// Each foot tip's J̇ ν: its classical acceleration at ν̇ = 0, world components, 3·legs.
     pub contact_jacobians_dot_v: Vec<NodeId>,
+    /// The centre of mass from the body frame's origin, world components.
+    pub centre_of_mass: Vec<NodeId>,
+    /// A_G, 6 × (6 + n): the momentum [linear, angular about the centre of mass], world
+    /// components, of a unit generalized velocity.
+    pub centroidal_momentum_matrix: Vec<NodeId>,
+    /// ν̇ with the held feet's accelerations zero, then the contact forces (3·legs).
+    pub contact_forward_dynamics: Vec<NodeId>,
 }
 
 /// One leg as the whole-body recursion reads it.
@@ -220,6 +227,22 @@ pub fn derive(g: &mut Graph, vehicle: &Vehicle) -> WholeBody {
         (0..size).map(|i| if i < 6 { g.neg(residual[i]) } else { g.sub(tau[i - 6], residual[i]) }).collect();
     let forward_dynamics = arrowhead_solve(g, &mass_matrix, &rhs, size);
     let (contact_jacobians, contact_jacobians_dot_v) = contact_kinematics(g, &model, &r, v, w, &qd);
+    let (centre_of_mass, centroidal_momentum_matrix) = centroidal(g, &mass_matrix, &r, size);
+    // The free vehicle's accelerations without contact forces, then the held feet's forces.
+    let free_rhs: Vec<NodeId> = (0..size)
+        .map(|i| {
+            if i < 6 {
+                g.neg(bias_forces[i])
+            } else {
+                let b = g.add(bias_forces[i], friction[i - 6]);
+                g.sub(tau[i - 6], b)
+            }
+        })
+        .collect();
+    let stance: Vec<NodeId> =
+        (0..vehicle.legs.len()).map(|k| g.input(InputKey::State(InputGroup::Stance(k as u8), 0))).collect();
+    let contact_forward_dynamics =
+        constrained(g, &mass_matrix, &free_rhs, &contact_jacobians, &contact_jacobians_dot_v, &stance);
     WholeBody {
         mass_matrix,
         bias_forces,
@@ -227,7 +250,102 @@ pub fn derive(g: &mut Graph, vehicle: &Vehicle) -> WholeBody {
         forward_dynamics,
         contact_jacobians,
         contact_jacobians_dot_v,
+        centre_of_mass,
+        centroidal_momentum_matrix,
+        contact_forward_dynamics,
     }
+}
+
+/// The centre of mass and the centroidal momentum matrix from M's body rows, which are the
+/// whole vehicle's momentum about the body frame's origin in body components: L = M_v ν and
+/// K_O = M_ω ν; with c = h/m (h read from M's [h]× block), K_G = K_O − c × L, both turned into
+/// world components.
+fn centroidal(g: &mut Graph, m: &[NodeId], r: &M3, size: usize) -> (Vec<NodeId>, Vec<NodeId>) {
+    let mass = m[0];
+    let h = [m[5 * size + 1], m[3 * size + 2], m[4 * size]];
+    let mut al = Algebra { g };
+    let one = al.g.constant(1.0);
+    let inv = al.g.div(one, mass);
+    let c = al.scale(inv, h);
+    let com = al.mul(r, c).to_vec();
+    let mut rows = vec![Vec::new(); 6];
+    for col in 0..size {
+        let lin = [0, 1, 2].map(|i| m[i * size + col]);
+        let ang = [3, 4, 5].map(|i| m[i * size + col]);
+        let arm = al.cross(c, lin);
+        let about_com = al.sub(ang, arm);
+        let (lw, aw) = (al.mul(r, lin), al.mul(r, about_com));
+        for i in 0..3 {
+            rows[i].push(lw[i]);
+            rows[3 + i].push(aw[i]);
+        }
+    }
+    (com, rows.concat())
+}
+
+/// Contact-constrained forward dynamics: ν̇ = a₀ + M⁻¹ Jᵀ λ with a₀ = M⁻¹ r₀, the held feet's
+/// J ν̇ + J̇ ν = 0 giving (J M⁻¹ Jᵀ) λ = −(J a₀ + J̇ ν) on their rows; a free foot's rows are
+/// λ = 0 (its stance entry s = 0 turns the row into the identity's), so the system stays
+/// symmetric positive definite for every stance and is solved by the unrolled LDLᵀ. Returns ν̇
+/// then λ.
+fn constrained(
+    g: &mut Graph,
+    m: &[NodeId],
+    r0: &[NodeId],
+    jac: &[NodeId],
+    jdot_v: &[NodeId],
+    stance: &[NodeId],
+) -> Vec<NodeId> {
+    let size = r0.len();
+    let rows = jdot_v.len();
+    let a0 = arrowhead_solve(g, m, r0, size);
+    // M⁻¹ Jᵀ column by column: the factorisation is shared (the same nodes), only the
+    // substitutions are per column.
+    let y: Vec<Vec<NodeId>> =
+        (0..rows).map(|c| arrowhead_solve(g, m, &jac[c * size..(c + 1) * size], size)).collect();
+    let dot = |g: &mut Graph, a: &[NodeId], b: &[NodeId]| {
+        let mut s = g.constant(0.0);
+        for (&x, &z) in a.iter().zip(b) {
+            let p = g.mul(x, z);
+            s = g.add(s, p);
+        }
+        s
+    };
+    let one = g.constant(1.0);
+    let mut a = vec![g.constant(0.0); rows * rows];
+    let mut b = Vec::with_capacity(rows);
+    for c in 0..rows {
+        let sc = stance[c / 3];
+        for d in 0..=c {
+            let e = dot(g, &jac[c * size..(c + 1) * size], &y[d]);
+            let sd = stance[d / 3];
+            let ss = g.mul(sc, sd);
+            let mut v = g.mul(ss, e);
+            if c == d {
+                let free = g.sub(one, sc);
+                v = g.add(v, free);
+            }
+            a[c * rows + d] = v;
+            a[d * rows + c] = v;
+        }
+        let ja = dot(g, &jac[c * size..(c + 1) * size], &a0);
+        let want = g.add(ja, jdot_v[c]);
+        let held = g.mul(sc, want);
+        b.push(g.neg(held));
+    }
+    let lambda = solve_symmetric(g, &a, &b, rows);
+    let mut out: Vec<NodeId> = (0..size)
+        .map(|i| {
+            let mut v = a0[i];
+            for (yc, &l) in y.iter().zip(&lambda) {
+                let t = g.mul(yc[i], l);
+                v = g.add(v, t);
+            }
+            v
+        })
+        .collect();
+    out.extend(lambda);
+    out
 }
 
 /// A rigid body (or a subtree of them) as the composite-rigid-body algorithm carries it: its

@@ -198,7 +198,10 @@ pub fn value(chain: &Chain, s: &Standard, x: &State) -> Option<Vec<f64>> {
         | Id::VehicleInverseDynamics
         | Id::VehicleForwardDynamics
         | Id::ContactJacobians
-        | Id::ContactJacobiansDotV => return None,
+        | Id::ContactJacobiansDotV
+        | Id::VehicleCentreOfMass
+        | Id::CentroidalMomentumMatrix
+        | Id::ContactForwardDynamics => return None,
         Id::MassMatrix => flat(&chain.mass_matrix(&x.q)),
         Id::VelocityTerms => chain.velocity_terms(&x.q, &x.qd),
         Id::VelocityProducts => velocity_products(&x.qd),

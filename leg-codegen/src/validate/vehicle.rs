@@ -30,12 +30,14 @@ pub struct VehicleState {
     pub tau: DVector<f64>,
     /// The ground's force on each foot tip, world components.
     pub contacts: Vec<Vector3<f64>>,
+    /// Which feet are held (1) or free (0), for contact-constrained dynamics.
+    pub stance: Vec<f64>,
 }
 
 impl VehicleState {
     /// A random state of `v`: a uniformly random attitude, body velocities of up to 2 (m/s,
     /// rad/s) and accelerations of up to 5, joint angles over the circle, torques of up to
-    /// 10 N·m, contact forces of up to 50 N per component.
+    /// 10 N·m, contact forces of up to 50 N per component, each foot held or free at even odds.
     pub fn random(v: &Vehicle, rng: &mut Rng) -> VehicleState {
         let n = v.dof();
         // Four normal deviates make a uniformly random unit quaternion (Box–Muller).
@@ -53,6 +55,7 @@ impl VehicleState {
             q: vec(n, std::f64::consts::PI),
             tau: vec(n, 10.0),
             contacts: (0..v.legs.len()).map(|_| Vector3::from(rng.sym3(50.0))).collect(),
+            stance: (0..v.legs.len()).map(|_| if rng.unit() < 0.5 { 0.0 } else { 1.0 }).collect(),
         }
     }
 
@@ -72,6 +75,7 @@ impl VehicleState {
             InputGroup::V0d => self.nu_dot[i],
             InputGroup::Alpha0 => self.nu_dot[3 + i],
             InputGroup::Contact(k) => self.contacts.get(k as usize)?[i],
+            InputGroup::Stance(k) => *self.stance.get(k as usize)?,
             _ => return None,
         })
     }
@@ -147,6 +151,10 @@ struct Body {
     axis: Vector3<f64>,
     /// Spatial inertia about this body's origin.
     inertia: Matrix6<f64>,
+    /// Mass, centre of mass and inertia about it (this body's frame).
+    mass: f64,
+    com: Vector3<f64>,
+    inertia_c: Matrix3<f64>,
     drive: Option<Drive>,
 }
 
@@ -154,6 +162,7 @@ struct Body {
 #[derive(Debug, Clone)]
 pub struct Tree {
     base: Matrix6<f64>,
+    body: (f64, Vector3<f64>, Matrix3<f64>),
     bodies: Vec<Body>,
     /// Per leg, its last body and the foot tip in that body's coordinates.
     feet: Vec<(usize, Vector3<f64>)>,
@@ -230,6 +239,8 @@ struct Forward {
     a: Vec<Vector6<f64>>,
     /// Each body's axes in base coordinates (columns).
     to_base: Vec<Matrix3<f64>>,
+    /// Each body's origin in base coordinates.
+    at: Vec<Vector3<f64>>,
 }
 
 impl Tree {
@@ -259,13 +270,17 @@ impl Tree {
                     origin,
                     axis: l.axis,
                     inertia: spatial_inertia(l.mass, l.com, l.inertia),
+                    mass: l.mass,
+                    com: l.com,
+                    inertia_c: l.inertia,
                     drive: l.drive.clone(),
                 });
             }
             let tip = links.last().map_or(Vector3::zeros(), |l| l.tip);
             feet.push((bodies.len() - 1, tip));
         }
-        Tree { base, bodies, feet, gravity: Vector3::from(vehicle.gravity) }
+        let body = (b.mass, Vector3::from(b.com), m3(b.inertia));
+        Tree { base, body, bodies, feet, gravity: Vector3::from(vehicle.gravity) }
     }
 
     fn dof(&self) -> usize {
@@ -282,12 +297,14 @@ impl Tree {
         a0: Vector6<f64>,
     ) -> Forward {
         let v0 = Vector6::new(nu[3], nu[4], nu[5], nu[0], nu[1], nu[2]);
-        let mut f = Forward { x: Vec::new(), v: Vec::new(), a: Vec::new(), to_base: Vec::new() };
+        let mut f =
+            Forward { x: Vec::new(), v: Vec::new(), a: Vec::new(), to_base: Vec::new(), at: Vec::new() };
         for b in &self.bodies {
-            let (vp, ap, rp) = match b.parent {
-                None => (v0, a0, Matrix3::identity()),
-                Some(p) => (f.v[p], f.a[p], f.to_base[p]),
+            let (vp, ap, rp, pp) = match b.parent {
+                None => (v0, a0, Matrix3::identity(), Vector3::zeros()),
+                Some(p) => (f.v[p], f.a[p], f.to_base[p], f.at[p]),
             };
+            f.at.push(pp + rp * b.origin);
             let e = passive(&b.axis, q[b.joint]) * b.rotation;
             let x = transform(e, b.origin);
             let s = Vector6::new(b.axis.x, b.axis.y, b.axis.z, 0.0, 0.0, 0.0);
@@ -478,8 +495,96 @@ impl Tree {
             }
             Id::ContactJacobians => rows(self.contact_jacobians(s)),
             Id::ContactJacobiansDotV => self.contact_jacobians_dot_v(s).as_slice().to_vec(),
+            Id::VehicleCentreOfMass => {
+                let r = quaternion_rotation(s.quaternion);
+                (r * self.centre_of_mass(&s.q)).as_slice().to_vec()
+            }
+            Id::CentroidalMomentumMatrix => rows(self.centroidal_momentum_matrix(s)),
+            Id::ContactForwardDynamics => {
+                self.contact_forward_dynamics(s).map_or_else(Vec::new, |a| a.as_slice().to_vec())
+            }
             _ => Vec::new(),
         }
+    }
+
+    /// The centre of mass from the base's origin, base coordinates: Σ m p / Σ m over the body
+    /// and every link, each link's centre placed by the forward kinematics.
+    pub fn centre_of_mass(&self, q: &DVector<f64>) -> Vector3<f64> {
+        let zeros = DVector::zeros(6 + self.dof());
+        let fw = self.forward(q, &zeros, &zeros, Vector6::zeros());
+        let (mut m, mut first) = (self.body.0, self.body.0 * self.body.1);
+        for (i, b) in self.bodies.iter().enumerate() {
+            m += b.mass;
+            first += b.mass * (fw.at[i] + fw.to_base[i] * b.com);
+        }
+        first / m
+    }
+
+    /// A_G: column j is the momentum [linear; angular about the centre of mass], world
+    /// components, of every body moving with the unit generalized velocity e_j, summed body by
+    /// body (m v_C and I_C ω + (p_C − c) × m v_C).
+    pub fn centroidal_momentum_matrix(&self, s: &VehicleState) -> DMatrix<f64> {
+        let size = 6 + self.dof();
+        let r = quaternion_rotation(s.quaternion);
+        let c = self.centre_of_mass(&s.q);
+        let mut out = DMatrix::zeros(6, size);
+        for j in 0..size {
+            let mut nu = DVector::zeros(size);
+            nu[j] = 1.0;
+            let fw = self.forward(&s.q, &nu, &DVector::zeros(size), Vector6::zeros());
+            let (mut lin, mut ang) = (Vector3::zeros(), Vector3::zeros());
+            // The body: its origin moves at v, its axes turn at ω (base coordinates).
+            let (v, w) = (Vector3::new(nu[0], nu[1], nu[2]), Vector3::new(nu[3], nu[4], nu[5]));
+            let mut add =
+                |mass: f64, p_c: Vector3<f64>, v_c: Vector3<f64>, i_c: Matrix3<f64>, w: Vector3<f64>| {
+                    lin += mass * v_c;
+                    ang += i_c * w + (p_c - c).cross(&(mass * v_c));
+                };
+            let (bm, bc, bi) = self.body;
+            add(bm, bc, v + w.cross(&bc), bi, w);
+            for (i, b) in self.bodies.iter().enumerate() {
+                let rb = fw.to_base[i];
+                let sv = fw.v[i];
+                let (wl, vl) = (Vector3::new(sv[0], sv[1], sv[2]), Vector3::new(sv[3], sv[4], sv[5]));
+                let v_c = rb * (vl + wl.cross(&b.com));
+                add(b.mass, fw.at[i] + rb * b.com, v_c, rb * b.inertia_c * rb.transpose(), rb * wl);
+            }
+            out.view_mut((0, j), (3, 1)).copy_from(&(r * lin));
+            out.view_mut((3, j), (3, 1)).copy_from(&(r * ang));
+        }
+        out
+    }
+
+    /// Contact-constrained forward dynamics by the KKT system [M, −Jₕᵀ; Jₕ, 0] [ν̇; λₕ] =
+    /// [[0; τ] − b; −J̇ₕ ν] over the held feet's rows, solved by LU; ν̇ then every foot's
+    /// force (zero for a free one). `None` for a singular system.
+    pub fn contact_forward_dynamics(&self, s: &VehicleState) -> Option<DVector<f64>> {
+        let size = 6 + self.dof();
+        let held: Vec<usize> = (0..self.feet.len()).filter(|&k| s.stance[k] == 1.0).collect();
+        let rows = 3 * held.len();
+        let (m, j, jdot) =
+            (self.mass_matrix(&s.q), self.contact_jacobians(s), self.contact_jacobians_dot_v(s));
+        let mut rhs = -self.bias_forces(s) - self.friction(s);
+        for i in 0..self.dof() {
+            rhs[6 + i] += s.tau[i];
+        }
+        let mut kkt = DMatrix::zeros(size + rows, size + rows);
+        let mut b = DVector::zeros(size + rows);
+        kkt.view_mut((0, 0), (size, size)).copy_from(&m);
+        b.rows_mut(0, size).copy_from(&rhs);
+        for (h, &k) in held.iter().enumerate() {
+            let jk = j.rows(3 * k, 3);
+            kkt.view_mut((size + 3 * h, 0), (3, size)).copy_from(&jk);
+            kkt.view_mut((0, size + 3 * h), (size, 3)).copy_from(&(-jk.transpose()));
+            b.rows_mut(size + 3 * h, 3).copy_from(&(-jdot.rows(3 * k, 3)));
+        }
+        let x = kkt.lu().solve(&b)?;
+        let mut out = DVector::zeros(size + 3 * self.feet.len());
+        out.rows_mut(0, size).copy_from(&x.rows(0, size));
+        for (h, &k) in held.iter().enumerate() {
+            out.rows_mut(size + 3 * k, 3).copy_from(&x.rows(size + 3 * h, 3));
+        }
+        Some(out)
     }
 
     /// Each foot tip's classical acceleration at ν̇ = 0 (J̇ ν), world components, stacked.
