@@ -456,10 +456,174 @@ pub fn error_line(line: usize, p: &DataProblem) -> Value {
     out
 }
 
+/// What answers one line of JSON: a leg's [`Evaluator`] or a vehicle's [`VehicleEvaluator`].
+pub trait Answers {
+    /// The answer to one line's text, or what is wrong with it.
+    fn reply(&self, text: &str) -> Result<Map<String, Value>, DataProblem>;
+}
+
+impl Answers for Evaluator {
+    fn reply(&self, text: &str) -> Result<Map<String, Value>, DataProblem> {
+        self.parse(text).and_then(|s| self.answer(&s))
+    }
+}
+
+/// A vehicle's kernel ready to answer JSON lines (docs/spec.md, "Vehicles"). A line's fields
+/// are the arguments' fields: `attitude` [w, x, y, z] (a unit quaternion, body → world), `v`,
+/// `omega`, `v_dot`, `omega_dot` (3 each, body components), `q`, `qd`, `qdd`, `tau` (one per
+/// joint), `contacts` (one [x, y, z] per leg, world components) and `stance` (one 0 or 1 per
+/// leg); a line must give every field the selected outputs read, and none is defaulted.
+#[derive(Debug, Clone)]
+pub struct VehicleEvaluator {
+    model: Model,
+    selected: Vec<usize>,
+    required: BTreeSet<&'static str>,
+}
+
+/// A vehicle line's fields, in argument order.
+const VEHICLE_FIELDS: [&str; 11] =
+    ["attitude", "v", "omega", "q", "qd", "v_dot", "omega_dot", "qdd", "tau", "contacts", "stance"];
+
+/// The field that carries a vehicle input group.
+fn vehicle_field(g: InputGroup) -> &'static str {
+    match g {
+        InputGroup::Attitude => "attitude",
+        InputGroup::V0 => "v",
+        InputGroup::Omega0 => "omega",
+        InputGroup::Q => "q",
+        InputGroup::Qd => "qd",
+        InputGroup::V0d => "v_dot",
+        InputGroup::Alpha0 => "omega_dot",
+        InputGroup::Qdd => "qdd",
+        InputGroup::Tau => "tau",
+        InputGroup::Contact(_) => "contacts",
+        _ => "stance",
+    }
+}
+
+impl VehicleEvaluator {
+    /// The interpreter of `vehicle`'s kernel, answering `outputs` (every one when `None`).
+    pub fn new(vehicle: &crate::Vehicle, outputs: Option<&[String]>) -> Result<VehicleEvaluator, Error> {
+        let model = crate::compile_vehicle(vehicle)?;
+        let selected: Vec<usize> = match outputs {
+            None => (0..model.outputs.len()).collect(),
+            Some(names) => names
+                .iter()
+                .map(|n| {
+                    model.outputs.iter().position(|o| &o.name == n).ok_or_else(|| {
+                        let near = nearest(n, model.outputs.iter().map(|o| o.name.as_str()));
+                        Error::Option {
+                            option: "outputs",
+                            message: format!(
+                                "`{n}` is not an output of vehicle `{}`{}",
+                                vehicle.name,
+                                near.map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default()
+                            ),
+                        }
+                    })
+                })
+                .collect::<Result<_, _>>()?,
+        };
+        let roots: Vec<crate::ir::NodeId> =
+            selected.iter().flat_map(|&i| model.outputs[i].value.nodes.iter().copied()).collect();
+        let required = model
+            .graph
+            .used_inputs(&roots)
+            .into_iter()
+            .filter_map(|k| match k {
+                crate::interface::InputKey::State(g, _) => Some(vehicle_field(g)),
+                crate::interface::InputKey::Param(_) => None,
+            })
+            .collect();
+        Ok(VehicleEvaluator { model, selected, required })
+    }
+
+    /// The state a line's fields give (the fields not read stay NaN: no selected output reads
+    /// them).
+    pub fn state(
+        &self,
+        obj: &Map<String, Value>,
+    ) -> Result<crate::validate::vehicle::VehicleState, DataProblem> {
+        if let Some(k) = obj.keys().find(|k| !VEHICLE_FIELDS.contains(&k.as_str())) {
+            let suggestion = nearest(k, VEHICLE_FIELDS).map(str::to_string);
+            return Err(Data::Unknown { suggestion }.of(k.as_str()));
+        }
+        let k = &self.model.kernel;
+        let (n, feet) = (k.dof, k.vehicle.as_ref().map_or(0, |v| v.names.len()));
+        let get = |field: &str, len: usize| -> Result<Option<Vec<f64>>, DataProblem> {
+            match obj.get(field) {
+                Some(v) => numbers_of(v, InputGroup::Q, len, Base::Fixed).map(Some).map_err(|e| e.of(field)),
+                None if self.required.contains(field) => Err(Data::Missing.of(field)),
+                None => Ok(None),
+            }
+        };
+        let nan = |len: usize| vec![f64::NAN; len];
+        let attitude = get("attitude", 4)?.unwrap_or_else(|| nan(4));
+        if obj.contains_key("attitude") {
+            attitude_valid(&attitude, Base::Moving(crate::Attitude::Quaternion))
+                .map_err(|e| e.of("attitude"))?;
+        }
+        let mut nu = Vec::with_capacity(6 + n);
+        for (field, len) in [("v", 3), ("omega", 3), ("qd", n)] {
+            nu.extend(get(field, len)?.unwrap_or_else(|| nan(len)));
+        }
+        let mut nu_dot = Vec::with_capacity(6 + n);
+        for (field, len) in [("v_dot", 3), ("omega_dot", 3), ("qdd", n)] {
+            nu_dot.extend(get(field, len)?.unwrap_or_else(|| nan(len)));
+        }
+        let contacts = match obj.get("contacts") {
+            Some(v) => {
+                let rows = v.as_array().filter(|r| r.len() == feet).ok_or(
+                    Data::Length { expected: feet, found: v.as_array().map_or(0, Vec::len) }.of("contacts"),
+                )?;
+                rows.iter()
+                    .map(|r| {
+                        numbers_of(r, InputGroup::Q, 3, Base::Fixed).map(|x| Vector3::new(x[0], x[1], x[2]))
+                    })
+                    .collect::<Result<Vec<_>, Data>>()
+                    .map_err(|e| e.of("contacts"))?
+            }
+            None if self.required.contains("contacts") => return Err(Data::Missing.of("contacts")),
+            None => vec![Vector3::from_element(f64::NAN); feet],
+        };
+        let stance = get("stance", feet)?.unwrap_or_else(|| nan(feet));
+        if let Some((i, &value)) =
+            stance.iter().enumerate().find(|(_, v)| !v.is_nan() && **v != 0.0 && **v != 1.0)
+        {
+            return Err(Data::Stance { entry: i + 1, value }.of("stance"));
+        }
+        Ok(crate::validate::vehicle::VehicleState {
+            quaternion: [attitude[0], attitude[1], attitude[2], attitude[3]],
+            nu: nalgebra::DVector::from_vec(nu),
+            nu_dot: nalgebra::DVector::from_vec(nu_dot),
+            q: nalgebra::DVector::from_vec(get("q", n)?.unwrap_or_else(|| nan(n))),
+            tau: nalgebra::DVector::from_vec(get("tau", n)?.unwrap_or_else(|| nan(n))),
+            contacts,
+            stance,
+        })
+    }
+}
+
+impl Answers for VehicleEvaluator {
+    fn reply(&self, text: &str) -> Result<Map<String, Value>, DataProblem> {
+        let s = self.state(&object(text)?)?;
+        let mut out = Map::new();
+        for &i in &self.selected {
+            let o = &self.model.outputs[i];
+            let v = self.model.graph.eval(&o.value.nodes, &|k| s.input(k).unwrap_or(f64::NAN));
+            if let Some(&value) = v.iter().find(|x| !x.is_finite()) {
+                return Err(Data::NotFinite { output: o.name.clone(), value }.into());
+            }
+            out.insert(o.name.clone(), shaped(o.value.shape, &v));
+        }
+        Ok(out)
+    }
+}
+
 /// Answers every line of `input` with `evaluator`, one output line per input line in order;
 /// returns the number of lines answered with an error.
 pub fn eval_stream(
-    evaluator: &Evaluator,
+    evaluator: &impl Answers,
     mut input: impl BufRead,
     mut output: impl Write,
 ) -> Result<usize, Error> {
@@ -469,10 +633,8 @@ pub fn eval_stream(
     let mut k = 0;
     while let Some(line) = next_line(&mut input).map_err(read)? {
         k += 1;
-        let reply = line_text(line, k == 1)
-            .map_err(DataProblem::from)
-            .and_then(|text| evaluator.parse(&text))
-            .and_then(|s| evaluator.answer(&s));
+        let reply =
+            line_text(line, k == 1).map_err(DataProblem::from).and_then(|text| evaluator.reply(&text));
         let reply = match reply {
             Ok(obj) => Value::Object(obj),
             Err(p) => {

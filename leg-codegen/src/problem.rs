@@ -1095,6 +1095,13 @@ pub enum Data {
     },
     /// A logged sample without the measured torques.
     NoTorque,
+    /// A stance entry that is neither 0 nor 1.
+    Stance {
+        /// The entry, from 1.
+        entry: usize,
+        /// Its value.
+        value: f64,
+    },
     /// An entry beyond the largest a log may hold.
     Magnitude {
         /// The entry, from 1.
@@ -1177,6 +1184,9 @@ impl DataProblem {
                 "field `{field}`: not a rotation matrix: M Mᵀ differs from the identity by {worst:e}, det M = {det:e} (to {tolerance:e})"
             ),
             Data::NoTorque => "no `tau` (the measured joint torques)".into(),
+            Data::Stance { entry, value } => format!(
+                "field `{field}` entry {entry} is {value}: a foot is held (1) or free (0), nothing between"
+            ),
             Data::Magnitude { entry, value, max, unit } => format!(
                 "`{field}` entry {entry} is {value:e} {unit}, beyond the largest a log may hold ({max:e} {unit}): check the units"
             ),

@@ -615,3 +615,95 @@ fn design_lowers_the_objective_and_writes_a_spec_that_checks() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
     assert!(std::fs::read_to_string(&svg).expect("picture").contains("the design"));
 }
+
+/// A vehicle spec in a fresh temporary directory beside a copy of the quadruped leg.
+fn vehicle_file(tag: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("leg-codegen-cli-vehicle-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    std::fs::copy(spec_named("specs/quadruped.yaml"), dir.join("quadruped.yaml")).expect("copies");
+    let path = dir.join("vehicle.yaml");
+    std::fs::write(&path, text).expect("writes");
+    path.to_string_lossy().into_owned()
+}
+
+#[test]
+fn check_and_generate_take_a_vehicle() {
+    let out = bin()
+        .args(["check", &spec_named("specs/quadruped_vehicle.yaml"), "--samples", "50"])
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
+    for o in ["mass_matrix", "contact_forward_dynamics", "centroidal_momentum_matrix"] {
+        assert!(text.lines().any(|l| l.starts_with(o) && l.contains(" ok")), "{o}: {text}");
+    }
+    let out = bin().args(["generate", &spec_named("specs/quadruped_vehicle.yaml")]).output().expect("runs");
+    let code = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && code.starts_with("// @generated"), "{code}");
+    assert!(code.contains("pub fn contact_forward_dynamics<T: ::leg_kernel::Scalar>("), "{code}");
+    // What a vehicle cannot be is refused, naming the option.
+    let out = bin()
+        .args(["generate", &spec_named("specs/quadruped_vehicle.yaml"), "--lang", "c"])
+        .output()
+        .expect("runs");
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("lang"));
+}
+
+#[test]
+fn a_vehicles_errors_are_located() {
+    let text = "vehicle:\n  name: v\n  body: { mass: 5.0, inertia: [0.1, 0.1, 0.1] }\n  gravity: [0, 0, -9.81]\n  legs:\n    - { name: RF, spec: quadruped.yaml }\n    - { name: LF, mirror: RX }\n    - { name: LH, spec: nowhere.yaml }\n    - { name: RH }\n";
+    let path = vehicle_file("errors", text);
+    let out = bin().args(["check", &path]).output().expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(err.contains(":7:") && err.contains("`mirror: RX`") && err.contains("`RF`"), "{err}");
+    assert!(err.contains(":8:") && err.contains("nowhere.yaml"), "{err}");
+    assert!(err.contains(":9:") && err.contains("exactly one of `spec`"), "{err}");
+}
+
+#[test]
+fn a_robot_imports_as_a_vehicle_that_checks_and_evaluates() {
+    let out = bin()
+        .args([
+            "import",
+            &robot("solo12.urdf"),
+            "--vehicle",
+            "--base",
+            "base_link",
+            "--feet",
+            "FL_FOOT,FR_FOOT,HL_FOOT,HR_FOOT",
+        ])
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let path = temp_file("solo-vehicle", "solo.yaml", &String::from_utf8_lossy(&out.stdout));
+    let check = bin().args(["check", &path, "--samples", "30"]).output().expect("runs");
+    assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stdout));
+    // At rest in the air with the motors off: the body falls at g and the joints stay.
+    let q = "[0,0.8,-1.6,0,0.8,-1.6,0,-0.8,1.6,0,-0.8,1.6]";
+    let zeros = "[0,0,0,0,0,0,0,0,0,0,0,0]";
+    let line = format!(
+        "{{\"attitude\":[1,0,0,0],\"v\":[0,0,0],\"omega\":[0,0,0],\"q\":{q},\"qd\":{zeros},\"tau\":{zeros},\"contacts\":[[0,0,0],[0,0,0],[0,0,0],[0,0,0]]}}\n{{\"q\":{q}}}\n"
+    );
+    let (ok, lines, _) = eval(&["eval", &path, "--outputs", "forward_dynamics"], &line);
+    assert!(!ok, "the second line lacks fields");
+    let acc = lines[0]["forward_dynamics"].as_array().expect("an answer");
+    assert!((acc[2].as_f64().expect("a number") + 9.81).abs() < 1e-12, "{acc:?}");
+    assert!(acc[6..].iter().all(|a| a.as_f64().expect("a number").abs() < 1e-10), "{acc:?}");
+    assert_eq!(lines[1]["field"], "attitude", "{:?}", lines[1]);
+    // A leg's option is refused with `--vehicle`.
+    let out = bin()
+        .args([
+            "import",
+            &robot("solo12.urdf"),
+            "--vehicle",
+            "--base",
+            "base_link",
+            "--feet",
+            "FL_FOOT",
+            "--fixed-base",
+        ])
+        .output()
+        .expect("runs");
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("fixed-base"));
+}

@@ -72,22 +72,28 @@ pub struct DyniboState {
 
 impl DyniboVehicle {
     /// dynibo reading the URDF at `urdf` (cleaned by [`for_dynibo`]), for `vehicle`, whose legs
-    /// end at the links `feet`.
+    /// end at the links `feet`; its joints are named as the vehicle's links are (an import's).
     pub fn new(urdf: &str, vehicle: &Vehicle, feet: &[&str]) -> DyniboVehicle {
         let tag = std::path::Path::new(urdf)
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let robot = RobotModel::from_urdf(for_dynibo(urdf, &tag))
+        let joints: Vec<String> =
+            vehicle.legs.iter().flat_map(|l| l.spec.links.iter().map(|k| k.name.clone())).collect();
+        DyniboVehicle::named(&for_dynibo(urdf, &tag), &joints, feet)
+    }
+
+    /// dynibo reading the URDF at `path` as it is, whose joints `joints` are the vehicle's in
+    /// order and whose links `feet` its feet.
+    pub fn named(path: &str, joints: &[String], feet: &[&str]) -> DyniboVehicle {
+        let robot = RobotModel::from_urdf(path)
             .and_then(|m| m.floating_robot())
-            .unwrap_or_else(|e| panic!("{urdf}: dynibo reads it: {e}"));
+            .unwrap_or_else(|e| panic!("{path}: dynibo reads it: {e}"));
         let dm = robot.model();
-        let n = vehicle.dof();
-        assert_eq!(robot.generalized_count(), 6 + n, "{urdf}: dynibo has the vehicle's joints");
-        let idx = vehicle
-            .legs
+        let n = joints.len();
+        assert_eq!(robot.generalized_count(), 6 + n, "{path}: dynibo has the vehicle's joints");
+        let idx = joints
             .iter()
-            .flat_map(|l| l.spec.links.iter().map(|k| k.name.as_str()))
             .map(|j| {
                 (0..n).find(|&i| dm.joint_name(i).is_ok_and(|d| d == j)).expect("dynibo has the joint") + 6
             })
@@ -174,4 +180,72 @@ impl DyniboVehicle {
         out.extend(self.idx.iter().map(|&j| acc[j]));
         DVector::from_vec(out)
     }
+}
+
+/// A vehicle written as a URDF, for dynibo to read on its own: the body as link `body`, each
+/// leg's links `LEG_link` on revolute joints of the same names (the joint's origin its place in
+/// the parent, its rpy the fixed rotation's, its axis the link's), each foot a massless link
+/// `LEG_tip` fixed at the last tip. Returns the text, the joints in the vehicle's order and
+/// the feet.
+pub fn urdf_of(v: &Vehicle) -> (String, Vec<String>, Vec<String>) {
+    use leg_codegen::urdf::geometry::rpy;
+    let n = |x: f64| format!("{x:?}");
+    let v3 = |x: [f64; 3]| x.map(n).join(" ");
+    let inertial = |m: f64, c: [f64; 3], i: [[f64; 3]; 3]| {
+        format!(
+            "<inertial><origin xyz=\"{}\" rpy=\"0 0 0\"/><mass value=\"{}\"/><inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/></inertial>",
+            v3(c),
+            n(m),
+            n(i[0][0]),
+            n(i[0][1]),
+            n(i[0][2]),
+            n(i[1][1]),
+            n(i[1][2]),
+            n(i[2][2])
+        )
+    };
+    let b = &v.body;
+    let mut text = format!(
+        "<robot name=\"{}\"><link name=\"body\">{}</link>",
+        v.name,
+        inertial(b.mass, b.com, b.inertia)
+    );
+    let (mut joints, mut feet) = (Vec::new(), Vec::new());
+    let mul = |a: [[f64; 3]; 3], b: [[f64; 3]; 3]| -> [[f64; 3]; 3] {
+        std::array::from_fn(|r| std::array::from_fn(|c| (0..3).map(|k| a[r][k] * b[k][c]).sum()))
+    };
+    let t = |a: [[f64; 3]; 3]| -> [[f64; 3]; 3] { std::array::from_fn(|r| std::array::from_fn(|c| a[c][r])) };
+    for leg in &v.legs {
+        let s = &leg.spec;
+        let mut parent = "body".to_string();
+        let mut origin: [f64; 3] = std::array::from_fn(|k| {
+            leg.xyz[k] + (0..3).map(|j| leg.rotation[k][j] * s.value(&s.body.shoulder[j])).sum::<f64>()
+        });
+        for (i, l) in s.links.iter().enumerate() {
+            let name = format!("{}_{}", leg.name, l.name);
+            // The child's axes in the parent's components: A(0)ᵀ (and the mount's for the first).
+            let a = t(s.rotation(l));
+            let r = if i == 0 { mul(leg.rotation, a) } else { a };
+            let inertia: [[f64; 3]; 3] =
+                std::array::from_fn(|p| std::array::from_fn(|q| s.value(&l.inertia[p][q])));
+            text.push_str(&format!(
+                "<link name=\"{name}\">{}</link><joint name=\"{name}\" type=\"continuous\"><parent link=\"{parent}\"/><child link=\"{name}\"/><origin xyz=\"{}\" rpy=\"{}\"/><axis xyz=\"{}\"/></joint>",
+                inertial(s.value(&l.mass), s.vector(&l.com), inertia),
+                v3(origin),
+                v3(rpy(&r)),
+                v3(l.axis)
+            ));
+            joints.push(name.clone());
+            origin = s.vector(&l.tip);
+            parent = name;
+        }
+        let foot = format!("{}_tip", leg.name);
+        text.push_str(&format!(
+            "<link name=\"{foot}\"/><joint name=\"{foot}_joint\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"{foot}\"/><origin xyz=\"{}\" rpy=\"0 0 0\"/></joint>",
+            v3(origin)
+        ));
+        feet.push(foot);
+    }
+    text.push_str("</robot>");
+    (text, joints, feet)
 }

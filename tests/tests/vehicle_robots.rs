@@ -8,11 +8,12 @@
 //! state's largest reference value, and for forward dynamics also times max(1, cond(M)/1e4),
 //! as `check` holds solves with the mass matrix.
 
+use leg_codegen::Vehicle;
 use leg_codegen::rng::Rng;
 use leg_codegen::urdf::{VehicleOptions, import_vehicle};
 use leg_codegen::validate::vehicle::{VehicleState, check_vehicle};
 use leg_tests::Worst;
-use leg_tests::vehicle::{DYNIBO_GRAVITY, DyniboVehicle};
+use leg_tests::vehicle::{DYNIBO_GRAVITY, DyniboVehicle, urdf_of};
 
 /// The URDF under tests/urdf/, its base and its feet.
 const ROBOTS: &[(&str, &str, &[&str])] = &[
@@ -30,15 +31,19 @@ fn one(urdf: &str, base: &str, feet: &[&str]) -> Vec<Worst> {
     let v = &imported.vehicle;
     let report = check_vehicle(v, 100, 3).expect("compiles");
     assert!(report.iter().all(|c| c.passes()), "{urdf}: check fails: {report:?}");
+    compare(urdf, v, &mut DyniboVehicle::new(&path, v, feet))
+}
+
+/// The whole-body mass matrix, inverse dynamics and forward dynamics of `v` against dynibo's.
+fn compare(label: &str, v: &Vehicle, peer: &mut DyniboVehicle) -> Vec<Worst> {
     let model = leg_codegen::compile_vehicle(v).expect("compiles");
     let out = |name: &str| model.outputs.iter().find(|o| o.name == name).expect("an output");
     let (m_o, id_o, fd_o) = (out("mass_matrix"), out("inverse_dynamics"), out("forward_dynamics"));
-    let mut peer = DyniboVehicle::new(&path, v, feet);
     let mut rng = Rng::new(0x0025_d1b0);
     let mut w = [
-        Worst::new(format!("{urdf}: whole-body M vs dynibo"), 1e-12),
-        Worst::new(format!("{urdf}: inverse dynamics (contact forces) vs dynibo RNEA"), 1e-12),
-        Worst::new(format!("{urdf}: forward dynamics (contact forces) vs dynibo ABA"), 1e-12),
+        Worst::new(format!("{label}: whole-body M vs dynibo"), 1e-12),
+        Worst::new(format!("{label}: inverse dynamics (contact forces) vs dynibo RNEA"), 1e-12),
+        Worst::new(format!("{label}: forward dynamics (contact forces) vs dynibo ABA"), 1e-12),
     ];
     for k in 0..1000 {
         let s = VehicleState::random(v, &mut rng);
@@ -58,6 +63,28 @@ fn one(urdf: &str, base: &str, feet: &[&str]) -> Vec<Worst> {
         w[2].see_all(&eval(fd_o), want_acc.as_slice(), scale(want_acc.as_slice()) * conditioning, k);
     }
     w.into_iter().collect()
+}
+
+/// The spec vehicles (the hexapod of the paper's legs, the quadruped vehicle), written as URDFs
+/// (`leg_tests::vehicle::urdf_of`) for dynibo to read on its own, with dynibo's gravity.
+#[test]
+fn spec_vehicles_match_dynibo_reading_them_as_urdfs() {
+    let mut failed = Vec::new();
+    for name in ["hexapod.yaml", "quadruped_vehicle.yaml"] {
+        let mut v = leg_codegen::load_vehicle(&leg_tests::spec_path(name)).expect("reads");
+        v.gravity = DYNIBO_GRAVITY;
+        let (text, joints, feet) = urdf_of(&v);
+        let path = std::env::temp_dir().join(format!("leg-vehicle-{}-{name}.urdf", std::process::id()));
+        std::fs::write(&path, text).expect("temp dir");
+        let feet: Vec<&str> = feet.iter().map(String::as_str).collect();
+        let mut peer = DyniboVehicle::named(&path.to_string_lossy(), &joints, &feet);
+        for worst in compare(name, &v, &mut peer) {
+            if !worst.report() {
+                failed.push(format!("{worst:?}"));
+            }
+        }
+    }
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
 }
 
 #[test]

@@ -785,6 +785,14 @@ fn excite(a: ExciteArgs, out: &mut Out) -> Result<bool, Error> {
 }
 
 fn eval(a: EvalArgs, out: &mut Out) -> Result<bool, Error> {
+    if let Some(vehicle) = a.kernel.vehicle()? {
+        let evaluator = leg_codegen::eval::VehicleEvaluator::new(&vehicle, a.outputs.as_deref())?;
+        let bad = leg_codegen::eval::eval_stream(&evaluator, std::io::stdin().lock(), &mut out.0)?;
+        if bad > 0 {
+            note(format!("{bad} line(s) answered with an error"));
+        }
+        return Ok(bad == 0);
+    }
     let spec = a.kernel.load()?;
     let form = if a.kernel.form() == Form::Paper && spec.outputs.is_empty() {
         note(format!("note: `{}` writes no formula outputs: evaluating its derived form", spec.name));
