@@ -16,6 +16,13 @@ fn main() {
         .out_dir(&out)
         .write()
         .unwrap_or_else(|e| panic!("{e}"));
+    // The quadruped vehicle, for the per-output times. (Not the hexapod: its 24 joints'
+    // contact-constrained dynamics, 15,811 operations in one function, kept one rustc busy for
+    // more than 8 minutes at opt-level 3 with one codegen unit, for every benchmark's build.)
+    leg_codegen::Builder::from_vehicle("../specs/quadruped_vehicle.yaml")
+        .out_dir(&out)
+        .write()
+        .unwrap_or_else(|e| panic!("{e}"));
     let spec = "../specs/wright1999.yaml";
     for (prefix, form) in [("c_paper", leg_codegen::Form::Paper), ("c_derived", leg_codegen::Form::Derived)] {
         let source = leg_codegen::Builder::new(spec)

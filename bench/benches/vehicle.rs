@@ -2,7 +2,8 @@
 //! whole-body kernels (from its URDF, `build.rs`) against dynibo's floating robot reading the
 //! same URDF, on the same seeded states (cycled through 256; tests/vehicle_robots.rs checks
 //! that both give the same numbers). dynibo is given its contact loads in the foot frames,
-//! computed outside the timed calls (its share of the work, not counted).
+//! computed outside the timed calls (its share of the work, not counted). Then every
+//! whole-body output of Solo-12 and the quadruped vehicle, alone.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use leg_bench::{SoloCase, solo, solo_cases};
@@ -60,5 +61,107 @@ fn benches(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(vehicle, benches);
+/// Every whole-body output of vehicle module `$k`, on seeded random states of the vehicle
+/// `$vehicle` (cycled through 256).
+macro_rules! outputs {
+    ($c:expr, $k:ident, $vehicle:expr) => {{
+        use leg_bench::$k as k;
+        use leg_codegen::validate::vehicle::VehicleState;
+        let mut rng = leg_codegen::rng::Rng::new(25);
+        let states: Vec<_> = (0..STATES)
+            .map(|_| {
+                let s = VehicleState::random(&$vehicle, &mut rng);
+                let [w, x, y, z] = s.quaternion;
+                let three = |v: &nalgebra::DVector<f64>, at: usize| [v[at], v[at + 1], v[at + 2]];
+                let base = k::FreeFlyer {
+                    attitude: k::Quaternion { w, x, y, z },
+                    v: three(&s.nu, 0),
+                    omega: three(&s.nu, 3),
+                };
+                let state = k::JointState {
+                    q: std::array::from_fn(|i| s.q[i]),
+                    qd: std::array::from_fn(|i| s.nu[6 + i]),
+                };
+                let acc = k::BaseAcceleration { v_dot: three(&s.nu_dot, 0), omega_dot: three(&s.nu_dot, 3) };
+                let qdd: [f64; k::DOF] = std::array::from_fn(|i| s.nu_dot[6 + i]);
+                let tau: [f64; k::DOF] = std::array::from_fn(|i| s.tau[i]);
+                let contacts = leg_kernel::Contacts(std::array::from_fn(|f| {
+                    [s.contacts[f].x, s.contacts[f].y, s.contacts[f].z]
+                }));
+                let stance = leg_kernel::Stance(std::array::from_fn(|f| s.stance[f]));
+                (base, state, acc, qdd, tau, contacts, stance)
+            })
+            .collect();
+        let mut group = $c.benchmark_group(concat!("vehicle_outputs_", stringify!($k)));
+        let mut i = 0;
+        let mut next = || {
+            let at = i;
+            i = (i + 1) % states.len();
+            black_box(&states[at])
+        };
+        group.bench_function("mass_matrix", |b| b.iter(|| black_box(k::mass_matrix(&next().1.q))));
+        group.bench_function("bias_forces", |b| {
+            b.iter(|| {
+                let a = next();
+                black_box(k::bias_forces(&a.0, &a.1))
+            })
+        });
+        group.bench_function("inverse_dynamics", |b| {
+            b.iter(|| {
+                let a = next();
+                black_box(k::inverse_dynamics(&a.0, &a.1, &a.2, &a.3, &a.5))
+            })
+        });
+        group.bench_function("forward_dynamics", |b| {
+            b.iter(|| {
+                let a = next();
+                black_box(k::forward_dynamics(&a.0, &a.1, &a.4, &a.5))
+            })
+        });
+        group.bench_function("contact_jacobians", |b| {
+            b.iter(|| {
+                let a = next();
+                black_box(k::contact_jacobians(&a.0.attitude, &a.1.q))
+            })
+        });
+        group.bench_function("contact_jacobians_dot_v", |b| {
+            b.iter(|| {
+                let a = next();
+                black_box(k::contact_jacobians_dot_v(&a.0, &a.1))
+            })
+        });
+        group.bench_function("centre_of_mass", |b| {
+            b.iter(|| {
+                let a = next();
+                black_box(k::centre_of_mass(&a.0.attitude, &a.1.q))
+            })
+        });
+        group.bench_function("centroidal_momentum_matrix", |b| {
+            b.iter(|| {
+                let a = next();
+                black_box(k::centroidal_momentum_matrix(&a.0.attitude, &a.1.q))
+            })
+        });
+        group.bench_function("contact_forward_dynamics", |b| {
+            b.iter(|| {
+                let a = next();
+                black_box(k::contact_forward_dynamics(&a.0, &a.1, &a.4, &a.6))
+            })
+        });
+        group.finish();
+    }};
+}
+
+fn per_output(c: &mut Criterion) {
+    let spec = |name: &str| leg_codegen::load_vehicle(&leg_tests::spec_path(name)).expect("reads");
+    let feet = leg_bench::SOLO_FEET.map(String::from).to_vec();
+    let mut opts = leg_codegen::urdf::VehicleOptions::new("base_link", feet);
+    (opts.legs.gravity, opts.legs.no_friction) = (leg_tests::vehicle::DYNIBO_GRAVITY, true);
+    let solo =
+        leg_codegen::urdf::import_vehicle(leg_bench::SOLO_URDF.as_ref(), &opts).expect("imports").vehicle;
+    outputs!(c, solo, solo);
+    outputs!(c, quadruped_vehicle, spec("quadruped_vehicle.yaml"));
+}
+
+criterion_group!(vehicle, benches, per_output);
 criterion_main!(vehicle);

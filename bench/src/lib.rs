@@ -299,6 +299,11 @@ pub mod solo {
     include!(concat!(env!("OUT_DIR"), "/solo.rs"));
 }
 
+/// Four quadruped legs on a trunk (`specs/quadruped_vehicle.yaml`).
+pub mod quadruped_vehicle {
+    include!(concat!(env!("OUT_DIR"), "/quadruped_vehicle.rs"));
+}
+
 /// Solo-12's URDF.
 pub const SOLO_URDF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/urdf/solo12.urdf");
 
