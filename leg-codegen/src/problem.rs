@@ -856,6 +856,8 @@ pub enum Vehicle {
         /// The limit.
         max: usize,
     },
+    /// A vehicle spec given where a leg's is read.
+    NotALeg,
     /// A leg spec whose kernel a vehicle cannot take yet.
     LegUnsupported {
         /// The leg.
@@ -886,6 +888,10 @@ impl fmt::Display for Vehicle {
                 write!(f, "the vehicle has {count} {what}; a vehicle kernel may have at most {max}")
             }
             Vehicle::LegUnsupported { leg, because } => write!(f, "leg `{leg}`: {because}"),
+            Vehicle::NotALeg => write!(
+                f,
+                "this is a vehicle spec (its top-level key is `vehicle`), and a leg's spec is read here: `check`, `generate` and `eval` take vehicles (docs/spec.md, \"Vehicles\")"
+            ),
         }
     }
 }

@@ -20,6 +20,18 @@ pub fn spec_path(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../specs").join(name)
 }
 
+/// The leg specs of `specs/` (its vehicle specs left out), sorted.
+pub fn leg_spec_paths() -> Vec<PathBuf> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(spec_path(""))
+        .expect("specs/ exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .filter(|p| !leg_codegen::spec::vehicle::is_vehicle(&std::fs::read_to_string(p).expect("readable")))
+        .collect();
+    paths.sort();
+    paths
+}
+
 /// The spec `specs/<name>.yaml`.
 pub fn spec(name: &str) -> Spec {
     leg_codegen::load_spec(&spec_path(&format!("{name}.yaml"))).unwrap_or_else(|e| panic!("{e}"))

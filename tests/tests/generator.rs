@@ -235,11 +235,8 @@ fn errors_of_one_spec_are_all_reported_in_file_order() {
 
 #[test]
 fn both_forms_of_every_spec_in_specs_match_the_reference_and_each_other() {
-    for entry in std::fs::read_dir(spec_path("")).expect("specs/ exists") {
-        let path = entry.expect("readable").path();
-        if path.extension().is_none_or(|e| e != "yaml") {
-            continue;
-        }
+    // The vehicles of specs/ have their own checks (tests/vehicle.rs).
+    for path in leg_tests::leg_spec_paths() {
         let spec = leg_codegen::load_spec(&path).unwrap_or_else(|e| panic!("{e}"));
         for form in [leg_codegen::Form::Paper, leg_codegen::Form::Derived] {
             // A spec with actuators has no paper form (its formulas are a rigid leg's).

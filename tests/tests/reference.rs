@@ -16,10 +16,8 @@ fn chain() -> Chain {
 /// Every leg in `specs/`: the paper's, and legs with full inertia tensors, off-axis centres of
 /// mass and non-parallel axes, which the paper's leg does not exercise.
 fn every_leg() -> Vec<(String, Chain)> {
-    let mut legs: Vec<(String, Chain)> = std::fs::read_dir(leg_tests::spec_path(""))
-        .expect("specs/ exists")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+    let mut legs: Vec<(String, Chain)> = leg_tests::leg_spec_paths()
+        .into_iter()
         .map(|p| {
             let spec = leg_codegen::load_spec(&p).expect("spec loads");
             (spec.name.clone(), Chain::from_spec(&spec))

@@ -339,6 +339,44 @@ macro_rules! generated_kernel_tests {
                 assert!(ok.iter().all(|&b| b), "{}: an output is beyond its tolerance", $spec);
             }
 
+            /// The f32 instance of the same body: within f32's precision of the f64 one.
+            #[test]
+            fn f32_is_the_f64_kernel_to_f32_precision() {
+                let v = vehicle($spec);
+                let mut rng = Rng::new(32);
+                // f32's ε is 6e-8 and an entry sums a few thousand rounded operations (measured:
+                // 8.5e-7 of scale for the hexapod, 4.7e-7 for the quadruped).
+                let mut w =
+                    Worst::new(format!("{}: f32 vs f64 inverse dynamics and mass matrix", $spec), 1e-5);
+                let f = |x: &[f64]| x.iter().map(|&v| v as f32).collect::<Vec<f32>>();
+                for i in 0..200 {
+                    let s = VehicleState::random(&v, &mut rng);
+                    let a = args(&s);
+                    let [qw, qx, qy, qz] = s.quaternion.map(|x| x as f32);
+                    let three = |x: [f64; 3]| x.map(|v| v as f32);
+                    let base = k::FreeFlyer {
+                        attitude: k::Quaternion { w: qw, x: qx, y: qy, z: qz },
+                        v: three(a.0.v),
+                        omega: three(a.0.omega),
+                    };
+                    let state = k::JointState {
+                        q: f(&a.1.q).try_into().expect("n"),
+                        qd: f(&a.1.qd).try_into().expect("n"),
+                    };
+                    let acc =
+                        k::BaseAcceleration { v_dot: three(a.2.v_dot), omega_dot: three(a.2.omega_dot) };
+                    let qdd: [f32; k::DOF] = f(&a.3).try_into().expect("n");
+                    let contacts = leg_kernel::Contacts(a.5.0.map(three));
+                    let tau32 = k::inverse_dynamics(&base, &state, &acc, &qdd, &contacts).map(f64::from);
+                    w.see(relative(&tau32, &id(&a), 1e-3), i);
+                    let m32: Vec<f64> =
+                        k::mass_matrix(&state.q).iter().flatten().map(|&x| f64::from(x)).collect();
+                    let m64: Vec<f64> = k::mass_matrix(&a.1.q).iter().flatten().copied().collect();
+                    w.see(relative(&m32, &m64, 1e-3), i);
+                }
+                w.assert();
+            }
+
             /// The module's constants are the vehicle's: its legs in order, where each one's
             /// joints start, their names and limits.
             #[test]

@@ -31,6 +31,12 @@ pub fn parse_spec(source: &str, path: &Path) -> Result<Spec, Error> {
     let source = crate::source::without_bom(source);
     let root =
         yaml::parse(source).map_err(|d| Error::Spec { path: path.to_path_buf(), diagnostics: vec![d] })?;
+    if let Kind::Map(items) = &root.kind
+        && let Some((key, _)) = items.iter().find(|(k, _)| k.as_scalar() == Some("vehicle"))
+    {
+        let d = Diagnostic::new(key.loc, crate::problem::Vehicle::NotALeg);
+        return Err(Error::Spec { path: path.to_path_buf(), diagnostics: vec![d] });
+    }
     let mut cx = Ctxt::default();
     let lines: Vec<Vec<char>> = source.lines().map(|l| l.chars().collect()).collect();
     let spec = read_spec(&mut cx, &root, path, &lines);
