@@ -70,26 +70,9 @@ macro_rules! outputs {
         let mut rng = leg_codegen::rng::Rng::new(25);
         let states: Vec<_> = (0..STATES)
             .map(|_| {
-                let s = VehicleState::random(&$vehicle, &mut rng);
-                let [w, x, y, z] = s.quaternion;
-                let three = |v: &nalgebra::DVector<f64>, at: usize| [v[at], v[at + 1], v[at + 2]];
-                let base = k::FreeFlyer {
-                    attitude: k::Quaternion { w, x, y, z },
-                    v: three(&s.nu, 0),
-                    omega: three(&s.nu, 3),
-                };
-                let state = k::JointState {
-                    q: std::array::from_fn(|i| s.q[i]),
-                    qd: std::array::from_fn(|i| s.nu[6 + i]),
-                };
-                let acc = k::BaseAcceleration { v_dot: three(&s.nu_dot, 0), omega_dot: three(&s.nu_dot, 3) };
-                let qdd: [f64; k::DOF] = std::array::from_fn(|i| s.nu_dot[6 + i]);
-                let tau: [f64; k::DOF] = std::array::from_fn(|i| s.tau[i]);
-                let contacts = leg_kernel::Contacts(std::array::from_fn(|f| {
-                    [s.contacts[f].x, s.contacts[f].y, s.contacts[f].z]
-                }));
-                let stance = leg_kernel::Stance(std::array::from_fn(|f| s.stance[f]));
-                (base, state, acc, qdd, tau, contacts, stance)
+                leg_tests::vehicle::typed::<{ k::DOF }, { k::FEET }>(&VehicleState::random(
+                    &$vehicle, &mut rng,
+                ))
             })
             .collect();
         let mut group = $c.benchmark_group(concat!("vehicle_outputs_", stringify!($k)));

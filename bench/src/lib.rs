@@ -346,30 +346,9 @@ pub fn solo_cases(n: usize, seed: u64) -> (leg_tests::vehicle::DyniboVehicle, Ve
             let s = VehicleState::random(&vehicle, &mut rng);
             let d = peer.state(&s);
             let loads = peer.set_loads(&s, &d).to_vec();
-            let [w, x, y, z] = s.quaternion;
-            let three = |v: &nalgebra::DVector<f64>, at: usize| [v[at], v[at + 1], v[at + 2]];
-            let base = solo::FreeFlyer {
-                attitude: solo::Quaternion { w, x, y, z },
-                v: three(&s.nu, 0),
-                omega: three(&s.nu, 3),
-            };
-            let state = solo::JointState {
-                q: std::array::from_fn(|i| s.q[i]),
-                qd: std::array::from_fn(|i| s.nu[6 + i]),
-            };
-            let acc = solo::BaseAcceleration { v_dot: three(&s.nu_dot, 0), omega_dot: three(&s.nu_dot, 3) };
-            let contacts = leg_kernel::Contacts(std::array::from_fn(|f| {
-                let c = s.contacts[f];
-                [c.x, c.y, c.z]
-            }));
-            let args = (
-                base,
-                state,
-                acc,
-                std::array::from_fn(|i| s.nu_dot[6 + i]),
-                std::array::from_fn(|i| s.tau[i]),
-                contacts,
-            );
+            let (base, state, acc, qdd, tau, contacts, _) =
+                leg_tests::vehicle::typed::<{ solo::DOF }, { solo::FEET }>(&s);
+            let args = (base, state, acc, qdd, tau, contacts);
             SoloCase { args, dynibo: d, loads }
         })
         .collect();

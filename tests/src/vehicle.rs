@@ -249,3 +249,46 @@ pub fn urdf_of(v: &Vehicle) -> (String, Vec<String>, Vec<String>) {
     text.push_str("</robot>");
     (text, joints, feet)
 }
+
+/// A vehicle kernel's typed arguments at `s`: the base, the joints, the base's acceleration,
+/// q̈, τ, the contact forces and the stance (the module's aliases are these types with its
+/// joint count `N` and foot count `F`).
+#[allow(clippy::type_complexity)]
+pub fn typed<const N: usize, const F: usize>(
+    s: &VehicleState,
+) -> (
+    leg_kernel::FreeFlyer<f64>,
+    leg_kernel::JointState<f64, N>,
+    leg_kernel::BaseAcceleration<f64>,
+    [f64; N],
+    [f64; N],
+    leg_kernel::Contacts<f64, F>,
+    leg_kernel::Stance<f64, F>,
+) {
+    let [w, x, y, z] = s.quaternion;
+    let three = |v: &DVector<f64>, at: usize| [v[at], v[at + 1], v[at + 2]];
+    let base = leg_kernel::FreeFlyer {
+        attitude: leg_kernel::Quaternion { w, x, y, z },
+        v: three(&s.nu, 0),
+        omega: three(&s.nu, 3),
+    };
+    let state = leg_kernel::JointState {
+        q: std::array::from_fn(|i| s.q[i]),
+        qd: std::array::from_fn(|i| s.nu[6 + i]),
+    };
+    let acc = leg_kernel::BaseAcceleration { v_dot: three(&s.nu_dot, 0), omega_dot: three(&s.nu_dot, 3) };
+    let contacts = leg_kernel::Contacts(std::array::from_fn(|f| {
+        let c = s.contacts[f];
+        [c.x, c.y, c.z]
+    }));
+    let stance = leg_kernel::Stance(std::array::from_fn(|f| s.stance[f]));
+    (
+        base,
+        state,
+        acc,
+        std::array::from_fn(|i| s.nu_dot[6 + i]),
+        std::array::from_fn(|i| s.tau[i]),
+        contacts,
+        stance,
+    )
+}

@@ -264,25 +264,7 @@ macro_rules! generated_kernel_tests {
             );
 
             fn args(s: &VehicleState) -> Args<f64> {
-                let [w, x, y, z] = s.quaternion;
-                let three = |v: &DVector<f64>, at: usize| [v[at], v[at + 1], v[at + 2]];
-                let base = k::FreeFlyer {
-                    attitude: k::Quaternion { w, x, y, z },
-                    v: three(&s.nu, 0),
-                    omega: three(&s.nu, 3),
-                };
-                let state = k::JointState {
-                    q: std::array::from_fn(|i| s.q[i]),
-                    qd: std::array::from_fn(|i| s.nu[6 + i]),
-                };
-                let acc = k::BaseAcceleration { v_dot: three(&s.nu_dot, 0), omega_dot: three(&s.nu_dot, 3) };
-                let qdd = std::array::from_fn(|i| s.nu_dot[6 + i]);
-                let tau = std::array::from_fn(|i| s.tau[i]);
-                let contacts = leg_kernel::Contacts(std::array::from_fn(|f| {
-                    [s.contacts[f].x, s.contacts[f].y, s.contacts[f].z]
-                }));
-                let stance = leg_kernel::Stance(std::array::from_fn(|f| s.stance[f]));
-                (base, state, acc, qdd, tau, contacts, stance)
+                leg_tests::vehicle::typed::<{ k::DOF }, { k::FEET }>(s)
             }
 
             fn id<T: leg_kernel::Scalar>(a: &Args<T>) -> [T; 6 + k::DOF] {

@@ -643,14 +643,10 @@ fn import(a: ImportArgs, out: &mut Out) -> Result<bool, Error> {
             message: "names a vehicle's feet: add `--vehicle`, or give one leg's `--foot`".into(),
         });
     }
-    let mut opts = leg_codegen::urdf::ImportOptions::new(a.base, foot);
+    let mut opts = leg_codegen::urdf::ImportOptions::new(a.base.clone(), foot);
     opts.foot_offset = a.foot_offset.unwrap_or(opts.foot_offset);
-    opts.gravity = a.gravity.unwrap_or(opts.gravity);
-    (opts.fixed_base, opts.attitude, opts.name) = (a.fixed_base, a.attitude, a.name);
-    opts.lock.branches = a.lock.iter().any(Vec::is_empty);
-    opts.lock.joints = a.lock.into_iter().flatten().collect();
-    (opts.repair_inertia, opts.no_friction) = (a.repair_inertia, a.no_friction);
-    (opts.srdf, opts.actuators) = (a.srdf, a.actuators);
+    (opts.fixed_base, opts.attitude, opts.name) = (a.fixed_base, a.attitude, a.name.clone());
+    shared_import_options(&a, &mut opts);
     let imported = leg_codegen::urdf::import(&a.urdf, &opts)?;
     let spec = &imported.spec;
     note(format!(
@@ -660,15 +656,36 @@ fn import(a: ImportArgs, out: &mut Out) -> Result<bool, Error> {
         spec.links.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", "),
         imported.moving_mass
     ));
-    for w in &imported.warnings {
+    imported_to(&a.output, &imported.warnings, &imported.notes, &imported.yaml, out)
+}
+
+/// What a leg's and a vehicle's import take alike: gravity, locks, inertia repair, friction,
+/// rotors and drives.
+fn shared_import_options(a: &ImportArgs, opts: &mut leg_codegen::urdf::ImportOptions) {
+    opts.gravity = a.gravity.unwrap_or(opts.gravity);
+    opts.lock.branches = a.lock.iter().any(Vec::is_empty);
+    opts.lock.joints = a.lock.iter().flatten().cloned().collect();
+    (opts.repair_inertia, opts.no_friction) = (a.repair_inertia, a.no_friction);
+    (opts.srdf, opts.actuators) = (a.srdf.clone(), a.actuators.clone());
+}
+
+/// An import's warnings and notes on standard error, its text to `output` or standard output.
+fn imported_to(
+    output: &Option<PathBuf>,
+    warnings: &[String],
+    notes: &[String],
+    yaml: &str,
+    out: &mut Out,
+) -> Result<bool, Error> {
+    for w in warnings {
         note(format!("warning: {w}"));
     }
-    for n in &imported.notes {
+    for n in notes {
         note(format!("note: {n}"));
     }
-    match a.output {
-        Some(path) => write_file(&path, &imported.yaml)?,
-        None => out.text(&imported.yaml)?,
+    match output {
+        Some(path) => write_file(path, yaml)?,
+        None => out.text(yaml)?,
     }
     Ok(true)
 }
@@ -684,29 +701,14 @@ fn import_vehicle(a: ImportArgs, out: &mut Out) -> Result<bool, Error> {
     if let Some((_, option, why)) = leg_only.into_iter().find(|(on, ..)| *on) {
         return Err(Error::Option { option, message: format!("not with `--vehicle`: {why}") });
     }
-    let mut opts = leg_codegen::urdf::VehicleOptions::new(a.base, a.feet);
-    opts.name = a.name;
-    let legs = &mut opts.legs;
-    legs.gravity = a.gravity.unwrap_or(legs.gravity);
-    legs.lock.branches = a.lock.iter().any(Vec::is_empty);
-    legs.lock.joints = a.lock.into_iter().flatten().collect();
-    (legs.repair_inertia, legs.no_friction) = (a.repair_inertia, a.no_friction);
-    (legs.srdf, legs.actuators) = (a.srdf, a.actuators);
+    let mut opts = leg_codegen::urdf::VehicleOptions::new(a.base.clone(), a.feet.clone());
+    opts.name = a.name.clone();
+    shared_import_options(&a, &mut opts.legs);
     let imported = leg_codegen::urdf::import_vehicle(&a.urdf, &opts)?;
     let v = &imported.vehicle;
     let legs: Vec<String> = v.legs.iter().map(|l| format!("{} ({} joints)", l.name, l.spec.dof())).collect();
     note(format!("imported vehicle `{}`: body {:.6} kg, legs {}", v.name, v.body.mass, legs.join(", ")));
-    for w in &imported.warnings {
-        note(format!("warning: {w}"));
-    }
-    for n in &imported.notes {
-        note(format!("note: {n}"));
-    }
-    match a.output {
-        Some(path) => write_file(&path, &imported.yaml)?,
-        None => out.text(&imported.yaml)?,
-    }
-    Ok(true)
+    imported_to(&a.output, &imported.warnings, &imported.notes, &imported.yaml, out)
 }
 
 fn identify(a: IdentifyArgs, out: &mut Out) -> Result<bool, Error> {
