@@ -23,7 +23,7 @@ pub struct Geometry<'k> {
 
 impl Geometry<'_> {
     /// Where joint `i` sits in the previous frame (X0 in body components for the first).
-    fn origin(&self, i: usize) -> V3 {
+    pub(crate) fn origin(&self, i: usize) -> V3 {
         if i == 0 { self.shoulder } else { self.links[i - 1].tip }
     }
 

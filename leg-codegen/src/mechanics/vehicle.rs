@@ -223,22 +223,17 @@ pub fn derive(g: &mut Graph, vehicle: &Vehicle) -> WholeBody {
     let at_rest = Pass { qdd: zn.clone(), wd: z3, a_minus_g: wv_minus_g, ..full };
     let residual = model.rnea(g, &at_rest);
     let residual = with_friction(g, residual);
-    let rhs: Vec<NodeId> =
-        (0..size).map(|i| if i < 6 { g.neg(residual[i]) } else { g.sub(tau[i - 6], residual[i]) }).collect();
+    // [0; τ] less the forces that are not the drives'.
+    let drive_less = |g: &mut Graph, other: &[NodeId]| -> Vec<NodeId> {
+        (0..size).map(|i| if i < 6 { g.neg(other[i]) } else { g.sub(tau[i - 6], other[i]) }).collect()
+    };
+    let rhs = drive_less(g, &residual);
     let forward_dynamics = arrowhead_solve(g, &mass_matrix, &rhs, size);
     let (contact_jacobians, contact_jacobians_dot_v) = contact_kinematics(g, &model, &r, v, w, &qd);
     let (centre_of_mass, centroidal_momentum_matrix) = centroidal(g, &mass_matrix, &r, size);
     // The free vehicle's accelerations without contact forces, then the held feet's forces.
-    let free_rhs: Vec<NodeId> = (0..size)
-        .map(|i| {
-            if i < 6 {
-                g.neg(bias_forces[i])
-            } else {
-                let b = g.add(bias_forces[i], friction[i - 6]);
-                g.sub(tau[i - 6], b)
-            }
-        })
-        .collect();
+    let free = with_friction(g, bias_forces.clone());
+    let free_rhs = drive_less(g, &free);
     let stance: Vec<NodeId> =
         (0..vehicle.legs.len()).map(|k| g.input(InputKey::State(InputGroup::Stance(k as u8), 0))).collect();
     let contact_forward_dynamics =
@@ -449,7 +444,7 @@ impl Model<'_> {
                 let own = Composite::of(&mut al, l.mass, l.com, &l.inertia);
                 let c = match composites.last() {
                     Some(child) => child
-                        .in_parent(&mut al, &links[i + 1].rotation, chain_origin(&chain, i + 1))
+                        .in_parent(&mut al, &links[i + 1].rotation, chain.origin(i + 1))
                         .add(&mut al, &own),
                     None => own,
                 };
@@ -468,7 +463,7 @@ impl Model<'_> {
                     // Into frame i − 1 (the leg's frame, about the body's origin, for i = 0).
                     lin = al.mul_t(&links[i].rotation, lin);
                     let turned = al.mul_t(&links[i].rotation, ang);
-                    let arm = al.cross(chain_origin(&chain, i), lin);
+                    let arm = al.cross(chain.origin(i), lin);
                     ang = al.add(turned, arm);
                     if i > 0 {
                         set(6 + leg.first + j, 6 + leg.first + i - 1, al.dot(links[i - 1].axis, ang));
@@ -501,12 +496,6 @@ impl Model<'_> {
         }
         out
     }
-}
-
-/// Where joint `i` sits in the previous frame (joint 1: from the body frame's origin, leg
-/// components).
-fn chain_origin(chain: &Geometry, i: usize) -> V3 {
-    if i == 0 { chain.shoulder } else { chain.links[i - 1].tip }
 }
 
 /// Solves M x = b with the legs' coordinates eliminated before the body's: M is an arrowhead
