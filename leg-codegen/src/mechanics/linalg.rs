@@ -52,14 +52,44 @@ impl Algebra<'_> {
         })
     }
 
+    /// ω × (I ω), the gyroscopic moment of a body with inertia `inertia` turning at `w`. With
+    /// principal axes (every off-diagonal entry a constant zero) it is written in the products
+    /// of ω's components, (I_zz − I_yy) ω_y ω_z and its two cyclic shifts: three products and
+    /// three scalings where I ω and the cross product take nine multiplications.
+    pub fn gyroscopic(&mut self, inertia: &M3, w: V3) -> V3 {
+        let principal = [1, 2, 3, 5, 6, 7].iter().all(|&k| self.g.as_const(inertia[k]) == Some(0.0));
+        if !principal {
+            let iw = self.mul(inertia, w);
+            return self.cross(w, iw);
+        }
+        [0, 1, 2].map(|i| {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            let difference = self.g.sub(inertia[4 * k], inertia[4 * j]);
+            let product = self.g.mul(w[j], w[k]);
+            self.g.mul(difference, product)
+        })
+    }
+
     /// The acceleration of a point at `r` on a body whose reference point accelerates at `a`,
-    /// turning at `w` with angular acceleration `wd`: a + ẇ × r + w × (w × r).
+    /// turning at `w` with angular acceleration `wd`: a + ẇ × r + w × (w × r), written as
+    /// a + W r with W = [ẇ]× + w wᵀ − |w|² 1. W's entries (w_i w_j ∓ ẇ_k off the diagonal,
+    /// −(w_j² + w_k²) on it) are the same nodes for every point of a body, and the products
+    /// w_i w_j also those of its gyroscopic moment, so a body computes them once and each point
+    /// costs one multiply-add per entry of r that is not zero (three for a point on an axis,
+    /// where the two cross products take nine operations).
     pub fn carried(&mut self, a: V3, w: V3, wd: V3, r: V3) -> V3 {
-        let wr = self.cross(w, r);
-        let t = self.cross(wd, r);
-        let t2 = self.cross(w, wr);
-        let s = self.add(a, t);
-        self.add(s, t2)
+        [0, 1, 2].map(|i| {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            let (wij, wik) = (self.g.mul(w[i], w[j]), self.g.mul(w[i], w[k]));
+            let (wjj, wkk) = (self.g.mul(w[j], w[j]), self.g.mul(w[k], w[k]));
+            let along_j = self.g.sub(wij, wd[k]);
+            let along_k = self.g.add(wik, wd[j]);
+            let squares = self.g.add(wjj, wkk);
+            let terms = [self.g.mul(r[j], along_j), self.g.mul(r[k], along_k), self.g.mul(r[i], squares)];
+            let s = self.g.add(a[i], terms[0]);
+            let s = self.g.add(s, terms[1]);
+            self.g.sub(s, terms[2])
+        })
     }
 
     /// a · b

@@ -190,9 +190,8 @@ impl Geometry<'_> {
             .map(|(link, lm)| {
                 let ac = al.carried(lm.a, lm.w, lm.wd, link.com);
                 let force = al.scale(link.mass, ac);
-                let iw = al.mul(&link.inertia, lm.w);
                 let iwd = al.mul(&link.inertia, lm.wd);
-                let gyro = al.cross(lm.w, iw);
+                let gyro = al.gyroscopic(&link.inertia, lm.w);
                 (force, al.add(iwd, gyro))
             })
             .collect();

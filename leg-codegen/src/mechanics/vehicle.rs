@@ -103,9 +103,8 @@ impl Model<'_> {
         // The body's own: f = m (a_C − g), n = I_C ω̇ + ω × I_C ω + c × f about the origin.
         let ac = al.carried(p.a_minus_g, p.w, p.wd, self.com);
         let mut force = al.scale(self.mass, ac);
-        let iw = al.mul(&self.inertia, p.w);
         let iwd = al.mul(&self.inertia, p.wd);
-        let gyro = al.cross(p.w, iw);
+        let gyro = al.gyroscopic(&self.inertia, p.w);
         let about_com = al.add(iwd, gyro);
         let lever = al.cross(self.com, force);
         let mut moment = al.add(about_com, lever);
