@@ -79,7 +79,8 @@ pub struct Outcome {
     pub projected_gradient: f64,
     /// PANOC's iterations.
     pub iterations: usize,
-    /// Whether PANOC met its tolerance.
+    /// Whether PANOC met its tolerance or the optimum its first-order condition
+    /// (projected gradient ≤ 1e-6).
     pub converged: bool,
     /// The spec's text with the optimum's values written in.
     pub text: String,
@@ -389,6 +390,17 @@ impl Value for Dual {
 /// A point in scaled coordinates with its cost and gradient there.
 type Scaled = (Vec<f64>, f64, Vec<f64>);
 
+/// First-order optimality on the box that counts as converged: the projected gradient
+/// |P(u − ∇f) − u|, the objective relative to its start per parameter range. PANOC's own
+/// tolerance (1e-9 on its fixed-point residual) is below what the objective's rounding lets it
+/// meet at some optima (on the paper's task its line search stalls with the gradient at 3.5e-8,
+/// the step changing the objective by less than its last bit); it then runs to its iteration
+/// limit at a point this criterion accepts.
+const OPTIMALITY: f64 = 1e-6;
+
+/// How many times PANOC may start (from the lowest point so far) before the design stops.
+const RESTARTS: usize = 3;
+
 /// Optimises the task of `d` on its spec (whose text is `source`): PANOC on the box of the free
 /// parameters' bounds, in coordinates scaled to [0, 1] and the objective relative to its
 /// starting value.
@@ -414,6 +426,9 @@ pub fn design(d: &Design<'_>, source: &str) -> Result<Outcome, Error> {
     };
     // PANOC asks for the cost and the gradient at a point separately: one evaluation gives both.
     let last: std::cell::RefCell<Option<Scaled>> = std::cell::RefCell::new(None);
+    // The lowest cost PANOC met inside the box with every constraint held: what it returns
+    // (its best half step by residual) is not always as good when it stops at its limit.
+    let lowest: std::cell::RefCell<Option<(Vec<f64>, f64)>> = std::cell::RefCell::new(None);
     let cost_and_gradient = |u: &[f64]| {
         if let Some((at, cost, g)) = &*last.borrow() {
             if at.as_slice() == u {
@@ -426,6 +441,11 @@ pub fn design(d: &Design<'_>, source: &str) -> Result<Outcome, Error> {
             .map(|i| (e.gradient[i] / scale + PENALTY * e.penalty_gradient[i]) * range[i])
             .collect();
         *last.borrow_mut() = Some((u.to_vec(), cost, g.clone()));
+        let inside = u.iter().all(|u| (0.0..=1.0).contains(u));
+        let held = e.penalty == 0.0 && e.unreached == 0 && e.beyond_limits == 0;
+        if inside && held && lowest.borrow().as_ref().is_none_or(|(_, c)| cost < *c) {
+            *lowest.borrow_mut() = Some((u.to_vec(), cost));
+        }
         (cost, g)
     };
     let finite =
@@ -443,14 +463,37 @@ pub fn design(d: &Design<'_>, source: &str) -> Result<Outcome, Error> {
     };
     let (lo, hi) = (vec![0.0; free.len()], vec![1.0; free.len()]);
     let bounds = Rectangle::new(Some(&lo), Some(&hi));
-    let mut cache = PANOCCache::new(free.len(), 1e-9, 10);
-    let problem = Problem::new(&bounds, gradient, cost);
     let mut u: Vec<f64> =
         start.iter().zip(free).map(|(v, f)| (v - f.bounds[0]) / (f.bounds[1] - f.bounds[0])).collect();
-    let status = PANOCOptimizer::new(problem, &mut cache)
-        .with_max_iter(500)
-        .solve(&mut u)
-        .map_err(|e| Error::Design { message: format!("the optimiser stopped: {e:?}") })?;
+    // First-order optimality on the box: |P(u − ∇f) − u|, ∇f in scaled coordinates.
+    let projected = |u: &[f64]| {
+        let (_, g) = cost_and_gradient(u);
+        u.iter().zip(&g).map(|(u, g)| ((u - g).clamp(0.0, 1.0) - u).abs()).fold(0.0f64, f64::max)
+    };
+    let (mut iterations, mut converged) = (0, false);
+    // A probe beyond the reachable region costs the penalty's cliff, which can leave PANOC's
+    // quasi-Newton memory pointing away from the optimum until its iteration limit: then it
+    // starts again, with a fresh memory, from the lowest point it met.
+    for _ in 0..RESTARTS {
+        let mut cache = PANOCCache::new(free.len(), 1e-9, 10);
+        let status = PANOCOptimizer::new(Problem::new(&bounds, gradient, cost), &mut cache)
+            .with_max_iter(500)
+            .solve(&mut u)
+            .map_err(|e| Error::Design { message: format!("the optimiser stopped: {e:?}") })?;
+        iterations += status.iterations();
+        let lowest = lowest.borrow().clone();
+        let replaced = match lowest {
+            Some((v, c)) if c < cost_and_gradient(&u).0 => {
+                u = v;
+                true
+            }
+            _ => false,
+        };
+        converged = (status.has_converged() && !replaced) || projected(&u) <= OPTIMALITY;
+        if converged {
+            break;
+        }
+    }
     let best = to_p(&u);
     let after = d.evaluate(&best);
     if after.unreached > 0 || after.beyond_limits > 0 {
@@ -461,23 +504,11 @@ pub fn design(d: &Design<'_>, source: &str) -> Result<Outcome, Error> {
             ),
         });
     }
-    // First-order optimality on the box: |P(u − ∇f) − u|, ∇f in scaled coordinates.
-    let (_, g) = cost_and_gradient(&u);
-    let projected_gradient =
-        u.iter().zip(&g).map(|(u, g)| ((u - g).clamp(0.0, 1.0) - u).abs()).fold(0.0f64, f64::max);
+    let projected_gradient = projected(&u);
     let edits: Vec<(crate::Loc, String)> =
         free.iter().zip(&best).map(|(f, v)| (spec.parameters[f.index].value_loc, number(*v))).collect();
     let text = edit_scalars(source, &edits);
-    Ok(Outcome {
-        start,
-        best,
-        before,
-        after,
-        projected_gradient,
-        iterations: status.iterations(),
-        converged: status.has_converged(),
-        text,
-    })
+    Ok(Outcome { start, best, before, after, projected_gradient, iterations, converged, text })
 }
 
 impl Outcome {
