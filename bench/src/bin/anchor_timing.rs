@@ -36,9 +36,11 @@ fn main() {
         let mut ns: Vec<f64> = (0..reps)
             .map(|_| {
                 let start = Instant::now();
-                for i in 0..calls {
-                    let k = i % states.len();
+                // The next state as the anchor's loop takes it: a compare, not a division.
+                let mut k = 0;
+                for _ in 0..calls {
                     f(k, black_box(&states[k]));
+                    k = if k + 1 == states.len() { 0 } else { k + 1 };
                 }
                 start.elapsed().as_nanos() as f64 / calls as f64
             })
