@@ -215,3 +215,64 @@ pub fn solve_symmetric(g: &mut Graph, m: &[NodeId], b: &[NodeId], n: usize) -> V
     }
     x
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{Algebra, V3};
+    use crate::interface::InputKey;
+    use crate::mechanics::Graph;
+    use nalgebra::{Matrix3, Vector3};
+
+    /// Seeded values in [−2, 2] for the inputs (parameters 0, 1, …).
+    fn value(key: InputKey) -> f64 {
+        let InputKey::Param(i) = key else { unreachable!("the tests' inputs are parameters") };
+        let x = (f64::from(i) + 1.0) * 0.618_033_988_749_895;
+        4.0 * (x - x.floor()) - 2.0
+    }
+
+    fn inputs(g: &mut Graph, first: u32) -> V3 {
+        [0, 1, 2].map(|i| g.input(InputKey::Param(first + i)))
+    }
+
+    fn numeric(g: &Graph, v: V3) -> Vector3<f64> {
+        Vector3::from_column_slice(&g.eval(&v, &value))
+    }
+
+    /// Relative to the largest entry: the rewritten forms differ from the cross products only by
+    /// rounding (a few ulps of the terms).
+    const TOL: f64 = 1e-14;
+
+    fn close(a: Vector3<f64>, b: Vector3<f64>) -> bool {
+        (a - b).amax() <= TOL * b.amax().max(1.0)
+    }
+
+    #[test]
+    fn carried_is_a_plus_wd_cross_r_plus_w_cross_w_cross_r() {
+        let mut g = Graph::new();
+        let (a, w, wd, r) = (inputs(&mut g, 0), inputs(&mut g, 3), inputs(&mut g, 6), inputs(&mut g, 9));
+        let got = Algebra { g: &mut g }.carried(a, w, wd, r);
+        let [a, w, wd, r] = [a, w, wd, r].map(|v| numeric(&g, v));
+        assert!(close(numeric(&g, got), a + wd.cross(&r) + w.cross(&w.cross(&r))));
+    }
+
+    #[test]
+    fn the_gyroscopic_moment_is_w_cross_i_w_for_principal_and_full_inertias() {
+        let mut g = Graph::new();
+        let w = inputs(&mut g, 0);
+        let [d0, d1, d2] = inputs(&mut g, 3);
+        let [p, q, s] = inputs(&mut g, 6);
+        let z = g.constant(0.0);
+        let principal = [d0, z, z, z, d1, z, z, z, d2];
+        let full = [d0, p, q, p, d1, s, q, s, d2];
+        for inertia in [principal, full] {
+            let got = Algebra { g: &mut g }.gyroscopic(&inertia, w);
+            let i = Matrix3::from_row_slice(&g.eval(&inertia, &value));
+            let wv = numeric(&g, w);
+            assert!(close(numeric(&g, got), wv.cross(&(i * wv))));
+        }
+        // With principal axes: three products of ω's components and three scalings.
+        let got = Algebra { g: &mut g }.gyroscopic(&principal, w);
+        let ops = g.op_counts(&got);
+        assert_eq!((ops.mul, ops.fma), (6, 0), "{ops:?}");
+    }
+}
