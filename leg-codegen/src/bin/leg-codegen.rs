@@ -559,13 +559,19 @@ fn check(a: CheckArgs, out: &mut Out) -> Result<bool, Error> {
             }
         }
     }
-    out.line(format!("\nchecked in {:.1} ms", t1.elapsed().as_secs_f64() * 1e3))?;
+    checked(out, t1, &failed)
+}
+
+/// The end of a check's report: how long the comparison took, and the outputs that failed it
+/// (the command's verdict: `false` when any did).
+fn checked(out: &mut Out, started: Instant, failed: &[impl AsRef<str>]) -> Result<bool, Error> {
+    out.line(format!("\nchecked in {:.1} ms", started.elapsed().as_secs_f64() * 1e3))?;
     if failed.is_empty() {
-        Ok(true)
-    } else {
-        note(format!("error: outputs that fail the check: {}", failed.join(", ")));
-        Ok(false)
+        return Ok(true);
     }
+    let names: Vec<&str> = failed.iter().map(AsRef::as_ref).collect();
+    note(format!("error: outputs that fail the check: {}", names.join(", ")));
+    Ok(false)
 }
 
 /// `check` of a vehicle: every whole-body output of its kernel against the spatial-vector
@@ -621,13 +627,7 @@ fn check_vehicle(a: &CheckArgs, vehicle: &leg_codegen::Vehicle, out: &mut Out) -
             failed.push(c.name);
         }
     }
-    out.line(format!("\nchecked in {:.1} ms", t1.elapsed().as_secs_f64() * 1e3))?;
-    if failed.is_empty() {
-        Ok(true)
-    } else {
-        note(format!("error: outputs that fail the check: {}", failed.join(", ")));
-        Ok(false)
-    }
+    checked(out, t1, &failed)
 }
 
 fn import(a: ImportArgs, out: &mut Out) -> Result<bool, Error> {
